@@ -1,0 +1,15 @@
+# pipeline: the command-line program (and later the flow graph, journal, report and the
+# distributed driver). The only module that knows every other.
+semanticmesh_module(pipeline
+  src/cli.cpp
+  src/command_info.cpp
+  src/command_convert.cpp
+)
+target_link_libraries(semanticmesh_pipeline
+  PUBLIC semanticmesh::core
+  PRIVATE semanticmesh::io semanticmesh::tiling semanticmesh::fusion
+          CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(semanticmesh src/main.cpp)
+target_link_libraries(semanticmesh PRIVATE semanticmesh::pipeline)
+semanticmesh_target_defaults(semanticmesh)

@@ -1,0 +1,31 @@
+include(GoogleTest)
+set(SEMANTICMESH_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data")
+
+# semanticmesh_test(NAME SOURCES... LIBS ...): one GoogleTest program per module.
+function(semanticmesh_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} test_support GTest::gtest_main)
+  semanticmesh_target_defaults(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_library(test_support STATIC support/test_support.cpp)
+target_include_directories(test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(test_support PUBLIC semanticmesh::core GTest::gtest)
+target_compile_definitions(test_support PUBLIC
+  SEMANTICMESH_SHARED_DATA="${SEMANTICMESH_SHARED_DATA}"
+  SEMANTICMESH_BINARY="$<TARGET_FILE:semanticmesh>")
+semanticmesh_target_defaults(test_support)
+
+semanticmesh_test(test_core
+  SOURCES core/test_semantic.cpp core/test_frame.cpp core/test_topology.cpp
+          core/test_mesh.cpp core/test_repair.cpp
+  LIBS semanticmesh::core)
+semanticmesh_test(test_io
+  SOURCES io/test_obj.cpp io/test_mtl.cpp io/test_ply_off.cpp
+  LIBS semanticmesh::io)
+semanticmesh_test(test_tiling SOURCES tiling/test_geodesy.cpp LIBS semanticmesh::tiling)
+semanticmesh_test(test_fusion SOURCES fusion/test_quality.cpp LIBS semanticmesh::fusion)
+semanticmesh_test(test_cli SOURCES pipeline/test_cli.cpp LIBS semanticmesh::io nlohmann_json::nlohmann_json)
+add_dependencies(test_cli semanticmesh)

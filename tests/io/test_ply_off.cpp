@@ -1,0 +1,120 @@
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "semanticmesh/io/mesh_file.hpp"
+#include "semanticmesh/io/ply_off.hpp"
+#include "test_support.hpp"
+
+namespace semanticmesh::io {
+namespace {
+
+using testing::TempDir;
+using testing::write_text;
+
+const char* kAsciiHeader =
+    "ply\nformat ascii 1.0\ncomment made by hand\nelement vertex 4\nproperty float x\n"
+    "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+    "end_header\n";
+
+bool mentions(const Diagnostics& d, const std::string& text) {
+  for (const Diagnostic& x : d) {
+    if (x.message.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(Ply, ReadsAsciiAndTriangulatesPolygons) {
+  TempDir dir;
+  write_text(dir / "q.ply", std::string(kAsciiHeader) + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+  Result<MeshSoup> s = read_ply(dir / "q.ply");
+  ASSERT_TRUE(s.ok()) << format(s.diagnostics.items().at(0));
+  EXPECT_EQ(s->positions.size(), 4u);
+  EXPECT_EQ(s->triangles.size(), 2u);
+  EXPECT_EQ(s->positions[2], (Vec3{1, 1, 0}));
+}
+
+TEST(Ply, ReadsBinaryLittleEndian) {
+  TempDir dir;
+  std::string bytes =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const float v[9] = {0, 0, 0, 1.5f, 0, 0, 0, 2.25f, 0};
+  bytes.append(reinterpret_cast<const char*>(v), sizeof v);
+  const unsigned char n = 3;
+  const int32_t idx[3] = {0, 1, 2};
+  bytes.push_back(static_cast<char>(n));
+  bytes.append(reinterpret_cast<const char*>(idx), sizeof idx);
+  write_text(dir / "b.ply", bytes);
+  Result<MeshSoup> s = read_mesh(dir / "b.ply");
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ(s->positions[1], (Vec3{1.5, 0, 0}));
+  EXPECT_EQ(s->positions[2], (Vec3{0, 2.25, 0}));
+  EXPECT_EQ(s->triangles.at(0), (Tri{0, 1, 2}));
+
+  // Cut the body short: the reader says the body does not match the header.
+  write_text(dir / "short.ply", bytes.substr(0, bytes.size() - 10));
+  Result<MeshSoup> cut = read_ply(dir / "short.ply");
+  ASSERT_FALSE(cut.ok());
+  EXPECT_TRUE(mentions(cut.diagnostics, "does not match the header")) << format(cut.diagnostics.items()[0]);
+}
+
+TEST(Ply, HeaderErrorsNameTheirLine) {
+  TempDir dir;
+  write_text(dir / "a.ply", "plyx\nformat ascii 1.0\n");
+  Result<MeshSoup> a = read_ply(dir / "a.ply");
+  ASSERT_FALSE(a.ok());
+  EXPECT_EQ(a.diagnostics.items()[0].line, 1);
+  write_text(dir / "b.ply", "ply\nformat ascii 1.0\nelement vertex many\nend_header\n");
+  Result<MeshSoup> b = read_ply(dir / "b.ply");
+  ASSERT_FALSE(b.ok());
+  EXPECT_EQ(b.diagnostics.items()[0].line, 3);
+  write_text(dir / "c.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n");
+  EXPECT_TRUE(mentions(read_ply(dir / "c.ply").diagnostics, "no 'end_header'"));
+  write_text(dir / "d.ply", "ply\nformat ebcdic 1.0\nend_header\n");
+  EXPECT_TRUE(mentions(read_ply(dir / "d.ply").diagnostics, "unknown PLY format"));
+}
+
+TEST(Ply, OutOfRangeFaceIndexIsAnError) {
+  TempDir dir;
+  write_text(dir / "q.ply", std::string(kAsciiHeader) + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 9\n");
+  Result<MeshSoup> s = read_ply(dir / "q.ply");
+  ASSERT_FALSE(s.ok());
+  EXPECT_TRUE(mentions(s.diagnostics, "uses vertex 9, but there are only 4"));
+}
+
+TEST(Off, ReadsAndRejects) {
+  TempDir dir;
+  write_text(dir / "t.off", "OFF\n# tetra\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
+  Result<MeshSoup> s = read_mesh(dir / "t.off");
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ(s->positions.size(), 4u);
+  EXPECT_EQ(s->triangles.size(), 4u);
+  write_text(dir / "bad.off", "NOT\n1 2 3\n");
+  EXPECT_FALSE(read_off(dir / "bad.off").ok());
+  write_text(dir / "short.off", "OFF\n4 4 6\n0 0 0\n1 0 0\n");
+  EXPECT_FALSE(read_off(dir / "short.off").ok());
+}
+
+TEST(MeshFile, DispatchesOnExtensionAndRefusesUnknownOnes) {
+  TempDir dir;
+  write_text(dir / "x.stl", "solid");
+  EXPECT_TRUE(mentions(read_mesh(dir / "x.stl").diagnostics, "unknown mesh format '.stl'"));
+  EXPECT_TRUE(mentions(read_mesh(dir / "none.obj").diagnostics, "no such file"));
+  EXPECT_EQ(format_of("A.OBJ"), MeshFormat::Obj);
+  EXPECT_TRUE(write_mesh(testing::grid_soup(1, 1), dir / "x.ply").has_errors());
+}
+
+TEST(RealData, SceauxCastleMeshHasItsPublishedCounts) {
+  const auto data = testing::shared_data_dir();
+  if (data.empty() || !std::filesystem::exists(data / "sceaux/scene_mesh.ply")) {
+    GTEST_SKIP() << "../shared/data/sceaux is absent";
+  }
+  Result<MeshSoup> s = read_mesh(data / "sceaux/scene_mesh.ply");
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ(s->positions.size(), 7378u);
+  EXPECT_EQ(s->triangles.size(), 14709u);
+}
+
+}  // namespace
+}  // namespace semanticmesh::io

@@ -1,0 +1,143 @@
+// The command line, run as a user runs it: exit codes, messages, files written.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "semanticmesh/io/obj.hpp"
+#include "test_support.hpp"
+
+namespace semanticmesh {
+namespace {
+
+using testing::run_semanticmesh;
+using testing::TempDir;
+using testing::write_text;
+
+const char* kTriangleObj = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+
+TEST(Cli, HelpListsTheCommandsAndExitsZero) {
+  const auto r = run_semanticmesh({"--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("info"), std::string::npos);
+  EXPECT_NE(r.out.find("convert"), std::string::npos);
+  EXPECT_EQ(run_semanticmesh({"info", "--help"}).exit_code, 0);
+  EXPECT_NE(run_semanticmesh({"convert", "--help"}).out.find("--repair"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(run_semanticmesh({}).exit_code, 2);
+  EXPECT_EQ(run_semanticmesh({"frobnicate"}).exit_code, 2);
+  EXPECT_EQ(run_semanticmesh({"info"}).exit_code, 2);
+  EXPECT_EQ(run_semanticmesh({"info", "a.obj", "--no-such-flag"}).exit_code, 2);
+  TempDir dir;
+  write_text(dir / "a.obj", std::string(kTriangleObj) + "f 1 2 3\n");
+  EXPECT_EQ(run_semanticmesh({"convert", (dir / "a.obj").string(), (dir / "b.ply").string()}).exit_code, 2);
+}
+
+TEST(Cli, InfoReportsCountsAsJson) {
+  TempDir dir;
+  ASSERT_TRUE(io::write_obj(testing::grid_soup(4, 3, true, true), dir / "g.obj").empty());
+  write_text(dir / "facade.jpg", "x");
+  const auto r = run_semanticmesh({"info", "--json", (dir / "g.obj").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["vertices"], 20);
+  EXPECT_EQ(j["faces"], 24);
+  EXPECT_EQ(j["texture_coordinates"], 20);
+  ASSERT_EQ(j["groups"].size(), 2u);
+  EXPECT_EQ(j["groups"][0]["name"], "wall");
+  EXPECT_EQ(j["groups"][0]["semantic"], "WallSurface");
+  EXPECT_EQ(j["groups"][0]["faces"], 12);
+  EXPECT_EQ(j["groups"][1]["semantic"], "Window");
+  EXPECT_EQ(j["groups"][1]["instance"], 1);
+  EXPECT_EQ(j["materials"][0]["name"], "facade");
+  EXPECT_EQ(j["materials"][0]["faces"], 24);
+  EXPECT_EQ(j["topology"]["border_loops"], 1);
+  EXPECT_EQ(j["topology"]["border_edges"], 14);
+  EXPECT_EQ(j["topology"]["non_manifold_vertices"], 0);
+  EXPECT_EQ(j["bounding_box"]["max"], nlohmann::json::array({4.0, 3.0, 0.0}));
+  EXPECT_FALSE(j.contains("checks"));
+
+  const auto text = run_semanticmesh({"info", "--check", (dir / "g.obj").string()});
+  ASSERT_EQ(text.exit_code, 0);
+  EXPECT_NE(text.out.find("self-intersections       0 face pairs"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("border loops             1 (14 border edges)"), std::string::npos);
+}
+
+TEST(Cli, InfoNamesTheLineOfAnOutOfRangeIndexAndExitsOne) {
+  TempDir dir;
+  write_text(dir / "bad.obj", "# four lines before the face\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n");
+  const auto r = run_semanticmesh({"info", (dir / "bad.obj").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find((dir / "bad.obj").string() + ":5: error: vertex index 4 is out of range"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(r.out.empty());
+}
+
+TEST(Cli, InfoOnAMissingFileExitsOne) {
+  const auto r = run_semanticmesh({"info", "/nonexistent/x.obj"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("/nonexistent/x.obj: error: no such file"), std::string::npos) << r.err;
+}
+
+TEST(Cli, ConvertKeepsGroupsAndTextureCoordinatesUnchanged) {
+  TempDir dir;
+  write_text(dir / "facade.jpg", "x");
+  const MeshSoup original = testing::grid_soup(6, 4, true, true);
+  ASSERT_TRUE(io::write_obj(original, dir / "in.obj").empty());
+  const auto r = run_semanticmesh({"convert", (dir / "in.obj").string(), (dir / "out/c.obj").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  Result<MeshSoup> a = io::read_obj(dir / "in.obj");
+  Result<MeshSoup> b = io::read_obj(dir / "out/c.obj");
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_TRUE(b.diagnostics.empty());  // texture found through the rewritten relative path
+  b->material_libraries = a->material_libraries;
+  b->materials[0].texture = a->materials[0].texture;  // "../facade.jpg" from out/
+  EXPECT_EQ(b->materials[0].texture, "facade.jpg");
+  EXPECT_EQ(b->materials[0].texture_path.lexically_normal(), a->materials[0].texture_path.lexically_normal());
+  b->materials[0].texture_path = a->materials[0].texture_path;
+  EXPECT_EQ(*a, *b);
+}
+
+TEST(Cli, ConvertRepairsANonManifoldPlyAndSaysWhatChanged) {
+  TempDir dir;
+  write_text(dir / "bow.ply",
+             "ply\nformat ascii 1.0\nelement vertex 6\nproperty double x\nproperty double y\n"
+             "property double z\nelement face 3\nproperty list uchar int vertex_indices\nend_header\n"
+             "0 0 0\n1 0 0\n1 1 0\n-1 0 0\n-1 -1 0\n1 0 0\n3 0 1 2\n3 0 3 4\n3 0 0 5\n");
+  const auto r = run_semanticmesh({"convert", "--repair", (dir / "bow.ply").string(), (dir / "r.obj").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("repair: merged 1 duplicate vertex, removed 1 degenerate face"), std::string::npos) << r.err;
+  const auto info = run_semanticmesh({"info", "--json", (dir / "r.obj").string()});
+  const auto j = nlohmann::json::parse(info.out);
+  EXPECT_EQ(j["faces"], 2);
+  EXPECT_EQ(j["topology"]["non_manifold_vertices"], 0);
+  EXPECT_EQ(j["topology"]["border_loops"], 2);
+}
+
+TEST(Cli, ConvertIntoAnUnwritablePlaceExitsOne) {
+  TempDir dir;
+  write_text(dir / "a.obj", std::string(kTriangleObj) + "f 1 2 3\n");
+  const auto r = run_semanticmesh({"convert", (dir / "a.obj").string(), "/proc/semanticmesh-test/x.obj"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("error:"), std::string::npos);
+}
+
+TEST(RealData, InfoOnTheSceauxMesh) {
+  const auto data = testing::shared_data_dir();
+  if (data.empty() || !std::filesystem::exists(data / "sceaux/scene_mesh.ply")) {
+    GTEST_SKIP() << "../shared/data/sceaux is absent";
+  }
+  const auto r = run_semanticmesh({"info", "--check", "--json", (data / "sceaux/scene_mesh.ply").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["vertices"], 7378);
+  EXPECT_EQ(j["faces"], 14709);
+  EXPECT_EQ(j["topology"]["non_manifold_edges"], 0);
+  EXPECT_EQ(j["checks"]["self_intersecting_pairs"], 8);  // as the data's README leads to expect
+}
+
+}  // namespace
+}  // namespace semanticmesh

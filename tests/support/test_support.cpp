@@ -1,0 +1,120 @@
+#include "test_support.hpp"
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace semanticmesh::testing {
+
+namespace fs = std::filesystem;
+
+TempDir::TempDir() {
+  std::string tmpl = (fs::temp_directory_path() / "semanticmesh-test-XXXXXX").string();
+  if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
+  path_ = tmpl;
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+MeshSoup grid_soup(int nx, int ny, bool uv, bool groups) {
+  MeshSoup s;
+  auto id = [nx](int i, int j) { return static_cast<int32_t>(j * (nx + 1) + i); };
+  for (int j = 0; j <= ny; ++j) {
+    for (int i = 0; i <= nx; ++i) {
+      s.positions.push_back({static_cast<double>(i), static_cast<double>(j), 0.0});
+      if (uv) s.texcoords.push_back({static_cast<double>(i) / nx, static_cast<double>(j) / ny});
+    }
+  }
+  int32_t material = kNone;
+  if (uv) {
+    Material m;
+    m.name = "facade";
+    m.diffuse = std::array<double, 3>{0.8, 0.7, 0.6};
+    m.texture = "facade.jpg";
+    s.materials.push_back(m);
+    material = 0;
+  }
+  int32_t wall = kNone, window = kNone;
+  if (groups) {
+    wall = s.group_index("wall");
+    window = s.group_index("window_0001");
+  }
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const int32_t g = groups ? (2 * i < nx ? wall : window) : kNone;
+      const Tri a{id(i, j), id(i + 1, j), id(i + 1, j + 1)};
+      const Tri b{id(i, j), id(i + 1, j + 1), id(i, j + 1)};
+      s.add_triangle(a, material, g, uv ? a : Tri{kNone, kNone, kNone});
+      s.add_triangle(b, material, g, uv ? b : Tri{kNone, kNone, kNone});
+    }
+  }
+  return s;
+}
+
+MeshSoup tetrahedron_soup() {
+  MeshSoup s;
+  s.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (const Tri& t : {Tri{0, 2, 1}, Tri{0, 1, 3}, Tri{1, 2, 3}, Tri{0, 3, 2}}) s.add_triangle(t);
+  return s;
+}
+
+fs::path shared_data_dir() {
+  const fs::path p(SEMANTICMESH_SHARED_DATA);
+  std::error_code ec;
+  return fs::is_directory(p, ec) ? p : fs::path();
+}
+
+namespace {
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
+  }
+  return out + "'";
+}
+}  // namespace
+
+CommandResult run_semanticmesh(const std::vector<std::string>& args) {
+  TempDir dir;
+  std::string cmd = shell_quote(SEMANTICMESH_BINARY);
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict, PR 105329) on "literal" + string.
+  for (const auto& a : args) {
+    cmd += ' ';
+    cmd += shell_quote(a);
+  }
+  cmd += " >";
+  cmd += shell_quote((dir / "out").string());
+  cmd += " 2>";
+  cmd += shell_quote((dir / "err").string());
+  cmd += " </dev/null";
+  const int status = std::system(cmd.c_str());
+  CommandResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = read_text(dir / "out");
+  r.err = read_text(dir / "err");
+  return r;
+}
+
+}  // namespace semanticmesh::testing

@@ -1,0 +1,49 @@
+#pragma once
+// Shared by the test programs: generated meshes, temporary folders, running the CLI.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "semanticmesh/core/mesh_soup.hpp"
+
+namespace semanticmesh::testing {
+
+// A fresh folder under the system temp dir, removed with everything in it at scope end.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+void write_text(const std::filesystem::path& path, const std::string& text);
+std::string read_text(const std::filesystem::path& path);
+
+// A planar nx × ny grid in the z = 0 plane with spacing 1: (nx+1)(ny+1) vertices and
+// 2·nx·ny consistently oriented triangles. With `uv`, one texture coordinate per vertex
+// (x/nx, y/ny). With `groups`, faces of the left half are "wall" and the right half
+// "window_0001"; every face uses material 0 ("facade", texture facade.jpg) when `uv`.
+MeshSoup grid_soup(int nx, int ny, bool uv = false, bool groups = false);
+
+// A closed tetrahedron with outward orientation: 4 vertices, 4 faces.
+MeshSoup tetrahedron_soup();
+
+// The shared real data folder (../shared/data), or empty when it is absent.
+std::filesystem::path shared_data_dir();
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+// Runs build/bin/semanticmesh with the arguments (each quoted for the shell).
+CommandResult run_semanticmesh(const std::vector<std::string>& args);
+
+}  // namespace semanticmesh::testing

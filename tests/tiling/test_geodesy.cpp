@@ -1,0 +1,71 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "semanticmesh/tiling/geodesy.hpp"
+
+namespace semanticmesh::tiling {
+namespace {
+
+LocalFrame frame(const char* srs, Vec3 origin = {0, 0, 0}) { return {*parse_crs(srs), origin}; }
+
+TEST(Geodesy, EcefOfKnownPoints) {
+  const Vec3 equator = geodetic_to_ecef({0, 0, 0});
+  EXPECT_NEAR(equator[0], 6378137.0, 1e-6);  // WGS84 semi-major axis
+  EXPECT_NEAR(equator[1], 0.0, 1e-6);
+  const Vec3 pole = geodetic_to_ecef({90, 0, 0});
+  EXPECT_NEAR(pole[2], 6356752.314245, 1e-5);  // semi-minor axis
+  const Geodetic back = ecef_to_geodetic(geodetic_to_ecef({48.7767, 2.2994, 120.5}));
+  EXPECT_NEAR(back.lat, 48.7767, 1e-12);
+  EXPECT_NEAR(back.lon, 2.2994, 1e-12);
+  EXPECT_NEAR(back.height, 120.5, 1e-6);
+}
+
+TEST(Geodesy, UtmCentralMeridianOnTheEquator) {
+  // UTM zone 50N: central meridian 117°E, false easting 500 km.
+  Result<FrameToGlobe> t = FrameToGlobe::create(frame("EPSG:32650", {500000, 0, 0}));
+  ASSERT_TRUE(t.ok());
+  Result<Geodetic> g = t->to_geodetic({0, 0, 35});
+  ASSERT_TRUE(g.ok());
+  EXPECT_NEAR(g->lat, 0.0, 1e-9);
+  EXPECT_NEAR(g->lon, 117.0, 1e-9);
+  EXPECT_DOUBLE_EQ(g->height, 35.0);
+  // 1 km north of it along the meridian: scale factor 0.9996 on the central meridian.
+  Result<Geodetic> north = t->to_geodetic({0, 999.6, 0});
+  ASSERT_TRUE(north.ok());
+  EXPECT_NEAR(north->lon, 117.0, 1e-9);
+  EXPECT_NEAR(north->lat, 1000.0 / 110574.27, 1e-7);  // meridian arc: 110574.27 m/degree there
+}
+
+TEST(Geodesy, GeographicCrsUsesGisAxisOrder) {
+  Result<FrameToGlobe> t = FrameToGlobe::create(frame("EPSG:4326"));
+  ASSERT_TRUE(t.ok());
+  Result<Geodetic> g = t->to_geodetic({2.2994, 48.7767, 10});  // x = longitude
+  ASSERT_TRUE(g.ok());
+  EXPECT_NEAR(g->lon, 2.2994, 1e-12);
+  EXPECT_NEAR(g->lat, 48.7767, 1e-12);
+}
+
+TEST(Geodesy, EnuFrameIsTheTangentPlane) {
+  Result<FrameToGlobe> t = FrameToGlobe::create(frame("ENU:48.7767,2.2994", {0, 0, 100}));
+  ASSERT_TRUE(t.ok());
+  Result<Geodetic> g = t->to_geodetic({0, 0, 0});
+  ASSERT_TRUE(g.ok());
+  EXPECT_NEAR(g->lat, 48.7767, 1e-12);
+  EXPECT_NEAR(g->lon, 2.2994, 1e-12);
+  EXPECT_NEAR(g->height, 100.0, 1e-6);
+  Result<Vec3> up = t->to_ecef({0, 0, 1});
+  Result<Vec3> base = t->to_ecef({0, 0, 0});
+  ASSERT_TRUE(up.ok() && base.ok());
+  const double d = std::hypot((*up)[0] - (*base)[0], (*up)[1] - (*base)[1], (*up)[2] - (*base)[2]);
+  EXPECT_NEAR(d, 1.0, 1e-8);  // ECEF doubles near 6.4e6 m: ulp ~1e-9
+}
+
+TEST(Geodesy, UnknownCrsIsAnError) {
+  Result<FrameToGlobe> t = FrameToGlobe::create(frame("EPSG:999999"));
+  ASSERT_FALSE(t.ok());
+  EXPECT_NE(t.diagnostics.items()[0].message.find("PROJ does not know"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace semanticmesh::tiling

@@ -1,0 +1,45 @@
+#pragma once
+// From a local frame (CRS + origin) to the globe: geodetic WGS84 coordinates (through
+// GDAL/PROJ) and Earth-centred ECEF (through GeographicLib), as 3D Tiles needs.
+// Heights pass through unchanged: z of a projected CRS is taken as height above the
+// WGS84 ellipsoid (no geoid model is applied).
+// Thread safety: a FrameToGlobe is not shared between threads (PROJ transformations
+// keep state); make one per thread.
+
+#include <memory>
+
+#include "semanticmesh/core/diagnostics.hpp"
+#include "semanticmesh/core/frame.hpp"
+#include "semanticmesh/core/mesh_soup.hpp"
+
+namespace semanticmesh::tiling {
+
+struct Geodetic {
+  double lat = 0.0;  // degrees
+  double lon = 0.0;  // degrees
+  double height = 0.0;
+};
+
+// Earth-centred, Earth-fixed (WGS84) coordinates of a geodetic point.
+Vec3 geodetic_to_ecef(const Geodetic& g);
+Geodetic ecef_to_geodetic(const Vec3& ecef);
+
+class FrameToGlobe {
+ public:
+  // Fails when PROJ does not know the CRS.
+  static Result<FrameToGlobe> create(const LocalFrame& frame);
+  FrameToGlobe(FrameToGlobe&&) noexcept;
+  FrameToGlobe& operator=(FrameToGlobe&&) noexcept;
+  ~FrameToGlobe();
+
+  // `local` is relative to the frame's origin. Fails only for points PROJ cannot map.
+  Result<Geodetic> to_geodetic(const Vec3& local) const;
+  Result<Vec3> to_ecef(const Vec3& local) const;
+
+ private:
+  struct Impl;
+  explicit FrameToGlobe(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace semanticmesh::tiling

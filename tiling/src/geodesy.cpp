@@ -1,0 +1,84 @@
+#include "semanticmesh/tiling/geodesy.hpp"
+
+#include <GeographicLib/Geocentric.hpp>
+#include <GeographicLib/LocalCartesian.hpp>
+#include <ogr_spatialref.h>
+
+#include <optional>
+
+namespace semanticmesh::tiling {
+
+Vec3 geodetic_to_ecef(const Geodetic& g) {
+  Vec3 out{};
+  GeographicLib::Geocentric::WGS84().Forward(g.lat, g.lon, g.height, out[0], out[1], out[2]);
+  return out;
+}
+
+Geodetic ecef_to_geodetic(const Vec3& ecef) {
+  Geodetic g;
+  GeographicLib::Geocentric::WGS84().Reverse(ecef[0], ecef[1], ecef[2], g.lat, g.lon, g.height);
+  return g;
+}
+
+struct FrameToGlobe::Impl {
+  LocalFrame frame;
+  // ENU frames are exact local tangent planes: GeographicLib, no PROJ.
+  std::optional<GeographicLib::LocalCartesian> enu;
+  std::unique_ptr<OGRCoordinateTransformation> to_wgs84;
+};
+
+FrameToGlobe::FrameToGlobe(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+FrameToGlobe::FrameToGlobe(FrameToGlobe&&) noexcept = default;
+FrameToGlobe& FrameToGlobe::operator=(FrameToGlobe&&) noexcept = default;
+FrameToGlobe::~FrameToGlobe() = default;
+
+Result<FrameToGlobe> FrameToGlobe::create(const LocalFrame& frame) {
+  auto impl = std::make_unique<Impl>();
+  impl->frame = frame;
+  if (frame.crs.kind == Crs::Kind::Enu) {
+    impl->enu.emplace(frame.crs.lat, frame.crs.lon, 0.0, GeographicLib::Geocentric::WGS84());
+    return make_result(FrameToGlobe(std::move(impl)), {});
+  }
+  OGRSpatialReference source, target;
+  const std::string definition = to_string(frame.crs);
+  // GIS axis order everywhere: x = easting / longitude, y = northing / latitude.
+  source.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  target.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  if (source.SetFromUserInput(definition.c_str()) != OGRERR_NONE) {
+    return make_error<FrameToGlobe>("", 0, "PROJ does not know the CRS '" + definition.substr(0, 80) +
+                                               "'; give an EPSG code, ENU:lat,lon or WKT it knows");
+  }
+  target.importFromEPSG(4326);
+  impl->to_wgs84.reset(OGRCreateCoordinateTransformation(&source, &target));
+  if (!impl->to_wgs84) {
+    return make_error<FrameToGlobe>("", 0, "no transformation from '" + definition.substr(0, 80) +
+                                               "' to WGS84");
+  }
+  return make_result(FrameToGlobe(std::move(impl)), {});
+}
+
+Result<Geodetic> FrameToGlobe::to_geodetic(const Vec3& local) const {
+  const Vec3& o = impl_->frame.origin;
+  double x = local[0] + o[0], y = local[1] + o[1], z = local[2] + o[2];
+  Geodetic g;
+  if (impl_->enu) {
+    impl_->enu->Reverse(x, y, z, g.lat, g.lon, g.height);
+    return make_result(std::move(g), {});
+  }
+  if (!impl_->to_wgs84->Transform(1, &x, &y, &z)) {
+    return make_error<Geodetic>("", 0, "PROJ cannot map the point (" + std::to_string(x) + ", " +
+                                           std::to_string(y) + ") to WGS84");
+  }
+  g.lon = x;
+  g.lat = y;
+  g.height = z;
+  return make_result(std::move(g), {});
+}
+
+Result<Vec3> FrameToGlobe::to_ecef(const Vec3& local) const {
+  Result<Geodetic> g = to_geodetic(local);
+  if (!g) return {std::nullopt, std::move(g.diagnostics)};
+  return make_result(geodetic_to_ecef(*g), {});
+}
+
+}  // namespace semanticmesh::tiling
