@@ -5,11 +5,11 @@
 //   build/bin/bench_obj_parse [--benchmark_filter=...]
 //   SEMANTICMESH_BENCH_GRID=800 build/bin/bench_obj_parse   (a larger file)
 
-#include <assimp/Importer.hpp>
 #include <assimp/scene.h>
 #include <benchmark/benchmark.h>
 #include <tiny_obj_loader.h>
 
+#include <assimp/Importer.hpp>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -36,7 +36,8 @@ const Sample& sample() {
   static const Sample s = [] {
     const char* env = std::getenv("SEMANTICMESH_BENCH_GRID");
     const int n = env ? std::max(10, std::atoi(env)) : 400;
-    const fs::path dir = fs::temp_directory_path() / ("semanticmesh-bench-obj-" + std::to_string(n));
+    const fs::path dir =
+        fs::temp_directory_path() / ("semanticmesh-bench-obj-" + std::to_string(n));
     fs::create_directories(dir);
     Sample out;
     out.obj = dir / "tile.obj";
@@ -55,13 +56,15 @@ const Sample& sample() {
       }
     }
     for (int j = 0; j <= n; ++j) {
-      for (int i = 0; i <= n; ++i) std::fprintf(f, "vt %.6f %.6f\n", double(i) / n, double(j) / n);
+      for (int i = 0; i <= n; ++i)
+        std::fprintf(f, "vt %.6f %.6f\n", double(i) / n, double(j) / n);
     }
     std::fputs("usemtl tile\n", f);
     for (int j = 0; j < n; ++j) {
       for (int i = 0; i < n; ++i) {
         const int a = j * (n + 1) + i + 1, b = a + 1, c = a + n + 2, d = a + n + 1;
-        std::fprintf(f, "f %d/%d %d/%d %d/%d\nf %d/%d %d/%d %d/%d\n", a, a, b, b, c, c, a, a, c, c, d, d);
+        std::fprintf(f, "f %d/%d %d/%d %d/%d\nf %d/%d %d/%d %d/%d\n", a, a, b, b, c, c, a, a, c, c,
+                     d, d);
         out.faces += 2;
       }
     }

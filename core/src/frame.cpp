@@ -17,9 +17,9 @@ bool starts_with_icase(std::string_view text, std::string_view prefix) {
   return true;
 }
 
-constexpr std::array<std::string_view, 9> kWktKeywords{
-    "PROJCS[", "GEOGCS[", "GEOCCS[", "COMPD_CS[", "PROJCRS[", "GEOGCRS[", "GEODCRS[",
-    "COMPOUNDCRS[", "BOUNDCRS["};
+constexpr std::array<std::string_view, 9> kWktKeywords{"PROJCS[",   "GEOGCS[",      "GEOCCS[",
+                                                       "COMPD_CS[", "PROJCRS[",     "GEOGCRS[",
+                                                       "GEODCRS[",  "COMPOUNDCRS[", "BOUNDCRS["};
 
 }  // namespace
 
@@ -31,20 +31,22 @@ Result<Crs> parse_crs(std::string_view text) {
     const std::string_view code = trim(t.substr(5));
     auto [ptr, ec] = std::from_chars(code.data(), code.data() + code.size(), crs.epsg);
     if (ec != std::errc() || ptr != code.data() + code.size() || crs.epsg <= 0) {
-      return make_error<Crs>("", 0, "invalid EPSG code in SRS '" + shown +
-                                        "': expected EPSG:<positive integer>, e.g. EPSG:32650");
+      return make_error<Crs>("", 0,
+                             "invalid EPSG code in SRS '" + shown +
+                                 "': expected EPSG:<positive integer>, e.g. EPSG:32650");
     }
     crs.kind = Crs::Kind::Epsg;
     return make_result(std::move(crs), {});
   }
   if (starts_with_icase(t, "ENU:")) {
     const auto parts = split(t.substr(4), ", \t");
-    if (parts.size() != 2 || !parse_double(parts[0], crs.lat) ||
-        !parse_double(parts[1], crs.lon) || !std::isfinite(crs.lat) ||
-        !std::isfinite(crs.lon) || std::abs(crs.lat) > 90.0 || std::abs(crs.lon) > 180.0) {
-      return make_error<Crs>("", 0, "invalid ENU SRS '" + shown +
-                                        "': expected ENU:<lat>,<lon> in degrees, e.g. "
-                                        "ENU:48.7767,2.2994");
+    if (parts.size() != 2 || !parse_double(parts[0], crs.lat) || !parse_double(parts[1], crs.lon) ||
+        !std::isfinite(crs.lat) || !std::isfinite(crs.lon) || std::abs(crs.lat) > 90.0 ||
+        std::abs(crs.lon) > 180.0) {
+      return make_error<Crs>("", 0,
+                             "invalid ENU SRS '" + shown +
+                                 "': expected ENU:<lat>,<lon> in degrees, e.g. "
+                                 "ENU:48.7767,2.2994");
     }
     crs.kind = Crs::Kind::Enu;
     return make_result(std::move(crs), {});
@@ -56,9 +58,10 @@ Result<Crs> parse_crs(std::string_view text) {
       return make_result(std::move(crs), {});
     }
   }
-  return make_error<Crs>("", 0, "unknown SRS '" + shown +
-                                    "': expected EPSG:<code>, ENU:<lat>,<lon> or a WKT "
-                                    "definition");
+  return make_error<Crs>("", 0,
+                         "unknown SRS '" + shown +
+                             "': expected EPSG:<code>, ENU:<lat>,<lon> or a WKT "
+                             "definition");
 }
 
 std::string to_string(const Crs& crs) {
@@ -81,17 +84,17 @@ Result<std::array<double, 3>> parse_origin(std::string_view text) {
     ok = parse_double(parts[i], origin[i]) && std::isfinite(origin[i]);
   }
   if (!ok) {
-    return make_error<std::array<double, 3>>(
-        "", 0,
-        "invalid origin '" + std::string(trim(text).substr(0, 80)) + "': expected three finite numbers x,y,z (got " +
-            std::to_string(parts.size()) + " values)");
+    return make_error<std::array<double, 3>>("", 0,
+                                             "invalid origin '" +
+                                                 std::string(trim(text).substr(0, 80)) +
+                                                 "': expected three finite numbers x,y,z (got " +
+                                                 std::to_string(parts.size()) + " values)");
   }
   return make_result(std::move(origin), {});
 }
 
 std::string to_string(const std::array<double, 3>& origin) {
-  return format_double(origin[0]) + "," + format_double(origin[1]) + "," +
-         format_double(origin[2]);
+  return format_double(origin[0]) + "," + format_double(origin[1]) + "," + format_double(origin[2]);
 }
 
 }  // namespace semanticmesh

@@ -41,7 +41,8 @@ SelfIntersectionReport find_self_intersections(const MeshSoup& soup) {
   }
   std::sort(report.face_pairs.begin(), report.face_pairs.end());
   std::sort(faces.begin(), faces.end());
-  report.faces_involved = static_cast<size_t>(std::unique(faces.begin(), faces.end()) - faces.begin());
+  report.faces_involved =
+      static_cast<size_t>(std::unique(faces.begin(), faces.end()) - faces.begin());
   return report;
 }
 

@@ -11,7 +11,9 @@
 
 namespace semanticmesh {
 
-Mesh::Mesh() { bind_properties(); }
+Mesh::Mesh() {
+  bind_properties();
+}
 
 Mesh::Mesh(const Mesh& other)
     : sm_(other.sm_),
@@ -65,7 +67,9 @@ void Mesh::bind_properties() {
   group_ = sm_.add_property_map<FaceIndex, int32_t>("f:group", kNone).first;
 }
 
-bool Mesh::has_uv(const Vec2& uv) { return !std::isnan(uv[0]); }
+bool Mesh::has_uv(const Vec2& uv) {
+  return !std::isnan(uv[0]);
+}
 
 Vec2 Mesh::no_uv() {
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -90,7 +94,8 @@ Result<Mesh> build_mesh(const MeshSoup& soup) {
   Mesh mesh;
   SurfaceMesh& sm = mesh.surface();
   sm.reserve(soup.positions.size(), soup.triangles.size() * 3 / 2 + 3, soup.triangles.size());
-  for (const Vec3& p : soup.positions) sm.add_vertex(Point3(p[0], p[1], p[2]));
+  for (const Vec3& p : soup.positions)
+    sm.add_vertex(Point3(p[0], p[1], p[2]));
 
   const auto uv = mesh.uv();
   const auto material = mesh.material();
@@ -148,7 +153,8 @@ MeshSoup to_soup(const Mesh& mesh) {
       t[k] = vertex_id[sm.target(h).idx()];
       const Vec2& c = uv[h];
       if (Mesh::has_uv(c)) {
-        const auto key = std::make_pair(std::bit_cast<uint64_t>(c[0]), std::bit_cast<uint64_t>(c[1]));
+        const auto key =
+            std::make_pair(std::bit_cast<uint64_t>(c[0]), std::bit_cast<uint64_t>(c[1]));
         auto [it, inserted] = uv_id.try_emplace(key, static_cast<int32_t>(soup.texcoords.size()));
         if (inserted) soup.texcoords.push_back(c);
         tuv[k] = it->second;

@@ -35,7 +35,8 @@ void merge_duplicate_vertices(MeshSoup& soup, RepairReport& report) {
   if (report.merged_vertices == 0) return;
   soup.positions = std::move(kept);
   for (Tri& t : soup.triangles) {
-    for (int32_t& v : t) v = remap[v];
+    for (int32_t& v : t)
+      v = remap[v];
   }
 }
 
@@ -105,10 +106,12 @@ struct OrientationRecorder : PMP::Default_orientation_visitor {
 void make_manifold(MeshSoup& soup, RepairReport& report) {
   std::vector<K::Point_3> points;
   points.reserve(soup.positions.size());
-  for (const Vec3& p : soup.positions) points.emplace_back(p[0], p[1], p[2]);
+  for (const Vec3& p : soup.positions)
+    points.emplace_back(p[0], p[1], p[2]);
   std::vector<std::array<std::size_t, 3>> polygons(soup.triangles.size());
   for (size_t f = 0; f < soup.triangles.size(); ++f) {
-    for (int k = 0; k < 3; ++k) polygons[f][k] = static_cast<size_t>(soup.triangles[f][k]);
+    for (int k = 0; k < 3; ++k)
+      polygons[f][k] = static_cast<size_t>(soup.triangles[f][k]);
   }
   std::vector<bool> reversed(polygons.size(), false);
   std::vector<size_t> duplicate_of;
@@ -123,7 +126,8 @@ void make_manifold(MeshSoup& soup, RepairReport& report) {
     soup.positions.push_back(soup.positions[duplicate_of.at(i)]);
   }
   for (size_t f = 0; f < polygons.size(); ++f) {
-    for (int k = 0; k < 3; ++k) soup.triangles[f][k] = static_cast<int32_t>(polygons[f][k]);
+    for (int k = 0; k < 3; ++k)
+      soup.triangles[f][k] = static_cast<int32_t>(polygons[f][k]);
     if (reversed[f]) {
       // std::reverse on the polygon: corner k now holds what corner 2 - k held.
       ++report.reversed_faces;
@@ -136,8 +140,7 @@ void make_manifold(MeshSoup& soup, RepairReport& report) {
 }  // namespace
 
 bool RepairReport::changed() const {
-  return merged_vertices + degenerate_faces + duplicate_faces + split_vertices + reversed_faces >
-         0;
+  return merged_vertices + degenerate_faces + duplicate_faces + split_vertices + reversed_faces > 0;
 }
 
 std::string RepairReport::summary() const {
@@ -152,7 +155,8 @@ std::string RepairReport::summary() const {
 RepairReport repair_soup(MeshSoup& soup, const RepairOptions& options) {
   RepairReport report;
   report.face_origin.resize(soup.triangles.size());
-  for (size_t f = 0; f < report.face_origin.size(); ++f) report.face_origin[f] = static_cast<int32_t>(f);
+  for (size_t f = 0; f < report.face_origin.size(); ++f)
+    report.face_origin[f] = static_cast<int32_t>(f);
   if (options.merge_duplicate_vertices) merge_duplicate_vertices(soup, report);
   if (options.remove_degenerate_faces || options.remove_duplicate_faces)
     remove_bad_faces(soup, options, report);

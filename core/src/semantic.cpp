@@ -48,9 +48,13 @@ bool iequals(std::string_view a, std::string_view b) {
 
 }  // namespace
 
-std::string_view cityjson_name(SemanticClass c) { return kNames[static_cast<int>(c)].cityjson; }
+std::string_view cityjson_name(SemanticClass c) {
+  return kNames[static_cast<int>(c)].cityjson;
+}
 
-std::string_view short_name(SemanticClass c) { return kNames[static_cast<int>(c)].short_name; }
+std::string_view short_name(SemanticClass c) {
+  return kNames[static_cast<int>(c)].short_name;
+}
 
 std::optional<SemanticClass> parse_semantic_class(std::string_view name) {
   for (const auto& n : kNames) {

@@ -14,7 +14,9 @@ struct EdgeUse {
   bool forward;                 // the face traverses lo -> hi
 };
 
-bool is_degenerate(const Tri& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
+bool is_degenerate(const Tri& t) {
+  return t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
+}
 
 }  // namespace
 
@@ -65,7 +67,8 @@ TopologyReport analyze_topology(const MeshSoup& soup) {
   std::vector<std::pair<int32_t, int32_t>> border;  // directed: against the face
   for (size_t i = 0; i < uses.size();) {
     size_t j = i;
-    while (j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi) ++j;
+    while (j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi)
+      ++j;
     const size_t count = j - i;
     ++r.edges;
     if (count == 1) {
@@ -89,7 +92,8 @@ TopologyReport analyze_topology(const MeshSoup& soup) {
   for (size_t f = 0; f < n; ++f) {
     const Tri& t = tris[f];
     if (is_degenerate(t)) {
-      for (int k = 0; k < 3; ++k) fans[t[k]] = std::max(fans[t[k]], 1u);
+      for (int k = 0; k < 3; ++k)
+        fans[t[k]] = std::max(fans[t[k]], 1u);
       continue;
     }
     for (int k = 0; k < 3; ++k) {

@@ -25,7 +25,8 @@ QualityStats triangle_quality_stats(const MeshSoup& soup) {
   s.min = 1.0;
   double sum = 0.0;
   for (const Tri& t : soup.triangles) {
-    const double q = triangle_quality(soup.positions[t[0]], soup.positions[t[1]], soup.positions[t[2]]);
+    const double q =
+        triangle_quality(soup.positions[t[0]], soup.positions[t[1]], soup.positions[t[2]]);
     sum += q;
     s.min = std::min(s.min, q);
     if (q < 0.1) ++s.below_0_1;

@@ -41,7 +41,8 @@ Result<std::string> read_file_bytes(const fs::path& path) {
   }
   // The size may have changed since stat (or was unknown): read on until end of file.
   char buf[65536];
-  while (size_t n = std::fread(buf, 1, sizeof buf, f.get())) bytes.append(buf, n);
+  while (size_t n = std::fread(buf, 1, sizeof buf, f.get()))
+    bytes.append(buf, n);
   return make_result(std::move(bytes), {});
 }
 
@@ -51,7 +52,8 @@ Result<MappedFile> MappedFile::open(const fs::path& path) {
   struct stat st {};
   if (fd >= 0 && ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
     // MAP_POPULATE: fault the whole file in at once rather than a page at a time.
-    void* p = ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+    void* p = ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ,
+                     MAP_PRIVATE | MAP_POPULATE, fd, 0);
     ::close(fd);
     if (p != MAP_FAILED) {
       file.data_ = static_cast<const char*>(p);
@@ -71,7 +73,10 @@ Result<MappedFile> MappedFile::open(const fs::path& path) {
 }
 
 MappedFile::MappedFile(MappedFile&& other) noexcept
-    : data_(other.data_), size_(other.size_), mapped_(other.mapped_), fallback_(std::move(other.fallback_)) {
+    : data_(other.data_),
+      size_(other.size_),
+      mapped_(other.mapped_),
+      fallback_(std::move(other.fallback_)) {
   if (!mapped_) data_ = fallback_.data();
   other.data_ = nullptr;
   other.size_ = 0;
@@ -87,8 +92,9 @@ Diagnostics write_file_atomically(const fs::path& path, std::string_view bytes) 
   const fs::path part = path.string() + ".part";
   std::FILE* f = std::fopen(part.c_str(), "wb");
   if (!f) {
-    diags.error(path.string(), 0, std::string("cannot write: ") + std::strerror(errno) +
-                                      " (is the folder there and writable?)");
+    diags.error(path.string(), 0,
+                std::string("cannot write: ") + std::strerror(errno) +
+                    " (is the folder there and writable?)");
     return diags;
   }
   const size_t wrote = std::fwrite(bytes.data(), 1, bytes.size(), f);
@@ -100,8 +106,8 @@ Diagnostics write_file_atomically(const fs::path& path, std::string_view bytes) 
     fs::remove(part, ignored);
     diags.error(path.string(), 0,
                 std::string("write failed after ") + std::to_string(wrote) + " of " +
-                    std::to_string(bytes.size()) + " bytes: " +
-                    std::strerror(write_errno ? write_errno : errno) +
+                    std::to_string(bytes.size()) +
+                    " bytes: " + std::strerror(write_errno ? write_errno : errno) +
                     " (disk full?); nothing was left behind");
     return diags;
   }

@@ -11,7 +11,8 @@ namespace fs = std::filesystem;
 
 MeshFormat format_of(const fs::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   if (ext == ".obj") return MeshFormat::Obj;
   if (ext == ".ply") return MeshFormat::Ply;
   if (ext == ".off") return MeshFormat::Off;
@@ -20,10 +21,14 @@ MeshFormat format_of(const fs::path& path) {
 
 std::string_view format_name(MeshFormat format) {
   switch (format) {
-    case MeshFormat::Obj: return "OBJ";
-    case MeshFormat::Ply: return "PLY";
-    case MeshFormat::Off: return "OFF";
-    case MeshFormat::Unknown: break;
+    case MeshFormat::Obj:
+      return "OBJ";
+    case MeshFormat::Ply:
+      return "PLY";
+    case MeshFormat::Off:
+      return "OFF";
+    case MeshFormat::Unknown:
+      break;
   }
   return "unknown";
 }
@@ -32,14 +37,18 @@ Result<MeshSoup> read_mesh(const fs::path& path, const ObjReadOptions& options) 
   std::error_code ec;
   if (!fs::exists(path, ec)) return make_error<MeshSoup>(path.string(), 0, "no such file");
   switch (format_of(path)) {
-    case MeshFormat::Obj: return read_obj(path, options);
-    case MeshFormat::Ply: return read_ply(path);
-    case MeshFormat::Off: return read_off(path);
-    case MeshFormat::Unknown: break;
+    case MeshFormat::Obj:
+      return read_obj(path, options);
+    case MeshFormat::Ply:
+      return read_ply(path);
+    case MeshFormat::Off:
+      return read_off(path);
+    case MeshFormat::Unknown:
+      break;
   }
-  return make_error<MeshSoup>(path.string(), 0,
-                              "unknown mesh format '" + path.extension().string() +
-                                  "': expected .obj, .ply or .off");
+  return make_error<MeshSoup>(
+      path.string(), 0,
+      "unknown mesh format '" + path.extension().string() + "': expected .obj, .ply or .off");
 }
 
 Diagnostics write_mesh(const MeshSoup& soup, const fs::path& path, const ObjWriteOptions& options) {

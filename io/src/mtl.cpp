@@ -75,7 +75,8 @@ void read_mtl(const fs::path& path, std::vector<Material>& materials, Diagnostic
     if (line.empty() || line[0] == '#') continue;
     const size_t sp = line.find_first_of(" \t");
     const std::string_view kw = line.substr(0, sp);
-    const std::string_view rest = sp == std::string_view::npos ? std::string_view{} : trim(line.substr(sp));
+    const std::string_view rest =
+        sp == std::string_view::npos ? std::string_view{} : trim(line.substr(sp));
     if (kw == "newmtl") {
       if (rest.empty()) {
         diags.warning(name, line_no, "newmtl without a name; its statements are ignored");
@@ -95,7 +96,8 @@ void read_mtl(const fs::path& path, std::vector<Material>& materials, Diagnostic
       const auto parts = split(rest, " \t");
       std::array<double, 3> kd{};
       bool ok = parts.size() == 3;
-      for (size_t i = 0; ok && i < 3; ++i) ok = parse_double(parts[i], kd[i]) && std::isfinite(kd[i]);
+      for (size_t i = 0; ok && i < 3; ++i)
+        ok = parse_double(parts[i], kd[i]) && std::isfinite(kd[i]);
       if (!ok) {
         diags.warning(name, line_no, "Kd expects three finite numbers; ignored");
         current->other_statements.emplace_back(line);
@@ -112,11 +114,13 @@ void read_mtl(const fs::path& path, std::vector<Material>& materials, Diagnostic
       for (char& c : file) {
         if (c == '\\') c = '/';  // files written on Windows
       }
-      current->texture_path = fs::path(file).is_absolute() ? fs::path(file) : path.parent_path() / file;
+      current->texture_path =
+          fs::path(file).is_absolute() ? fs::path(file) : path.parent_path() / file;
       std::error_code ec;
       if (!fs::exists(current->texture_path, ec)) {
-        diags.warning(name, line_no, "texture '" + current->texture + "' of material '" + current->name +
-                                         "' not found (looked for " + current->texture_path.string() + ")");
+        diags.warning(name, line_no,
+                      "texture '" + current->texture + "' of material '" + current->name +
+                          "' not found (looked for " + current->texture_path.string() + ")");
       }
     } else {
       current->other_statements.emplace_back(line);
@@ -135,7 +139,8 @@ std::string format_mtl(const std::vector<Material>& materials, const fs::path& o
         out += k < 2 ? ' ' : '\n';
       }
     }
-    for (const std::string& s : m.other_statements) out += s + "\n";
+    for (const std::string& s : m.other_statements)
+      out += s + "\n";
     if (!m.texture.empty()) {
       std::string file = m.texture;
       if (!m.texture_path.empty()) {

@@ -23,10 +23,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+inline bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+}
 
 inline const char* skip_space(const char* p, const char* end) {
-  while (p < end && is_space(*p)) ++p;
+  while (p < end && is_space(*p))
+    ++p;
   return p;
 }
 
@@ -46,7 +49,8 @@ class ObjParser {
     if (text_.size() >= 3 && std::memcmp(p, "\xEF\xBB\xBF", 3) == 0) p += 3;  // UTF-8 BOM
     reserve_for(text_.size());
     while (p < end) {
-      const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
+      const char* eol =
+          static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
       const char* next = eol ? eol + 1 : end;
       if (!eol) eol = end;
       // A lone '\r' also ends a line (old Mac files, or a mixed file).
@@ -82,7 +86,8 @@ class ObjParser {
   void error(std::string message) {
     ++error_count_;
     if (error_count_ <= options_.max_errors) {
-      if (last_line_unterminated_) message += " (the file ends in the middle of this line: truncated?)";
+      if (last_line_unterminated_)
+        message += " (the file ends in the middle of this line: truncated?)";
       diags_.error(name_, line_, std::move(message));
     }
   }
@@ -96,7 +101,8 @@ class ObjParser {
     if (p == end) return;
     if (*p == '#') return parse_comment(p + 1, end);
     const char* kw = p;
-    while (p < end && !is_space(*p)) ++p;
+    while (p < end && !is_space(*p))
+      ++p;
     const std::string_view keyword(kw, static_cast<size_t>(p - kw));
     p = skip_space(p, end);
     if (keyword == "v") return parse_vertex(p, end);
@@ -119,13 +125,15 @@ class ObjParser {
   void parse_comment(const char* p, const char* end) {
     const std::string_view c = trim(std::string_view(p, static_cast<size_t>(end - p)));
     auto value_of = [&](std::string_view key) -> std::optional<std::string_view> {
-      if (c.size() > key.size() && c.substr(0, key.size()) == key) return trim(c.substr(key.size()));
+      if (c.size() > key.size() && c.substr(0, key.size()) == key)
+        return trim(c.substr(key.size()));
       return std::nullopt;
     };
     if (auto srs = value_of("SRS:")) {
       Result<Crs> crs = parse_crs(*srs);
       if (!crs) {
-        for (const auto& d : crs.diagnostics) diags_.warning(name_, line_, d.message + "; frame ignored");
+        for (const auto& d : crs.diagnostics)
+          diags_.warning(name_, line_, d.message + "; frame ignored");
         return;
       }
       frame_crs_ = *crs;
@@ -133,7 +141,8 @@ class ObjParser {
     } else if (auto origin = value_of("SRSOrigin:")) {
       Result<Vec3> o = parse_origin(*origin);
       if (!o) {
-        for (const auto& d : o.diagnostics) diags_.warning(name_, line_, d.message + "; frame ignored");
+        for (const auto& d : o.diagnostics)
+          diags_.warning(name_, line_, d.message + "; frame ignored");
         return;
       }
       frame_origin_ = *o;
@@ -213,7 +222,8 @@ class ObjParser {
   // Resolves an OBJ index (1-based, or negative = relative to the current count).
   bool resolve(int64_t written, size_t count, const char* what, int32_t& out) {
     if (written == 0) {
-      error(std::string(what) + " index 0 is invalid (OBJ indices start at 1; negative ones count back)");
+      error(std::string(what) +
+            " index 0 is invalid (OBJ indices start at 1; negative ones count back)");
       return false;
     }
     const int64_t idx = written > 0 ? written - 1 : static_cast<int64_t>(count) + written;
@@ -230,7 +240,8 @@ class ObjParser {
     corners_.clear();
     while ((p = skip_space(p, end)) < end) {
       Corner c{0, 0, 0};
-      if (!read_index(p, end, c.v)) return error("malformed face corner (expected v, v/vt, v//vn or v/vt/vn)");
+      if (!read_index(p, end, c.v))
+        return error("malformed face corner (expected v, v/vt, v//vn or v/vt/vn)");
       if (p < end && *p == '/') {
         ++p;
         if (p < end && *p != '/' && !read_index(p, end, c.vt))
@@ -251,8 +262,11 @@ class ObjParser {
       Resolved& r = resolved_[i];
       r = {kNone, kNone, kNone};
       if (!resolve(corners_[i].v, soup_.positions.size(), "vertex", r.v)) return;
-      if (corners_[i].vt != 0 && !resolve(corners_[i].vt, soup_.texcoords.size(), "texture coordinate", r.vt)) return;
-      if (corners_[i].vn != 0 && !resolve(corners_[i].vn, soup_.normals.size(), "normal", r.vn)) return;
+      if (corners_[i].vt != 0 &&
+          !resolve(corners_[i].vt, soup_.texcoords.size(), "texture coordinate", r.vt))
+        return;
+      if (corners_[i].vn != 0 && !resolve(corners_[i].vn, soup_.normals.size(), "normal", r.vn))
+        return;
     }
     const int32_t group = current_group();
     if (resolved_.size() == 3) {
@@ -260,9 +274,11 @@ class ObjParser {
       return;
     }
     polygon_.resize(resolved_.size());
-    for (size_t i = 0; i < resolved_.size(); ++i) polygon_[i] = soup_.positions[resolved_[i].v];
+    for (size_t i = 0; i < resolved_.size(); ++i)
+      polygon_[i] = soup_.positions[resolved_[i].v];
     detail::triangulate_polygon(polygon_, ears_);
-    for (const auto& t : ears_) emit(t[0], t[1], t[2], group);
+    for (const auto& t : ears_)
+      emit(t[0], t[1], t[2], group);
   }
 
   void emit(int a, int b, int c, int32_t group) {
@@ -298,8 +314,9 @@ class ObjParser {
     auto it = material_index_.find(key);
     if (it == material_index_.end()) {
       if (options_.load_materials) {
-        diags_.warning(name_, line_, "material '" + key + "' is not defined in any material library" +
-                                         (soup_.material_libraries.empty() ? " (the file names no mtllib)" : ""));
+        diags_.warning(name_, line_,
+                       "material '" + key + "' is not defined in any material library" +
+                           (soup_.material_libraries.empty() ? " (the file names no mtllib)" : ""));
       }
       Material m;
       m.name = key;
@@ -319,8 +336,9 @@ class ObjParser {
       if (!options_.load_materials) continue;
       const fs::path path = base_dir_ / fs::path(std::string(f));
       if (!fs::exists(path)) {
-        diags_.warning(name_, line_, "material library '" + std::string(f) + "' not found (looked in " +
-                                         base_dir_.string() + "); its materials will have no texture");
+        diags_.warning(name_, line_,
+                       "material library '" + std::string(f) + "' not found (looked in " +
+                           base_dir_.string() + "); its materials will have no texture");
         continue;
       }
       const size_t before = soup_.materials.size();
@@ -333,14 +351,15 @@ class ObjParser {
 
   void finish() {
     if (error_count_ > options_.max_errors) {
-      diags_.error(name_, 0, std::to_string(error_count_ - options_.max_errors) +
-                                 " more errors not listed");
+      diags_.error(name_, 0,
+                   std::to_string(error_count_ - options_.max_errors) + " more errors not listed");
     }
     if (frame_crs_ && frame_origin_) {
       soup_.frame = LocalFrame{*frame_crs_, *frame_origin_};
     } else if (frame_crs_ || frame_origin_) {
       diags_.warning(name_, frame_crs_ ? frame_crs_line_ : frame_origin_line_,
-                     std::string("frame comment incomplete: '# ") + (frame_crs_ ? "SRSOrigin" : "SRS") +
+                     std::string("frame comment incomplete: '# ") +
+                         (frame_crs_ ? "SRSOrigin" : "SRS") +
                          ":' is missing; the file is read without a frame");
     }
   }
@@ -386,7 +405,8 @@ Result<MeshSoup> parse_obj(std::string_view text, const std::string& display_nam
 Result<MeshSoup> read_obj(const fs::path& path, const ObjReadOptions& options) {
   Result<detail::MappedFile> file = detail::MappedFile::open(path);
   if (!file) return {std::nullopt, std::move(file.diagnostics)};
-  if (file->bytes().empty()) return make_error<MeshSoup>(path.string(), 0, "the file is empty (0 bytes)");
+  if (file->bytes().empty())
+    return make_error<MeshSoup>(path.string(), 0, "the file is empty (0 bytes)");
   return parse_obj(file->bytes(), path.string(), path.parent_path(), options);
 }
 

@@ -39,9 +39,12 @@ std::string format_obj(const MeshSoup& soup, const std::string& mtl_name,
     out += "# SRSOrigin: " + to_string(soup.frame->origin) + "\n";
   }
   if (!mtl_name.empty()) out += "mtllib " + mtl_name + "\n";
-  for (const Vec3& p : soup.positions) append_vec(out, "v", p.data(), 3);
-  for (const Vec2& t : soup.texcoords) append_vec(out, "vt", t.data(), 2);
-  for (const Vec3& n : soup.normals) append_vec(out, "vn", n.data(), 3);
+  for (const Vec3& p : soup.positions)
+    append_vec(out, "v", p.data(), 3);
+  for (const Vec2& t : soup.texcoords)
+    append_vec(out, "vt", t.data(), 2);
+  for (const Vec3& n : soup.normals)
+    append_vec(out, "vn", n.data(), 3);
 
   int32_t group = kNone, material = kNone;
   for (size_t f = 0; f < soup.triangles.size(); ++f) {
@@ -51,7 +54,8 @@ std::string format_obj(const MeshSoup& soup, const std::string& mtl_name,
     }
     if (soup.face_material[f] != material) {
       material = soup.face_material[f];
-      out += material == kNone ? std::string("usemtl\n") : "usemtl " + soup.materials[material].name + "\n";
+      out += material == kNone ? std::string("usemtl\n")
+                               : "usemtl " + soup.materials[material].name + "\n";
     }
     out += 'f';
     for (int k = 0; k < 3; ++k) {
@@ -82,7 +86,8 @@ Diagnostics write_obj(const MeshSoup& soup, const fs::path& path, const ObjWrite
   const bool with_mtl = options.write_mtl && !soup.materials.empty();
   const fs::path mtl_path = fs::path(path).replace_extension(".mtl");
   if (with_mtl) {
-    diags.append(detail::write_file_atomically(mtl_path, format_mtl(soup.materials, path.parent_path())));
+    diags.append(
+        detail::write_file_atomically(mtl_path, format_mtl(soup.materials, path.parent_path())));
     if (diags.has_errors()) return diags;
   }
   diags.append(detail::write_file_atomically(

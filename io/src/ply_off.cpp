@@ -75,18 +75,21 @@ HeaderCounts check_ply_header(std::istream& in, const std::string& name, Diagnos
         const std::string_view p = tok.back();
         if (p == "s" || p == "t" || p == "u" || p == "v" || p == "texture_u" || p == "texture_v" ||
             p == "red" || p == "nx")
-          diags.warning(name, line_no, "vertex property '" + std::string(p) +
-                                           "' is not read (positions and faces only)");
+          diags.warning(
+              name, line_no,
+              "vertex property '" + std::string(p) + "' is not read (positions and faces only)");
       } else if ((element == "face" || element == "faces") && tok.back() == "texcoord") {
         diags.warning(name, line_no, "face texture coordinates are not read from PLY");
       }
     } else {
-      diags.error(name, line_no, "unknown PLY header statement '" + std::string(tok[0].substr(0, 32)) + "'");
+      diags.error(name, line_no,
+                  "unknown PLY header statement '" + std::string(tok[0].substr(0, 32)) + "'");
     }
   }
   if (!diags.has_errors()) {
     if (!format_seen) diags.error(name, 2, "PLY header has no 'format' line");
-    if (!ended) diags.error(name, line_no, "PLY header never ends (no 'end_header' line): truncated?");
+    if (!ended)
+      diags.error(name, line_no, "PLY header never ends (no 'end_header' line): truncated?");
     if (counts.vertices < 0) diags.error(name, line_no, "PLY header declares no vertex element");
   }
   return counts;
@@ -100,7 +103,8 @@ Result<MeshSoup> to_soup(const std::vector<Point>& points, const std::vector<Pol
   for (size_t i = 0; i < points.size(); ++i) {
     const Point& p = points[i];
     if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) {
-      diags.error(name, 0, "vertex " + std::to_string(i) + " has a non-finite coordinate (NaN or infinity)");
+      diags.error(name, 0,
+                  "vertex " + std::to_string(i) + " has a non-finite coordinate (NaN or infinity)");
       if (diags.error_count() > 20) break;
     }
     soup.positions.push_back({p.x(), p.y(), p.z()});
@@ -110,17 +114,22 @@ Result<MeshSoup> to_soup(const std::vector<Point>& points, const std::vector<Pol
   for (size_t f = 0; f < polygons.size() && diags.error_count() <= 20; ++f) {
     const Polygon& poly = polygons[f];
     bool ok = poly.size() >= 3;
-    if (!ok) diags.error(name, 0, "face " + std::to_string(f) + " has " + std::to_string(poly.size()) + " corners, expected at least 3");
+    if (!ok)
+      diags.error(name, 0,
+                  "face " + std::to_string(f) + " has " + std::to_string(poly.size()) +
+                      " corners, expected at least 3");
     for (size_t v : poly) {
       if (ok && v >= points.size()) {
-        diags.error(name, 0, "face " + std::to_string(f) + " uses vertex " + std::to_string(v) +
-                                 ", but there are only " + std::to_string(points.size()));
+        diags.error(name, 0,
+                    "face " + std::to_string(f) + " uses vertex " + std::to_string(v) +
+                        ", but there are only " + std::to_string(points.size()));
         ok = false;
       }
     }
     if (!ok) continue;
     corners.clear();
-    for (size_t v : poly) corners.push_back(soup.positions[v]);
+    for (size_t v : poly)
+      corners.push_back(soup.positions[v]);
     detail::triangulate_polygon(corners, ears);
     for (const auto& t : ears) {
       soup.add_triangle({static_cast<int32_t>(poly[t[0]]), static_cast<int32_t>(poly[t[1]]),
@@ -163,14 +172,16 @@ Result<MeshSoup> read_off(const fs::path& path) {
   std::string first;
   in >> first;
   if (first.empty() || first.find("OFF") == std::string::npos) {
-    return make_error<MeshSoup>(name, 1, "not an OFF file: the first word must be OFF (or COFF, NOFF, ...)");
+    return make_error<MeshSoup>(name, 1,
+                                "not an OFF file: the first word must be OFF (or COFF, NOFF, ...)");
   }
   in.clear();
   in.seekg(0);
   std::vector<Point> points;
   std::vector<Polygon> polygons;
   if (!CGAL::IO::read_OFF(in, points, polygons, CGAL::parameters::verbose(false))) {
-    return make_error<MeshSoup>(name, 0, "malformed or truncated OFF body (counts line, vertices or faces)");
+    return make_error<MeshSoup>(name, 0,
+                                "malformed or truncated OFF body (counts line, vertices or faces)");
   }
   return to_soup(points, polygons, name, {});
 }

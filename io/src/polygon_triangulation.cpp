@@ -7,7 +7,8 @@ namespace {
 
 void fan(size_t n, std::vector<std::array<int, 3>>& out) {
   out.clear();
-  for (size_t i = 1; i + 1 < n; ++i) out.push_back({0, static_cast<int>(i), static_cast<int>(i + 1)});
+  for (size_t i = 1; i + 1 < n; ++i)
+    out.push_back({0, static_cast<int>(i), static_cast<int>(i + 1)});
 }
 
 double cross2(const std::array<double, 2>& o, const std::array<double, 2>& a,
@@ -68,7 +69,8 @@ bool triangulate_polygon(std::span<const Vec3> corners, std::vector<std::array<i
 
   // Ear clipping, O(n^2): polygons in mesh files have a handful of corners.
   std::vector<int> idx(n);
-  for (size_t i = 0; i < n; ++i) idx[i] = static_cast<int>(i);
+  for (size_t i = 0; i < n; ++i)
+    idx[i] = static_cast<int>(i);
   size_t guard = 0;
   while (idx.size() > 3 && guard < 2 * n * n) {
     ++guard;

@@ -7,7 +7,8 @@
 namespace semanticmesh::pipeline {
 
 void print_diagnostics(const Diagnostics& diagnostics) {
-  for (const Diagnostic& d : diagnostics) std::cerr << format(d) << '\n';
+  for (const Diagnostic& d : diagnostics)
+    std::cerr << format(d) << '\n';
 }
 
 int run_cli(int argc, char** argv) {
@@ -18,8 +19,9 @@ int run_cli(int argc, char** argv) {
       "semanticmesh"};
   app.set_version_flag("--version", "semanticmesh 0.1.0");
   app.require_subcommand(1);
-  app.footer("Exit status: 0 success, 1 input error, 2 usage error.\n"
-             "Run `semanticmesh <command> --help` for a command's options.");
+  app.footer(
+      "Exit status: 0 success, 1 input error, 2 usage error.\n"
+      "Run `semanticmesh <command> --help` for a command's options.");
 
   int exit_code = kExitOk;
   add_info_command(app, exit_code);

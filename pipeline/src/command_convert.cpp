@@ -39,7 +39,8 @@ int run_convert(const ConvertOptions& opt) {
   if (out.has_parent_path() && !fs::exists(out.parent_path(), ec)) {
     fs::create_directories(out.parent_path(), ec);
     if (ec) {
-      std::cerr << out.parent_path().string() << ": error: cannot create the folder: " << ec.message() << '\n';
+      std::cerr << out.parent_path().string()
+                << ": error: cannot create the folder: " << ec.message() << '\n';
       return kExitInputError;
     }
   }
@@ -56,10 +57,12 @@ int run_convert(const ConvertOptions& opt) {
 void add_convert_command(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<ConvertOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "convert", "Convert a mesh file (OBJ, PLY, OFF) to OBJ, keeping texture coordinates, "
-                 "normals, groups and materials; --repair makes it an oriented 2-manifold.");
+      "convert",
+      "Convert a mesh file (OBJ, PLY, OFF) to OBJ, keeping texture coordinates, "
+      "normals, groups and materials; --repair makes it an oriented 2-manifold.");
   cmd->add_option("IN", opt->input, "input mesh (.obj, .ply, .off)")->required();
-  cmd->add_option("OUT", opt->output, "output mesh (.obj; its .mtl is written beside it)")->required();
+  cmd->add_option("OUT", opt->output, "output mesh (.obj; its .mtl is written beside it)")
+      ->required();
   cmd->add_flag("--repair", opt->repair,
                 "merge duplicate vertices, remove degenerate and duplicate faces, split "
                 "non-manifold vertices and edges, orient consistently; prints what changed");

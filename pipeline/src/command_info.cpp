@@ -1,11 +1,10 @@
 // `semanticmesh info FILE`: what a mesh file holds and what is wrong with it.
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "semanticmesh/core/geometry_checks.hpp"
@@ -34,7 +33,8 @@ struct GroupCount {
 std::vector<GroupCount> count_groups(const MeshSoup& soup) {
   std::vector<size_t> faces(soup.groups.size(), 0);
   size_t ungrouped = 0;
-  for (int32_t g : soup.face_group) (g == kNone ? ungrouped : faces[g])++;
+  for (int32_t g : soup.face_group)
+    (g == kNone ? ungrouped : faces[g])++;
   std::vector<GroupCount> out;
   if (ungrouped > 0) out.push_back({"(no group)", "Unclassified", -1, ungrouped});
   for (size_t i = 0; i < soup.groups.size(); ++i) {
@@ -44,7 +44,9 @@ std::vector<GroupCount> count_groups(const MeshSoup& soup) {
   return out;
 }
 
-nlohmann::json vec_json(const Vec3& v) { return nlohmann::json::array({v[0], v[1], v[2]}); }
+nlohmann::json vec_json(const Vec3& v) {
+  return nlohmann::json::array({v[0], v[1], v[2]});
+}
 
 int run_info(const InfoOptions& opt) {
   Result<MeshSoup> read = io::read_mesh(opt.file);
@@ -79,11 +81,13 @@ int run_info(const InfoOptions& opt) {
   }
   if (!box.empty) {
     Vec3 size{box.max[0] - box.min[0], box.max[1] - box.min[1], box.max[2] - box.min[2]};
-    j["bounding_box"] = {{"min", vec_json(box.min)}, {"max", vec_json(box.max)}, {"size", vec_json(size)}};
+    j["bounding_box"] = {
+        {"min", vec_json(box.min)}, {"max", vec_json(box.max)}, {"size", vec_json(size)}};
   }
   auto& jg = j["groups"] = nlohmann::json::array();
   for (const auto& g : groups) {
-    jg.push_back({{"name", g.name}, {"semantic", g.semantic}, {"instance", g.instance}, {"faces", g.faces}});
+    jg.push_back(
+        {{"name", g.name}, {"semantic", g.semantic}, {"instance", g.instance}, {"faces", g.faces}});
   }
   auto& jm = j["materials"] = nlohmann::json::array();
   for (size_t i = 0; i < soup.materials.size(); ++i) {
@@ -100,7 +104,8 @@ int run_info(const InfoOptions& opt) {
                    {"duplicate_faces", topo.duplicate_faces},
                    {"isolated_vertices", topo.isolated_vertices},
                    {"components", topo.components}};
-  j["triangle_quality"] = {{"mean", quality.mean}, {"min", quality.min}, {"below_0.1", quality.below_0_1}};
+  j["triangle_quality"] = {
+      {"mean", quality.mean}, {"min", quality.min}, {"below_0.1", quality.below_0_1}};
   if (self) {
     j["checks"] = {{"self_intersecting_pairs", self->face_pairs.size()},
                    {"faces_in_self_intersections", self->faces_involved},
@@ -126,11 +131,13 @@ int run_info(const InfoOptions& opt) {
   line("faces", num(soup.triangles.size()));
   line("texture coordinates", num(soup.texcoords.size()));
   line("normals", num(soup.normals.size()));
-  if (soup.frame) line("frame", to_string(soup.frame->crs) + " origin " + to_string(soup.frame->origin));
+  if (soup.frame)
+    line("frame", to_string(soup.frame->crs) + " origin " + to_string(soup.frame->origin));
   if (!box.empty) {
     line("bounding box min", vec(box.min));
     line("bounding box max", vec(box.max));
-    line("bounding box size", vec({box.max[0] - box.min[0], box.max[1] - box.min[1], box.max[2] - box.min[2]}));
+    line("bounding box size",
+         vec({box.max[0] - box.min[0], box.max[1] - box.min[1], box.max[2] - box.min[2]}));
   }
   line("groups", num(groups.size()));
   for (const auto& g : groups) {
@@ -146,17 +153,18 @@ int run_info(const InfoOptions& opt) {
   line("border loops", num(topo.border_loops) + " (" + num(topo.border_edges) + " border edges)");
   line("non-manifold edges", num(topo.non_manifold_edges));
   line("non-manifold vertices", num(topo.non_manifold_vertices));
-  line("inconsistent edges", num(topo.inconsistent_edges) + " (two faces traverse them the same way)");
+  line("inconsistent edges",
+       num(topo.inconsistent_edges) + " (two faces traverse them the same way)");
   line("degenerate faces", num(topo.degenerate_faces) + " (a repeated vertex)");
   line("duplicate faces", num(topo.duplicate_faces));
   line("isolated vertices", num(topo.isolated_vertices));
   line("components", num(topo.components));
-  line("triangle quality", "mean " + format_double(std::round(quality.mean * 1e4) / 1e4) + ", min " +
-                               format_double(std::round(quality.min * 1e4) / 1e4) + ", " +
-                               num(quality.below_0_1) + " below 0.1");
+  line("triangle quality", "mean " + format_double(std::round(quality.mean * 1e4) / 1e4) +
+                               ", min " + format_double(std::round(quality.min * 1e4) / 1e4) +
+                               ", " + num(quality.below_0_1) + " below 0.1");
   if (self) {
-    line("self-intersections", num(self->face_pairs.size()) + " face pairs (" +
-                                   num(self->faces_involved) + " faces)");
+    line("self-intersections",
+         num(self->face_pairs.size()) + " face pairs (" + num(self->faces_involved) + " faces)");
     line("zero-area faces", num(zero_area));
   } else {
     line("self-intersections", "not checked (use --check)");
@@ -169,8 +177,9 @@ int run_info(const InfoOptions& opt) {
 void add_info_command(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<InfoOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "info", "Describe a mesh file (OBJ, PLY, OFF): counts, groups, materials, bounding "
-              "box, border loops, non-manifold elements; self-intersections with --check.");
+      "info",
+      "Describe a mesh file (OBJ, PLY, OFF): counts, groups, materials, bounding "
+      "box, border loops, non-manifold elements; self-intersections with --check.");
   cmd->add_option("FILE", opt->file, "mesh file (.obj, .ply, .off)")->required();
   cmd->add_flag("--check", opt->check, "also find self-intersections and zero-area faces (slower)");
   cmd->add_flag("--json", opt->json, "print the report as JSON on stdout");

@@ -35,7 +35,8 @@ TEST(Frame, KeepsWkt) {
 }
 
 TEST(Frame, RejectsBadSrsWithAMessageThatSaysWhatToWrite) {
-  for (const char* bad : {"EPSG:abc", "EPSG:-5", "EPSG:", "ENU:100,0", "ENU:48", "ENU:a,b", "UTM50", ""}) {
+  for (const char* bad :
+       {"EPSG:abc", "EPSG:-5", "EPSG:", "ENU:100,0", "ENU:48", "ENU:a,b", "UTM50", ""}) {
     const Result<Crs> c = parse_crs(bad);
     EXPECT_FALSE(c.ok()) << bad;
     ASSERT_EQ(c.diagnostics.error_count(), 1u) << bad;
@@ -63,7 +64,8 @@ TEST(Frame, RejectsOriginsThatAreNotThreeFiniteNumbers) {
 }
 
 TEST(Text, ShortestFormattingReadsBackBitExact) {
-  for (double v : {0.1, 1.0 / 3.0, -0.0, 1e-310, 1.7976931348623157e308, 123456789.123456789, 5e-324}) {
+  for (double v :
+       {0.1, 1.0 / 3.0, -0.0, 1e-310, 1.7976931348623157e308, 123456789.123456789, 5e-324}) {
     double back = 0;
     ASSERT_TRUE(parse_double(format_double(v), back));
     EXPECT_EQ(std::signbit(back), std::signbit(v));

@@ -86,11 +86,7 @@ TEST(Mesh, CopiesAndMovesKeepTheirOwnProperties) {
 }
 
 TEST(Mesh, RefusesANonManifoldSoupAndSaysHowToRepair) {
-  MeshSoup s;
-  s.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
-  s.add_triangle({0, 1, 2});
-  s.add_triangle({1, 0, 3});
-  s.add_triangle({1, 0, 4});
+  MeshSoup s = testing::non_manifold_edge_soup();
   Result<Mesh> built = build_mesh(s);
   ASSERT_FALSE(built.ok());
   const std::string& msg = built.diagnostics.items().at(0).message;

@@ -35,8 +35,9 @@ TEST(Repair, RemovesDegenerateAndDuplicateFacesAndTracksOrigins) {
   s.positions.push_back({0.5, 0, 0});     // collinear with vertices 0 and 1
   s.add_triangle({0, 1, 6});              // face 4: zero area
   s.add_triangle({1, 1, 2});              // face 5: repeated vertex
-  s.add_triangle({s.triangles[2][0], s.triangles[2][2], s.triangles[2][1]});  // 6: reversed copy of 2
-  s.add_triangle({4, 5, 2});              // face 7: a good one (top-right, new)
+  s.add_triangle(
+      {s.triangles[2][0], s.triangles[2][2], s.triangles[2][1]});  // 6: reversed copy of 2
+  s.add_triangle({4, 5, 2});  // face 7: a good one (top-right, new)
   const RepairReport r = repair_soup(s);
   EXPECT_EQ(r.degenerate_faces, 2u);
   EXPECT_EQ(r.duplicate_faces, 1u);
@@ -46,10 +47,7 @@ TEST(Repair, RemovesDegenerateAndDuplicateFacesAndTracksOrigins) {
 }
 
 TEST(Repair, SplitsAPinchedVertex) {
-  MeshSoup s;
-  s.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}};
-  s.add_triangle({0, 1, 2});
-  s.add_triangle({0, 3, 4});
+  MeshSoup s = testing::bowtie_soup();
   ASSERT_FALSE(is_polygon_mesh(s));
   const RepairReport r = repair_soup(s);
   EXPECT_EQ(r.split_vertices, 1u);
@@ -60,11 +58,7 @@ TEST(Repair, SplitsAPinchedVertex) {
 }
 
 TEST(Repair, SplitsANonManifoldEdgeWithoutLosingFaces) {
-  MeshSoup s;
-  s.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
-  s.add_triangle({0, 1, 2});
-  s.add_triangle({1, 0, 3});
-  s.add_triangle({1, 0, 4});
+  MeshSoup s = testing::non_manifold_edge_soup();
   const RepairReport r = repair_soup(s);
   EXPECT_GT(r.split_vertices, 0u);
   EXPECT_EQ(s.triangles.size(), 3u);

@@ -24,7 +24,8 @@ TEST(Semantic, ParsesSurfaceNamesAndCityJsonNames) {
 }
 
 TEST(Semantic, UnknownNamesAreUnclassifiedAndKept) {
-  for (const char* name : {"tree", "window_", "window_x1", "window_-3", "_0001", "Tile_+000_+001"}) {
+  for (const char* name :
+       {"tree", "window_", "window_x1", "window_-3", "_0001", "Tile_+000_+001"}) {
     const SemanticGroup g = parse_group_name(name);
     EXPECT_EQ(g.semantic, SemanticClass::Unclassified) << name;
     EXPECT_EQ(g.instance, -1) << name;

@@ -10,8 +10,8 @@ using testing::grid_soup;
 
 TEST(Topology, GridIsADiskWithOneBorderLoop) {
   const TopologyReport t = analyze_topology(grid_soup(3, 2));
-  EXPECT_EQ(t.border_edges, 10u);          // 2 (3 + 2)
-  EXPECT_EQ(t.edges, 12u + 12u - 1u);      // Euler: E = V + F - 1 for a disk
+  EXPECT_EQ(t.border_edges, 10u);      // 2 (3 + 2)
+  EXPECT_EQ(t.edges, 12u + 12u - 1u);  // Euler: E = V + F - 1 for a disk
   EXPECT_EQ(t.border_loops, 1u);
   EXPECT_EQ(t.non_manifold_edges, 0u);
   EXPECT_EQ(t.non_manifold_vertices, 0u);
@@ -31,8 +31,10 @@ TEST(Topology, ClosedTetrahedronHasNoBorder) {
 TEST(Topology, CountsComponentsLoopsAndIsolatedVertices) {
   MeshSoup s = grid_soup(2, 2);
   const auto offset = static_cast<int32_t>(s.positions.size());
-  for (const Vec3& p : grid_soup(1, 1).positions) s.positions.push_back({p[0] + 10, p[1], p[2]});
-  for (const Tri& t : grid_soup(1, 1).triangles) s.add_triangle({t[0] + offset, t[1] + offset, t[2] + offset});
+  for (const Vec3& p : grid_soup(1, 1).positions)
+    s.positions.push_back({p[0] + 10, p[1], p[2]});
+  for (const Tri& t : grid_soup(1, 1).triangles)
+    s.add_triangle({t[0] + offset, t[1] + offset, t[2] + offset});
   s.positions.push_back({99, 99, 99});
   const TopologyReport t = analyze_topology(s);
   EXPECT_EQ(t.components, 2u);
@@ -41,21 +43,14 @@ TEST(Topology, CountsComponentsLoopsAndIsolatedVertices) {
 }
 
 TEST(Topology, FindsANonManifoldEdge) {
-  MeshSoup s;
-  s.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
-  s.add_triangle({0, 1, 2});
-  s.add_triangle({1, 0, 3});
-  s.add_triangle({1, 0, 4});
+  MeshSoup s = testing::non_manifold_edge_soup();
   const TopologyReport t = analyze_topology(s);
   EXPECT_EQ(t.non_manifold_edges, 1u);
   EXPECT_EQ(t.border_edges, 6u);
 }
 
 TEST(Topology, FindsAPinchedVertex) {
-  MeshSoup s;  // two triangles meeting only at vertex 0: a bow tie
-  s.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}};
-  s.add_triangle({0, 1, 2});
-  s.add_triangle({0, 3, 4});
+  MeshSoup s = testing::bowtie_soup();
   const TopologyReport t = analyze_topology(s);
   EXPECT_EQ(t.non_manifold_vertices, 1u);
   EXPECT_EQ(t.non_manifold_edges, 0u);
@@ -64,7 +59,7 @@ TEST(Topology, FindsAPinchedVertex) {
 }
 
 TEST(Topology, FindsInconsistentOrientationDegenerateAndDuplicateFaces) {
-  MeshSoup s = grid_soup(1, 1);          // faces {0,1,3} and {0,3,2}
+  MeshSoup s = grid_soup(1, 1);                     // faces {0,1,3} and {0,3,2}
   std::swap(s.triangles[1][1], s.triangles[1][2]);  // flip the second face
   EXPECT_EQ(analyze_topology(s).inconsistent_edges, 1u);
 

@@ -12,9 +12,10 @@ using testing::write_text;
 TEST(Mtl, ReadsColourTextureWithOptionsAndKeepsTheRest) {
   TempDir dir;
   write_text(dir / "tex file.jpg", "x");
-  write_text(dir / "a.mtl",
-             "# comment\nnewmtl brick\nNs 10\nKd 0.5 0.25 1\nmap_Kd -s 1 1 1 -clamp on tex file.jpg\n"
-             "illum 2\n\nnewmtl glass\nd 0.5\n");
+  write_text(
+      dir / "a.mtl",
+      "# comment\nnewmtl brick\nNs 10\nKd 0.5 0.25 1\nmap_Kd -s 1 1 1 -clamp on tex file.jpg\n"
+      "illum 2\n\nnewmtl glass\nd 0.5\n");
   std::vector<Material> m;
   Diagnostics d;
   read_mtl(dir / "a.mtl", m, d);

@@ -146,7 +146,8 @@ TEST(Obj, TriangulatesPolygonsConvexOrNot) {
   EXPECT_DOUBLE_EQ(soup_area(*quad), 2.0);
   EXPECT_EQ(quad->triangle_texcoords[1], (Tri{0, 0, 0}));
   // An L-shaped hexagon (area 3): a fan from its first corner would cover the notch.
-  Result<MeshSoup> l = parse("v 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\nf 3 4 5 6 1 2\n");
+  Result<MeshSoup> l =
+      parse("v 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\nf 3 4 5 6 1 2\n");
   ASSERT_TRUE(l.ok());
   EXPECT_EQ(l->triangles.size(), 4u);
   EXPECT_DOUBLE_EQ(soup_area(*l), 3.0);  // every triangle positive: none covers the notch
@@ -187,7 +188,8 @@ TEST(Obj, TruncatedLastLineIsCalledTruncated) {
 
 TEST(Obj, CapsTheListOfErrors) {
   std::string text;
-  for (int i = 0; i < 50; ++i) text += "v nan 0 0\n";
+  for (int i = 0; i < 50; ++i)
+    text += "v nan 0 0\n";
   Result<MeshSoup> s = parse(text);
   EXPECT_EQ(s.diagnostics.error_count(), 21u);
   EXPECT_TRUE(mentions(s.diagnostics, "30 more errors not listed"));
@@ -205,7 +207,8 @@ TEST(Obj, HandlesBomAndEveryLineEnding) {
   const std::string body = "v 0 0 0|v 1 0 0|v 0 1 0|g wall|f 1 2 3|";
   for (const std::string eol : {"\n", "\r\n", "\r"}) {
     std::string text = "\xEF\xBB\xBF" + body;
-    for (size_t p; (p = text.find('|')) != std::string::npos;) text.replace(p, 1, eol);
+    for (size_t p; (p = text.find('|')) != std::string::npos;)
+      text.replace(p, 1, eol);
     Result<MeshSoup> s = parse(text);
     ASSERT_TRUE(s.ok()) << "eol size " << eol.size();
     EXPECT_EQ(s->triangles.size(), 1u);
@@ -229,7 +232,9 @@ TEST(Obj, GroupsMapToSemanticsAndEmptyGroupsLeaveNoTrace) {
 
 TEST(Obj, MissingMaterialLibraryAndTextureAreWarningsWithLines) {
   TempDir dir;
-  write_text(dir / "m.obj", "mtllib nothere.mtl\nmtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\nusemtl ghost\nf 1 2 3\n");
+  write_text(dir / "m.obj",
+             "mtllib nothere.mtl\nmtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 "
+             "3\nusemtl ghost\nf 1 2 3\n");
   write_text(dir / "m.mtl", "newmtl a\nKd 1 0 0\nmap_Kd missing.jpg\n");
   Result<MeshSoup> s = read_obj(dir / "m.obj");
   ASSERT_TRUE(s.ok());

@@ -56,7 +56,8 @@ TEST(Ply, ReadsBinaryLittleEndian) {
   write_text(dir / "short.ply", bytes.substr(0, bytes.size() - 10));
   Result<MeshSoup> cut = read_ply(dir / "short.ply");
   ASSERT_FALSE(cut.ok());
-  EXPECT_TRUE(mentions(cut.diagnostics, "does not match the header")) << format(cut.diagnostics.items()[0]);
+  EXPECT_TRUE(mentions(cut.diagnostics, "does not match the header"))
+      << format(cut.diagnostics.items()[0]);
 }
 
 TEST(Ply, HeaderErrorsNameTheirLine) {
@@ -85,7 +86,9 @@ TEST(Ply, OutOfRangeFaceIndexIsAnError) {
 
 TEST(Off, ReadsAndRejects) {
   TempDir dir;
-  write_text(dir / "t.off", "OFF\n# tetra\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
+  write_text(
+      dir / "t.off",
+      "OFF\n# tetra\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
   Result<MeshSoup> s = read_mesh(dir / "t.off");
   ASSERT_TRUE(s.ok());
   EXPECT_EQ(s->positions.size(), 4u);

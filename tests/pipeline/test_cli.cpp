@@ -32,7 +32,9 @@ TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(run_semanticmesh({"info", "a.obj", "--no-such-flag"}).exit_code, 2);
   TempDir dir;
   write_text(dir / "a.obj", std::string(kTriangleObj) + "f 1 2 3\n");
-  EXPECT_EQ(run_semanticmesh({"convert", (dir / "a.obj").string(), (dir / "b.ply").string()}).exit_code, 2);
+  EXPECT_EQ(
+      run_semanticmesh({"convert", (dir / "a.obj").string(), (dir / "b.ply").string()}).exit_code,
+      2);
 }
 
 TEST(Cli, InfoReportsCountsAsJson) {
@@ -87,7 +89,8 @@ TEST(Cli, ConvertKeepsGroupsAndTextureCoordinatesUnchanged) {
   write_text(dir / "facade.jpg", "x");
   const MeshSoup original = testing::grid_soup(6, 4, true, true);
   ASSERT_TRUE(io::write_obj(original, dir / "in.obj").empty());
-  const auto r = run_semanticmesh({"convert", (dir / "in.obj").string(), (dir / "out/c.obj").string()});
+  const auto r =
+      run_semanticmesh({"convert", (dir / "in.obj").string(), (dir / "out/c.obj").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   Result<MeshSoup> a = io::read_obj(dir / "in.obj");
   Result<MeshSoup> b = io::read_obj(dir / "out/c.obj");
@@ -96,20 +99,25 @@ TEST(Cli, ConvertKeepsGroupsAndTextureCoordinatesUnchanged) {
   b->material_libraries = a->material_libraries;
   b->materials[0].texture = a->materials[0].texture;  // "../facade.jpg" from out/
   EXPECT_EQ(b->materials[0].texture, "facade.jpg");
-  EXPECT_EQ(b->materials[0].texture_path.lexically_normal(), a->materials[0].texture_path.lexically_normal());
+  EXPECT_EQ(b->materials[0].texture_path.lexically_normal(),
+            a->materials[0].texture_path.lexically_normal());
   b->materials[0].texture_path = a->materials[0].texture_path;
   EXPECT_EQ(*a, *b);
 }
 
 TEST(Cli, ConvertRepairsANonManifoldPlyAndSaysWhatChanged) {
   TempDir dir;
-  write_text(dir / "bow.ply",
-             "ply\nformat ascii 1.0\nelement vertex 6\nproperty double x\nproperty double y\n"
-             "property double z\nelement face 3\nproperty list uchar int vertex_indices\nend_header\n"
-             "0 0 0\n1 0 0\n1 1 0\n-1 0 0\n-1 -1 0\n1 0 0\n3 0 1 2\n3 0 3 4\n3 0 0 5\n");
-  const auto r = run_semanticmesh({"convert", "--repair", (dir / "bow.ply").string(), (dir / "r.obj").string()});
+  write_text(
+      dir / "bow.ply",
+      "ply\nformat ascii 1.0\nelement vertex 6\nproperty double x\nproperty double y\n"
+      "property double z\nelement face 3\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n1 1 0\n-1 0 0\n-1 -1 0\n1 0 0\n3 0 1 2\n3 0 3 4\n3 0 0 5\n");
+  const auto r = run_semanticmesh(
+      {"convert", "--repair", (dir / "bow.ply").string(), (dir / "r.obj").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("repair: merged 1 duplicate vertex, removed 1 degenerate face"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("repair: merged 1 duplicate vertex, removed 1 degenerate face"),
+            std::string::npos)
+      << r.err;
   const auto info = run_semanticmesh({"info", "--json", (dir / "r.obj").string()});
   const auto j = nlohmann::json::parse(info.out);
   EXPECT_EQ(j["faces"], 2);
@@ -120,7 +128,8 @@ TEST(Cli, ConvertRepairsANonManifoldPlyAndSaysWhatChanged) {
 TEST(Cli, ConvertIntoAnUnwritablePlaceExitsOne) {
   TempDir dir;
   write_text(dir / "a.obj", std::string(kTriangleObj) + "f 1 2 3\n");
-  const auto r = run_semanticmesh({"convert", (dir / "a.obj").string(), "/proc/semanticmesh-test/x.obj"});
+  const auto r =
+      run_semanticmesh({"convert", (dir / "a.obj").string(), "/proc/semanticmesh-test/x.obj"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("error:"), std::string::npos);
 }
@@ -130,7 +139,8 @@ TEST(RealData, InfoOnTheSceauxMesh) {
   if (data.empty() || !std::filesystem::exists(data / "sceaux/scene_mesh.ply")) {
     GTEST_SKIP() << "../shared/data/sceaux is absent";
   }
-  const auto r = run_semanticmesh({"info", "--check", "--json", (data / "sceaux/scene_mesh.ply").string()});
+  const auto r =
+      run_semanticmesh({"info", "--check", "--json", (data / "sceaux/scene_mesh.ply").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["vertices"], 7378);

@@ -73,7 +73,25 @@ MeshSoup grid_soup(int nx, int ny, bool uv, bool groups) {
 MeshSoup tetrahedron_soup() {
   MeshSoup s;
   s.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  for (const Tri& t : {Tri{0, 2, 1}, Tri{0, 1, 3}, Tri{1, 2, 3}, Tri{0, 3, 2}}) s.add_triangle(t);
+  for (const Tri& t : {Tri{0, 2, 1}, Tri{0, 1, 3}, Tri{1, 2, 3}, Tri{0, 3, 2}})
+    s.add_triangle(t);
+  return s;
+}
+
+MeshSoup non_manifold_edge_soup() {
+  MeshSoup s;
+  s.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
+  s.add_triangle({0, 1, 2});
+  s.add_triangle({1, 0, 3});
+  s.add_triangle({1, 0, 4});
+  return s;
+}
+
+MeshSoup bowtie_soup() {
+  MeshSoup s;
+  s.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}};
+  s.add_triangle({0, 1, 2});
+  s.add_triangle({0, 3, 4});
   return s;
 }
 

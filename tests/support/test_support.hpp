@@ -34,6 +34,10 @@ MeshSoup grid_soup(int nx, int ny, bool uv = false, bool groups = false);
 
 // A closed tetrahedron with outward orientation: 4 vertices, 4 faces.
 MeshSoup tetrahedron_soup();
+// Three triangles on the edge {0, 1}: one non-manifold edge, 5 vertices.
+MeshSoup non_manifold_edge_soup();
+// Two triangles meeting only at vertex 0 (a bow tie): one pinched vertex, 5 vertices.
+MeshSoup bowtie_soup();
 
 // The shared real data folder (../shared/data), or empty when it is absent.
 std::filesystem::path shared_data_dir();

@@ -7,7 +7,9 @@
 namespace semanticmesh::tiling {
 namespace {
 
-LocalFrame frame(const char* srs, Vec3 origin = {0, 0, 0}) { return {*parse_crs(srs), origin}; }
+LocalFrame frame(const char* srs, Vec3 origin = {0, 0, 0}) {
+  return {*parse_crs(srs), origin};
+}
 
 TEST(Geodesy, EcefOfKnownPoints) {
   const Vec3 equator = geodetic_to_ecef({0, 0, 0});

@@ -1,9 +1,9 @@
 #include "semanticmesh/tiling/geodesy.hpp"
 
-#include <GeographicLib/Geocentric.hpp>
-#include <GeographicLib/LocalCartesian.hpp>
 #include <ogr_spatialref.h>
 
+#include <GeographicLib/Geocentric.hpp>
+#include <GeographicLib/LocalCartesian.hpp>
 #include <optional>
 
 namespace semanticmesh::tiling {
@@ -45,14 +45,15 @@ Result<FrameToGlobe> FrameToGlobe::create(const LocalFrame& frame) {
   source.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
   target.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
   if (source.SetFromUserInput(definition.c_str()) != OGRERR_NONE) {
-    return make_error<FrameToGlobe>("", 0, "PROJ does not know the CRS '" + definition.substr(0, 80) +
-                                               "'; give an EPSG code, ENU:lat,lon or WKT it knows");
+    return make_error<FrameToGlobe>("", 0,
+                                    "PROJ does not know the CRS '" + definition.substr(0, 80) +
+                                        "'; give an EPSG code, ENU:lat,lon or WKT it knows");
   }
   target.importFromEPSG(4326);
   impl->to_wgs84.reset(OGRCreateCoordinateTransformation(&source, &target));
   if (!impl->to_wgs84) {
-    return make_error<FrameToGlobe>("", 0, "no transformation from '" + definition.substr(0, 80) +
-                                               "' to WGS84");
+    return make_error<FrameToGlobe>(
+        "", 0, "no transformation from '" + definition.substr(0, 80) + "' to WGS84");
   }
   return make_result(FrameToGlobe(std::move(impl)), {});
 }
@@ -66,8 +67,9 @@ Result<Geodetic> FrameToGlobe::to_geodetic(const Vec3& local) const {
     return make_result(std::move(g), {});
   }
   if (!impl_->to_wgs84->Transform(1, &x, &y, &z)) {
-    return make_error<Geodetic>("", 0, "PROJ cannot map the point (" + std::to_string(x) + ", " +
-                                           std::to_string(y) + ") to WGS84");
+    return make_error<Geodetic>("", 0,
+                                "PROJ cannot map the point (" + std::to_string(x) + ", " +
+                                    std::to_string(y) + ") to WGS84");
   }
   g.lon = x;
   g.lat = y;

@@ -15,9 +15,9 @@ namespace semanticmesh {
 struct Crs {
   enum class Kind { Epsg, Enu, Wkt };
   Kind kind = Kind::Epsg;
-  int epsg = 0;                       // Kind::Epsg
-  double lat = 0.0, lon = 0.0;        // Kind::Enu: tangent point, degrees
-  std::string wkt;                    // Kind::Wkt
+  int epsg = 0;                 // Kind::Epsg
+  double lat = 0.0, lon = 0.0;  // Kind::Enu: tangent point, degrees
+  std::string wkt;              // Kind::Wkt
 
   bool operator==(const Crs&) const = default;
 };

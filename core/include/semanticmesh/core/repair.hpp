@@ -18,14 +18,14 @@ struct RepairOptions {
 };
 
 struct RepairReport {
-  size_t merged_vertices = 0;     // positions removed because another was identical
-  size_t degenerate_faces = 0;    // faces removed: repeated vertex or collinear corners
-  size_t duplicate_faces = 0;     // faces removed: same vertex set as an earlier face
-  size_t split_vertices = 0;      // vertex copies added to separate non-manifold fans
-  size_t reversed_faces = 0;      // faces flipped to agree with their neighbours
+  size_t merged_vertices = 0;        // positions removed because another was identical
+  size_t degenerate_faces = 0;       // faces removed: repeated vertex or collinear corners
+  size_t duplicate_faces = 0;        // faces removed: same vertex set as an earlier face
+  size_t split_vertices = 0;         // vertex copies added to separate non-manifold fans
+  size_t reversed_faces = 0;         // faces flipped to agree with their neighbours
   std::vector<int32_t> face_origin;  // for each output face, the input face it came from
   bool changed() const;
-  std::string summary() const;    // "merged 3 vertices, removed 1 degenerate face, ..."
+  std::string summary() const;  // "merged 3 vertices, removed 1 degenerate face, ..."
 };
 
 // Repairs in place; attributes (texture coordinates, normals, material, group) follow
