@@ -6,3 +6,7 @@ add_executable(bench_obj_parse obj_parse_bench.cpp)
 target_link_libraries(bench_obj_parse PRIVATE
   semanticmesh::io benchmark::benchmark tinyobjloader::tinyobjloader assimp::assimp)
 semanticmesh_target_defaults(bench_obj_parse)
+
+add_executable(bench_synth synth_bench.cpp)
+target_link_libraries(bench_synth PRIVATE semanticmesh::synth benchmark::benchmark)
+semanticmesh_target_defaults(bench_synth)

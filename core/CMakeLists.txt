@@ -6,6 +6,7 @@ semanticmesh_module(core
   src/text.cpp
   src/frame.cpp
   src/mesh_soup.cpp
+  src/footprint.cpp
   src/topology.cpp
   src/mesh.cpp
   src/repair.cpp

@@ -1,4 +1,6 @@
-# io: file formats, nothing else. CGAL is compiled only in ply_off.cpp (its readers).
+# io: file formats, nothing else. CGAL is compiled only in ply_off.cpp (its readers),
+# GDAL only in footprints.cpp, stb only in stb_impl.cpp and jpeg.cpp, nlohmann-json only
+# in the JSON formats' .cpp files.
 semanticmesh_module(io
   src/file_bytes.cpp
   src/polygon_triangulation.cpp
@@ -7,7 +9,14 @@ semanticmesh_module(io
   src/mtl.cpp
   src/ply_off.cpp
   src/mesh_file.cpp
+  src/tileset_metadata.cpp
+  src/json_file.cpp
+  src/placements.cpp
+  src/footprints.cpp
+  src/stb_impl.cpp
+  src/jpeg.cpp
+  src/component_library.cpp
 )
 target_link_libraries(semanticmesh_io
   PUBLIC semanticmesh::core
-  PRIVATE FastFloat::fast_float)
+  PRIVATE FastFloat::fast_float GDAL::GDAL nlohmann_json::nlohmann_json)

@@ -4,10 +4,11 @@ semanticmesh_module(pipeline
   src/cli.cpp
   src/command_info.cpp
   src/command_convert.cpp
+  src/command_synth.cpp
 )
 target_link_libraries(semanticmesh_pipeline
   PUBLIC semanticmesh::core
-  PRIVATE semanticmesh::io semanticmesh::tiling semanticmesh::fusion
+  PRIVATE semanticmesh::io semanticmesh::tiling semanticmesh::fusion semanticmesh::synth
           CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(semanticmesh src/main.cpp)

@@ -23,9 +23,12 @@ semanticmesh_test(test_core
           core/test_mesh.cpp core/test_repair.cpp
   LIBS semanticmesh::core)
 semanticmesh_test(test_io
-  SOURCES io/test_obj.cpp io/test_mtl.cpp io/test_ply_off.cpp
+  SOURCES io/test_obj.cpp io/test_mtl.cpp io/test_ply_off.cpp io/test_tileset_metadata.cpp
+          io/test_placements.cpp io/test_footprints.cpp io/test_jpeg.cpp
+          io/test_component_library.cpp
   LIBS semanticmesh::io)
 semanticmesh_test(test_tiling SOURCES tiling/test_geodesy.cpp LIBS semanticmesh::tiling)
 semanticmesh_test(test_fusion SOURCES fusion/test_quality.cpp LIBS semanticmesh::fusion)
 semanticmesh_test(test_cli SOURCES pipeline/test_cli.cpp LIBS semanticmesh::io nlohmann_json::nlohmann_json)
 add_dependencies(test_cli semanticmesh)
+semanticmesh_test(test_synth SOURCES synth/test_district.cpp LIBS semanticmesh::synth semanticmesh::io)

@@ -18,6 +18,64 @@ bool is_degenerate(const Tri& t) {
   return t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
 }
 
+// Walks directed border edges into chains: each chain ends where it started (a loop) or
+// where no unused edge leaves its last vertex (an open chain).
+std::vector<std::vector<int32_t>> walk_border(std::vector<std::pair<int32_t, int32_t>> border) {
+  std::sort(border.begin(), border.end());
+  std::vector<bool> used(border.size(), false);
+  auto first_unused_from = [&](int32_t v) -> int64_t {
+    auto it = std::lower_bound(border.begin(), border.end(), std::make_pair(v, INT32_MIN));
+    for (; it != border.end() && it->first == v; ++it) {
+      const auto idx = it - border.begin();
+      if (!used[idx]) return idx;
+    }
+    return -1;
+  };
+  std::vector<std::vector<int32_t>> loops;
+  for (size_t s = 0; s < border.size(); ++s) {
+    if (used[s]) continue;
+    std::vector<int32_t>& loop = loops.emplace_back();
+    int64_t h = static_cast<int64_t>(s);
+    while (true) {
+      used[h] = true;
+      loop.push_back(border[h].first);
+      const int32_t v = border[h].second;
+      if (v == border[s].first) break;
+      h = first_unused_from(v);
+      if (h < 0) {
+        loop.push_back(v);
+        break;
+      }
+    }
+  }
+  return loops;
+}
+
+// Border edges of the soup, directed against their face: (b, a) for a face edge a -> b.
+std::vector<std::pair<int32_t, int32_t>> border_edges(const MeshSoup& soup) {
+  std::vector<std::array<int32_t, 3>> uses;  // lo, hi, forward
+  for (const Tri& t : soup.triangles) {
+    if (is_degenerate(t)) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int32_t a = t[k], b = t[(k + 1) % 3];
+      uses.push_back({std::min(a, b), std::max(a, b), a < b ? 1 : 0});
+    }
+  }
+  std::sort(uses.begin(), uses.end());
+  std::vector<std::pair<int32_t, int32_t>> border;
+  for (size_t i = 0; i < uses.size();) {
+    size_t j = i;
+    while (j < uses.size() && uses[j][0] == uses[i][0] && uses[j][1] == uses[i][1])
+      ++j;
+    if (j - i == 1) {
+      const auto& u = uses[i];
+      border.push_back(u[2] ? std::make_pair(u[1], u[0]) : std::make_pair(u[0], u[1]));
+    }
+    i = j;
+  }
+  return border;
+}
+
 }  // namespace
 
 // Counts are computed on the soup by sorting edge uses, so they exist for any input.
@@ -112,30 +170,12 @@ TopologyReport analyze_topology(const MeshSoup& soup) {
     }
   }
 
-  // Walk the border chains.
-  std::sort(border.begin(), border.end());
-  std::vector<bool> used(border.size(), false);
-  auto first_unused_from = [&](int32_t v) -> int64_t {
-    auto it = std::lower_bound(border.begin(), border.end(), std::make_pair(v, INT32_MIN));
-    for (; it != border.end() && it->first == v; ++it) {
-      const auto idx = it - border.begin();
-      if (!used[idx]) return idx;
-    }
-    return -1;
-  };
-  for (size_t s = 0; s < border.size(); ++s) {
-    if (used[s]) continue;
-    ++r.border_loops;
-    int64_t h = static_cast<int64_t>(s);
-    while (true) {
-      used[h] = true;
-      const int32_t v = border[h].second;
-      if (v == border[s].first) break;
-      h = first_unused_from(v);
-      if (h < 0) break;
-    }
-  }
+  r.border_loops = walk_border(std::move(border)).size();
   return r;
+}
+
+std::vector<std::vector<int32_t>> border_loops(const MeshSoup& soup) {
+  return walk_border(border_edges(soup));
 }
 
 }  // namespace semanticmesh

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -44,6 +45,16 @@ Result<std::string> read_file_bytes(const fs::path& path) {
   while (size_t n = std::fread(buf, 1, sizeof buf, f.get()))
     bytes.append(buf, n);
   return make_result(std::move(bytes), {});
+}
+
+int64_t line_at(std::string_view text, size_t pos) {
+  int64_t line = 1;
+  pos = std::min(pos, text.size());
+  for (size_t i = 0; i < pos; ++i) {
+    if (text[i] == '\n' || (text[i] == '\r' && (i + 1 >= text.size() || text[i + 1] != '\n')))
+      ++line;
+  }
+  return line;
 }
 
 Result<MappedFile> MappedFile::open(const fs::path& path) {

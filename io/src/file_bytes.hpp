@@ -11,6 +11,9 @@ namespace semanticmesh::io::detail {
 
 Result<std::string> read_file_bytes(const std::filesystem::path& path);
 
+// 1-based line of byte offset `pos` in `text`; "\n", "\r\n" and a lone "\r" each end a line.
+int64_t line_at(std::string_view text, size_t pos);
+
 // A read-only view of a whole file, memory-mapped (no copy, pages come from the page
 // cache). Falls back to reading into memory where mapping is impossible (pipes, /proc).
 class MappedFile {

@@ -26,6 +26,7 @@ int run_cli(int argc, char** argv) {
   int exit_code = kExitOk;
   add_info_command(app, exit_code);
   add_convert_command(app, exit_code);
+  add_synth_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

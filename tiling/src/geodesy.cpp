@@ -84,3 +84,52 @@ Result<Vec3> FrameToGlobe::to_ecef(const Vec3& local) const {
 }
 
 }  // namespace semanticmesh::tiling
+
+namespace semanticmesh::tiling {
+
+struct CrsTransform::Impl {
+  std::unique_ptr<OGRCoordinateTransformation> transform;
+};
+
+CrsTransform::CrsTransform(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+CrsTransform::CrsTransform(CrsTransform&&) noexcept = default;
+CrsTransform& CrsTransform::operator=(CrsTransform&&) noexcept = default;
+CrsTransform::~CrsTransform() = default;
+
+Result<CrsTransform> CrsTransform::create(const Crs& from, const Crs& to) {
+  OGRSpatialReference source, target;
+  source.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  target.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  for (auto [crs, ref] : {std::pair{&from, &source}, std::pair{&to, &target}}) {
+    const std::string definition = to_string(*crs);
+    if (crs->kind == Crs::Kind::Enu) {
+      return make_error<CrsTransform>("", 0,
+                                      "cannot transform to or from the local frame '" + definition +
+                                          "': give an EPSG code or WKT");
+    }
+    if (ref->SetFromUserInput(definition.c_str()) != OGRERR_NONE) {
+      return make_error<CrsTransform>(
+          "", 0, "PROJ does not know the CRS '" + definition.substr(0, 80) + "'");
+    }
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->transform.reset(OGRCreateCoordinateTransformation(&source, &target));
+  if (!impl->transform) {
+    return make_error<CrsTransform>("", 0,
+                                    "no transformation from '" + to_string(from).substr(0, 80) +
+                                        "' to '" + to_string(to).substr(0, 80) + "'");
+  }
+  return make_result(CrsTransform(std::move(impl)), {});
+}
+
+Result<Vec3> CrsTransform::apply(const Vec3& p) const {
+  double x = p[0], y = p[1], z = p[2];
+  if (!impl_->transform->Transform(1, &x, &y, &z)) {
+    return make_error<Vec3>("", 0,
+                            "PROJ cannot transform the point (" + std::to_string(p[0]) + ", " +
+                                std::to_string(p[1]) + ")");
+  }
+  return make_result(Vec3{x, y, z}, {});
+}
+
+}  // namespace semanticmesh::tiling

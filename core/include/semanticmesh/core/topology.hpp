@@ -3,6 +3,7 @@
 // non-manifold input (which a halfedge mesh cannot even hold) can still be described.
 
 #include <cstddef>
+#include <vector>
 
 #include "semanticmesh/core/mesh_soup.hpp"
 
@@ -22,5 +23,10 @@ struct TopologyReport {
 };
 
 TopologyReport analyze_topology(const MeshSoup& soup);
+
+// The border loops as vertex sequences, each running against its faces' orientation
+// (so a disk's loop runs clockwise seen from the side its faces face). Degenerate faces
+// are ignored. Open chains (inconsistent orientation) are returned as they were walked.
+std::vector<std::vector<int32_t>> border_loops(const MeshSoup& soup);
 
 }  // namespace semanticmesh

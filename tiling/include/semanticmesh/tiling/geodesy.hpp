@@ -43,3 +43,24 @@ class FrameToGlobe {
 };
 
 }  // namespace semanticmesh::tiling
+
+namespace semanticmesh::tiling {
+
+// Point transformation between two CRSs (GDAL/PROJ, GIS axis order: x = easting or
+// longitude). ENU frames are not CRSs PROJ knows: they are refused with a message.
+// Thread safety: as FrameToGlobe, one per thread.
+class CrsTransform {
+ public:
+  static Result<CrsTransform> create(const Crs& from, const Crs& to);
+  CrsTransform(CrsTransform&&) noexcept;
+  CrsTransform& operator=(CrsTransform&&) noexcept;
+  ~CrsTransform();
+  Result<Vec3> apply(const Vec3& p) const;
+
+ private:
+  struct Impl;
+  explicit CrsTransform(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace semanticmesh::tiling

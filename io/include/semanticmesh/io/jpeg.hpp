@@ -1,0 +1,23 @@
+#pragma once
+// Texture images: JPEG out (stb_image_write), JPEG and PNG in (stb_image), as 8-bit RGB.
+// Writing is deterministic: the same image and quality give the same bytes (baseline
+// JPEG, 4:2:0 chroma subsampling at quality <= 90, no timestamps or metadata).
+// Thread safety: free functions over their arguments; safe to call concurrently.
+
+#include <filesystem>
+
+#include "semanticmesh/core/diagnostics.hpp"
+#include "semanticmesh/core/image.hpp"
+
+namespace semanticmesh::io {
+
+// quality 1..100. Errors, nothing written: an empty image, a pixel buffer whose size is
+// not width * height * 3, a quality outside 1..100. All or nothing: written to
+// "<path>.part" and renamed when complete.
+Diagnostics write_jpeg(const std::filesystem::path& path, const ImageRgb& image, int quality = 90);
+
+// JPEG or PNG (any bit depth; grey is expanded to RGB). An alpha channel is dropped with
+// a warning. Errors: missing file, another format, a corrupt or truncated file.
+Result<ImageRgb> read_image(const std::filesystem::path& path);
+
+}  // namespace semanticmesh::io

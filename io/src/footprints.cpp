@@ -1,0 +1,438 @@
+#include "semanticmesh/io/footprints.hpp"
+
+#include <cpl_conv.h>
+#include <cpl_error.h>
+#include <gdal_priv.h>
+#include <ogr_spatialref.h>
+#include <ogrsf_frmts.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <mutex>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "semanticmesh/core/text.hpp"
+
+namespace semanticmesh::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+void register_gdal() {
+  static std::once_flag once;
+  std::call_once(once, [] { GDALAllRegister(); });
+}
+
+// GDAL reports problems through a callback that prints to stderr by default. While one
+// of these lives (per thread, as GDAL's handler stack is), failures are collected to go
+// into our diagnostics instead; GDAL's warnings (e.g. about a ".part" extension) are
+// dropped because every condition we care about is checked here.
+class GdalErrors {
+ public:
+  GdalErrors() {
+    CPLPushErrorHandlerEx(&GdalErrors::collect, this);
+    CPLErrorReset();
+  }
+  ~GdalErrors() { CPLPopErrorHandler(); }
+  GdalErrors(const GdalErrors&) = delete;
+  GdalErrors& operator=(const GdalErrors&) = delete;
+
+  bool any() const { return !messages_.empty(); }
+  // GDAL's last failure, or `fallback` when it said nothing.
+  std::string last(std::string fallback) const {
+    return messages_.empty() ? fallback : messages_.back();
+  }
+
+ private:
+  static void CPL_STDCALL collect(CPLErr severity, CPLErrorNum, const char* message) {
+    auto* self = static_cast<GdalErrors*>(CPLGetErrorHandlerUserData());
+    if (severity >= CE_Failure) self->messages_.emplace_back(message ? message : "");
+  }
+  std::vector<std::string> messages_;
+};
+
+// Sets a GDAL configuration option for this thread only, restoring it afterwards.
+class ThreadConfigOption {
+ public:
+  ThreadConfigOption(const char* key, const char* value) : key_(key) {
+    if (const char* old = CPLGetThreadLocalConfigOption(key, nullptr)) old_ = old;
+    CPLSetThreadLocalConfigOption(key, value);
+  }
+  ~ThreadConfigOption() { CPLSetThreadLocalConfigOption(key_, old_ ? old_->c_str() : nullptr); }
+  ThreadConfigOption(const ThreadConfigOption&) = delete;
+  ThreadConfigOption& operator=(const ThreadConfigOption&) = delete;
+
+ private:
+  const char* key_;
+  std::optional<std::string> old_;
+};
+
+std::string join(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) {
+    if (!s.empty()) s += ", ";
+    s += n;
+  }
+  return s.empty() ? "none" : s;
+}
+
+Crs crs_of(const OGRSpatialReference& layer_srs) {
+  // AutoIdentifyEPSG also stamps codes on parts it recognises (the base geographic CRS):
+  // identify on a copy, so a WKT we return is the file's, and round trips are stable.
+  OGRSpatialReference srs(layer_srs);
+  auto epsg_code = [&srs]() -> int {
+    const char* authority = srs.GetAuthorityName(nullptr);
+    const char* code = srs.GetAuthorityCode(nullptr);
+    int epsg = 0;
+    if (authority && code && EQUAL(authority, "EPSG")) {
+      const std::string_view c(code);
+      std::from_chars(c.data(), c.data() + c.size(), epsg);
+    }
+    return epsg;
+  };
+  Crs crs;
+  crs.epsg = epsg_code();
+  // Shapefile .prj files carry ESRI WKT without codes; OGR recognises the common ones.
+  if (crs.epsg <= 0 && srs.AutoIdentifyEPSG() == OGRERR_NONE) crs.epsg = epsg_code();
+  if (crs.epsg > 0) return crs;
+  crs.kind = Crs::Kind::Wkt;
+  crs.epsg = 0;
+  char* wkt = nullptr;
+  const char* const options[] = {"FORMAT=WKT2_2019", nullptr};
+  if (layer_srs.exportToWkt(&wkt, options) == OGRERR_NONE && wkt) crs.wkt = wkt;
+  CPLFree(wkt);
+  return crs;
+}
+
+// True when the layer's first data axis is a north/south one (x would be northing or
+// latitude). OGR's drivers normally hand out easting first, but the layer's axis mapping
+// is what says so, and our x must be easting / longitude.
+bool northing_first(const OGRSpatialReference& srs) {
+  const std::vector<int>& mapping = srs.GetDataAxisToSRSAxisMapping();
+  if (mapping.empty()) return false;
+  OGRAxisOrientation orientation = OAO_Other;
+  srs.GetAxis(nullptr, std::abs(mapping[0]) - 1, &orientation);
+  return orientation == OAO_North || orientation == OAO_South;
+}
+
+// An open ring from OGR's closed one; empty `problem` when usable.
+Ring ring_of(const OGRLinearRing& r, bool swap_xy, std::string& problem) {
+  Ring ring;
+  ring.reserve(static_cast<size_t>(r.getNumPoints()));
+  for (int i = 0; i < r.getNumPoints(); ++i) {
+    const Point2 p = swap_xy ? Point2{r.getY(i), r.getX(i)} : Point2{r.getX(i), r.getY(i)};
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1])) {
+      problem = "a coordinate is not finite";
+      return {};
+    }
+    ring.push_back(p);
+  }
+  if (ring.size() > 1 && ring.back() == ring.front()) ring.pop_back();
+  if (ring.size() < 3) {
+    problem = "a ring has " + std::to_string(ring.size()) + " distinct points, at least 3 needed";
+  } else if (signed_area(ring) == 0) {
+    problem = "a ring has zero area";
+  }
+  return ring;
+}
+
+// Counter-clockwise when `ccw`, else clockwise; the first point stays first.
+void orient(Ring& ring, bool ccw) {
+  if ((signed_area(ring) > 0) != ccw) std::reverse(ring.begin() + 1, ring.end());
+}
+
+std::optional<FootprintPolygon> polygon_of(const OGRPolygon& p, bool swap_xy,
+                                           std::string& problem) {
+  if (p.IsEmpty() || !p.getExteriorRing()) {
+    problem = "an empty polygon";
+    return std::nullopt;
+  }
+  FootprintPolygon out;
+  out.outer = ring_of(*p.getExteriorRing(), swap_xy, problem);
+  orient(out.outer, true);
+  for (int i = 0; problem.empty() && i < p.getNumInteriorRings(); ++i) {
+    out.holes.push_back(ring_of(*p.getInteriorRing(i), swap_xy, problem));
+    orient(out.holes.back(), false);
+  }
+  if (!problem.empty()) return std::nullopt;
+  return out;
+}
+
+// The polygons of a feature's geometry; empty with `problem` set when unusable.
+std::vector<FootprintPolygon> polygons_of(const OGRGeometry* g, bool swap_xy,
+                                          std::string& problem) {
+  std::vector<FootprintPolygon> out;
+  if (!g) {
+    problem = "no geometry";
+    return out;
+  }
+  const OGRwkbGeometryType type = wkbFlatten(g->getGeometryType());
+  if (type == wkbPolygon) {
+    if (auto p = polygon_of(*g->toPolygon(), swap_xy, problem)) out.push_back(std::move(*p));
+  } else if (type == wkbMultiPolygon) {
+    const OGRMultiPolygon& mp = *g->toMultiPolygon();
+    for (int i = 0; problem.empty() && i < mp.getNumGeometries(); ++i) {
+      if (auto p = polygon_of(*mp.getGeometryRef(i), swap_xy, problem))
+        out.push_back(std::move(*p));
+    }
+    if (problem.empty() && out.empty()) problem = "an empty MultiPolygon";
+  } else {
+    problem = "geometry is a ";
+    problem += OGRGeometryTypeToName(g->getGeometryType());
+    problem += ", expected Polygon or MultiPolygon";
+  }
+  if (!problem.empty()) out.clear();
+  return out;
+}
+
+bool is_integer(OGRFieldType t) {
+  return t == OFTInteger || t == OFTInteger64;
+}
+
+// Why a footprint cannot be written, or empty.
+std::string write_problem(const Footprint& f) {
+  if (f.polygons.empty()) return "has no polygon";
+  for (const FootprintPolygon& p : f.polygons) {
+    for (size_t r = 0; r <= p.holes.size(); ++r) {
+      const Ring& ring = r == 0 ? p.outer : p.holes[r - 1];
+      if (ring.size() < 3) return "has a ring with fewer than 3 points";
+      for (const Point2& q : ring) {
+        if (!std::isfinite(q[0]) || !std::isfinite(q[1])) return "has a non-finite coordinate";
+      }
+    }
+  }
+  return {};
+}
+
+OGRLinearRing closed_ring(const Ring& ring) {
+  OGRLinearRing r;
+  for (const Point2& p : ring)
+    r.addPoint(p[0], p[1]);
+  r.addPoint(ring.front()[0], ring.front()[1]);
+  return r;
+}
+
+OGRPolygon ogr_polygon(const FootprintPolygon& p) {
+  OGRPolygon out;
+  OGRLinearRing outer = closed_ring(p.outer);
+  out.addRing(&outer);
+  for (const Ring& h : p.holes) {
+    OGRLinearRing hole = closed_ring(h);
+    out.addRing(&hole);
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<FootprintSet> read_footprints(const fs::path& path, const FootprintReadOptions& options) {
+  register_gdal();
+  const std::string file = path.string();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return make_error<FootprintSet>(file, 0, "not found");
+  GdalErrors errors;
+  GDALDatasetUniquePtr ds(GDALDataset::Open(file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
+  if (!ds) {
+    std::string m = "cannot open as GIS vector data (GeoPackage, GeoJSON, Shapefile, ...): ";
+    m += errors.last("no GDAL driver recognises it");
+    return make_error<FootprintSet>(file, 0, std::move(m));
+  }
+  std::vector<std::string> layer_names;
+  for (int i = 0; i < ds->GetLayerCount(); ++i)
+    layer_names.emplace_back(ds->GetLayer(i)->GetName());
+  OGRLayer* layer = options.layer.empty() ? (layer_names.empty() ? nullptr : ds->GetLayer(0))
+                                          : ds->GetLayerByName(options.layer.c_str());
+  if (!layer) {
+    std::string m = options.layer.empty() ? "has no layers" : "no layer '" + options.layer + "'";
+    m += " (layers: " + join(layer_names) + ")";
+    return make_error<FootprintSet>(file, 0, std::move(m));
+  }
+  const std::string layer_name = layer->GetName();
+  OGRFeatureDefn* defn = layer->GetLayerDefn();
+  std::vector<std::string> field_names;
+  for (int i = 0; i < defn->GetFieldCount(); ++i)
+    field_names.emplace_back(defn->GetFieldDefn(i)->GetNameRef());
+  const int id_index = defn->GetFieldIndex(options.id_field.c_str());
+  if (id_index < 0) {
+    std::string m = "layer '" + layer_name + "' has no field '" + options.id_field + "' (fields: ";
+    m += join(field_names);
+    m += "); name the id field with FootprintReadOptions::id_field";
+    return make_error<FootprintSet>(file, 0, std::move(m));
+  }
+  const OGRFieldType id_type = defn->GetFieldDefn(id_index)->GetType();
+  if (id_type != OFTString && !is_integer(id_type)) {
+    std::string m = "field '" + options.id_field + "' of layer '" + layer_name + "' is of type ";
+    m += OGRFieldDefn::GetFieldTypeName(id_type);
+    m += "; ids must be a String or Integer field";
+    return make_error<FootprintSet>(file, 0, std::move(m));
+  }
+  Diagnostics diags;
+  int height_index = defn->GetFieldIndex("height");
+  if (height_index >= 0) {
+    const OGRFieldType t = defn->GetFieldDefn(height_index)->GetType();
+    if (t != OFTReal && !is_integer(t)) {
+      diags.warning(file, 0,
+                    "field 'height' of layer '" + layer_name +
+                        "' is not a number field; heights "
+                        "are left unknown");
+      height_index = -1;
+    }
+  }
+  const int kind_index = defn->GetFieldIndex("facade_kind");
+
+  FootprintSet set;
+  bool swap_xy = false;
+  if (const OGRSpatialReference* srs = layer->GetSpatialRef()) {
+    set.crs = crs_of(*srs);
+    swap_xy = northing_first(*srs);
+  }
+  std::unordered_set<std::string> seen;
+  layer->ResetReading();
+  for (const OGRFeatureUniquePtr& feature : *layer) {
+    Footprint f;
+    std::string problem;
+    if (feature->IsFieldSetAndNotNull(id_index)) {
+      f.id = is_integer(id_type) ? std::to_string(feature->GetFieldAsInteger64(id_index))
+                                 : feature->GetFieldAsString(id_index);
+    }
+    if (f.id.empty()) {
+      problem = "no id";
+    } else if (!seen.insert(f.id).second) {
+      problem = "duplicate id (the first feature with it is kept)";
+    } else {
+      f.polygons = polygons_of(feature->GetGeometryRef(), swap_xy, problem);
+    }
+    if (!problem.empty()) {
+      std::string m = "footprint ";
+      m += f.id.empty() ? "with FID " + std::to_string(feature->GetFID()) : f.id;
+      m += ": skipped: " + problem;
+      diags.warning(file, 0, std::move(m));
+      continue;
+    }
+    if (height_index >= 0 && feature->IsFieldSetAndNotNull(height_index))
+      f.height = feature->GetFieldAsDouble(height_index);
+    if (kind_index >= 0 && feature->IsFieldSetAndNotNull(kind_index))
+      f.facade_kind = feature->GetFieldAsString(kind_index);
+    set.footprints.push_back(std::move(f));
+  }
+  if (errors.any()) {
+    diags.error(file, 0, "reading layer '" + layer_name + "' failed: " + errors.last({}));
+  }
+  return make_result(std::move(set), std::move(diags));
+}
+
+Diagnostics write_footprints(const fs::path& gpkg, const FootprintSet& set,
+                             const std::string& layer_name) {
+  register_gdal();
+  const std::string file = gpkg.string();
+  Diagnostics diags;
+  std::unordered_set<std::string_view> ids;
+  bool multi = false;
+  for (const Footprint& f : set.footprints) {
+    std::string problem = f.id.empty() ? "has an empty id" : write_problem(f);
+    const bool fresh = ids.insert(f.id).second;
+    if (problem.empty() && !fresh) problem = "is there twice (ids are unique)";
+    if (!problem.empty()) {
+      diags.error(file, 0, "footprint '" + f.id + "' " + problem + "; nothing was written");
+    }
+    multi = multi || f.polygons.size() > 1;
+  }
+  GdalErrors errors;
+  OGRSpatialReference srs;
+  if (set.crs) {
+    OGRErr err = OGRERR_NONE;
+    switch (set.crs->kind) {
+      case Crs::Kind::Epsg:
+        err = srs.importFromEPSG(set.crs->epsg);
+        break;
+      case Crs::Kind::Wkt:
+        err = srs.importFromWkt(set.crs->wkt.c_str());
+        break;
+      case Crs::Kind::Enu:
+        diags.error(file, 0,
+                    "footprints in an ENU frame (" + to_string(*set.crs) +
+                        ") are not supported yet: give them in an EPSG or WKT CRS; nothing was "
+                        "written");
+        break;
+    }
+    if (err != OGRERR_NONE) {
+      diags.error(file, 0,
+                  "GDAL/PROJ do not know the CRS '" + to_string(*set.crs).substr(0, 80) +
+                      "'; nothing was written");
+    }
+    // Our x is easting / longitude, whatever order the CRS's definition gives its axes.
+    srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  }
+  if (diags.has_errors()) return diags;
+
+  // The GeoPackage records the time of writing; a fixed one makes the bytes reproducible.
+  const ThreadConfigOption fixed_date("OGR_CURRENT_DATE", "1970-01-01T00:00:00.000Z");
+  const fs::path part = file + ".part";
+  std::error_code ec;
+  fs::remove(part, ec);
+  auto fail = [&](const std::string& what) {
+    std::string m = what;
+    m += ": ";
+    m += errors.last("GDAL gave no reason");
+    m += "; nothing was left behind";
+    diags.error(file, 0, std::move(m));
+    fs::remove(part, ec);
+    return diags;
+  };
+  GDALDriver* driver = GetGDALDriverManager()->GetDriverByName("GPKG");
+  if (!driver) return fail("this GDAL has no GeoPackage (GPKG) driver");
+  {
+    GDALDatasetUniquePtr ds(driver->Create(part.c_str(), 0, 0, 0, GDT_Unknown, nullptr));
+    if (!ds) return fail("cannot create the GeoPackage (is the folder there and writable?)");
+    OGRLayer* layer = ds->CreateLayer(layer_name.c_str(), set.crs ? &srs : nullptr,
+                                      multi ? wkbMultiPolygon : wkbPolygon, nullptr);
+    if (!layer) return fail("cannot create layer '" + layer_name + "'");
+    OGRFieldDefn id_field("id", OFTString), height_field("height", OFTReal),
+        kind_field("facade_kind", OFTString);
+    if (layer->CreateField(&id_field) != OGRERR_NONE ||
+        layer->CreateField(&height_field) != OGRERR_NONE ||
+        layer->CreateField(&kind_field) != OGRERR_NONE)
+      return fail("cannot create the fields of layer '" + layer_name + "'");
+    // One transaction: SQLite otherwise syncs to disk per feature.
+    if (ds->StartTransaction() != OGRERR_NONE) return fail("cannot start a transaction");
+    for (const Footprint& f : set.footprints) {
+      OGRFeature feature(layer->GetLayerDefn());
+      feature.SetField(0, f.id.c_str());
+      if (std::isnan(f.height)) {
+        feature.SetFieldNull(1);
+      } else {
+        feature.SetField(1, f.height);
+      }
+      if (f.facade_kind.empty()) {
+        feature.SetFieldNull(2);
+      } else {
+        feature.SetField(2, f.facade_kind.c_str());
+      }
+      if (multi) {
+        OGRMultiPolygon mp;
+        for (const FootprintPolygon& p : f.polygons) {
+          OGRPolygon polygon = ogr_polygon(p);
+          mp.addGeometry(&polygon);
+        }
+        feature.SetGeometry(&mp);
+      } else {
+        OGRPolygon polygon = ogr_polygon(f.polygons.front());
+        feature.SetGeometry(&polygon);
+      }
+      if (layer->CreateFeature(&feature) != OGRERR_NONE)
+        return fail("cannot write footprint '" + f.id + "'");
+    }
+    if (ds->CommitTransaction() != OGRERR_NONE) return fail("cannot commit the GeoPackage");
+  }  // closing the data set finishes the file (spatial index, metadata)
+  if (errors.any()) return fail("writing the GeoPackage failed");
+  fs::rename(part, gpkg, ec);
+  if (ec) {
+    diags.error(file, 0, "cannot move the finished file into place: " + ec.message());
+    fs::remove(part, ec);
+  }
+  return diags;
+}
+
+}  // namespace semanticmesh::io

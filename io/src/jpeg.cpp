@@ -1,0 +1,94 @@
+#include "semanticmesh/io/jpeg.hpp"
+
+#include <stb/stb_image.h>
+#include <stb/stb_image_write.h>
+
+#include <limits>
+#include <memory>
+#include <string>
+
+#include "file_bytes.hpp"
+
+namespace semanticmesh::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+void append_to_string(void* context, void* data, int size) {
+  static_cast<std::string*>(context)->append(static_cast<const char*>(data),
+                                             static_cast<size_t>(size));
+}
+
+struct StbFree {
+  void operator()(stbi_uc* p) const { stbi_image_free(p); }
+};
+
+}  // namespace
+
+Diagnostics write_jpeg(const fs::path& path, const ImageRgb& image, int quality) {
+  Diagnostics diags;
+  const std::string file = path.string();
+  if (image.width <= 0 || image.height <= 0) {
+    diags.error(file, 0,
+                "cannot write an empty image (" + std::to_string(image.width) + " x " +
+                    std::to_string(image.height) + "); nothing was written");
+  } else if (image.pixels.size() != static_cast<size_t>(image.width) * image.height * 3) {
+    diags.error(file, 0,
+                "image buffer has " + std::to_string(image.pixels.size()) + " bytes, expected " +
+                    std::to_string(image.width) + " x " + std::to_string(image.height) +
+                    " x 3; nothing was written");
+  } else if (quality < 1 || quality > 100) {
+    diags.error(
+        file, 0,
+        "JPEG quality " + std::to_string(quality) + " is outside 1..100; nothing was written");
+  }
+  if (diags.has_errors()) return diags;
+  // Encoded in memory and written in one go, so the file appears only when complete.
+  std::string bytes;
+  if (!stbi_write_jpg_to_func(&append_to_string, &bytes, image.width, image.height, 3,
+                              image.pixels.data(), quality)) {
+    diags.error(file, 0, "JPEG encoding failed (image too large for JPEG's 65535 x 65535?)");
+    return diags;
+  }
+  return detail::write_file_atomically(path, bytes);
+}
+
+Result<ImageRgb> read_image(const fs::path& path) {
+  const std::string file = path.string();
+  Result<std::string> bytes = detail::read_file_bytes(path);
+  if (!bytes) return {std::nullopt, std::move(bytes.diagnostics)};
+  if (bytes->size() > static_cast<size_t>(std::numeric_limits<int>::max())) {
+    return make_error<ImageRgb>(file, 0, "larger than 2 GB: too large for a texture");
+  }
+  const auto* data = reinterpret_cast<const stbi_uc*>(bytes->data());
+  const int size = static_cast<int>(bytes->size());
+  Diagnostics diags;
+  int w = 0, h = 0, channels = 0;
+  const std::string_view head = std::string_view(*bytes).substr(0, 8);
+  const char* kind = head.starts_with("\xFF\xD8")  ? "JPEG"
+                     : head.starts_with("\x89PNG") ? "PNG"
+                                                   : nullptr;
+  if (!kind) {
+    return make_error<ImageRgb>(file, 0,
+                                "not a JPEG or PNG file (textures must be one of the two)");
+  }
+  const bool header_ok = stbi_info_from_memory(data, size, &w, &h, &channels);
+  std::unique_ptr<stbi_uc, StbFree> pixels(
+      header_ok ? stbi_load_from_memory(data, size, &w, &h, &channels, 3) : nullptr);
+  if (!pixels) {
+    // stb_image's own reason is not given: after a JPEG fails it tries the other formats,
+    // and the reason left is the last one's ("bad png sig"), which misleads.
+    std::string m = "truncated or corrupt ";
+    m += kind;
+    m += " file: it cannot be decoded (write it again from the source image)";
+    return make_error<ImageRgb>(file, 0, std::move(m));
+  }
+  if (channels == 2 || channels == 4) {
+    diags.warning(file, 0, "alpha channel dropped: textures are read as RGB");
+  }
+  ImageRgb image(w, h);
+  std::copy(pixels.get(), pixels.get() + image.pixels.size(), image.pixels.begin());
+  return make_result(std::move(image), std::move(diags));
+}
+
+}  // namespace semanticmesh::io

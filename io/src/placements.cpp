@@ -1,0 +1,310 @@
+#include "semanticmesh/io/placements.hpp"
+
+#include <cmath>
+#include <unordered_map>
+
+#include "file_bytes.hpp"
+#include "json_file.hpp"
+#include "semanticmesh/core/text.hpp"
+
+namespace semanticmesh::io {
+namespace {
+
+namespace fs = std::filesystem;
+using detail::describe;
+using detail::get_vec3;
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+constexpr std::string_view kEpsgUrn = "urn:ogc:def:crs:EPSG:";
+
+bool finite(const Vec3& v) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+bool zero(const Vec3& v) {
+  return v[0] == 0 && v[1] == 0 && v[2] == 0;
+}
+
+// What makes a placement unusable once its fields are typed right; shared by the reader
+// (which skips it) and the writer (which refuses it), so nothing written is ever skipped.
+std::string problem_of(const Placement& p) {
+  if (p.component.empty()) return "component is empty";
+  if (!finite(p.centre)) return "coordinates are not finite";
+  if (!finite(p.normal)) return "normal is not finite";
+  if (!finite(p.up)) return "up is not finite";
+  if (zero(p.normal)) return "normal is zero-length (it must point out of the facade)";
+  if (zero(p.up)) return "up is zero-length";
+  if (!std::isfinite(p.width)) return "width is not finite";
+  if (!std::isfinite(p.height)) return "height is not finite";
+  if (p.depth && !std::isfinite(*p.depth)) return "depth is not finite";
+  if (!p.expect.empty() && p.expect != "fuse" && p.expect != "reject")
+    return "expect is '" + p.expect + "', expected \"fuse\" or \"reject\"";
+  return {};
+}
+
+// The crs member, or an error message. Absent or null: unknown CRS.
+std::optional<Crs> parse_crs_member(const json& root, std::string& problem) {
+  const auto it = root.find("crs");
+  if (it == root.end() || it->is_null()) return std::nullopt;
+  const json& crs = *it;
+  if (!crs.is_object() || crs.value("type", json()) != "name" || !crs.contains("properties") ||
+      !crs["properties"].is_object() || !crs["properties"].contains("name") ||
+      !crs["properties"]["name"].is_string()) {
+    problem =
+        "\"crs\" must be {\"type\": \"name\", \"properties\": {\"name\": "
+        "\"urn:ogc:def:crs:EPSG::<code>\"}} (or leave it out when the CRS is unknown)";
+    return std::nullopt;
+  }
+  const std::string name = crs["properties"]["name"].get<std::string>();
+  std::string text = name;
+  // "urn:ogc:def:crs:EPSG::32650" or with a version, "urn:ogc:def:crs:EPSG:6.6:32650".
+  if (name.size() > kEpsgUrn.size() && name.starts_with(kEpsgUrn)) {
+    text = "EPSG:";
+    text += name.substr(name.rfind(':') + 1);
+  }
+  Result<Crs> parsed = parse_crs(text);
+  if (!parsed) {
+    problem = "crs name '" + name.substr(0, 80) + "' is not understood: ";
+    problem += parsed.diagnostics.items().at(0).message;
+    problem += " (or urn:ogc:def:crs:EPSG::<code>)";
+    return std::nullopt;
+  }
+  return *parsed;
+}
+
+// Property readers: false with `problem` set when the property is missing (and required)
+// or has the wrong type. null counts as absent.
+bool get_string(const json& props, const char* key, bool required, std::string& out,
+                std::string& problem) {
+  const auto it = props.find(key);
+  if (it == props.end() || it->is_null()) {
+    if (required) problem = std::string("no ") + key + " (a string)";
+    return !required;
+  }
+  if (!it->is_string()) {
+    problem = key;
+    problem += " is " + describe(*it) + ", expected a string";
+    return false;
+  }
+  out = it->get<std::string>();
+  return true;
+}
+
+bool get_number(const json& props, const char* key, bool required, std::optional<double>& out,
+                std::string& problem) {
+  const auto it = props.find(key);
+  if (it == props.end() || it->is_null()) {
+    if (required) problem = std::string("no ") + key + " (a number, metres)";
+    return !required;
+  }
+  if (!it->is_number()) {
+    problem = key;
+    problem += " is " + describe(*it) + ", expected a number";
+    return false;
+  }
+  out = it->get<double>();
+  return true;
+}
+
+bool get_vector(const json& props, const char* key, Vec3& out, std::string& problem) {
+  const auto it = props.find(key);
+  if (it == props.end() || it->is_null()) {
+    problem = std::string("no ") + key + " (3 numbers)";
+    return false;
+  }
+  std::string why;
+  if (!get_vec3(*it, out, why)) {
+    problem = key;
+    problem += ": " + why;
+    return false;
+  }
+  return true;
+}
+
+// One feature as a placement, or the reason it is skipped.
+std::optional<Placement> parse_feature(const json& f, std::string& problem) {
+  if (!f.is_object()) {
+    problem = "the feature is " + describe(f) + ", expected an object";
+    return std::nullopt;
+  }
+  if (f.value("type", json()) != "Feature") {
+    problem = "\"type\" is not \"Feature\"";
+    return std::nullopt;
+  }
+  const auto props = f.find("properties");
+  if (props == f.end() || !props->is_object()) {
+    problem = "no \"properties\" object";
+    return std::nullopt;
+  }
+  Placement p;
+  std::optional<double> width, height;
+  if (!get_string(*props, "id", true, p.id, problem)) return std::nullopt;
+  if (p.id.empty()) {
+    problem = "id is empty";
+    return std::nullopt;
+  }
+  const auto geometry = f.find("geometry");
+  if (geometry == f.end() || !geometry->is_object() || geometry->value("type", json()) != "Point" ||
+      !geometry->contains("coordinates")) {
+    problem = "geometry is not a Point with coordinates";
+    return std::nullopt;
+  }
+  const json& coordinates = (*geometry)["coordinates"];
+  if (coordinates.is_array() && coordinates.size() == 2) {
+    problem = "the Point has 2 coordinates (2D); a placement needs x, y, z";
+    return std::nullopt;
+  }
+  std::string why;
+  if (!get_vec3(coordinates, p.centre, why)) {
+    problem = "coordinates: " + why;
+    return std::nullopt;
+  }
+  const bool ok = get_string(*props, "building", false, p.building, problem) &&
+                  get_string(*props, "component", true, p.component, problem) &&
+                  get_vector(*props, "normal", p.normal, problem) &&
+                  get_vector(*props, "up", p.up, problem) &&
+                  get_number(*props, "width", true, width, problem) &&
+                  get_number(*props, "height", true, height, problem) &&
+                  get_number(*props, "depth", false, p.depth, problem) &&
+                  get_string(*props, "expect", false, p.expect, problem) &&
+                  get_string(*props, "reason", false, p.reason, problem);
+  if (!ok) return std::nullopt;
+  p.width = *width;
+  p.height = *height;
+  problem = problem_of(p);
+  if (!problem.empty()) return std::nullopt;
+  return p;
+}
+
+ordered_json vec_json(const Vec3& v) {
+  ordered_json a = ordered_json::array();
+  for (const double x : v)
+    a.push_back(x);
+  return a;
+}
+
+ordered_json feature_json(const Placement& p) {
+  ordered_json props = ordered_json::object();
+  props["id"] = p.id;
+  if (!p.building.empty()) props["building"] = p.building;
+  props["component"] = p.component;
+  props["normal"] = vec_json(p.normal);
+  props["up"] = vec_json(p.up);
+  props["width"] = p.width;
+  props["height"] = p.height;
+  if (p.depth) props["depth"] = *p.depth;
+  if (!p.expect.empty()) props["expect"] = p.expect;
+  if (!p.reason.empty()) props["reason"] = p.reason;
+  ordered_json f = ordered_json::object();
+  f["type"] = "Feature";
+  f["geometry"] = ordered_json::object();
+  f["geometry"]["type"] = "Point";
+  f["geometry"]["coordinates"] = vec_json(p.centre);
+  f["properties"] = std::move(props);
+  return f;
+}
+
+}  // namespace
+
+Result<PlacementSet> read_placements(const fs::path& path) {
+  const std::string file = path.string();
+  Result<json> doc = detail::read_json_file(path);
+  if (!doc) return {std::nullopt, std::move(doc.diagnostics)};
+  const json& root = *doc;
+  if (!root.is_object() || root.value("type", json()) != "FeatureCollection") {
+    return make_error<PlacementSet>(file, 0,
+                                    "not a GeoJSON FeatureCollection (expected {\"type\": "
+                                    "\"FeatureCollection\", \"features\": [...]})");
+  }
+  const auto features = root.find("features");
+  if (features == root.end() || !features->is_array()) {
+    return make_error<PlacementSet>(file, 0,
+                                    "the FeatureCollection has no \"features\" array (write "
+                                    "\"features\": [] for none)");
+  }
+  PlacementSet set;
+  std::string problem;
+  set.crs = parse_crs_member(root, problem);
+  if (!problem.empty()) return make_error<PlacementSet>(file, 0, problem);
+
+  Diagnostics diags;
+  std::unordered_map<std::string, size_t> first_with_id;
+  for (size_t i = 0; i < features->size(); ++i) {
+    const json& f = (*features)[i];
+    std::optional<Placement> p = parse_feature(f, problem);
+    if (p) {
+      const auto [it, fresh] = first_with_id.emplace(p->id, i);
+      if (fresh) {
+        set.placements.push_back(std::move(*p));
+        continue;
+      }
+      problem =
+          "duplicate id (features[" + std::to_string(it->second) + "] has it too and is kept)";
+    }
+    // Name the placement by id where it has a usable one, else by its place in the file.
+    std::string label = "features[" + std::to_string(i) + "]";
+    if (f.is_object() && f.contains("properties") && f["properties"].is_object()) {
+      const json id = f["properties"].value("id", json());
+      if (id.is_string() && !id.get<std::string>().empty()) label = id.get<std::string>();
+    }
+    std::string m = "placement ";
+    m += label;
+    m += ": skipped: ";
+    m += problem;
+    diags.warning(file, 0, std::move(m));
+  }
+  return make_result(std::move(set), std::move(diags));
+}
+
+std::string format_placements(const PlacementSet& set) {
+  // Built by hand around nlohmann's compact dumps so each feature is one line: files
+  // diff and grep by placement, and stay small.
+  std::string out = "{\"type\":\"FeatureCollection\"";
+  if (set.crs) {
+    ordered_json crs = ordered_json::object();
+    crs["type"] = "name";
+    crs["properties"] = ordered_json::object();
+    std::string name = to_string(*set.crs);
+    if (set.crs->kind == Crs::Kind::Epsg) {
+      name = kEpsgUrn;
+      name += ':';
+      name += std::to_string(set.crs->epsg);
+    }
+    crs["properties"]["name"] = std::move(name);
+    out += ",\"crs\":";
+    out += detail::dump_json(crs);
+  }
+  out += ",\"features\":[";
+  for (size_t i = 0; i < set.placements.size(); ++i) {
+    out += i == 0 ? "\n" : ",\n";
+    out += detail::dump_json(feature_json(set.placements[i]));
+  }
+  out += set.placements.empty() ? "]}\n" : "\n]}\n";
+  return out;
+}
+
+Diagnostics write_placements(const fs::path& path, const PlacementSet& set) {
+  const std::string file = path.string();
+  Diagnostics diags;
+  std::unordered_map<std::string_view, size_t> first_with_id;
+  for (size_t i = 0; i < set.placements.size(); ++i) {
+    const Placement& p = set.placements[i];
+    std::string problem = problem_of(p);
+    if (p.id.empty()) problem = "id is empty";
+    const auto [it, fresh] = first_with_id.emplace(p.id, i);
+    if (problem.empty() && !fresh) {
+      problem = "duplicate id (placements[" + std::to_string(it->second) + "] has it too)";
+    }
+    if (problem.empty()) continue;
+    std::string m = "placement ";
+    m += p.id.empty() ? "placements[" + std::to_string(i) + "]" : p.id;
+    m += ": ";
+    m += problem;
+    m += "; nothing was written";
+    diags.error(file, 0, std::move(m));
+  }
+  if (diags.has_errors()) return diags;
+  return detail::write_file_atomically(path, format_placements(set));
+}
+
+}  // namespace semanticmesh::io

@@ -1,0 +1,17 @@
+# synth: the synthetic photogrammetric district with exact ground truth. A module of its
+# own because it is test data, not part of the method: demo, tests and benchmarks use it.
+# CGAL is compiled only in triangulate_domain.cpp.
+semanticmesh_module(synth
+  src/wall_curve.cpp
+  src/layout.cpp
+  src/components_plan.cpp
+  src/components.cpp
+  src/triangulate_domain.cpp
+  src/texture_atlas.cpp
+  src/building_mesh.cpp
+  src/tiles.cpp
+  src/district.cpp
+)
+target_link_libraries(semanticmesh_synth
+  PUBLIC semanticmesh::core
+  PRIVATE semanticmesh::io semanticmesh::tiling TBB::tbb nlohmann_json::nlohmann_json)

@@ -1,0 +1,129 @@
+#include <gtest/gtest.h>
+#include <stb/stb_image_write.h>  // the implementation is in semanticmesh_io (stb_impl.cpp)
+
+#include <cstdlib>
+
+#include "semanticmesh/io/jpeg.hpp"
+#include "test_support.hpp"
+
+namespace semanticmesh::io {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::read_text;
+using testing::TempDir;
+using testing::write_text;
+
+constexpr uint8_t kLeft[3] = {200, 30, 40};
+constexpr uint8_t kRight[3] = {20, 120, 220};
+
+// 64 x 32, left half one colour, right half another.
+ImageRgb two_colour() {
+  ImageRgb image(64, 32);
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const uint8_t* c = x < 32 ? kLeft : kRight;
+      std::copy(c, c + 3, image.at(x, y));
+    }
+  }
+  return image;
+}
+
+std::vector<std::string> messages(const Diagnostics& d) {
+  std::vector<std::string> out;
+  for (const Diagnostic& x : d)
+    out.push_back(x.message);
+  return out;
+}
+
+TEST(Jpeg, WritesAndReadsBackWithinJpegTolerance) {
+  TempDir dir;
+  const ImageRgb image = two_colour();
+  ASSERT_TRUE(write_jpeg(dir / "t.jpg", image).empty());
+  EXPECT_FALSE(fs::exists(dir / "t.jpg.part"));
+  EXPECT_EQ(read_text(dir / "t.jpg").substr(0, 2), "\xFF\xD8");
+  const Result<ImageRgb> back = read_image(dir / "t.jpg");
+  ASSERT_TRUE(back.ok());
+  EXPECT_TRUE(back.diagnostics.empty());
+  ASSERT_EQ(back->width, 64);
+  ASSERT_EQ(back->height, 32);
+  ASSERT_EQ(back->pixels.size(), 64u * 32 * 3);
+  for (int y = 0; y < 32; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      if (std::abs(x - 32) < 8) continue;  // ringing at the colour edge
+      const uint8_t* want = x < 32 ? kLeft : kRight;
+      for (int k = 0; k < 3; ++k)
+        ASSERT_NEAR(back->at(x, y)[k], want[k], 8) << "x " << x << " y " << y << " channel " << k;
+    }
+  }
+}
+
+TEST(Jpeg, OutputIsDeterministic) {
+  TempDir dir;
+  ASSERT_TRUE(write_jpeg(dir / "a.jpg", two_colour(), 75).empty());
+  ASSERT_TRUE(write_jpeg(dir / "b.jpg", two_colour(), 75).empty());
+  EXPECT_EQ(read_text(dir / "a.jpg"), read_text(dir / "b.jpg"));
+  ASSERT_TRUE(write_jpeg(dir / "c.jpg", two_colour(), 95).empty());
+  EXPECT_NE(read_text(dir / "a.jpg"), read_text(dir / "c.jpg"));
+}
+
+TEST(Jpeg, ReadsPngExactlyAndDropsAlpha) {
+  TempDir dir;
+  const uint8_t rgba[2 * 2 * 4] = {1, 2, 3, 255, 4, 5, 6, 0, 7, 8, 9, 128, 250, 251, 252, 1};
+  ASSERT_TRUE(stbi_write_png((dir / "t.png").c_str(), 2, 2, 4, rgba, 2 * 4));
+  const Result<ImageRgb> r = read_image(dir / "t.png");
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->width, 2);
+  EXPECT_EQ(r->height, 2);
+  EXPECT_EQ(r->pixels, (std::vector<uint8_t>{1, 2, 3, 4, 5, 6, 7, 8, 9, 250, 251, 252}));
+  EXPECT_EQ(messages(r.diagnostics),
+            std::vector<std::string>{"alpha channel dropped: textures are read as RGB"});
+  EXPECT_FALSE(r.diagnostics.has_errors());
+}
+
+TEST(Jpeg, WriteErrorsLeaveNothing) {
+  TempDir dir;
+  EXPECT_EQ(messages(write_jpeg(dir / "t.jpg", ImageRgb{})),
+            std::vector<std::string>{"cannot write an empty image (0 x 0); nothing was written"});
+  ImageRgb short_buffer = two_colour();
+  short_buffer.pixels.pop_back();
+  EXPECT_EQ(messages(write_jpeg(dir / "t.jpg", short_buffer)),
+            std::vector<std::string>{
+                "image buffer has 6143 bytes, expected 64 x 32 x 3; nothing was written"});
+  EXPECT_EQ(messages(write_jpeg(dir / "t.jpg", two_colour(), 0)),
+            std::vector<std::string>{"JPEG quality 0 is outside 1..100; nothing was written"});
+  EXPECT_EQ(write_jpeg(dir / "none" / "t.jpg", two_colour()).error_count(), 1u);
+  EXPECT_TRUE(fs::is_empty(dir.path()));
+}
+
+TEST(Jpeg, ReadErrors) {
+  TempDir dir;
+  Result<ImageRgb> r = read_image(dir / "none.jpg");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics.items().at(0).file, (dir / "none.jpg").string());
+
+  write_text(dir / "t.bmp", "BM not really a bitmap");
+  r = read_image(dir / "t.bmp");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(messages(r.diagnostics),
+            std::vector<std::string>{"not a JPEG or PNG file (textures must be one of the two)"});
+
+  ASSERT_TRUE(write_jpeg(dir / "t.jpg", two_colour()).empty());
+  write_text(dir / "cut.jpg", read_text(dir / "t.jpg").substr(0, 100));
+  r = read_image(dir / "cut.jpg");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(
+      messages(r.diagnostics),
+      std::vector<std::string>{"truncated or corrupt JPEG file: it cannot be decoded (write it "
+                               "again from the source image)"});
+  const std::string jpg = read_text(dir / "t.jpg");
+  write_text(dir / "half.jpg", jpg.substr(0, jpg.size() / 2));
+  r = read_image(dir / "half.jpg");
+  EXPECT_EQ(
+      messages(r.diagnostics),
+      std::vector<std::string>{"truncated or corrupt JPEG file: it cannot be decoded (write it "
+                               "again from the source image)"});
+}
+
+}  // namespace
+}  // namespace semanticmesh::io

@@ -1,0 +1,313 @@
+// The synthetic district: deterministic bytes, readable by our own readers, exact truth.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "semanticmesh/core/topology.hpp"
+#include "semanticmesh/io/component_library.hpp"
+#include "semanticmesh/io/footprints.hpp"
+#include "semanticmesh/io/obj.hpp"
+#include "semanticmesh/io/placements.hpp"
+#include "semanticmesh/io/tileset_metadata.hpp"
+#include "semanticmesh/synth/district.hpp"
+#include "test_support.hpp"
+
+namespace semanticmesh::synth {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::TempDir;
+
+SynthOptions small(int buildings = 12) {
+  SynthOptions o;
+  o.buildings = buildings;
+  o.seed = 7;
+  o.bad_placements = 0.1;
+  return o;
+}
+
+// One district for the read-only tests, made once.
+const fs::path& district() {
+  static TempDir dir;
+  static const bool made = [] {
+    Result<SynthSummary> r = write_district(dir / "d", small());
+    return r.ok();
+  }();
+  EXPECT_TRUE(made);
+  static const fs::path p = dir / "d";
+  return p;
+}
+
+std::map<std::string, std::string> all_files(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    if (e.is_regular_file())
+      files[fs::relative(e.path(), root).string()] = testing::read_text(e.path());
+  }
+  return files;
+}
+
+TEST(Synth, SameOptionsGiveTheSameBytesForAnyThreadCount) {
+  TempDir dir;
+  SynthOptions one = small(9), two = small(9);
+  one.threads = 1;
+  two.threads = 2;
+  ASSERT_TRUE(write_district(dir / "a", one).ok());
+  ASSERT_TRUE(write_district(dir / "b", two).ok());
+  const auto a = all_files(dir / "a"), b = all_files(dir / "b");
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [name, bytes] : a) {
+    ASSERT_TRUE(b.count(name)) << name;
+    EXPECT_TRUE(bytes == b.at(name)) << name << " differs";
+  }
+  EXPECT_GT(a.size(), 9u * 5);  // obj, mtl, jpg per building, reference, tiles, ...
+  SynthOptions other = small(9);
+  other.seed = 8;
+  ASSERT_TRUE(write_district(dir / "c", other).ok());
+  EXPECT_NE(a.at("placements.geojson"), all_files(dir / "c").at("placements.geojson"));
+}
+
+TEST(Synth, WritesTheLayoutTheIssueNames) {
+  const fs::path& d = district();
+  for (const char* f : {"tiles/metadata.xml", "footprints.gpkg", "placements.geojson",
+                        "summary.json", "components/manifest.json", "buildings/b0001.obj",
+                        "buildings/b0001.jpg", "reference/b0012.obj"}) {
+    EXPECT_TRUE(fs::exists(d / f)) << f;
+  }
+  size_t tiles = 0;
+  for (const auto& e : fs::directory_iterator(d / "tiles/Data")) {
+    const std::string name = e.path().filename().string();
+    EXPECT_EQ(name.rfind("Tile_+", 0), 0u) << name;
+    EXPECT_TRUE(fs::exists(e.path() / (name + ".obj")));
+    EXPECT_TRUE(fs::exists(e.path() / (name + ".mtl")));
+    EXPECT_TRUE(fs::exists(e.path() / (name + ".jpg")));
+    ++tiles;
+  }
+  EXPECT_GE(tiles, 2u);
+}
+
+TEST(Synth, OurReadersReadEverythingItWrites) {
+  const fs::path& d = district();
+  Result<LocalFrame> frame = io::read_tileset_metadata(d / "tiles/metadata.xml");
+  ASSERT_TRUE(frame.ok());
+  EXPECT_EQ(to_string(frame->crs), "EPSG:32650");
+  EXPECT_EQ(frame->origin, (Vec3{512000, 3456000, 0}));
+
+  Result<FootprintSet> fp = io::read_footprints(d / "footprints.gpkg");
+  ASSERT_TRUE(fp.ok());
+  ASSERT_EQ(fp->footprints.size(), 12u);
+  EXPECT_EQ(fp->footprints[0].id, "b0001");
+  EXPECT_EQ(to_string(*fp->crs), "EPSG:32650");
+  for (const Footprint& f : fp->footprints) {
+    EXPECT_TRUE(f.facade_kind == "planar" || f.facade_kind == "curved" || f.facade_kind == "noisy")
+        << f.id;
+    EXPECT_GT(f.height, 5.0);
+    ASSERT_EQ(f.polygons.size(), 1u);
+    EXPECT_GT(signed_area(f.polygons[0].outer), 50.0);
+  }
+
+  Result<PlacementSet> pl = io::read_placements(d / "placements.geojson");
+  ASSERT_TRUE(pl.ok());
+  EXPECT_TRUE(pl.diagnostics.empty());
+  EXPECT_GT(pl->placements.size(), 100u);
+  size_t bad = 0;
+  for (const Placement& p : pl->placements) {
+    bad += p.expect == "reject";
+    if (p.expect == "reject") {
+      EXPECT_FALSE(p.reason.empty()) << p.id;
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(bad), 0.1 * static_cast<double>(pl->placements.size() - bad),
+              12.0);
+
+  Result<std::vector<Component>> lib = io::read_component_library(d / "components");
+  ASSERT_TRUE(lib.ok());
+  ASSERT_EQ(lib->size(), 3u);
+  for (const Component& c : *lib)
+    EXPECT_EQ(border_loops(c.mesh).size(), 1u) << c.spec.name;
+
+  for (const char* folder : {"buildings", "reference"}) {
+    for (const auto& e : fs::directory_iterator(d / folder)) {
+      if (e.path().extension() != ".obj") continue;
+      Result<MeshSoup> m = io::read_obj(e.path());
+      ASSERT_TRUE(m.ok()) << e.path();
+      EXPECT_TRUE(m.diagnostics.empty()) << e.path() << ": " << format(m.diagnostics.items()[0]);
+      ASSERT_TRUE(m->frame.has_value()) << e.path();
+      const TopologyReport t = analyze_topology(*m);
+      EXPECT_EQ(t.non_manifold_edges + t.non_manifold_vertices + t.inconsistent_edges, 0u)
+          << e.path();
+      EXPECT_EQ(t.components, 1u) << e.path();
+    }
+  }
+}
+
+TEST(Synth, GdalsOwnToolReadsTheGeoPackage) {
+  if (std::system("command -v ogrinfo >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "ogrinfo is not installed";
+  const std::string cmd = "ogrinfo -so -al '" + (district() / "footprints.gpkg").string() +
+                          "' > '" + (district() / "../ogrinfo.txt").string() + "' 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string out = testing::read_text(district() / "../ogrinfo.txt");
+  EXPECT_NE(out.find("Feature Count: 12"), std::string::npos) << out;
+  EXPECT_NE(out.find("facade_kind"), std::string::npos) << out;
+}
+
+// Distance from p to triangle abc (Ericson, Real-Time Collision Detection 5.1.5).
+double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  auto sub = [](const Vec3& u, const Vec3& v) {
+    return Vec3{u[0] - v[0], u[1] - v[1], u[2] - v[2]};
+  };
+  auto dot = [](const Vec3& u, const Vec3& v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; };
+  auto at = [&](double v, double w) {
+    return Vec3{a[0] + v * (b[0] - a[0]) + w * (c[0] - a[0]),
+                a[1] + v * (b[1] - a[1]) + w * (c[1] - a[1]),
+                a[2] + v * (b[2] - a[2]) + w * (c[2] - a[2])};
+  };
+  const Vec3 ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
+  Vec3 q;
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  const Vec3 bp = sub(p, b);
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  const Vec3 cp = sub(p, c);
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  const double vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
+  if (d1 <= 0 && d2 <= 0)
+    q = a;
+  else if (d3 >= 0 && d4 <= d3)
+    q = b;
+  else if (d6 >= 0 && d5 <= d6)
+    q = c;
+  else if (vc <= 0 && d1 >= 0 && d3 <= 0)
+    q = at(d1 / (d1 - d3), 0);
+  else if (vb <= 0 && d2 >= 0 && d6 <= 0)
+    q = at(0, d2 / (d2 - d6));
+  else if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    q = at(1 - w, w);
+  } else {
+    const double denom = 1 / (va + vb + vc);
+    q = at(vb * denom, vc * denom);
+  }
+  const Vec3 d = sub(p, q);
+  return std::sqrt(dot(d, d));
+}
+
+double distance_to(const MeshSoup& m, const Vec3& p) {
+  double best = 1e300;
+  for (const Tri& t : m.triangles) {
+    best = std::min(
+        best, point_triangle_distance(p, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]));
+  }
+  return best;
+}
+
+TEST(Synth, EveryValidPlacementLiesOnItsBuildingsFacadeInTheReference) {
+  const fs::path& d = district();
+  Result<PlacementSet> pl = io::read_placements(d / "placements.geojson");
+  ASSERT_TRUE(pl.ok());
+  std::map<std::string, MeshSoup> refs;
+  size_t checked = 0, off = 0;
+  for (const Placement& p : pl->placements) {
+    if (p.building != "b0001" && p.building != "b0004" && p.building != "b0005" &&
+        p.building != "b0007")
+      continue;
+    if (!refs.count(p.building)) {
+      Result<MeshSoup> m = io::read_obj(d / "reference" / (p.building + ".obj"));
+      ASSERT_TRUE(m.ok());
+      refs[p.building] = std::move(*m);
+    }
+    const MeshSoup& ref = refs[p.building];
+    const Vec3 o = ref.frame->origin;
+    // The rim's corners, from the written (noisy) pose.
+    const Vec3 n = p.normal, u = p.up;
+    const Vec3 r{u[1] * n[2] - u[2] * n[1], u[2] * n[0] - u[0] * n[2], u[0] * n[1] - u[1] * n[0]};
+    double worst = 0;
+    for (double sx : {-0.5, 0.5}) {
+      for (double sy : {-0.5, 0.5}) {
+        Vec3 q;
+        for (int k = 0; k < 3; ++k)
+          q[k] = p.centre[k] - o[k] + sx * p.width * r[k] + sy * p.height * u[k];
+        worst = std::max(worst, distance_to(ref, q));
+      }
+    }
+    if (p.expect == "fuse") {
+      EXPECT_LT(worst, 0.15) << p.id;  // a few cm of pose noise, and the arc of curved walls
+      bool has_group = false;
+      for (const SemanticGroup& g : ref.groups)
+        has_group = has_group || p.id == p.building + "-" + g.name;
+      EXPECT_TRUE(has_group) << p.id << " has no group in the reference";
+      ++checked;
+    } else if (p.reason.rfind("off any facade", 0) == 0) {
+      EXPECT_GT(worst, 1.0) << p.id;  // 6 m out; a courtyard's far wall may be nearer
+      ++off;
+    }
+  }
+  EXPECT_GT(checked, 50u);
+  EXPECT_GT(off, 0u);
+}
+
+TEST(Synth, TilesAreCutAtTheirBorders) {
+  const fs::path& d = district();
+  size_t faces = 0;
+  for (const auto& e : fs::directory_iterator(d / "tiles/Data")) {
+    const std::string name = e.path().filename().string();  // Tile_+XXX_+YYY
+    const int ix = std::stoi(name.substr(5, 4)), iy = std::stoi(name.substr(10, 4));
+    Result<MeshSoup> m = io::read_obj(e.path() / (name + ".obj"));
+    ASSERT_TRUE(m.ok());
+    EXPECT_TRUE(m.diagnostics.empty()) << name;
+    for (const Vec3& p : m->positions) {
+      EXPECT_GE(p[0], ix * 100.0) << name;
+      EXPECT_LE(p[0], ix * 100.0 + 100.0) << name;
+      EXPECT_GE(p[1], iy * 100.0) << name;
+      EXPECT_LE(p[1], iy * 100.0 + 100.0) << name;
+    }
+    for (const Tri& t : m->triangle_texcoords)
+      EXPECT_NE(t[0], kNone);
+    faces += m->face_count();
+  }
+  EXPECT_GT(faces, 10000u);
+  const std::string summary = testing::read_text(d / "summary.json");
+  EXPECT_EQ(summary.find("\"buildings_on_several_tiles\": 0"), std::string::npos);
+}
+
+TEST(Synth, RejectsBadOptionsAndForeignFolders) {
+  TempDir dir;
+  SynthOptions o = small(2);
+  o.tile_size = 1;
+  EXPECT_FALSE(write_district(dir / "x", o).ok());
+  o = small(2);
+  o.bad_placements = 2;
+  EXPECT_FALSE(write_district(dir / "x", o).ok());
+  testing::write_text(dir / "precious.txt", "keep me");
+  Result<SynthSummary> r = write_district(dir.path(), small(2));
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.diagnostics.items()[0].message.find("not a synth output"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "precious.txt"));
+  // An earlier output is replaced whole: no tile of a larger district survives.
+  ASSERT_TRUE(write_district(dir / "y", small(30)).ok());
+  ASSERT_TRUE(write_district(dir / "y", small(2)).ok());
+  size_t tiles = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir / "y/tiles/Data"))
+    ++tiles;
+  EXPECT_LE(tiles, 4u);
+  EXPECT_FALSE(fs::exists(dir / "y/buildings/b0030.obj"));
+}
+
+TEST(Synth, FootprintsCanBeWrittenInAnotherCrs) {
+  TempDir dir;
+  SynthOptions o = small(3);
+  o.footprint_crs = *parse_crs("EPSG:4326");
+  ASSERT_TRUE(write_district(dir / "d", o).ok());
+  Result<FootprintSet> fp = io::read_footprints(dir / "d/footprints.gpkg");
+  ASSERT_TRUE(fp.ok());
+  EXPECT_EQ(to_string(*fp->crs), "EPSG:4326");
+  const Point2 q = fp->footprints[0].polygons[0].outer[0];
+  EXPECT_NEAR(q[0], 117.13, 0.05);  // x = longitude (UTM zone 50N, east of 117°E)
+  EXPECT_NEAR(q[1], 31.24, 0.05);
+}
+
+}  // namespace
+}  // namespace semanticmesh::synth
