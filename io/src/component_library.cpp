@@ -66,7 +66,7 @@ std::string mesh_problem(const MeshSoup& mesh) {
 ComponentSpec spec_of(const json& c, std::string& problem) {
   ComponentSpec spec;
   if (!c.is_object()) {
-    problem = "is " + describe(c) + ", expected an object";
+    problem = "is " + detail::describe(c) + ", expected an object";
     return spec;
   }
   const json name = c.value("name", json());
@@ -95,7 +95,7 @@ ComponentSpec spec_of(const json& c, std::string& problem) {
   spec.semantic = *cls;
   Vec3 wh_d{};
   std::string why;
-  if (!get_vec3(size, wh_d, why)) {
+  if (!detail::get_vec3(size, wh_d, why)) {
     problem = "size [width, height, depth]: " + why;
     return spec;
   }

@@ -74,51 +74,52 @@ std::optional<Crs> parse_crs_member(const json& root, std::string& problem) {
 
 // Property readers: false with `problem` set when the property is missing (and required)
 // or has the wrong type. null counts as absent.
+const json* property(const json& props, const char* key, bool required, const char* what,
+                     std::string& problem) {
+  const auto it = props.find(key);
+  if (it != props.end() && !it->is_null()) return &*it;
+  if (required) {
+    problem = "no ";
+    problem += key;
+    problem += " (";
+    problem += what;
+    problem += ")";
+  }
+  return nullptr;
+}
+
+bool wrong_type(const char* key, const json& value, const char* expected, std::string& problem) {
+  problem = key;
+  problem += " is " + describe(value) + ", expected " + expected;
+  return false;
+}
+
 bool get_string(const json& props, const char* key, bool required, std::string& out,
                 std::string& problem) {
-  const auto it = props.find(key);
-  if (it == props.end() || it->is_null()) {
-    if (required) problem = std::string("no ") + key + " (a string)";
-    return !required;
-  }
-  if (!it->is_string()) {
-    problem = key;
-    problem += " is " + describe(*it) + ", expected a string";
-    return false;
-  }
-  out = it->get<std::string>();
+  const json* v = property(props, key, required, "a string", problem);
+  if (!v) return !required;
+  if (!v->is_string()) return wrong_type(key, *v, "a string", problem);
+  out = v->get<std::string>();
   return true;
 }
 
 bool get_number(const json& props, const char* key, bool required, std::optional<double>& out,
                 std::string& problem) {
-  const auto it = props.find(key);
-  if (it == props.end() || it->is_null()) {
-    if (required) problem = std::string("no ") + key + " (a number, metres)";
-    return !required;
-  }
-  if (!it->is_number()) {
-    problem = key;
-    problem += " is " + describe(*it) + ", expected a number";
-    return false;
-  }
-  out = it->get<double>();
+  const json* v = property(props, key, required, "a number, metres", problem);
+  if (!v) return !required;
+  if (!v->is_number()) return wrong_type(key, *v, "a number", problem);
+  out = v->get<double>();
   return true;
 }
 
 bool get_vector(const json& props, const char* key, Vec3& out, std::string& problem) {
-  const auto it = props.find(key);
-  if (it == props.end() || it->is_null()) {
-    problem = std::string("no ") + key + " (3 numbers)";
-    return false;
-  }
+  const json* v = property(props, key, true, "3 numbers", problem);
+  if (!v) return false;
   std::string why;
-  if (!get_vec3(*it, out, why)) {
-    problem = key;
-    problem += ": " + why;
-    return false;
-  }
-  return true;
+  if (get_vec3(*v, out, why)) return true;
+  problem = key;
+  problem += ": " + why;
+  return false;
 }
 
 // One feature as a placement, or the reason it is skipped.

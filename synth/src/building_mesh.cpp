@@ -42,7 +42,7 @@ struct Spacing {
 Spacing spacing_for(FacadeKind kind, const WallCurve& wall) {
   switch (kind) {
     case FacadeKind::Planar:
-      return {2.5, 7.0, 3.0, 8.0, 0.015};  // few large triangles
+      return {1.5, 8.0, 2.0, 8.0, 0.015};  // few large triangles
     case FacadeKind::Curved:
       return wall.kind == WallCurve::Kind::Arc ? Spacing{0.5, 1.4, 1.0, 2.5, 0.01}
                                                : Spacing{1.5, 4.0, 1.0, 2.5, 0.01};

@@ -75,5 +75,16 @@ TEST(Topology, FindsInconsistentOrientationDegenerateAndDuplicateFaces) {
   EXPECT_EQ(t.non_manifold_edges, 1u);
 }
 
+TEST(Topology, BorderLoopsAreVertexSequencesAgainstTheFaces) {
+  const MeshSoup s = grid_soup(2, 1);  // vertices 0 1 2 / 3 4 5, faces facing +z
+  const auto loops = border_loops(s);
+  ASSERT_EQ(loops.size(), 1u);
+  ASSERT_EQ(loops[0].size(), 6u);
+  // Against the counter-clockwise faces: clockwise seen from +z, starting at vertex 0.
+  EXPECT_EQ(loops[0], (std::vector<int32_t>{0, 3, 4, 5, 2, 1}));
+  EXPECT_TRUE(border_loops(testing::tetrahedron_soup()).empty());
+  EXPECT_EQ(border_loops(testing::bowtie_soup()).size(), 2u);
+}
+
 }  // namespace
 }  // namespace semanticmesh

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "io_test_helpers.hpp"
 #include "semanticmesh/io/component_library.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "test_support.hpp"
@@ -11,13 +12,6 @@ namespace fs = std::filesystem;
 using testing::read_text;
 using testing::TempDir;
 using testing::write_text;
-
-std::vector<std::string> messages(const Diagnostics& d) {
-  std::vector<std::string> out;
-  for (const Diagnostic& x : d)
-    out.push_back(x.message);
-  return out;
-}
 
 // A flat w x h rim-only component centred on the origin, in the z = 0 plane.
 Component flat(const std::string& name, SemanticClass semantic, double w, double h,

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "io_test_helpers.hpp"
 #include "semanticmesh/io/footprints.hpp"
 #include "test_support.hpp"
 
@@ -14,13 +15,6 @@ namespace fs = std::filesystem;
 using testing::read_text;
 using testing::TempDir;
 using testing::write_text;
-
-std::vector<std::string> messages(const Diagnostics& d) {
-  std::vector<std::string> out;
-  for (const Diagnostic& x : d)
-    out.push_back(x.message);
-  return out;
-}
 
 FootprintSet district(bool multi) {
   FootprintSet set;

@@ -3,6 +3,7 @@
 
 #include <cstdlib>
 
+#include "io_test_helpers.hpp"
 #include "semanticmesh/io/jpeg.hpp"
 #include "test_support.hpp"
 
@@ -27,13 +28,6 @@ ImageRgb two_colour() {
     }
   }
   return image;
-}
-
-std::vector<std::string> messages(const Diagnostics& d) {
-  std::vector<std::string> out;
-  for (const Diagnostic& x : d)
-    out.push_back(x.message);
-  return out;
 }
 
 TEST(Jpeg, WritesAndReadsBackWithinJpegTolerance) {

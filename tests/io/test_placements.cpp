@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "io_test_helpers.hpp"
 #include "semanticmesh/io/placements.hpp"
 #include "test_support.hpp"
 
@@ -12,13 +13,6 @@ namespace {
 using testing::read_text;
 using testing::TempDir;
 using testing::write_text;
-
-std::vector<std::string> messages(const Diagnostics& d) {
-  std::vector<std::string> out;
-  for (const Diagnostic& x : d)
-    out.push_back(x.message);
-  return out;
-}
 
 Placement window(const std::string& id) {
   Placement p;

@@ -97,68 +97,54 @@ TEST(TilesetMetadata, TolerantReading) {
             "second <SRS> ignored (the one at line 1 is used)");
 }
 
-TEST(TilesetMetadata, ErrorsNameFileAndLine) {
+TEST(TilesetMetadata, MissingFile) {
   TempDir dir;
-  const std::string file = (dir / "metadata.xml").string();
-
-  Diagnostic d = only_error(read_tileset_metadata(dir / "missing.xml"));
+  const Diagnostic d = only_error(read_tileset_metadata(dir / "missing.xml"));
   EXPECT_EQ(d.file, (dir / "missing.xml").string());
   EXPECT_EQ(d.line, 0);
   EXPECT_EQ(d.message,
             "not found: expected the tile set's metadata.xml (ContextCapture writes it beside the "
             "Data folder)");
+}
 
-  d = only_error(read_text_as_metadata(dir, "<?xml version=\"1.0\"?>\n\n<Other>x</Other>\n"));
-  EXPECT_EQ(d.file, file);
-  EXPECT_EQ(d.line, 3);
-  EXPECT_EQ(d.message,
-            "no <ModelMetadata> element (the document is <Other>): not a ContextCapture tile set "
-            "metadata file");
-
-  d = only_error(
-      read_text_as_metadata(dir, "<ModelMetadata>\n\t<SRS>EPSG:32650\n</ModelMetadata>\n"));
-  EXPECT_EQ(d.line, 3);
-  EXPECT_EQ(
-      d.message,
-      "end tag </ModelMetadata> does not match <SRS> opened at line 2; the file is malformed");
-
-  d = only_error(read_text_as_metadata(dir, "<ModelMetadata>\r\n\t<SRS>EPSG:32650</SRS>\r\n"));
-  EXPECT_EQ(d.line, 1);
-  EXPECT_EQ(d.message,
-            "element <ModelMetadata> is never closed (no </ModelMetadata>): the file is truncated "
-            "or malformed");
-
-  d = only_error(read_text_as_metadata(dir, "<ModelMetadata>\n<SRS>EPSG:1</SRS>\n<!-- x\n"));
-  EXPECT_EQ(d.line, 3);
-  EXPECT_EQ(d.message, "comment is never closed (no '-->'): the file is truncated or malformed");
-
-  d = only_error(read_text_as_metadata(dir, "<ModelMetadata>\n<SRS EPSG:1</SRS>\n"));
-  EXPECT_EQ(d.line, 2);
-  EXPECT_EQ(d.message, "start tag <SRS is not closed by '>' (truncated file?)");
-
-  d = only_error(read_text_as_metadata(dir,
-                                       "<?xml version=\"1.0\"?>\n<ModelMetadata version=\"1\">\n"
-                                       "\t<SRSOrigin>1,2,3</SRSOrigin>\n</ModelMetadata>\n"));
-  EXPECT_EQ(d.line, 2);
-  EXPECT_EQ(d.message,
-            "<ModelMetadata> has no <SRS> element: add the tiles' CRS, e.g. <SRS>EPSG:32650</SRS>");
-
-  d = only_error(read_text_as_metadata(dir,
-                                       "<ModelMetadata>\r\n\r\n<SRS>UTM50</SRS>\r\n"
-                                       "</ModelMetadata>"));
-  EXPECT_EQ(d.line, 3);
-  EXPECT_EQ(d.message,
-            "unknown SRS 'UTM50': expected EPSG:<code>, ENU:<lat>,<lon> or a WKT definition");
-
-  d = only_error(read_text_as_metadata(
-      dir,
-      "<ModelMetadata>\n<SRS>EPSG:32650</SRS>\n\n<SRSOrigin>512000,3456000</SRSOrigin>\n"
-      "</ModelMetadata>\n"));
-  EXPECT_EQ(d.file, file);
-  EXPECT_EQ(d.line, 4);
-  EXPECT_EQ(d.message,
-            "<SRSOrigin>: invalid origin '512000,3456000': expected three finite numbers x,y,z "
-            "(got 2 values)");
+TEST(TilesetMetadata, ErrorsNameFileAndLine) {
+  struct Case {
+    std::string text;
+    int64_t line;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {"<?xml version=\"1.0\"?>\n\n<Other>x</Other>\n", 3,
+       "no <ModelMetadata> element (the document is <Other>): not a ContextCapture tile set "
+       "metadata file"},
+      {"<ModelMetadata>\n\t<SRS>EPSG:32650\n</ModelMetadata>\n", 3,
+       "end tag </ModelMetadata> does not match <SRS> opened at line 2; the file is malformed"},
+      {"<ModelMetadata>\r\n\t<SRS>EPSG:32650</SRS>\r\n", 1,
+       "element <ModelMetadata> is never closed (no </ModelMetadata>): the file is truncated or "
+       "malformed"},
+      {"<ModelMetadata>\n<SRS>EPSG:1</SRS>\n<!-- x\n", 3,
+       "comment is never closed (no '-->'): the file is truncated or malformed"},
+      {"<ModelMetadata>\n<SRS EPSG:1</SRS>\n", 2,
+       "start tag <SRS is not closed by '>' (truncated file?)"},
+      {"<?xml version=\"1.0\"?>\n<ModelMetadata version=\"1\">\n\t<SRSOrigin>1,2,3</SRSOrigin>\n"
+       "</ModelMetadata>\n",
+       2, "<ModelMetadata> has no <SRS> element: add the tiles' CRS, e.g. <SRS>EPSG:32650</SRS>"},
+      {"<ModelMetadata>\r\n\r\n<SRS>UTM50</SRS>\r\n</ModelMetadata>", 3,
+       "unknown SRS 'UTM50': expected EPSG:<code>, ENU:<lat>,<lon> or a WKT definition"},
+      {"<ModelMetadata>\n<SRS>EPSG:32650</SRS>\n\n<SRSOrigin>512000,3456000</SRSOrigin>\n"
+       "</ModelMetadata>\n",
+       4,
+       "<SRSOrigin>: invalid origin '512000,3456000': expected three finite numbers x,y,z (got 2 "
+       "values)"},
+  };
+  TempDir dir;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.text);
+    const Diagnostic d = only_error(read_text_as_metadata(dir, c.text));
+    EXPECT_EQ(d.file, (dir / "metadata.xml").string());
+    EXPECT_EQ(d.line, c.line);
+    EXPECT_EQ(d.message, c.message);
+  }
 }
 
 TEST(TilesetMetadata, FailedWriteLeavesNothing) {

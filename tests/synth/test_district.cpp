@@ -273,6 +273,47 @@ TEST(Synth, TilesAreCutAtTheirBorders) {
   EXPECT_EQ(summary.find("\"buildings_on_several_tiles\": 0"), std::string::npos);
 }
 
+// Mean and coefficient of variation of a mesh's edge lengths.
+std::pair<double, double> edge_stats(const MeshSoup& m) {
+  std::vector<double> len;
+  for (const Tri& t : m.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 &a = m.positions[t[k]], &b = m.positions[t[(k + 1) % 3]];
+      len.push_back(std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]));
+    }
+  }
+  double mean = 0, var = 0;
+  for (double l : len)
+    mean += l;
+  mean /= static_cast<double>(len.size());
+  for (double l : len)
+    var += (l - mean) * (l - mean);
+  return {mean, std::sqrt(var / static_cast<double>(len.size())) / mean};
+}
+
+TEST(Synth, FacadeKindsDifferAndDensityIsNonUniform) {
+  const fs::path& d = district();
+  Result<FootprintSet> fp = io::read_footprints(d / "footprints.gpkg");
+  ASSERT_TRUE(fp.ok());
+  std::map<std::string, std::vector<double>> mean_edge;
+  for (const Footprint& f : fp->footprints) {
+    Result<MeshSoup> m = io::read_obj(d / "buildings" / (f.id + ".obj"));
+    ASSERT_TRUE(m.ok());
+    const auto [mean, cv] = edge_stats(*m);
+    EXPECT_GT(cv, 0.3) << f.id << " (" << f.facade_kind << ") is too uniform";
+    mean_edge[f.facade_kind].push_back(mean);
+  }
+  ASSERT_EQ(mean_edge.size(), 3u);  // all three kinds occur in 12 buildings with seed 7
+  const auto avg = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v)
+      s += x;
+    return s / static_cast<double>(v.size());
+  };
+  // Planar façades have few large triangles; noisy ones are dense.
+  EXPECT_GT(avg(mean_edge["planar"]), 1.5 * avg(mean_edge["noisy"]));
+}
+
 TEST(Synth, RejectsBadOptionsAndForeignFolders) {
   TempDir dir;
   SynthOptions o = small(2);

@@ -1,0 +1,19 @@
+#pragma once
+// Helpers shared by the io test files.
+
+#include <string>
+#include <vector>
+
+#include "semanticmesh/core/diagnostics.hpp"
+
+namespace semanticmesh::io {
+
+// The messages of `d`, in order: tests compare them whole.
+inline std::vector<std::string> messages(const Diagnostics& d) {
+  std::vector<std::string> out;
+  for (const Diagnostic& x : d)
+    out.push_back(x.message);
+  return out;
+}
+
+}  // namespace semanticmesh::io
