@@ -13,8 +13,6 @@ namespace semanticmesh::io {
 namespace {
 
 namespace fs = std::filesystem;
-using detail::describe;
-using detail::get_vec3;
 using nlohmann::json;
 using nlohmann::ordered_json;
 

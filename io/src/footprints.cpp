@@ -231,7 +231,10 @@ Result<FootprintSet> read_footprints(const fs::path& path, const FootprintReadOp
   register_gdal();
   const std::string file = path.string();
   std::error_code ec;
-  if (!fs::exists(path, ec)) return make_error<FootprintSet>(file, 0, "not found");
+  if (!fs::exists(path, ec)) {
+    return make_error<FootprintSet>(
+        file, 0, "not found (expected building footprints: GeoPackage, GeoJSON, Shapefile, ...)");
+  }
   GdalErrors errors;
   GDALDatasetUniquePtr ds(GDALDataset::Open(file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
   if (!ds) {
@@ -273,10 +276,9 @@ Result<FootprintSet> read_footprints(const fs::path& path, const FootprintReadOp
   if (height_index >= 0) {
     const OGRFieldType t = defn->GetFieldDefn(height_index)->GetType();
     if (t != OFTReal && !is_integer(t)) {
-      diags.warning(file, 0,
-                    "field 'height' of layer '" + layer_name +
-                        "' is not a number field; heights "
-                        "are left unknown");
+      std::string m = "field 'height' of layer '" + layer_name;
+      m += "' is not a number field; heights are left unknown";
+      diags.warning(file, 0, std::move(m));
       height_index = -1;
     }
   }
@@ -299,10 +301,11 @@ Result<FootprintSet> read_footprints(const fs::path& path, const FootprintReadOp
     }
     if (f.id.empty()) {
       problem = "no id";
-    } else if (!seen.insert(f.id).second) {
-      problem = "duplicate id (the first feature with it is kept)";
     } else {
       f.polygons = polygons_of(feature->GetGeometryRef(), swap_xy, problem);
+      // Only usable features claim their id, so a bad one does not shadow a good one.
+      if (problem.empty() && !seen.insert(f.id).second)
+        problem = "duplicate id (the first usable feature with it is kept)";
     }
     if (!problem.empty()) {
       std::string m = "footprint ";

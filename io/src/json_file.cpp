@@ -27,8 +27,8 @@ Result<nlohmann::json> parse_json(std::string_view text, const std::string& file
     m += why;
     return make_error<nlohmann::json>(file, line_at(text, pos), std::move(m));
   } catch (const nlohmann::json::exception& e) {
-    // Number overflow (1e999) is thrown without a position; what() quotes the number,
-    // which is found in the text to name its line.
+    // Number overflow (1e999, id 406) is thrown without a position; what() quotes the
+    // number, which is found in the text to name its line.
     std::string why = e.what();
     const size_t bracket = why.find("] ");
     if (bracket != std::string::npos) why.erase(0, bracket + 2);
@@ -40,7 +40,7 @@ Result<nlohmann::json> parse_json(std::string_view text, const std::string& file
     }
     std::string m = "JSON error: ";
     m += why;
-    m += " (numbers must fit in a double)";
+    if (e.id == 406) m += " (numbers must fit in a double)";
     return make_error<nlohmann::json>(file, line, std::move(m));
   }
 }

@@ -22,8 +22,8 @@ namespace fs = std::filesystem;
 
 struct Element {
   std::string name;
-  int64_t line = 0;  // of the start tag
-  std::string text;  // character data directly inside, entities decoded
+  size_t offset = 0;  // of the start tag; turned into a line only when reported
+  std::string text;   // character data directly inside, entities decoded
   std::vector<Element> children;
 };
 
@@ -153,7 +153,7 @@ class XmlScanner {
           } else {
             m += "does not match <";
             m += open.back().name;
-            m += "> opened at line " + std::to_string(open.back().line);
+            m += "> opened at line " + std::to_string(line_at(open.back().offset));
           }
           return fail(line, m + "; the file is malformed");
         }
@@ -164,11 +164,12 @@ class XmlScanner {
       } else {
         Element e;
         e.name = std::string(name_at(lt + 1));
-        e.line = line_at(lt);
-        if (e.name.empty()) return fail(e.line, "'<' that starts no tag (write &lt; in text)");
+        e.offset = lt;
+        if (e.name.empty()) return fail(line_at(lt), "'<' that starts no tag (write &lt; in text)");
         const size_t gt = tag_end(lt + 1 + e.name.size());
         if (gt == std::string_view::npos) {
-          return fail(e.line, "start tag <" + e.name + " is not closed by '>' (truncated file?)");
+          return fail(line_at(lt),
+                      "start tag <" + e.name + " is not closed by '>' (truncated file?)");
         }
         p = gt + 1;
         if (text_[gt - 1] == '/') {
@@ -179,9 +180,9 @@ class XmlScanner {
       }
     }
     if (!open.empty()) {
-      return fail(open.back().line, "element <" + open.back().name + "> is never closed (no </" +
-                                        open.back().name +
-                                        ">): the file is truncated or malformed");
+      return fail(line_at(open.back().offset), "element <" + open.back().name +
+                                                   "> is never closed (no </" + open.back().name +
+                                                   ">): the file is truncated or malformed");
     }
     return roots;
   }
@@ -241,8 +242,8 @@ class XmlScanner {
 };
 
 // The first child called `name`; a later one is warned about and ignored.
-const Element* child(const Element& parent, std::string_view name, const std::string& file,
-                     Diagnostics& diags) {
+const Element* child(const Element& parent, std::string_view name, std::string_view text,
+                     const std::string& file, Diagnostics& diags) {
   const Element* found = nullptr;
   for (const Element& c : parent.children) {
     if (c.name != name) continue;
@@ -252,8 +253,9 @@ const Element* child(const Element& parent, std::string_view name, const std::st
     }
     std::string m = "second <";
     m += name;
-    m += "> ignored (the one at line " + std::to_string(found->line) + " is used)";
-    diags.warning(file, c.line, std::move(m));
+    m += "> ignored (the one at line " + std::to_string(detail::line_at(text, found->offset));
+    m += " is used)";
+    diags.warning(file, detail::line_at(text, c.offset), std::move(m));
   }
   return found;
 }
@@ -294,14 +296,15 @@ Result<LocalFrame> read_tileset_metadata(const fs::path& metadata_xml) {
       m += ">)";
     }
     m += ": not a ContextCapture tile set metadata file";
-    diags.error(file, roots->empty() ? 1 : roots->front().line, std::move(m));
+    diags.error(file, detail::line_at(text, roots->empty() ? 0 : roots->front().offset),
+                std::move(m));
     return {std::nullopt, std::move(diags)};
   }
 
   LocalFrame frame;
-  const Element* srs = child(*meta, "SRS", file, diags);
+  const Element* srs = child(*meta, "SRS", text, file, diags);
   if (!srs) {
-    diags.error(file, meta->line,
+    diags.error(file, detail::line_at(text, meta->offset),
                 "<ModelMetadata> has no <SRS> element: add the tiles' CRS, e.g. "
                 "<SRS>EPSG:32650</SRS>");
     return {std::nullopt, std::move(diags)};
@@ -309,17 +312,17 @@ Result<LocalFrame> read_tileset_metadata(const fs::path& metadata_xml) {
   Result<Crs> crs = parse_crs(srs->text);
   if (!crs) {
     for (const Diagnostic& d : crs.diagnostics)
-      diags.error(file, srs->line, d.message);
+      diags.error(file, detail::line_at(text, srs->offset), d.message);
     return {std::nullopt, std::move(diags)};
   }
   frame.crs = std::move(*crs);
 
   // Absent: ContextCapture tiles in a geographic or ENU SRS have no offset.
-  if (const Element* origin = child(*meta, "SRSOrigin", file, diags)) {
+  if (const Element* origin = child(*meta, "SRSOrigin", text, file, diags)) {
     Result<Vec3> o = parse_origin(origin->text);
     if (!o) {
       for (const Diagnostic& d : o.diagnostics)
-        diags.error(file, origin->line, "<SRSOrigin>: " + d.message);
+        diags.error(file, detail::line_at(text, origin->offset), "<SRSOrigin>: " + d.message);
       return {std::nullopt, std::move(diags)};
     }
     frame.origin = *o;

@@ -159,7 +159,7 @@ TEST(Footprints, ReadsGeoJsonReorientsRingsAndSkipsBadFeatures) {
   EXPECT_EQ(messages(r.diagnostics),
             (std::vector<std::string>{
                 "footprint 43: skipped: geometry is a Point, expected Polygon or MultiPolygon",
-                "footprint 42: skipped: duplicate id (the first feature with it is kept)",
+                "footprint 42: skipped: duplicate id (the first usable feature with it is kept)",
                 "footprint with FID 4: skipped: no id",
                 "footprint 45: skipped: a ring has 2 distinct points, at least 3 needed",
                 "footprint 46: skipped: no geometry",
@@ -262,7 +262,10 @@ TEST(Footprints, UnreadableFiles) {
   TempDir dir;
   Result<FootprintSet> r = read_footprints(dir / "none.gpkg");
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(messages(r.diagnostics), std::vector<std::string>{"not found"});
+  EXPECT_EQ(
+      messages(r.diagnostics),
+      std::vector<std::string>{"not found (expected building footprints: GeoPackage, GeoJSON, "
+                               "Shapefile, ...)"});
   write_text(dir / "junk.gpkg", "not a geopackage");
   r = read_footprints(dir / "junk.gpkg");
   ASSERT_FALSE(r.ok());
