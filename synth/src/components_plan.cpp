@@ -33,7 +33,7 @@ void add_pose_noise(Placement& p, Rng& rng) {
       normalized({p.up[0] - d * p.normal[0], p.up[1] - d * p.normal[1], p.up[2] - d * p.normal[2]});
 }
 
-void add_bad_placements(const BuildingPlan& plan, std::vector<PlannedComponent>& comps, Rng& rng,
+void add_bad_placements(const BuildingPlan& plan, std::vector<PlannedComponent>& comps,
                         double fraction) {
   const size_t valid = comps.size();
   const auto count = static_cast<size_t>(std::llround(fraction * static_cast<double>(valid)));
@@ -75,7 +75,6 @@ void add_bad_placements(const BuildingPlan& plan, std::vector<PlannedComponent>&
         p.reason = "absurd size: 2 cm";
         break;
     }
-    (void)rng;
     comps.push_back(std::move(bad));
   }
 }
@@ -142,7 +141,7 @@ std::vector<PlannedComponent> plan_components(const BuildingPlan& plan, uint64_t
       }
     }
   }
-  add_bad_placements(plan, comps, rng, bad_fraction);
+  add_bad_placements(plan, comps, bad_fraction);
   return comps;
 }
 
