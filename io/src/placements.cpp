@@ -257,30 +257,43 @@ Result<PlacementSet> read_placements(const fs::path& path) {
   return make_result(std::move(set), std::move(diags));
 }
 
-std::string format_placements(const PlacementSet& set) {
-  // Built by hand around nlohmann's compact dumps so each feature is one line: files
-  // diff and grep by placement, and stay small.
+std::string format_placements_header(const std::optional<Crs>& crs_in) {
   std::string out = "{\"type\":\"FeatureCollection\"";
-  if (set.crs) {
+  if (crs_in) {
     ordered_json crs = ordered_json::object();
     crs["type"] = "name";
     crs["properties"] = ordered_json::object();
-    std::string name = to_string(*set.crs);
-    if (set.crs->kind == Crs::Kind::Epsg) {
+    std::string name = to_string(*crs_in);
+    if (crs_in->kind == Crs::Kind::Epsg) {
       name = kEpsgUrn;
       name += ':';
-      name += std::to_string(set.crs->epsg);
+      name += std::to_string(crs_in->epsg);
     }
     crs["properties"]["name"] = std::move(name);
     out += ",\"crs\":";
     out += detail::dump_json(crs);
   }
   out += ",\"features\":[";
+  return out;
+}
+
+std::string format_placement_feature(const Placement& p) {
+  return detail::dump_json(feature_json(p));
+}
+
+std::string format_placements_footer(bool empty) {
+  return empty ? "]}\n" : "\n]}\n";
+}
+
+std::string format_placements(const PlacementSet& set) {
+  // Built by hand around nlohmann's compact dumps so each feature is one line: files
+  // diff and grep by placement, and stay small.
+  std::string out = format_placements_header(set.crs);
   for (size_t i = 0; i < set.placements.size(); ++i) {
     out += i == 0 ? "\n" : ",\n";
-    out += detail::dump_json(feature_json(set.placements[i]));
+    out += format_placement_feature(set.placements[i]);
   }
-  out += set.placements.empty() ? "]}\n" : "\n]}\n";
+  out += format_placements_footer(set.placements.empty());
   return out;
 }
 

@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -83,7 +84,7 @@ void to_building_frame(MeshSoup& m, const BuildingPlan& p, const SynthOptions& o
 struct BuildingResult {
   Diagnostics diagnostics;
   size_t photo_faces = 0, reference_faces = 0;
-  std::vector<Placement> placements;
+  std::string placement_lines;  // GeoJSON features, one per line, streamed to the file
   size_t valid = 0, bad = 0;
 };
 
@@ -109,7 +110,8 @@ BuildingResult write_building(const fs::path& out, const BuildingPlan& p, const 
     Placement pl = pc.written;
     pl.centre[0] += o.origin[0];
     pl.centre[1] += o.origin[1];
-    r.placements.push_back(std::move(pl));
+    if (!r.placement_lines.empty()) r.placement_lines += ",\n";
+    r.placement_lines += io::format_placement_feature(pl);
     (pc.valid ? r.valid : r.bad)++;
   }
   return r;
@@ -248,34 +250,52 @@ Result<SynthSummary> write_district(const fs::path& out, const SynthOptions& o) 
       " tiles");
 
   tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
+  // Buildings in chunks: parallel inside a chunk, placements appended to the file in
+  // building order after it, so neither memory nor the bytes depend on the district's
+  // size or the threads.
+  const fs::path placements_part = out / "placements.geojson.part";
+  std::ofstream placements(placements_part, std::ios::binary);
+  placements << io::format_placements_header(o.crs);
   std::vector<BuildingResult> br(plans.size());
-  std::vector<TileResult> tr(tiles.size());
-  arena.execute([&] {
-    tbb::parallel_for(size_t{0}, plans.size(),
-                      [&](size_t i) { br[i] = write_building(out, plans[i], o, library); });
-  });
+  SynthSummary s;
+  bool any_placement = false;
+  constexpr size_t kChunk = 64;
+  for (size_t first = 0; first < plans.size(); first += kChunk) {
+    const size_t last = std::min(plans.size(), first + kChunk);
+    arena.execute([&] {
+      tbb::parallel_for(first, last,
+                        [&](size_t i) { br[i] = write_building(out, plans[i], o, library); });
+    });
+    for (size_t i = first; i < last; ++i) {
+      BuildingResult& r = br[i];
+      if (!r.placement_lines.empty()) {
+        placements << (any_placement ? ",\n" : "\n") << r.placement_lines;
+        any_placement = true;
+      }
+      std::string().swap(r.placement_lines);
+      d.append(r.diagnostics);
+      r.diagnostics = {};
+      s.building_faces += r.photo_faces;
+      s.reference_faces += r.reference_faces;
+      s.valid_placements += r.valid;
+      s.bad_placements += r.bad;
+    }
+  }
+  placements << io::format_placements_footer(!any_placement);
+  placements.close();
+  if (!placements)
+    d.error((out / "placements.geojson").string(), 0, "cannot write the placements (disk full?)");
   log("wrote buildings/ and reference/");
+  std::vector<TileResult> tr(tiles.size());
   arena.execute([&] {
     tbb::parallel_for(size_t{0}, tiles.size(),
                       [&](size_t i) { tr[i] = write_tile(out, tiles[i], plans, o); });
   });
   log("wrote tiles/");
 
-  SynthSummary s;
   s.buildings = static_cast<int>(plans.size());
   s.tiles = static_cast<int>(tiles.size());
-  PlacementSet placements;
-  placements.crs = o.crs;
-  for (BuildingResult& r : br) {
-    d.append(r.diagnostics);
-    s.building_faces += r.photo_faces;
-    s.reference_faces += r.reference_faces;
-    s.valid_placements += r.valid;
-    s.bad_placements += r.bad;
-    for (Placement& p : r.placements)
-      placements.placements.push_back(std::move(p));
-  }
-  s.placements = placements.placements.size();
+  s.placements = s.valid_placements + s.bad_placements;
   std::vector<int> tiles_per_building(plans.size(), 0);
   for (TileResult& r : tr) {
     d.append(r.diagnostics);
@@ -289,7 +309,11 @@ Result<SynthSummary> write_district(const fs::path& out, const SynthOptions& o) 
   d.append(io::write_tileset_metadata(out / "tiles" / "metadata.xml",
                                       LocalFrame{o.crs, {o.origin[0], o.origin[1], 0}}));
   d.append(io::write_component_library(out / "components", library));
-  d.append(io::write_placements(out / "placements.geojson", placements));
+  std::error_code moved;
+  fs::rename(placements_part, out / "placements.geojson", moved);
+  if (moved)
+    d.error((out / "placements.geojson").string(), 0,
+            "cannot move the file into place: " + moved.message());
   Result<FootprintSet> footprints = footprints_of(plans, o);
   d.append(footprints.diagnostics);
   if (footprints) d.append(io::write_footprints(out / "footprints.gpkg", *footprints));

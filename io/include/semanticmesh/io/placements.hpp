@@ -47,6 +47,13 @@ Result<PlacementSet> read_placements(const std::filesystem::path& path);
 // The file's text. Strings that are not valid UTF-8 get U+FFFD for the bad bytes.
 std::string format_placements(const PlacementSet& set);
 
+// The same text in pieces, for writers that stream districts too large to hold:
+// format_placements(set) == header, then each feature preceded by "\n" (the first) or
+// ",\n" (the others), then footer(set.placements.empty()).
+std::string format_placements_header(const std::optional<Crs>& crs);
+std::string format_placement_feature(const Placement& p);  // one line, no separator
+std::string format_placements_footer(bool empty);
+
 // Refuses (errors, nothing written) what read_placements would skip: empty or duplicate
 // ids, empty component, non-finite numbers, zero-length vectors, unknown expect.
 // All or nothing: written to "<path>.part" and renamed when complete.
