@@ -16,4 +16,12 @@ inline std::vector<std::string> messages(const Diagnostics& d) {
   return out;
 }
 
+// True when some message of `d` contains `text`.
+inline bool mentions(const Diagnostics& d, const std::string& text) {
+  for (const Diagnostic& x : d) {
+    if (x.message.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
 }  // namespace semanticmesh::io

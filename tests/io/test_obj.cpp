@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "semanticmesh/io/obj.hpp"
+#include "io_test_helpers.hpp"
 #include "test_support.hpp"
 
 namespace semanticmesh::io {
@@ -21,13 +22,6 @@ Diagnostic first(const Diagnostics& d, Severity s) {
     if (x.severity == s) return x;
   }
   return {};
-}
-
-bool mentions(const Diagnostics& d, const std::string& text) {
-  for (const Diagnostic& x : d) {
-    if (x.message.find(text) != std::string::npos) return true;
-  }
-  return false;
 }
 
 MeshSoup rich_soup() {

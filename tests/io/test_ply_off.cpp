@@ -4,6 +4,7 @@
 
 #include "semanticmesh/io/mesh_file.hpp"
 #include "semanticmesh/io/ply_off.hpp"
+#include "io_test_helpers.hpp"
 #include "test_support.hpp"
 
 namespace semanticmesh::io {
@@ -16,13 +17,6 @@ const char* kAsciiHeader =
     "ply\nformat ascii 1.0\ncomment made by hand\nelement vertex 4\nproperty float x\n"
     "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
     "end_header\n";
-
-bool mentions(const Diagnostics& d, const std::string& text) {
-  for (const Diagnostic& x : d) {
-    if (x.message.find(text) != std::string::npos) return true;
-  }
-  return false;
-}
 
 TEST(Ply, ReadsAsciiAndTriangulatesPolygons) {
   TempDir dir;
