@@ -7,6 +7,7 @@ semanticmesh_module(core
   src/frame.cpp
   src/mesh_soup.cpp
   src/footprint.cpp
+  src/geometry.cpp
   src/topology.cpp
   src/mesh.cpp
   src/repair.cpp

@@ -1,6 +1,13 @@
 # fusion: the method of ../shared/design/method.md on one building. Knows no files.
+# CGAL is compiled in embed.cpp (2D constrained triangulation), fuser.cpp (AABB tree,
+# Euler operations) and patch.cpp (Surface_mesh traversal).
 semanticmesh_module(fusion
   src/quality.cpp
   src/parameterize.cpp
+  src/deform.cpp
+  src/patch.cpp
+  src/embed.cpp
+  src/fuser.cpp
 )
 target_link_libraries(semanticmesh_fusion PUBLIC semanticmesh::core)
+target_link_libraries(semanticmesh_fusion PRIVATE Eigen3::Eigen)

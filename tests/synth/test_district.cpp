@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "semanticmesh/core/geometry.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/io/component_library.hpp"
 #include "semanticmesh/io/footprints.hpp"
@@ -155,51 +156,11 @@ TEST(Synth, GdalsOwnToolReadsTheGeoPackage) {
   EXPECT_NE(out.find("facade_kind"), std::string::npos) << out;
 }
 
-// Distance from p to triangle abc (Ericson, Real-Time Collision Detection 5.1.5).
-double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  auto sub = [](const Vec3& u, const Vec3& v) {
-    return Vec3{u[0] - v[0], u[1] - v[1], u[2] - v[2]};
-  };
-  auto dot = [](const Vec3& u, const Vec3& v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; };
-  auto at = [&](double v, double w) {
-    return Vec3{a[0] + v * (b[0] - a[0]) + w * (c[0] - a[0]),
-                a[1] + v * (b[1] - a[1]) + w * (c[1] - a[1]),
-                a[2] + v * (b[2] - a[2]) + w * (c[2] - a[2])};
-  };
-  const Vec3 ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
-  Vec3 q;
-  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-  const Vec3 bp = sub(p, b);
-  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-  const Vec3 cp = sub(p, c);
-  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-  const double vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
-  if (d1 <= 0 && d2 <= 0)
-    q = a;
-  else if (d3 >= 0 && d4 <= d3)
-    q = b;
-  else if (d6 >= 0 && d5 <= d6)
-    q = c;
-  else if (vc <= 0 && d1 >= 0 && d3 <= 0)
-    q = at(d1 / (d1 - d3), 0);
-  else if (vb <= 0 && d2 >= 0 && d6 <= 0)
-    q = at(0, d2 / (d2 - d6));
-  else if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    q = at(1 - w, w);
-  } else {
-    const double denom = 1 / (va + vb + vc);
-    q = at(vb * denom, vc * denom);
-  }
-  const Vec3 d = sub(p, q);
-  return std::sqrt(dot(d, d));
-}
-
 double distance_to(const MeshSoup& m, const Vec3& p) {
   double best = 1e300;
   for (const Tri& t : m.triangles) {
-    best = std::min(
-        best, point_triangle_distance(p, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]));
+    const Vec3 q = closest_point_on_triangle(p, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]);
+    best = std::min(best, distance(p, q));
   }
   return best;
 }

@@ -1,0 +1,66 @@
+#pragma once
+// Fusion of components into one building's mesh (method.md steps 1-8), one after another
+// (the editing tree, eq. 1): S_i = (S_{i-1} \ U_i) ∪ V_i. Each placement ends with a
+// status and a reason; a component that cannot be fused leaves the mesh as it was.
+// The Fuser keeps what is reused across the components of one building (a search tree
+// over the faces); every step after the seed search is local to the patch.
+// Thread safety: one Fuser per building mesh; different buildings fuse concurrently.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "semanticmesh/core/component.hpp"
+#include "semanticmesh/core/mesh.hpp"
+#include "semanticmesh/core/placement.hpp"
+
+namespace semanticmesh::fusion {
+
+struct FuseOptions {
+  enum class Frames { Auto, Surface, Component };
+  Frames frames = Frames::Auto;          // deformation frames; Auto chooses from rim roughness
+  double radius_factor = 1.5;            // patch radius = factor x the rim's half-diagonal
+  double roughness_threshold_deg = 3.0;  // Auto: rough rims (noisy façades) -> component frames
+  double max_seed_distance =
+      1.0;  // metres from the placement centre to the surface (bulges reach 0.5)
+  double max_normal_angle_deg = 35;          // placement normal vs the surface normal under the rim
+  double min_scale = 0.25, max_scale = 4.0;  // placement size / library size
+};
+
+struct ComponentResult {
+  enum class Status { Fused, Rejected, Failed };
+  std::string id;
+  std::string component;
+  Status status = Status::Failed;
+  std::string reason;            // why it was rejected or failed; empty when fused
+  std::string group;             // "window_0007" when fused
+  std::string frames;            // "surface" or "component"
+  double rim_roughness_deg = 0;  // mean normal turn between neighbouring rim points
+  double patch_radius = 0;
+  size_t faces_removed = 0, faces_added = 0, component_faces = 0;
+  double seconds = 0;
+};
+
+const char* status_name(ComponentResult::Status s);
+
+class Fuser {
+ public:
+  // `mesh` must outlive the Fuser; it is edited in place. `library` is looked up by name.
+  Fuser(Mesh& mesh, std::vector<Component> library, FuseOptions options = {});
+  ~Fuser();
+  Fuser(const Fuser&) = delete;
+  Fuser& operator=(const Fuser&) = delete;
+
+  // `placement` in the mesh's local frame (centre relative to the frame origin).
+  // `instance` numbers the component's group: "<class>_<instance>".
+  ComponentResult fuse(const Placement& placement, int instance);
+
+  // Distance from a point (mesh frame) to the surface as it is now.
+  double distance_to_surface(const Vec3& point);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace semanticmesh::fusion

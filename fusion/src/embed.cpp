@@ -1,0 +1,244 @@
+#include "embed.hpp"
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace semanticmesh::fusion::detail {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+struct VInfo {
+  int32_t id = kNone;   // patch-local vertex, or kNone for a vertex the embedding made
+  int32_t rim = kNone;  // index of the ∂q vertex it is, if any
+};
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<VInfo, K>;
+using Fb = CGAL::Constrained_triangulation_face_base_2<K>;
+using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+// Exact_predicates_tag: crossing constraints (rim edges over patch edges) are split at
+// their intersection, which is how the "intersection points" of the method arise.
+using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
+
+constexpr double kEps = 1e-9;
+
+double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
+  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+
+// Barycentric coordinates of p in triangle abc (2D).
+std::array<double, 3> barycentric(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c) {
+  const double area = cross(a, b, c);
+  return {cross(p, b, c) / area, cross(a, p, c) / area, cross(a, b, p) / area};
+}
+
+bool segments_cross(const Vec2& p, const Vec2& q, const Vec2& a, const Vec2& b) {
+  const double d1 = cross(a, b, p), d2 = cross(a, b, q), d3 = cross(p, q, a), d4 = cross(p, q, b);
+  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
+}
+
+bool inside_polygon(const std::vector<Vec2>& poly, const Vec2& p) {
+  bool in = false;
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Vec2 &a = poly[i], &b = poly[j];
+    if ((a[1] > p[1]) != (b[1] > p[1]) &&
+        p[0] < (b[0] - a[0]) * (p[1] - a[1]) / (b[1] - a[1]) + a[0])
+      in = !in;
+  }
+  return in;
+}
+
+// Position of p along the rim as k + t when it lies on edge k (within kEps), or -1.
+double rim_parameter(const std::vector<Vec2>& rim, const Vec2& p) {
+  for (size_t k = 0; k < rim.size(); ++k) {
+    const Vec2& a = rim[k];
+    const Vec2& b = rim[(k + 1) % rim.size()];
+    const double dx = b[0] - a[0], dy = b[1] - a[1], len2 = dx * dx + dy * dy;
+    if (len2 == 0) continue;
+    const double t = ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2;
+    if (t < -kEps || t > 1 + kEps) continue;
+    const double ex = p[0] - a[0] - t * dx, ey = p[1] - a[1] - t * dy;
+    if (ex * ex + ey * ey <= kEps * kEps * std::max(1.0, len2))
+      return static_cast<double>(k) + std::clamp(t, 0.0, 1.0);
+  }
+  return -1;
+}
+
+}  // namespace
+
+Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
+                    const std::vector<std::array<Vec2, 3>>& face_uv, const std::vector<Vec2>& rim) {
+  Embedding e;
+  const auto& tris = patch.triangles;
+  auto tri2d = [&](int32_t f) {
+    return std::array<Vec2, 3>{u[tris[f][0]], u[tris[f][1]], u[tris[f][2]]};
+  };
+
+  // Which faces the rim touches: crossed by a rim edge, holding a rim vertex, or inside.
+  std::vector<int32_t> touched;
+  std::vector<bool> rim_vertex_placed(rim.size(), false);
+  for (size_t f = 0; f < tris.size(); ++f) {
+    const auto t = tri2d(static_cast<int32_t>(f));
+    bool finite = true;
+    for (const Vec2& p : t)
+      finite = finite && std::isfinite(p[0]) && std::isfinite(p[1]);
+    if (!finite) continue;
+    bool hit = false;
+    for (size_t k = 0; k < rim.size() && !hit; ++k) {
+      const Vec2 &p = rim[k], &q = rim[(k + 1) % rim.size()];
+      for (int i = 0; i < 3 && !hit; ++i)
+        hit = segments_cross(p, q, t[i], t[(i + 1) % 3]);
+    }
+    for (size_t k = 0; k < rim.size(); ++k) {
+      const auto b = barycentric(rim[k], t[0], t[1], t[2]);
+      if (b[0] >= -kEps && b[1] >= -kEps && b[2] >= -kEps) {
+        hit = true;
+        rim_vertex_placed[k] = true;
+      }
+    }
+    const Vec2 centroid{(t[0][0] + t[1][0] + t[2][0]) / 3, (t[0][1] + t[1][1] + t[2][1]) / 3};
+    if (!hit && !inside_polygon(rim, centroid)) continue;
+    if (cross(t[0], t[1], t[2]) <= 0) {
+      e.problem = "the parameterization folds over under the component (a flipped triangle)";
+      return e;
+    }
+    touched.push_back(static_cast<int32_t>(f));
+  }
+  if (std::find(rim_vertex_placed.begin(), rim_vertex_placed.end(), false) !=
+      rim_vertex_placed.end()) {
+    e.problem = "the component's rim leaves the patch";
+    return e;
+  }
+
+  Cdt cdt;
+  std::map<int32_t, Cdt::Vertex_handle> handle;
+  for (int32_t f : touched) {
+    for (int32_t v : tris[f]) {
+      if (handle.count(v)) continue;
+      Cdt::Vertex_handle h = cdt.insert(K::Point_2(u[v][0], u[v][1]));
+      h->info().id = v;
+      handle[v] = h;
+    }
+  }
+  for (int32_t f : touched) {
+    for (int i = 0; i < 3; ++i)
+      cdt.insert_constraint(handle[tris[f][i]], handle[tris[f][(i + 1) % 3]]);
+  }
+  std::vector<Cdt::Vertex_handle> rim_handles;
+  for (size_t k = 0; k < rim.size(); ++k) {
+    Cdt::Vertex_handle h = cdt.insert(K::Point_2(rim[k][0], rim[k][1]));
+    h->info().rim = static_cast<int32_t>(k);
+    rim_handles.push_back(h);
+  }
+  for (size_t k = 0; k < rim.size(); ++k)
+    cdt.insert_constraint(rim_handles[k], rim_handles[(k + 1) % rim.size()]);
+
+  // The touched face holding a 2D point best (largest smallest barycentric coordinate).
+  auto holder = [&](const Vec2& p, std::array<double, 3>& bary) -> int32_t {
+    int32_t best = kNone;
+    double best_min = -1e-7;
+    for (int32_t f : touched) {
+      const auto t = tri2d(f);
+      const auto b = barycentric(p, t[0], t[1], t[2]);
+      const double m = std::min({b[0], b[1], b[2]});
+      if (m > best_min) {
+        best_min = m;
+        best = f;
+        bary = b;
+      }
+    }
+    return best;
+  };
+
+  // Strip vertices: every CDT vertex, with its 3D position.
+  std::map<Cdt::Vertex_handle, int32_t> strip_id;
+  std::vector<std::pair<double, int32_t>> on_rim;
+  for (Cdt::Finite_vertices_iterator v = cdt.finite_vertices_begin();
+       v != cdt.finite_vertices_end(); ++v) {
+    const Vec2 p{v->point().x(), v->point().y()};
+    const double param =
+        v->info().rim >= 0 ? static_cast<double>(v->info().rim) : rim_parameter(rim, p);
+    Vec3 pos;
+    int32_t face = kNone;
+    if (v->info().id >= 0) {
+      pos = patch.positions[v->info().id];
+      std::array<double, 3> b{};
+      face = holder(p, b);
+    } else {
+      if (param < 0) {
+        e.problem =
+            "patch edges cross each other under the component (the parameterization overlaps)";
+        return e;
+      }
+      std::array<double, 3> b{};
+      face = holder(p, b);
+      if (face == kNone) {
+        e.problem = "a rim point falls outside the patch";
+        return e;
+      }
+      const Tri& t = tris[face];
+      for (int k = 0; k < 3; ++k) {
+        pos[k] = b[0] * patch.positions[t[0]][k] + b[1] * patch.positions[t[1]][k] +
+                 b[2] * patch.positions[t[2]][k];
+      }
+    }
+    const auto id = static_cast<int32_t>(e.positions.size());
+    strip_id[v] = id;
+    e.positions.push_back(pos);
+    e.original.push_back(v->info().id);
+    if (param >= 0) {
+      on_rim.push_back({param, id});
+      e.rim_face.push_back(face);  // reordered below
+    }
+  }
+  // Rim vertices in ∂q order (rim_face follows its vertex).
+  std::vector<std::pair<double, std::pair<int32_t, int32_t>>> order;
+  for (size_t i = 0; i < on_rim.size(); ++i)
+    order.push_back({on_rim[i].first, {on_rim[i].second, e.rim_face[i]}});
+  std::sort(order.begin(), order.end());
+  e.rim_face.clear();
+  for (const auto& [param, vf] : order) {
+    e.rim_param.push_back(param);
+    e.rim.push_back(vf.first);
+    e.rim_face.push_back(vf.second);
+  }
+
+  // Strip triangles: inside a touched face and outside ∂q.
+  for (Cdt::Finite_faces_iterator f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    Vec2 c{0, 0};
+    for (int i = 0; i < 3; ++i) {
+      c[0] += f->vertex(i)->point().x() / 3;
+      c[1] += f->vertex(i)->point().y() / 3;
+    }
+    if (inside_polygon(rim, c)) continue;
+    std::array<double, 3> b{};
+    const int32_t face = holder(c, b);
+    if (face == kNone || std::min({b[0], b[1], b[2]}) < 0) continue;  // outside the touched region
+    Tri t{};
+    std::array<Vec2, 3> uv{};
+    const auto orig = tri2d(face);
+    for (int i = 0; i < 3; ++i) {
+      t[i] = strip_id.at(f->vertex(i));
+      const Vec2 p{f->vertex(i)->point().x(), f->vertex(i)->point().y()};
+      const auto w = barycentric(p, orig[0], orig[1], orig[2]);
+      for (int k = 0; k < 2; ++k) {
+        uv[i][k] =
+            w[0] * face_uv[face][0][k] + w[1] * face_uv[face][1][k] + w[2] * face_uv[face][2][k];
+      }
+      // Original corners keep their texture coordinates exactly.
+      for (int j = 0; j < 3; ++j) {
+        if (f->vertex(i)->info().id == tris[face][j]) uv[i] = face_uv[face][j];
+      }
+    }
+    e.strip.push_back(t);
+    e.strip_face.push_back(face);
+    e.strip_uv.push_back(uv);
+  }
+  e.replaced_faces = touched;
+  return e;
+}
+
+}  // namespace semanticmesh::fusion::detail

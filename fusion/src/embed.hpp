@@ -1,0 +1,34 @@
+#pragma once
+// Step 5: boundary embedding (internal to fusion). The component's rim ∂q, drawn in the
+// patch's parameter plane u, is inserted by a 2D constrained Delaunay triangulation that
+// keeps every edge of the patch triangles it touches, so each new triangle lies inside
+// one original triangle; new vertices get their 3D position and texture coordinates by
+// barycentric interpolation there. Triangles inside ∂q are dropped. Faces the rim does
+// not touch are left alone entirely: the edit stays as small as the rim.
+
+#include <string>
+#include <vector>
+
+#include "semanticmesh/fusion/parameterize.hpp"
+
+namespace semanticmesh::fusion::detail {
+
+struct Embedding {
+  std::vector<Vec3> positions;                // vertices of the new strip
+  std::vector<int32_t> original;              // patch-local vertex id, or kNone for new vertices
+  std::vector<Tri> strip;                     // kept triangles, oriented as the patch
+  std::vector<int32_t> strip_face;            // patch-local face each kept triangle lies in
+  std::vector<std::array<Vec2, 3>> strip_uv;  // per corner
+  std::vector<int32_t> replaced_faces;        // patch-local faces the strip replaces
+  std::vector<int32_t> rim;                   // strip vertices along ∂q, in ∂q's order
+  std::vector<double> rim_param;              // k + t: on ∂q's edge k at fraction t
+  std::vector<int32_t> rim_face;  // patch-local face each rim vertex lies in (for normals)
+  std::string problem;            // non-empty: the rim cannot be embedded, and why
+};
+
+// `u`: parameter coordinates of the patch vertices; `face_uv`: texture coordinates per
+// face corner; `rim`: ∂q, a simple polygon, counter-clockwise.
+Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
+                    const std::vector<std::array<Vec2, 3>>& face_uv, const std::vector<Vec2>& rim);
+
+}  // namespace semanticmesh::fusion::detail

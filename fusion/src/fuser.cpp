@@ -1,0 +1,532 @@
+#include "semanticmesh/fusion/fuser.hpp"
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "embed.hpp"
+#include "patch.hpp"
+#include "semanticmesh/core/geometry.hpp"
+#include "semanticmesh/core/topology.hpp"
+#include "semanticmesh/fusion/deform.hpp"
+
+namespace semanticmesh::fusion {
+namespace {
+
+// Triangles are copied into the tree: faces removed by later fusions must not be read
+// through the mesh (a face-graph primitive would follow their dead halfedges).
+using TriangleList = std::vector<Kernel::Triangle_3>;
+using Primitive = CGAL::AABB_triangle_primitive<Kernel, TriangleList::const_iterator>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
+
+constexpr double kPi = 3.141592653589793;
+
+Vec3 sub(const Vec3& a, const Vec3& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+double dot(const Vec3& a, const Vec3& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+Vec3 cross3(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double norm(const Vec3& a) {
+  return std::sqrt(dot(a, a));
+}
+Vec3 unit(const Vec3& a) {
+  const double n = norm(a);
+  return {a[0] / n, a[1] / n, a[2] / n};
+}
+double angle_deg(const Vec3& a, const Vec3& b) {
+  return std::acos(std::clamp(dot(a, b) / (norm(a) * norm(b)), -1.0, 1.0)) * 180 / kPi;
+}
+Vec3 to_vec(const Point3& p) {
+  return {p.x(), p.y(), p.z()};
+}
+Point3 to_point(const Vec3& v) {
+  return {v[0], v[1], v[2]};
+}
+bool finite(const Vec3& v) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+
+struct LibraryEntry {
+  Component component;
+  std::vector<int32_t> rim;  // the boundary loop, in its order
+  int32_t material = kNone;  // in the building mesh's material table
+};
+
+// The component rigidly posed by a placement: x = width (up x normal), y = up, z = normal.
+struct Pose {
+  Vec3 centre, right, up, normal;
+  double kx = 1, ky = 1, kz = 1;
+  Vec3 apply(const Vec3& q) const {
+    Vec3 p = centre;
+    for (int i = 0; i < 3; ++i)
+      p[i] += right[i] * q[0] * kx + up[i] * q[1] * ky + normal[i] * q[2] * kz;
+    return p;
+  }
+};
+
+bool is_component_class(SemanticClass c) {
+  return c == SemanticClass::Window || c == SemanticClass::Door ||
+         c == SemanticClass::BuildingInstallation;
+}
+
+}  // namespace
+
+const char* status_name(ComponentResult::Status s) {
+  switch (s) {
+    case ComponentResult::Status::Fused:
+      return "fused";
+    case ComponentResult::Status::Rejected:
+      return "rejected";
+    case ComponentResult::Status::Failed:
+      return "failed";
+  }
+  return "";
+}
+
+struct Fuser::Impl {
+  Mesh& mesh;
+  FuseOptions options;
+  std::map<std::string, LibraryEntry> library;
+  TriangleList triangles;  // the faces as they were when the Fuser was made
+  std::vector<FaceIndex> triangle_face;
+  Tree tree;
+  std::vector<FaceIndex> added;  // faces added since: searched by hand (few)
+
+  Impl(Mesh& m, std::vector<Component> lib, FuseOptions o) : mesh(m), options(o) {
+    for (Component& c : lib) {
+      LibraryEntry e;
+      const auto loops = border_loops(c.mesh);
+      if (loops.size() == 1) e.rim = loops[0];
+      e.component = std::move(c);
+      library.emplace(e.component.spec.name, std::move(e));
+    }
+    SurfaceMesh& sm = mesh.surface();
+    // Removed elements must keep their indices: the search tree still names old faces.
+    sm.set_recycle_garbage(false);
+    for (FaceIndex f : sm.faces()) {
+      const HalfedgeIndex h = sm.halfedge(f);
+      triangles.emplace_back(sm.point(sm.source(h)), sm.point(sm.target(h)),
+                             sm.point(sm.target(sm.next(h))));
+      triangle_face.push_back(f);
+    }
+    tree.insert(triangles.cbegin(), triangles.cend());
+    tree.accelerate_distance_queries();
+  }
+
+  int32_t component_material(LibraryEntry& e) {
+    if (e.material != kNone) return e.material;
+    auto& mats = mesh.materials();
+    const std::string name = "component_" + e.component.spec.name;
+    for (size_t i = 0; i < mats.size(); ++i) {
+      if (mats[i].name == name) return e.material = static_cast<int32_t>(i);
+    }
+    Material m;
+    m.name = name;
+    switch (e.component.spec.semantic) {
+      case SemanticClass::Window:
+        m.diffuse = std::array<double, 3>{0.35, 0.45, 0.55};
+        break;
+      case SemanticClass::Door:
+        m.diffuse = std::array<double, 3>{0.45, 0.3, 0.2};
+        break;
+      default:
+        m.diffuse = std::array<double, 3>{0.7, 0.7, 0.68};
+        break;
+    }
+    mats.push_back(m);
+    return e.material = static_cast<int32_t>(mats.size() - 1);
+  }
+
+  int32_t group_for(SemanticClass c, int instance) {
+    const std::string name = group_name(c, instance);
+    auto& groups = mesh.groups();
+    for (size_t i = 0; i < groups.size(); ++i) {
+      if (groups[i].name == name) return static_cast<int32_t>(i);
+    }
+    groups.push_back(parse_group_name(name));
+    return static_cast<int32_t>(groups.size() - 1);
+  }
+
+  // Closest surface point to c: the tree, or a face added since when the tree's is gone.
+  std::pair<FaceIndex, Vec3> closest(const Vec3& c) {
+    const SurfaceMesh& sm = mesh.surface();
+    auto [point, primitive] = tree.closest_point_and_primitive(to_point(c));
+    const FaceIndex face = triangle_face[static_cast<size_t>(primitive - triangles.cbegin())];
+    FaceIndex best_face = face;
+    Vec3 best = to_vec(point);
+    double best_d = norm(sub(best, c));
+    const bool gone = sm.is_removed(face);
+    if (gone) best_d = 1e300;
+    for (FaceIndex f : added) {
+      if (sm.is_removed(f)) continue;
+      const HalfedgeIndex h = sm.halfedge(f);
+      const Vec3 p = closest_point_on_triangle(c, to_vec(sm.point(sm.source(h))),
+                                               to_vec(sm.point(sm.target(h))),
+                                               to_vec(sm.point(sm.target(sm.next(h)))));
+      const double d = distance(p, c);
+      if (d < best_d) {
+        best_d = d;
+        best_face = f;
+        best = p;
+      }
+    }
+    return {best_face, best};
+  }
+
+  ComponentResult fuse(const Placement& pl, int instance);
+};
+
+Fuser::Fuser(Mesh& mesh, std::vector<Component> library, FuseOptions options)
+    : impl_(std::make_unique<Impl>(mesh, std::move(library), options)) {}
+Fuser::~Fuser() = default;
+
+ComponentResult Fuser::fuse(const Placement& placement, int instance) {
+  return impl_->fuse(placement, instance);
+}
+
+double Fuser::distance_to_surface(const Vec3& point) {
+  return norm(sub(impl_->closest(point).second, point));
+}
+
+ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
+  const auto start = std::chrono::steady_clock::now();
+  ComponentResult r;
+  r.id = pl.id;
+  r.component = pl.component;
+  auto reject = [&](std::string why) {
+    r.status = ComponentResult::Status::Rejected;
+    r.reason = std::move(why);
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+  };
+
+  // Step 1: the pose.
+  auto it = library.find(pl.component);
+  if (it == library.end())
+    return reject("unknown component '" + pl.component + "' (not in the library)");
+  LibraryEntry& entry = it->second;
+  if (entry.rim.empty()) return reject("the library component has no single rim loop");
+  const ComponentSpec& spec = entry.component.spec;
+  if (!finite(pl.centre) || !finite(pl.normal) || !finite(pl.up) || !std::isfinite(pl.width) ||
+      !std::isfinite(pl.height))
+    return reject("the pose has a non-finite number");
+  if (norm(pl.normal) < 1e-9 || norm(pl.up) < 1e-9)
+    return reject("the normal or up vector is zero");
+  Pose pose;
+  pose.centre = pl.centre;
+  pose.normal = unit(pl.normal);
+  const Vec3 up_raw = sub(
+      pl.up, {pose.normal[0] * dot(pl.up, pose.normal), pose.normal[1] * dot(pl.up, pose.normal),
+              pose.normal[2] * dot(pl.up, pose.normal)});
+  if (norm(up_raw) < 1e-6) return reject("the up vector is parallel to the normal");
+  pose.up = unit(up_raw);
+  pose.right = cross3(pose.up, pose.normal);
+  pose.kx = pl.width / spec.width;
+  pose.ky = pl.height / spec.height;
+  pose.kz = pl.depth ? *pl.depth / spec.depth : 1.0;
+  for (double k : {pose.kx, pose.ky, pose.kz}) {
+    if (!(k >= options.min_scale && k <= options.max_scale)) {
+      return reject("absurd size: " + std::to_string(pl.width) + " x " + std::to_string(pl.height) +
+                    " m for a " + spec.name + " of " + std::to_string(spec.width) + " x " +
+                    std::to_string(spec.height) + " m");
+    }
+  }
+
+  // Step 2: seed and radius.
+  const auto [seed_face, seed_point] = closest(pose.centre);
+  const double seed_distance = norm(sub(seed_point, pose.centre));
+  if (seed_distance > options.max_seed_distance) {
+    return reject("off the facade: the nearest surface is " + std::to_string(seed_distance) +
+                  " m away");
+  }
+  SurfaceMesh& sm = mesh.surface();
+  const Vec3 seed_normal = detail::face_normal(sm, seed_face);
+  if (dot(seed_normal, pose.normal) <= 0) return reject("the normal points into the building");
+  const double half_diagonal = 0.5 * std::hypot(pl.width, pl.height);
+  double radius = options.radius_factor * half_diagonal;
+  r.patch_radius = radius;
+
+  // Steps 3-5: patch, parameterization, embedding; the patch grows until it holds the rim.
+  std::vector<Vec3> rim3d;
+  for (int32_t v : entry.rim)
+    rim3d.push_back(pose.apply(entry.component.mesh.positions[v]));
+  detail::Patch patch;
+  detail::Embedding emb;
+  std::vector<Vec2> u;
+  std::string last_problem;
+  for (int attempt = 0; attempt < 4; ++attempt, radius *= 1.35) {
+    patch = detail::select_patch(mesh, seed_face, seed_point, radius);
+    if (!patch.is_disk) {
+      last_problem =
+          "the patch is not a disk (" + std::to_string(patch.boundary_loops) + " boundary loops)";
+      continue;
+    }
+    patch.geometry.x_axis = pose.right;
+    u = parameterize_geodesic_vectors(patch.geometry);
+    // ∂Q in the seed frame: projected on the seed vertex's tangent plane.
+    const Vec3 p1 = patch.geometry.positions[patch.geometry.seed];
+    const Vec3 n1 = unit(vertex_normals(patch.geometry)[patch.geometry.seed]);
+    const Vec3 x = unit(sub(pose.right, {n1[0] * dot(pose.right, n1), n1[1] * dot(pose.right, n1),
+                                         n1[2] * dot(pose.right, n1)}));
+    const Vec3 y = cross3(n1, x);
+    std::vector<Vec2> rim2d;
+    for (const Vec3& q : rim3d)
+      rim2d.push_back({dot(sub(q, p1), x), dot(sub(q, p1), y)});
+    emb = detail::embed_rim(patch.geometry, u, patch.face_uv, rim2d);
+    r.patch_radius = radius;
+    if (emb.problem.empty()) break;
+    last_problem = emb.problem;
+  }
+  if (!patch.is_disk || !emb.problem.empty()) return reject(last_problem);
+
+  // The surface under the rim must face the placement, and must not hold a component yet.
+  for (int32_t f : emb.replaced_faces) {
+    const FaceIndex face = patch.faces[f];
+    const int32_t g = mesh.group()[face];
+    if (g != kNone && is_component_class(mesh.groups()[g].semantic)) {
+      return reject("overlaps " + mesh.groups()[g].name + ", fused before");
+    }
+    if (angle_deg(detail::face_normal(sm, face), pose.normal) > options.max_normal_angle_deg) {
+      return reject("the rim crosses a sharp edge (a roof edge or a building corner)");
+    }
+  }
+
+  // Step 5 (end): split the component's rim edges where ∂q met patch edges, so the two
+  // rims match vertex to vertex.
+  MeshSoup comp = entry.component.mesh;
+  for (Vec3& q : comp.positions)
+    q = pose.apply(q);
+  const size_t n_rim = entry.rim.size();
+  std::vector<int32_t> rim_ids(emb.rim.size());  // component vertex of each embedded rim vertex
+  std::map<std::pair<int32_t, int32_t>, std::vector<int32_t>> inserted;  // rim edge -> new vertices
+  for (size_t i = 0; i < emb.rim.size(); ++i) {
+    const double param = emb.rim_param[i];
+    const auto k = static_cast<size_t>(std::floor(param));
+    const double t = param - static_cast<double>(k);
+    if (t == 0.0) {
+      rim_ids[i] = entry.rim[k % n_rim];
+      continue;
+    }
+    const int32_t a = entry.rim[k % n_rim], b = entry.rim[(k + 1) % n_rim];
+    Vec3 q;
+    for (int c = 0; c < 3; ++c)
+      q[c] = comp.positions[a][c] + t * (comp.positions[b][c] - comp.positions[a][c]);
+    comp.positions.push_back(q);
+    rim_ids[i] = static_cast<int32_t>(comp.positions.size() - 1);
+    inserted[{a, b}].push_back(rim_ids[i]);
+  }
+  // Fan-split the one component face on each rim edge that received new vertices.
+  std::vector<Tri> comp_faces;
+  for (const Tri& t : comp.triangles) {
+    bool split = false;
+    for (int i = 0; i < 3 && !split; ++i) {
+      const int32_t a = t[i], b = t[(i + 1) % 3], c = t[(i + 2) % 3];
+      // The face runs b -> a where the rim runs a -> b (the rim runs against its faces).
+      auto found = inserted.find({b, a});
+      if (found == inserted.end()) continue;
+      std::vector<int32_t> chain{a};
+      for (auto rit = found->second.rbegin(); rit != found->second.rend(); ++rit)
+        chain.push_back(*rit);
+      chain.push_back(b);
+      for (size_t j = 0; j + 1 < chain.size(); ++j)
+        comp_faces.push_back({chain[j], chain[j + 1], c});
+      split = true;
+    }
+    if (!split) comp_faces.push_back(t);
+  }
+
+  // Step 6: deformation, rim pinned to the embedded rim.
+  std::vector<Vec3> rim_normals;
+  for (int32_t f : emb.rim_face)
+    rim_normals.push_back(f == kNone ? pose.normal : detail::face_normal(sm, patch.faces[f]));
+  double roughness = 0;
+  for (size_t i = 0; i < rim_normals.size(); ++i)
+    roughness += angle_deg(rim_normals[i], rim_normals[(i + 1) % rim_normals.size()]);
+  r.rim_roughness_deg =
+      rim_normals.empty() ? 0 : roughness / static_cast<double>(rim_normals.size());
+  const bool component_frames = options.frames == FuseOptions::Frames::Component ||
+                                (options.frames == FuseOptions::Frames::Auto &&
+                                 r.rim_roughness_deg > options.roughness_threshold_deg);
+  r.frames = component_frames ? "component" : "surface";
+  DeformInput in;
+  in.rest = comp.positions;
+  in.triangles = comp_faces;
+  in.rim = rim_ids;
+  for (int32_t v : emb.rim)
+    in.rim_target.push_back(emb.positions[v]);
+  if (!component_frames) {
+    for (const Vec3& n : rim_normals)
+      in.rim_rotation.push_back(minimal_rotation(pose.normal, n));
+  }
+  Result<DeformResult> deformed = deform_component(in);
+  if (!deformed) {
+    r.status = ComponentResult::Status::Failed;
+    r.reason =
+        "deformation failed: " +
+        (deformed.diagnostics.empty() ? std::string("?") : deformed.diagnostics.items()[0].message);
+    return r;
+  }
+
+  // Step 8: stitch, S_i = (S_{i-1} \ U_i) ∪ V_i, undone if the mesh refuses a face.
+  struct Removed {
+    std::array<VertexIndex, 3> v;
+    std::array<Point3, 3> p;
+    std::array<Vec2, 3> uv;
+    int32_t material, group;
+  };
+  std::vector<Removed> removed;
+  std::map<uint32_t, Point3> touched_vertices;  // Euler::remove_face drops isolated ones
+  for (int32_t f : emb.replaced_faces) {
+    const FaceIndex face = patch.faces[f];
+    Removed rec{};
+    int k = 0;
+    for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(face), sm)) {
+      rec.v[k] = sm.target(h);
+      rec.p[k] = sm.point(sm.target(h));
+      rec.uv[k++] = mesh.uv()[h];
+      touched_vertices.emplace(sm.target(h).idx(), sm.point(sm.target(h)));
+    }
+    rec.material = mesh.material()[face];
+    rec.group = mesh.group()[face];
+    removed.push_back(rec);
+    CGAL::Euler::remove_face(sm.halfedge(face), sm);
+  }
+  std::vector<VertexIndex> removed_vertices;  // isolated by the removal; kept for undo
+  std::vector<Point3> removed_points;
+  for (const auto& [vi, p] : touched_vertices) {
+    if (sm.is_removed(VertexIndex(vi))) {
+      removed_vertices.push_back(VertexIndex(vi));
+      removed_points.push_back(p);
+    }
+  }
+  std::vector<VertexIndex> new_vertices;
+  std::vector<VertexIndex> strip_vertex(emb.positions.size(), SurfaceMesh::null_vertex());
+  for (size_t i = 0; i < emb.positions.size(); ++i) {
+    if (emb.original[i] != kNone) {
+      const VertexIndex v = patch.vertices[emb.original[i]];
+      if (!sm.is_removed(v)) strip_vertex[i] = v;
+    }
+  }
+  auto strip_handle = [&](int32_t i) {
+    if (strip_vertex[i] == SurfaceMesh::null_vertex()) {
+      strip_vertex[i] = sm.add_vertex(to_point(emb.positions[i]));
+      new_vertices.push_back(strip_vertex[i]);
+    }
+    return strip_vertex[i];
+  };
+  std::vector<FaceIndex> new_faces;
+  bool ok = true;
+  auto add = [&](VertexIndex a, VertexIndex b, VertexIndex c) {
+    const FaceIndex f = sm.add_face(a, b, c);
+    if (f == SurfaceMesh::null_face())
+      ok = false;
+    else
+      new_faces.push_back(f);
+    return f;
+  };
+  for (size_t s = 0; s < emb.strip.size() && ok; ++s) {
+    const Tri& t = emb.strip[s];
+    const FaceIndex f = add(strip_handle(t[0]), strip_handle(t[1]), strip_handle(t[2]));
+    if (f == SurfaceMesh::null_face()) break;
+    const Removed& rec =
+        removed[std::find(emb.replaced_faces.begin(), emb.replaced_faces.end(), emb.strip_face[s]) -
+                emb.replaced_faces.begin()];
+    mesh.material()[f] = rec.material;
+    mesh.group()[f] = rec.group;
+    for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
+      for (int k = 0; k < 3; ++k) {
+        if (sm.target(h) == strip_vertex[t[k]]) mesh.uv()[h] = emb.strip_uv[s][k];
+      }
+    }
+  }
+  const int32_t group = group_for(spec.semantic, instance);
+  const int32_t material = component_material(entry);
+  std::vector<VertexIndex> comp_vertex(comp.positions.size(), SurfaceMesh::null_vertex());
+  for (size_t i = 0; i < emb.rim.size(); ++i)
+    comp_vertex[rim_ids[i]] = strip_handle(emb.rim[i]);
+  for (size_t i = 0; i < comp.positions.size() && ok; ++i) {
+    if (comp_vertex[i] != SurfaceMesh::null_vertex()) continue;
+    comp_vertex[i] = sm.add_vertex(to_point(deformed->positions[i]));
+    new_vertices.push_back(comp_vertex[i]);
+  }
+  for (const Tri& t : comp_faces) {
+    if (!ok) break;
+    const FaceIndex f = add(comp_vertex[t[0]], comp_vertex[t[1]], comp_vertex[t[2]]);
+    if (f == SurfaceMesh::null_face()) break;
+    mesh.group()[f] = group;
+    mesh.material()[f] = material;
+  }
+  // Validation: no new border edges inside the edit (the rim must be closed on both sides).
+  if (ok) {
+    for (FaceIndex f : new_faces) {
+      for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
+        if (!sm.is_border(sm.opposite(h))) continue;
+        // A border edge is allowed only where the old patch had one (the mesh's own border).
+        // Compared by position: a border vertex whose faces were all replaced was
+        // dropped by the removal and added again, under a new index.
+        bool was_border = false;
+        const VertexIndex a = sm.source(h), b = sm.target(h);
+        for (const Removed& rec : removed) {
+          for (int k = 0; k < 3; ++k) {
+            if (rec.p[k] == sm.point(a) && rec.p[(k + 1) % 3] == sm.point(b)) was_border = true;
+          }
+        }
+        if (!was_border) {
+          ok = false;
+        }
+      }
+    }
+    if (!ok) r.reason = "validation: the fused patch would open a new border edge";
+  } else {
+    r.reason = "validation: the mesh refused a face (non-manifold result)";
+  }
+  if (!ok) {
+    // Roll back: this component leaves the mesh as it was (with new element indices).
+    for (FaceIndex f : new_faces)
+      CGAL::Euler::remove_face(sm.halfedge(f), sm);
+    for (VertexIndex v : new_vertices) {
+      if (!sm.is_removed(v)) sm.remove_vertex(v);
+    }
+    std::map<uint32_t, VertexIndex> back;
+    for (size_t i = 0; i < removed_vertices.size(); ++i)
+      back[removed_vertices[i].idx()] = sm.add_vertex(removed_points[i]);
+    for (const Removed& rec : removed) {
+      std::array<VertexIndex, 3> v = rec.v;
+      for (VertexIndex& x : v) {
+        if (auto b = back.find(x.idx()); b != back.end()) x = b->second;
+      }
+      const FaceIndex f = sm.add_face(v[0], v[1], v[2]);
+      if (f == SurfaceMesh::null_face()) continue;
+      added.push_back(f);
+      mesh.material()[f] = rec.material;
+      mesh.group()[f] = rec.group;
+      for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
+        for (int j = 0; j < 3; ++j) {
+          if (sm.target(h) == v[j]) mesh.uv()[h] = rec.uv[j];
+        }
+      }
+    }
+    r.status = ComponentResult::Status::Failed;
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+  }
+  added.insert(added.end(), new_faces.begin(), new_faces.end());
+  r.status = ComponentResult::Status::Fused;
+  r.group = group_name(spec.semantic, instance);
+  r.faces_removed = removed.size();
+  r.faces_added = new_faces.size();
+  r.component_faces = comp_faces.size();
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace semanticmesh::fusion

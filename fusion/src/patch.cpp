@@ -1,0 +1,119 @@
+#include "patch.hpp"
+
+#include <cmath>
+#include <set>
+
+#include "semanticmesh/core/geometry.hpp"
+
+namespace semanticmesh::fusion::detail {
+namespace {
+
+Vec3 to_vec(const Point3& p) {
+  return {p.x(), p.y(), p.z()};
+}
+
+}  // namespace
+
+Vec3 face_normal(const SurfaceMesh& sm, FaceIndex f) {
+  const HalfedgeIndex h = sm.halfedge(f);
+  const Vec3 a = to_vec(sm.point(sm.source(h))), b = to_vec(sm.point(sm.target(h))),
+             c = to_vec(sm.point(sm.target(sm.next(h))));
+  const Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  Vec3 n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  const double l = std::hypot(n[0], n[1], n[2]);
+  if (l > 0) {
+    for (double& x : n)
+      x /= l;
+  }
+  return n;
+}
+
+Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point, double radius) {
+  const SurfaceMesh& sm = mesh.surface();
+  Patch patch;
+  // Faces whose closest point to the seed is within the radius, grown across edges from
+  // the seed face. Photogrammetric façades mix tiny and huge triangles: selecting faces
+  // by their vertices' (Dijkstra) distance would miss a huge triangle under the seed.
+  // Over a patch this small the straight distance stands in for the geodesic one.
+  auto face_distance = [&](FaceIndex f) {
+    const HalfedgeIndex h = sm.halfedge(f);
+    const Vec3 a = to_vec(sm.point(sm.source(h))), b = to_vec(sm.point(sm.target(h))),
+               c = to_vec(sm.point(sm.target(sm.next(h))));
+    return distance(seed_point, closest_point_on_triangle(seed_point, a, b, c));
+  };
+  std::set<uint32_t> faces{seed_face.idx()};
+  std::vector<FaceIndex> stack{seed_face};
+  while (!stack.empty()) {
+    const FaceIndex f = stack.back();
+    stack.pop_back();
+    for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
+      const FaceIndex n = sm.face(sm.opposite(h));
+      if (n == SurfaceMesh::null_face() || faces.count(n.idx())) continue;
+      if (face_distance(n) > radius) continue;
+      faces.insert(n.idx());
+      stack.push_back(n);
+    }
+  }
+  std::set<std::pair<uint32_t, uint32_t>> edges;
+  for (uint32_t fi : faces) {
+    const FaceIndex f(fi);
+    patch.faces.push_back(f);
+    Tri t{};
+    int k = 0;
+    std::array<Vec2, 3> uv{};
+    for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
+      const VertexIndex v = sm.target(h);
+      auto [it, fresh] =
+          patch.local.try_emplace(v.idx(), static_cast<int32_t>(patch.vertices.size()));
+      if (fresh) {
+        patch.vertices.push_back(v);
+        patch.geometry.positions.push_back(to_vec(sm.point(v)));
+      }
+      uv[k] = mesh.uv()[h];
+      t[k++] = it->second;
+      const uint32_t a = sm.source(h).idx(), b = v.idx();
+      edges.insert({std::min(a, b), std::max(a, b)});
+    }
+    patch.geometry.triangles.push_back(t);
+    patch.face_uv.push_back(uv);
+  }
+  // Boundary loops: halfedges of patch faces whose opposite face is not in the patch.
+  size_t border_halfedges = 0;
+  std::unordered_map<uint32_t, uint32_t> next_on_border;
+  for (uint32_t fi : faces) {
+    for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(FaceIndex(fi)), sm)) {
+      const FaceIndex o = sm.face(sm.opposite(h));
+      if (o == SurfaceMesh::null_face() || !faces.count(o.idx())) {
+        ++border_halfedges;
+        next_on_border[sm.target(h).idx()] = sm.source(h).idx();
+      }
+    }
+  }
+  std::set<uint32_t> seen;
+  for (const auto& [start, unused] : next_on_border) {
+    if (seen.count(start)) continue;
+    ++patch.boundary_loops;
+    uint32_t v = start;
+    for (size_t guard = 0; guard <= border_halfedges && seen.insert(v).second; ++guard) {
+      auto it = next_on_border.find(v);
+      if (it == next_on_border.end()) break;
+      v = it->second;
+    }
+  }
+  const auto V = static_cast<long>(patch.vertices.size()), E = static_cast<long>(edges.size()),
+             F = static_cast<long>(patch.faces.size());
+  patch.is_disk =
+      V - E + F == 1 && patch.boundary_loops == 1 && next_on_border.size() == border_halfedges;
+  // The seed vertex: the seed face's corner nearest to the seed point.
+  double nearest = 1e300;
+  for (VertexIndex v : CGAL::vertices_around_face(sm.halfedge(seed_face), sm)) {
+    const double d = distance(to_vec(sm.point(v)), seed_point);
+    if (d < nearest) {
+      nearest = d;
+      patch.geometry.seed = patch.local.at(v.idx());
+    }
+  }
+  return patch;
+}
+
+}  // namespace semanticmesh::fusion::detail

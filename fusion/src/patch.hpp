@@ -1,0 +1,29 @@
+#pragma once
+// Step 3: the supporting patch U around the seed, by radius, as a
+// local copy (internal to fusion). Cost: the patch's size times a log.
+
+#include <unordered_map>
+#include <vector>
+
+#include "semanticmesh/core/mesh.hpp"
+#include "semanticmesh/fusion/parameterize.hpp"
+
+namespace semanticmesh::fusion::detail {
+
+struct Patch {
+  std::vector<FaceIndex> faces;                 // local face id -> mesh face
+  std::vector<VertexIndex> vertices;            // local vertex id -> mesh vertex
+  std::unordered_map<uint32_t, int32_t> local;  // mesh vertex index -> local id
+  PatchGeometry geometry;                       // positions and triangles in local ids
+  std::vector<std::array<Vec2, 3>> face_uv;     // per local face corner (NaN: none)
+  int boundary_loops = 0;
+  bool is_disk = false;
+};
+
+// The faces within `radius` of `seed_point` (on `seed_face`), connected to the seed face
+// across edges; a disk when V - E + F = 1 with one boundary loop.
+Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point, double radius);
+
+Vec3 face_normal(const SurfaceMesh& sm, FaceIndex f);
+
+}  // namespace semanticmesh::fusion::detail

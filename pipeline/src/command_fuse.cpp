@@ -1,0 +1,256 @@
+// `semanticmesh fuse`: every placement of one building fused into its mesh, one after
+// another, with a report of what happened to each.
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "semanticmesh/core/repair.hpp"
+#include "semanticmesh/core/text.hpp"
+#include "semanticmesh/core/topology.hpp"
+#include "semanticmesh/fusion/fuser.hpp"
+#include "semanticmesh/fusion/quality.hpp"
+#include "semanticmesh/io/component_library.hpp"
+#include "semanticmesh/io/mesh_file.hpp"
+#include "semanticmesh/io/placements.hpp"
+#include "semanticmesh/pipeline/cli.hpp"
+
+namespace semanticmesh::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct FuseArgs {
+  std::string mesh, placements, building, library, out, report, frames = "auto", origin;
+  double max_distance = 2.0;
+};
+
+// Faces without a group get the surface class their normal says: the original's
+// surfaces are grouped in the output as they are in every output of the project.
+void classify_surfaces(MeshSoup& soup) {
+  int32_t wall = kNone, roof = kNone, ground = kNone;
+  for (size_t f = 0; f < soup.triangles.size(); ++f) {
+    if (soup.face_group[f] != kNone) continue;
+    const Tri& t = soup.triangles[f];
+    const Vec3 &a = soup.positions[t[0]], &b = soup.positions[t[1]], &c = soup.positions[t[2]];
+    const Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const Vec3 n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double len = std::hypot(n[0], n[1], n[2]);
+    const double nz = len > 0 ? n[2] / len : 0;
+    int32_t& g = nz > 0.5 ? roof : nz < -0.5 ? ground : wall;
+    if (g == kNone)
+      g = soup.group_index(group_name(nz > 0.5    ? SemanticClass::RoofSurface
+                                      : nz < -0.5 ? SemanticClass::GroundSurface
+                                                  : SemanticClass::WallSurface));
+    soup.face_group[f] = g;
+  }
+}
+
+int run_fuse(const FuseArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
+  fusion::FuseOptions options;
+  if (a.frames == "auto")
+    options.frames = fusion::FuseOptions::Frames::Auto;
+  else if (a.frames == "surface")
+    options.frames = fusion::FuseOptions::Frames::Surface;
+  else if (a.frames == "component")
+    options.frames = fusion::FuseOptions::Frames::Component;
+  else {
+    std::cerr << "error: --frames must be auto, surface or component\n";
+    return kExitUsageError;
+  }
+  Result<MeshSoup> read = io::read_mesh(a.mesh);
+  print_diagnostics(read.diagnostics);
+  if (!read) return kExitInputError;
+  MeshSoup soup = std::move(*read);
+  Vec3 origin{0, 0, 0};
+  if (!a.origin.empty()) {
+    Result<Vec3> o = parse_origin(a.origin);
+    if (!o) {
+      print_diagnostics(o.diagnostics);
+      return kExitUsageError;
+    }
+    origin = *o;
+    if (soup.frame) soup.frame->origin = origin;
+  } else if (soup.frame) {
+    origin = soup.frame->origin;
+  } else {
+    std::cerr << a.mesh
+              << ": warning: no frame in the file (# SRS / # SRSOrigin) and no --origin: "
+                 "placements are taken in the mesh's own coordinates\n";
+  }
+  const size_t input_faces = soup.face_count();
+  const size_t input_loops = analyze_topology(soup).border_loops;
+  RepairReport repair;
+  if (!is_polygon_mesh(soup)) repair = repair_soup(soup);
+  Result<Mesh> built = build_mesh(soup);
+  print_diagnostics(built.diagnostics);
+  if (!built) return kExitInputError;
+  Mesh mesh = std::move(*built);
+
+  Result<PlacementSet> placements = io::read_placements(a.placements);
+  print_diagnostics(placements.diagnostics);
+  if (!placements) return kExitInputError;
+  std::string library_dir = a.library;
+  if (library_dir.empty()) {
+    const fs::path guess = fs::path(a.mesh).parent_path().parent_path() / "components";
+    if (!fs::exists(guess / "manifest.json")) {
+      std::cerr << "error: no --library given and no components/ beside the mesh's folder\n";
+      return kExitUsageError;
+    }
+    library_dir = guess.string();
+  }
+  Result<std::vector<Component>> library = io::read_component_library(library_dir);
+  print_diagnostics(library.diagnostics);
+  if (!library) return kExitInputError;
+  size_t library_faces = 0;
+  std::map<std::string, size_t> faces_of;
+  for (const Component& c : *library)
+    faces_of[c.spec.name] = c.mesh.face_count();
+
+  fusion::Fuser fuser(mesh, *library, options);
+  std::vector<fusion::ComponentResult> results;
+  std::vector<const Placement*> used;
+  std::map<std::string, int> instances;
+  std::map<std::string, SemanticClass> class_of;
+  for (const Component& c : *library)
+    class_of[c.spec.name] = c.spec.semantic;
+  for (const Placement& p : placements->placements) {
+    Placement local = p;
+    for (int k = 0; k < 3; ++k)
+      local.centre[k] -= origin[k];
+    if (!a.building.empty()) {
+      if (p.building != a.building) continue;
+    } else if (fuser.distance_to_surface(local.centre) > a.max_distance) {
+      continue;  // another building's
+    }
+    const auto cls =
+        class_of.count(p.component) ? class_of[p.component] : SemanticClass::Unclassified;
+    const int instance = ++instances[std::string(short_name(cls))];
+    results.push_back(fuser.fuse(local, instance));
+    used.push_back(&p);
+    if (results.back().status == fusion::ComponentResult::Status::Fused)
+      library_faces += faces_of[p.component];
+  }
+
+  MeshSoup out = to_soup(mesh);
+  classify_surfaces(out);
+  const TopologyReport topo = analyze_topology(out);
+  const fusion::QualityStats quality = fusion::triangle_quality_stats(out);
+  io::ObjWriteOptions w;
+  w.comment = "fused by semanticmesh fuse from " + fs::path(a.mesh).filename().string();
+  std::error_code ec;
+  if (fs::path(a.out).has_parent_path()) fs::create_directories(fs::path(a.out).parent_path(), ec);
+  const Diagnostics written = io::write_obj(out, a.out, w);
+  print_diagnostics(written);
+  if (written.has_errors()) return kExitInputError;
+
+  size_t fused = 0, rejected = 0, failed = 0, expected_fuse = 0, fused_as_expected = 0,
+         expected_reject = 0, rejected_as_expected = 0;
+  nlohmann::ordered_json jr = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < results.size(); ++i) {
+    const auto& r = results[i];
+    fused += r.status == fusion::ComponentResult::Status::Fused;
+    rejected += r.status == fusion::ComponentResult::Status::Rejected;
+    failed += r.status == fusion::ComponentResult::Status::Failed;
+    if (used[i]->expect == "fuse") {
+      ++expected_fuse;
+      fused_as_expected += r.status == fusion::ComponentResult::Status::Fused;
+    } else if (used[i]->expect == "reject") {
+      ++expected_reject;
+      rejected_as_expected += r.status != fusion::ComponentResult::Status::Fused;
+    }
+    nlohmann::ordered_json j = {{"id", r.id},
+                                {"component", r.component},
+                                {"status", fusion::status_name(r.status)},
+                                {"reason", r.reason},
+                                {"group", r.group},
+                                {"frames", r.frames},
+                                {"rim_roughness_deg", r.rim_roughness_deg},
+                                {"patch_radius", r.patch_radius},
+                                {"faces_removed", r.faces_removed},
+                                {"faces_added", r.faces_added},
+                                {"seconds", r.seconds}};
+    if (!used[i]->expect.empty()) j["expect"] = used[i]->expect;
+    jr.push_back(std::move(j));
+  }
+  const double gamma = fusion::face_count_ratio(out.face_count(), input_faces, library_faces);
+  const double success =
+      results.empty() ? 0.0 : static_cast<double>(fused) / static_cast<double>(results.size());
+  nlohmann::ordered_json report;
+  report["inputs"] = {{"mesh", a.mesh},
+                      {"placements", a.placements},
+                      {"library", library_dir},
+                      {"building", a.building},
+                      {"origin", {origin[0], origin[1], origin[2]}},
+                      {"frames", a.frames}};
+  report["input_mesh"] = {
+      {"faces", input_faces}, {"border_loops", input_loops}, {"repair", repair.summary()}};
+  report["output_mesh"] = {{"file", a.out},
+                           {"faces", out.face_count()},
+                           {"border_loops", topo.border_loops},
+                           {"non_manifold_edges", topo.non_manifold_edges},
+                           {"mean_triangle_quality", quality.mean}};
+  report["totals"] = {
+      {"placements", results.size()},
+      {"fused", fused},
+      {"rejected", rejected},
+      {"failed", failed},
+      {"success_rate", success},
+      {"gamma", gamma},
+      {"alpha", success * quality.mean},  // mean of k(Q) q(S') over components
+      {"expected_fuse", expected_fuse},
+      {"fused_as_expected", fused_as_expected},
+      {"expected_reject", expected_reject},
+      {"rejected_as_expected", rejected_as_expected},
+      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
+  report["components"] = std::move(jr);
+  if (!a.report.empty()) {
+    std::ofstream rf(a.report, std::ios::binary);
+    rf << report.dump(2) << '\n';
+    if (!rf) {
+      std::cerr << a.report << ": error: cannot write the report\n";
+      return kExitInputError;
+    }
+  }
+  std::cout << "fused " << fused << " of " << results.size() << " placements (" << rejected
+            << " rejected, " << failed << " failed); gamma "
+            << format_double(std::round(gamma * 1000) / 1000) << "; wrote " << a.out << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_fuse_command(CLI::App& app, int& exit_code) {
+  auto a = std::make_shared<FuseArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "fuse",
+      "Fuse every placement of one building into its mesh (the SemanticMesh method), one after "
+      "another, and write the fused mesh with semantic groups and a report.");
+  cmd->add_option("--mesh", a->mesh,
+                  "the building's mesh (.obj, .ply, .off); its frame comes from the file")
+      ->required();
+  cmd->add_option("--placements", a->placements, "placements (GeoJSON, in the frame's CRS)")
+      ->required();
+  cmd->add_option("--building", a->building,
+                  "use the placements of this building id (default: those on the mesh)");
+  cmd->add_option("--library", a->library,
+                  "component library folder (default: ../components beside the mesh's folder)");
+  cmd->add_option("--out", a->out, "the fused mesh (.obj)")->required();
+  cmd->add_option("--report", a->report, "write the report (JSON) here");
+  cmd->add_option("--frames", a->frames,
+                  "deformation frames: auto (from rim roughness), surface or component")
+      ->capture_default_str();
+  cmd->add_option("--origin", a->origin, "override the frame origin X,Y,Z of the mesh");
+  cmd->add_option("--max-distance", a->max_distance,
+                  "without --building: placements within this many metres of the mesh are used")
+      ->capture_default_str();
+  cmd->callback([a, &exit_code] { exit_code = run_fuse(*a); });
+}
+
+}  // namespace semanticmesh::pipeline
