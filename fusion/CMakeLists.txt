@@ -1,6 +1,6 @@
 # fusion: the method of ../shared/design/method.md on one building. Knows no files.
 # CGAL is compiled in embed.cpp (2D constrained triangulation), fuser.cpp (AABB tree,
-# Euler operations) and patch.cpp (Surface_mesh traversal).
+# Euler operations), patch.cpp (Surface_mesh traversal) and hausdorff.cpp (AABB trees).
 semanticmesh_module(fusion
   src/quality.cpp
   src/parameterize.cpp
@@ -8,6 +8,7 @@ semanticmesh_module(fusion
   src/patch.cpp
   src/embed.cpp
   src/fuser.cpp
+  src/hausdorff.cpp
 )
 target_link_libraries(semanticmesh_fusion PUBLIC semanticmesh::core)
 target_link_libraries(semanticmesh_fusion PRIVATE Eigen3::Eigen)

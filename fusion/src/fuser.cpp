@@ -3,6 +3,7 @@
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
 
 #include <chrono>
 #include <cmath>
@@ -346,16 +347,18 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
 
   // Step 6: deformation, rim pinned to the embedded rim.
   std::vector<Vec3> rim_normals;
-  for (int32_t f : emb.rim_face)
+  for (int32_t f : emb.rim_face) {
     rim_normals.push_back(f == kNone ? pose.normal : detail::face_normal(sm, patch.faces[f]));
-  double roughness = 0;
-  for (size_t i = 0; i < rim_normals.size(); ++i)
-    roughness += angle_deg(rim_normals[i], rim_normals[(i + 1) % rim_normals.size()]);
-  r.rim_roughness_deg =
-      rim_normals.empty() ? 0 : roughness / static_cast<double>(rim_normals.size());
-  const bool component_frames = options.frames == FuseOptions::Frames::Component ||
-                                (options.frames == FuseOptions::Frames::Auto &&
-                                 r.rim_roughness_deg > options.roughness_threshold_deg);
+  }
+  // Rim noise: how far the embedded rim strays from the smooth (quadratic) surface that
+  // fits it best. Curvature fits; photogrammetric noise and bumps do not.
+  std::vector<Vec3> rim_points;
+  for (int32_t v : emb.rim)
+    rim_points.push_back(emb.positions[v]);
+  r.rim_noise = detail::quadric_residual(rim_points, pose.centre, pose.right, pose.up, pose.normal);
+  const bool component_frames =
+      options.frames == FuseOptions::Frames::Component ||
+      (options.frames == FuseOptions::Frames::Auto && r.rim_noise > options.rim_noise_threshold);
   r.frames = component_frames ? "component" : "surface";
   DeformInput in;
   in.rest = comp.positions;
@@ -486,7 +489,32 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
       }
     }
     if (!ok) r.reason = "validation: the fused patch would open a new border edge";
-  } else {
+  }
+  if (ok) {
+    // No new self-intersection: the new faces against each other and their neighbours.
+    std::set<uint32_t> range_set;
+    for (FaceIndex f : new_faces) {
+      range_set.insert(f.idx());
+      for (VertexIndex v : CGAL::vertices_around_face(sm.halfedge(f), sm)) {
+        for (FaceIndex n : CGAL::faces_around_target(sm.halfedge(v), sm)) {
+          if (n != SurfaceMesh::null_face()) range_set.insert(n.idx());
+        }
+      }
+    }
+    std::vector<FaceIndex> range;
+    for (uint32_t f : range_set)
+      range.push_back(FaceIndex(f));
+    std::vector<std::pair<FaceIndex, FaceIndex>> pairs;
+    CGAL::Polygon_mesh_processing::self_intersections(range, sm, std::back_inserter(pairs));
+    const std::set<FaceIndex> fresh(new_faces.begin(), new_faces.end());
+    for (const auto& [fa, fb] : pairs) {
+      if (fresh.count(fa) || fresh.count(fb)) {
+        ok = false;
+        r.reason = "validation: the fused patch intersects itself or the surface around it";
+        break;
+      }
+    }
+  } else if (r.reason.empty()) {
     r.reason = "validation: the mesh refused a face (non-manifold result)";
   }
   if (!ok) {

@@ -1,5 +1,6 @@
 #include "patch.hpp"
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <set>
 
@@ -26,6 +27,22 @@ Vec3 face_normal(const SurfaceMesh& sm, FaceIndex f) {
       x /= l;
   }
   return n;
+}
+
+double quadric_residual(const std::vector<Vec3>& points, const Vec3& origin, const Vec3& x,
+                        const Vec3& y, const Vec3& n) {
+  if (points.size() < 6) return 0;
+  Eigen::MatrixXd a(points.size(), 6);
+  Eigen::VectorXd h(points.size());
+  auto dot = [](const Vec3& p, const Vec3& q) { return p[0] * q[0] + p[1] * q[1] + p[2] * q[2]; };
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Vec3 d{points[i][0] - origin[0], points[i][1] - origin[1], points[i][2] - origin[2]};
+    const double u = dot(d, x), v = dot(d, y);
+    a.row(static_cast<Eigen::Index>(i)) << 1, u, v, u * u, u * v, v * v;
+    h(static_cast<Eigen::Index>(i)) = dot(d, n);
+  }
+  const Eigen::VectorXd coef = a.colPivHouseholderQr().solve(h);
+  return std::sqrt((a * coef - h).squaredNorm() / static_cast<double>(points.size()));
 }
 
 Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point, double radius) {

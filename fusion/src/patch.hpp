@@ -26,4 +26,9 @@ Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point
 
 Vec3 face_normal(const SurfaceMesh& sm, FaceIndex f);
 
+// RMS distance of `points` from the quadratic height field h(x, y) over the frame
+// (origin, x, y, n) that fits them best (least squares); 0 for fewer than 6 points.
+double quadric_residual(const std::vector<Vec3>& points, const Vec3& origin, const Vec3& x,
+                        const Vec3& y, const Vec3& n);
+
 }  // namespace semanticmesh::fusion::detail

@@ -171,7 +171,7 @@ int run_fuse(const FuseArgs& a) {
                                 {"reason", r.reason},
                                 {"group", r.group},
                                 {"frames", r.frames},
-                                {"rim_roughness_deg", r.rim_roughness_deg},
+                                {"rim_noise", r.rim_noise},
                                 {"patch_radius", r.patch_radius},
                                 {"faces_removed", r.faces_removed},
                                 {"faces_added", r.faces_added},

@@ -18,11 +18,12 @@ namespace semanticmesh::fusion {
 
 struct FuseOptions {
   enum class Frames { Auto, Surface, Component };
-  Frames frames = Frames::Auto;          // deformation frames; Auto chooses from rim roughness
-  double radius_factor = 1.5;            // patch radius = factor x the rim's half-diagonal
-  double roughness_threshold_deg = 3.0;  // Auto: rough rims (noisy façades) -> component frames
-  double max_seed_distance =
-      1.0;  // metres from the placement centre to the surface (bulges reach 0.5)
+  Frames frames = Frames::Auto;  // deformation frames; Auto chooses from the rim's noise
+  double radius_factor = 1.5;    // patch radius = factor x the rim's half-diagonal
+  // Auto: rim noise (metres) above which the component's own frame is used.
+  double rim_noise_threshold = 0.004;
+  // Metres from the placement centre to the surface (noisy façades bulge up to 0.5).
+  double max_seed_distance = 1.0;
   double max_normal_angle_deg = 35;          // placement normal vs the surface normal under the rim
   double min_scale = 0.25, max_scale = 4.0;  // placement size / library size
 };
@@ -32,10 +33,10 @@ struct ComponentResult {
   std::string id;
   std::string component;
   Status status = Status::Failed;
-  std::string reason;            // why it was rejected or failed; empty when fused
-  std::string group;             // "window_0007" when fused
-  std::string frames;            // "surface" or "component"
-  double rim_roughness_deg = 0;  // mean normal turn between neighbouring rim points
+  std::string reason;    // why it was rejected or failed; empty when fused
+  std::string group;     // "window_0007" when fused
+  std::string frames;    // "surface" or "component"
+  double rim_noise = 0;  // metres: RMS off the best quadratic through the rim
   double patch_radius = 0;
   size_t faces_removed = 0, faces_added = 0, component_faces = 0;
   double seconds = 0;

@@ -1,0 +1,254 @@
+#include "semanticmesh/fusion/hausdorff.hpp"
+
+// Why not CGAL::Polygon_mesh_processing::approximate_Hausdorff_distance (distance.h,
+// CGAL 5.5)? It samples, and measures distances to, a whole TriangleMesh (a FaceListGraph
+// such as Surface_mesh): every soup, and every group of one, would first have to pass
+// build_mesh(), which refuses the non-manifold or unoriented soups a fused result or a
+// reference model may well be. Its default sampling is random (seeded from std::time()
+// unless random_seed is given); its use_grid_sampling option is deterministic but covers
+// all faces of the mesh, not a range of them, and the soup variant sample_triangle_soup()
+// does not sample edges. So the sampling is ours; CGAL gives the AABB tree.
+// The tree over triangles reaches closest points through the kernel's projection onto a
+// triangle, whose degenerate-triangle branch (CGAL 5.5) picks the covering segment by the
+// largest *signed* coordinate difference: for the collinear face (-1,0,0), (0,0,0),
+// (-2,0,0) it measures against [-1, 0] only, and the corner (-2,0,0) comes out at distance
+// 1 from its own face. So collinear faces go into a segment tree of their own.
+
+#include <CGAL/AABB_segment_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "semanticmesh/core/mesh.hpp"
+
+namespace semanticmesh::fusion {
+namespace {
+
+// Copied by value: the trees see the soup's faces, not the soup.
+using TriangleList = std::vector<Kernel::Triangle_3>;
+using SegmentList = std::vector<Kernel::Segment_3>;
+using TriangleTree = CGAL::AABB_tree<
+    CGAL::AABB_traits<Kernel, CGAL::AABB_triangle_primitive<Kernel, TriangleList::const_iterator>>>;
+using SegmentTree = CGAL::AABB_tree<
+    CGAL::AABB_traits<Kernel, CGAL::AABB_segment_primitive<Kernel, SegmentList::const_iterator>>>;
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// Grid steps per face at most: only faces longer than 2^20 spacings (21 km at 2 cm) are
+// sampled more coarsely than asked, and the step count stays an exact integer.
+constexpr double kMaxDivisions = 1 << 20;
+
+Point3 point(const Vec3& p) {
+  return {p[0], p[1], p[2]};
+}
+
+double squared_length(const Vec3& a, const Vec3& b) {
+  const double x = b[0] - a[0], y = b[1] - a[1], z = b[2] - a[2];
+  return x * x + y * y + z * z;
+}
+
+bool finite_face(const MeshSoup& soup, const Tri& t) {
+  for (const int32_t v : t) {
+    for (const double c : soup.positions[v]) {
+      if (!std::isfinite(c)) return false;
+    }
+  }
+  return true;
+}
+
+bool has_finite_face(const MeshSoup& soup) {
+  return std::any_of(soup.triangles.begin(), soup.triangles.end(),
+                     [&](const Tri& t) { return finite_face(soup, t); });
+}
+
+// The number of grid steps that makes each step of `length` at most `spacing` (at least 1).
+int64_t divisions(double length, double spacing) {
+  const double n = std::ceil(length / spacing);
+  if (!(spacing > 0) || !std::isfinite(n)) return 1;
+  return static_cast<int64_t>(std::clamp(n, 1.0, kMaxDivisions));
+}
+
+// Calls visit(Point3) for every sample of the soup's finite faces: each referenced vertex
+// once; on each face the points (k·p0 + i·p1 + j·p2) / n, i + j + k = n, other than the
+// corners, with n steps of at most `spacing` along the longest edge (so along all three);
+// and the edge midpoints where n is odd (where n is even they are grid points). Edges
+// shared by two faces are sampled by both, each at its face's step.
+template <class Visit>
+void for_each_sample(const MeshSoup& soup, double spacing, Visit&& visit) {
+  std::vector<char> seen(soup.positions.size(), 0);
+  for (const Tri& t : soup.triangles) {
+    if (!finite_face(soup, t)) continue;
+    for (const int32_t v : t) {
+      if (seen[v]) continue;
+      seen[v] = 1;
+      visit(point(soup.positions[v]));
+    }
+    const Vec3& p0 = soup.positions[t[0]];
+    const Vec3& p1 = soup.positions[t[1]];
+    const Vec3& p2 = soup.positions[t[2]];
+    const double longest = std::sqrt(
+        std::max({squared_length(p0, p1), squared_length(p1, p2), squared_length(p2, p0)}));
+    const int64_t n = divisions(longest, spacing);
+    const double step = 1.0 / static_cast<double>(n);
+    auto at = [&](double w0, double w1, double w2) {
+      return Point3(w0 * p0[0] + w1 * p1[0] + w2 * p2[0], w0 * p0[1] + w1 * p1[1] + w2 * p2[1],
+                    w0 * p0[2] + w1 * p1[2] + w2 * p2[2]);
+    };
+    for (int64_t i = 0; i <= n; ++i) {
+      for (int64_t j = 0; i + j <= n; ++j) {
+        const int64_t k = n - i - j;
+        if (i == n || j == n || k == n) continue;  // a corner: sampled above
+        visit(at(static_cast<double>(k) * step, static_cast<double>(i) * step,
+                 static_cast<double>(j) * step));
+      }
+    }
+    if (n % 2 == 1) {
+      visit(at(0.5, 0.5, 0.0));
+      visit(at(0.0, 0.5, 0.5));
+      visit(at(0.5, 0.0, 0.5));
+    }
+  }
+}
+
+// The surface of a soup's finite faces for exact point-to-surface distances: proper
+// triangles in one AABB tree, collinear ones as the segment between their two farthest
+// corners in another (a point-like face is a zero-length segment).
+class Surface {
+ public:
+  explicit Surface(const MeshSoup& soup) {
+    for (const Tri& t : soup.triangles) {
+      if (!finite_face(soup, t)) continue;
+      const Point3 p[3] = {point(soup.positions[t[0]]), point(soup.positions[t[1]]),
+                           point(soup.positions[t[2]])};
+      if (!CGAL::collinear(p[0], p[1], p[2])) {
+        triangles_.emplace_back(p[0], p[1], p[2]);
+        continue;
+      }
+      int far = 0;  // the segment p[far], p[(far + 1) % 3] is the longest
+      for (int e = 1; e < 3; ++e) {
+        if (CGAL::squared_distance(p[e], p[(e + 1) % 3]) >
+            CGAL::squared_distance(p[far], p[(far + 1) % 3])) {
+          far = e;
+        }
+      }
+      segments_.emplace_back(p[far], p[(far + 1) % 3]);
+    }
+    // Queries carry their own hint (the previous sample's closest point, usually on the
+    // same or a neighbouring face), so the trees need no k-d tree for a first guess.
+    triangle_tree_.do_not_accelerate_distance_queries();
+    segment_tree_.do_not_accelerate_distance_queries();
+    triangle_tree_.insert(triangles_.begin(), triangles_.end());
+    segment_tree_.insert(segments_.begin(), segments_.end());
+    triangle_tree_.build();
+    segment_tree_.build();
+  }
+  Surface(const Surface&) = delete;  // the trees point into the lists
+  Surface& operator=(const Surface&) = delete;
+
+  bool empty() const { return triangles_.empty() && segments_.empty(); }
+
+  // The closest points found last: a point on each part, where the next search starts.
+  struct Hints {
+    Point3 triangle = CGAL::ORIGIN;
+    Point3 segment = CGAL::ORIGIN;
+  };
+  Hints first_hints() const {
+    Hints h;
+    if (!triangles_.empty()) h.triangle = triangles_.front().vertex(0);
+    if (!segments_.empty()) h.segment = segments_.front().source();
+    return h;
+  }
+
+  double squared_distance(const Point3& p, Hints& hints) const {
+    double best = kInfinity;
+    if (!triangles_.empty()) {
+      hints.triangle = triangle_tree_.closest_point(p, hints.triangle);
+      best = CGAL::squared_distance(p, hints.triangle);
+    }
+    if (!segments_.empty()) {
+      hints.segment = segment_tree_.closest_point(p, hints.segment);
+      best = std::min(best, CGAL::squared_distance(p, hints.segment));
+    }
+    return best;
+  }
+
+ private:
+  TriangleList triangles_;
+  SegmentList segments_;
+  TriangleTree triangle_tree_;
+  SegmentTree segment_tree_;
+};
+
+// The largest distance from a sample of `from` to `to` (both non-empty).
+double max_distance(const MeshSoup& from, const Surface& to, double spacing) {
+  Surface::Hints hints = to.first_hints();
+  double worst = 0.0;
+  for_each_sample(from, spacing,
+                  [&](const Point3& p) { worst = std::max(worst, to.squared_distance(p, hints)); });
+  return std::sqrt(worst);
+}
+
+}  // namespace
+
+MeshSoup extract_group(const MeshSoup& soup, const std::string& group_name) {
+  MeshSoup out;
+  std::vector<char> wanted(soup.groups.size(), 0);
+  for (size_t g = 0; g < soup.groups.size(); ++g) {
+    if (soup.groups[g].name != group_name) continue;
+    wanted[g] = 1;
+    if (out.groups.empty()) out.groups.push_back(soup.groups[g]);
+  }
+  if (out.groups.empty()) return out;
+  out.materials = soup.materials;
+  out.material_libraries = soup.material_libraries;
+  out.frame = soup.frame;
+
+  // Old index -> new index per attribute array, kNone until first used.
+  auto remap = [](const Tri& corners, const auto& from, auto& to, std::vector<int32_t>& ids) {
+    Tri renamed{kNone, kNone, kNone};
+    for (int c = 0; c < 3; ++c) {
+      const int32_t old = corners[c];
+      if (old == kNone) continue;
+      if (ids[old] == kNone) {
+        ids[old] = static_cast<int32_t>(to.size());
+        to.push_back(from[old]);
+      }
+      renamed[c] = ids[old];
+    }
+    return renamed;
+  };
+  std::vector<int32_t> position_ids(soup.positions.size(), kNone);
+  std::vector<int32_t> texcoord_ids(soup.texcoords.size(), kNone);
+  std::vector<int32_t> normal_ids(soup.normals.size(), kNone);
+  for (size_t f = 0; f < soup.triangles.size(); ++f) {
+    const int32_t g = soup.face_group[f];
+    if (g == kNone || !wanted[g]) continue;
+    const Tri t = remap(soup.triangles[f], soup.positions, out.positions, position_ids);
+    const Tri uv = remap(soup.triangle_texcoords[f], soup.texcoords, out.texcoords, texcoord_ids);
+    const Tri n = remap(soup.triangle_normals[f], soup.normals, out.normals, normal_ids);
+    out.add_triangle(t, soup.face_material[f], 0, uv, n);
+  }
+  return out;
+}
+
+double one_sided_hausdorff(const MeshSoup& a, const MeshSoup& b, const HausdorffOptions& options) {
+  if (!has_finite_face(a)) return kInfinity;
+  const Surface surface_b(b);
+  if (surface_b.empty()) return kInfinity;
+  return max_distance(a, surface_b, options.sample_spacing);
+}
+
+double hausdorff_distance(const MeshSoup& a, const MeshSoup& b, const HausdorffOptions& options) {
+  const Surface surface_a(a);
+  const Surface surface_b(b);
+  if (surface_a.empty() || surface_b.empty()) return kInfinity;
+  return std::max(max_distance(a, surface_b, options.sample_spacing),
+                  max_distance(b, surface_a, options.sample_spacing));
+}
+
+}  // namespace semanticmesh::fusion
