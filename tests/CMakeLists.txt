@@ -28,7 +28,7 @@ semanticmesh_test(test_io
           io/test_component_library.cpp
   LIBS semanticmesh::io)
 semanticmesh_test(test_tiling SOURCES tiling/test_geodesy.cpp LIBS semanticmesh::tiling)
-semanticmesh_test(test_fusion SOURCES fusion/test_quality.cpp fusion/test_deform.cpp fusion/test_parameterize.cpp LIBS semanticmesh::fusion)
+semanticmesh_test(test_fusion SOURCES fusion/test_quality.cpp fusion/test_deform.cpp fusion/test_parameterize.cpp fusion/test_hausdorff.cpp LIBS semanticmesh::fusion)
 semanticmesh_test(test_cli SOURCES pipeline/test_cli.cpp LIBS semanticmesh::io nlohmann_json::nlohmann_json)
 add_dependencies(test_cli semanticmesh)
 semanticmesh_test(test_synth SOURCES synth/test_district.cpp LIBS semanticmesh::synth semanticmesh::io)

@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "semanticmesh/core/mesh.hpp"
@@ -74,10 +75,10 @@ int64_t divisions(double length, double spacing) {
 }
 
 // Calls visit(Point3) for every sample of the soup's finite faces: each referenced vertex
-// once; on each face the points (k·p0 + i·p1 + j·p2) / n, i + j + k = n, other than the
-// corners, with n steps of at most `spacing` along the longest edge (so along all three);
-// and the edge midpoints where n is odd (where n is even they are grid points). Edges
-// shared by two faces are sampled by both, each at its face's step.
+// once; on each face the grid points (k·p0 + i·p1 + j·p2) / n, i + j + k = n, other than
+// the corners, with n steps of at most `spacing` along the longest edge (so along all
+// three); and the edge midpoints where n is odd (where n is even they are grid points).
+// Edges shared by two faces are sampled by both, each at its face's step.
 template <class Visit>
 void for_each_sample(const MeshSoup& soup, double spacing, Visit&& visit) {
   std::vector<char> seen(soup.positions.size(), 0);
@@ -95,22 +96,24 @@ void for_each_sample(const MeshSoup& soup, double spacing, Visit&& visit) {
         std::max({squared_length(p0, p1), squared_length(p1, p2), squared_length(p2, p0)}));
     const int64_t n = divisions(longest, spacing);
     const double step = 1.0 / static_cast<double>(n);
-    auto at = [&](double w0, double w1, double w2) {
-      return Point3(w0 * p0[0] + w1 * p1[0] + w2 * p2[0], w0 * p0[1] + w1 * p1[1] + w2 * p2[1],
-                    w0 * p0[2] + w1 * p1[2] + w2 * p2[2]);
+    // Edge points as a + s·(b - a), interior ones as p0 + u·(p1 - p0) + v·(p2 - p0): where
+    // a coordinate is constant along an edge or over a face, so is the sample's, exactly.
+    auto on_edge = [&](const Vec3& a, const Vec3& b, double s) {
+      return Point3(a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1]), a[2] + s * (b[2] - a[2]));
     };
-    for (int64_t i = 0; i <= n; ++i) {
-      for (int64_t j = 0; i + j <= n; ++j) {
-        const int64_t k = n - i - j;
-        if (i == n || j == n || k == n) continue;  // a corner: sampled above
-        visit(at(static_cast<double>(k) * step, static_cast<double>(i) * step,
-                 static_cast<double>(j) * step));
-      }
+    for (const auto& [a, b] : {std::pair{&p0, &p1}, {&p1, &p2}, {&p2, &p0}}) {
+      for (int64_t m = 1; m < n; ++m)
+        visit(on_edge(*a, *b, static_cast<double>(m) * step));
+      if (n % 2 == 1) visit(on_edge(*a, *b, 0.5));
     }
-    if (n % 2 == 1) {
-      visit(at(0.5, 0.5, 0.0));
-      visit(at(0.0, 0.5, 0.5));
-      visit(at(0.5, 0.0, 0.5));
+    for (int64_t i = 1; i + 1 < n; ++i) {
+      const double u = static_cast<double>(i) * step;
+      for (int64_t j = 1; i + j < n; ++j) {
+        const double v = static_cast<double>(j) * step;
+        visit(Point3(p0[0] + u * (p1[0] - p0[0]) + v * (p2[0] - p0[0]),
+                     p0[1] + u * (p1[1] - p0[1]) + v * (p2[1] - p0[1]),
+                     p0[2] + u * (p1[2] - p0[2]) + v * (p2[2] - p0[2])));
+      }
     }
   }
 }

@@ -3,11 +3,12 @@
 // a reference model S̃, for the whole building or one component group at a time.
 // Each surface is sampled deterministically - every vertex, every edge midpoint and a
 // regular barycentric grid on every face whose steps are at most sample_spacing long - and
-// each sample's distance to the other surface is exact (closest point in an AABB tree), so
-// the result never exceeds the true distance and falls short of it by at most
-// sample_spacing/√3 (every point of a face lies that close to a grid point, and a
-// distance to a surface moves by no more than the point does). Cost: O(samples · log faces)
-// queries plus O(faces · log faces) to build the trees; the samples are not stored.
+// each sample's distance to the other surface is exact up to rounding (closest point in an
+// AABB tree), so the result never exceeds the true distance and falls short of it by at
+// most sample_spacing/√3 (every point of a face lies that close to a grid point, and a
+// distance to a surface moves by no more than the point does; faces longer than 2^20
+// spacings get a coarser grid). Cost: O(samples · log faces) queries plus
+// O(faces · log faces) to build the trees; the samples are not stored.
 // Faces with a non-finite corner are not part of a surface; degenerate (collinear or
 // point-like) faces count as the segment or point they are.
 // Precondition: check_invariants(soup) is empty. Thread safety: free functions over
