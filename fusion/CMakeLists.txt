@@ -8,6 +8,7 @@ semanticmesh_module(fusion
   src/patch.cpp
   src/embed.cpp
   src/fuser.cpp
+  src/fuse_building.cpp
   src/hausdorff.cpp
 )
 target_link_libraries(semanticmesh_fusion PUBLIC semanticmesh::core)

@@ -32,3 +32,5 @@ semanticmesh_test(test_fusion SOURCES fusion/test_quality.cpp fusion/test_deform
 semanticmesh_test(test_cli SOURCES pipeline/test_cli.cpp LIBS semanticmesh::io nlohmann_json::nlohmann_json)
 add_dependencies(test_cli semanticmesh)
 semanticmesh_test(test_synth SOURCES synth/test_district.cpp LIBS semanticmesh::synth semanticmesh::io)
+semanticmesh_test(test_fuser SOURCES fusion/test_fuser.cpp fusion/test_fuse_district.cpp
+  LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)

@@ -199,11 +199,40 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
   for (size_t i = 0; i < on_rim.size(); ++i)
     order.push_back({on_rim[i].first, {on_rim[i].second, e.rim_face[i]}});
   std::sort(order.begin(), order.end());
+  // Points a rounding error apart on the rim (a rim vertex sitting on a patch edge, and
+  // that edge's intersection with the rim) are one point: keep the first, preferring an
+  // original vertex, and let the strip use it. Params wrap around: n is param 0 again.
+  const double n_rim = static_cast<double>(rim.size());
+  std::vector<int32_t> same_as(e.positions.size());
+  for (size_t i = 0; i < same_as.size(); ++i)
+    same_as[i] = static_cast<int32_t>(i);
   e.rim_face.clear();
   for (const auto& [param, vf] : order) {
-    e.rim_param.push_back(param);
+    double p = param;
+    if (n_rim - p < 1e-9) p = 0;  // the end of the last edge is the first vertex
+    if (!e.rim.empty() && std::abs(p - e.rim_param.back()) < 1e-9) {
+      const int32_t a = e.rim.back(), b = vf.first;
+      if (e.original[a] == kNone && e.original[b] != kNone) {
+        same_as[a] = b;
+        e.rim.back() = b;
+      } else {
+        same_as[b] = a;
+      }
+      continue;
+    }
+    if (!e.rim.empty() && p == 0 && e.rim_param.front() == 0) {
+      same_as[vf.first] = e.rim.front();
+      continue;
+    }
+    e.rim_param.push_back(p);
     e.rim.push_back(vf.first);
     e.rim_face.push_back(vf.second);
+  }
+  if (!e.rim.empty() && n_rim - e.rim_param.back() < 1e-9) {  // wrapped onto the first
+    same_as[e.rim.back()] = e.rim.front();
+    e.rim.pop_back();
+    e.rim_param.pop_back();
+    e.rim_face.pop_back();
   }
 
   // Strip triangles: inside a touched face and outside ∂q.
@@ -233,6 +262,11 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
         if (f->vertex(i)->info().id == tris[face][j]) uv[i] = face_uv[face][j];
       }
     }
+    for (int32_t& v : t) {
+      while (same_as[v] != v)
+        v = same_as[v];
+    }
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;  // collapsed by the merge above
     e.strip.push_back(t);
     e.strip_face.push_back(face);
     e.strip_uv.push_back(uv);

@@ -250,6 +250,10 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
                   " m away");
   }
   SurfaceMesh& sm = mesh.surface();
+  if (const int32_t g = mesh.group()[seed_face];
+      g != kNone && is_component_class(mesh.groups()[g].semantic)) {
+    return reject("overlaps " + mesh.groups()[g].name + ", fused before");
+  }
   const Vec3 seed_normal = detail::face_normal(sm, seed_face);
   if (dot(seed_normal, pose.normal) <= 0) return reject("the normal points into the building");
   const double half_diagonal = 0.5 * std::hypot(pl.width, pl.height);

@@ -13,7 +13,7 @@
 #include "semanticmesh/core/repair.hpp"
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/core/topology.hpp"
-#include "semanticmesh/fusion/fuser.hpp"
+#include "semanticmesh/fusion/fuse_building.hpp"
 #include "semanticmesh/fusion/quality.hpp"
 #include "semanticmesh/io/component_library.hpp"
 #include "semanticmesh/io/mesh_file.hpp"
@@ -29,27 +29,6 @@ struct FuseArgs {
   std::string mesh, placements, building, library, out, report, frames = "auto", origin;
   double max_distance = 2.0;
 };
-
-// Faces without a group get the surface class their normal says: the original's
-// surfaces are grouped in the output as they are in every output of the project.
-void classify_surfaces(MeshSoup& soup) {
-  int32_t wall = kNone, roof = kNone, ground = kNone;
-  for (size_t f = 0; f < soup.triangles.size(); ++f) {
-    if (soup.face_group[f] != kNone) continue;
-    const Tri& t = soup.triangles[f];
-    const Vec3 &a = soup.positions[t[0]], &b = soup.positions[t[1]], &c = soup.positions[t[2]];
-    const Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    const Vec3 n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-    const double len = std::hypot(n[0], n[1], n[2]);
-    const double nz = len > 0 ? n[2] / len : 0;
-    int32_t& g = nz > 0.5 ? roof : nz < -0.5 ? ground : wall;
-    if (g == kNone)
-      g = soup.group_index(group_name(nz > 0.5    ? SemanticClass::RoofSurface
-                                      : nz < -0.5 ? SemanticClass::GroundSurface
-                                                  : SemanticClass::WallSurface));
-    soup.face_group[f] = g;
-  }
-}
 
 int run_fuse(const FuseArgs& a) {
   const auto start = std::chrono::steady_clock::now();
@@ -108,38 +87,25 @@ int run_fuse(const FuseArgs& a) {
   Result<std::vector<Component>> library = io::read_component_library(library_dir);
   print_diagnostics(library.diagnostics);
   if (!library) return kExitInputError;
-  size_t library_faces = 0;
-  std::map<std::string, size_t> faces_of;
-  for (const Component& c : *library)
-    faces_of[c.spec.name] = c.mesh.face_count();
-
-  fusion::Fuser fuser(mesh, *library, options);
-  std::vector<fusion::ComponentResult> results;
-  std::vector<const Placement*> used;
-  std::map<std::string, int> instances;
-  std::map<std::string, SemanticClass> class_of;
-  for (const Component& c : *library)
-    class_of[c.spec.name] = c.spec.semantic;
-  for (const Placement& p : placements->placements) {
-    Placement local = p;
+  std::vector<Placement> local = placements->placements;
+  for (Placement& p : local) {
     for (int k = 0; k < 3; ++k)
-      local.centre[k] -= origin[k];
-    if (!a.building.empty()) {
-      if (p.building != a.building) continue;
-    } else if (fuser.distance_to_surface(local.centre) > a.max_distance) {
-      continue;  // another building's
-    }
-    const auto cls =
-        class_of.count(p.component) ? class_of[p.component] : SemanticClass::Unclassified;
-    const int instance = ++instances[std::string(short_name(cls))];
-    results.push_back(fuser.fuse(local, instance));
-    used.push_back(&p);
-    if (results.back().status == fusion::ComponentResult::Status::Fused)
-      library_faces += faces_of[p.component];
+      p.centre[k] -= origin[k];
   }
+  fusion::BuildingFuseOptions bo;
+  bo.fuse = options;
+  bo.building = a.building;
+  bo.max_distance = a.max_distance;
+  const fusion::BuildingFuseResult fused_building =
+      fusion::fuse_building(mesh, local, *library, bo);
+  const std::vector<fusion::ComponentResult>& results = fused_building.components;
+  std::vector<const Placement*> used;
+  for (size_t i : fused_building.placement)
+    used.push_back(&placements->placements[i]);
+  const size_t library_faces = fused_building.library_faces_fused;
 
   MeshSoup out = to_soup(mesh);
-  classify_surfaces(out);
+  fusion::group_surfaces_by_normal(out);
   const TopologyReport topo = analyze_topology(out);
   const fusion::QualityStats quality = fusion::triangle_quality_stats(out);
   io::ObjWriteOptions w;

@@ -1,4 +1,4 @@
-#include "components.hpp"
+#include "semanticmesh/synth/components.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "building_mesh.hpp"
-#include "components.hpp"
+#include "semanticmesh/synth/components.hpp"
 #include "components_plan.hpp"
 #include "layout.hpp"
 #include "semanticmesh/io/component_library.hpp"

@@ -1,0 +1,90 @@
+// Fusion on every building of a synthetic district with all three façade kinds: the
+// issue's bar, measured against the district's exact truth.
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "semanticmesh/core/topology.hpp"
+#include "semanticmesh/fusion/fuse_building.hpp"
+#include "semanticmesh/fusion/quality.hpp"
+#include "semanticmesh/io/component_library.hpp"
+#include "semanticmesh/io/footprints.hpp"
+#include "semanticmesh/io/obj.hpp"
+#include "semanticmesh/io/placements.hpp"
+#include "semanticmesh/synth/district.hpp"
+#include "test_support.hpp"
+
+namespace semanticmesh::fusion {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(FuseDistrict, FusesValidPlacementsAndRejectsBadOnesOnEveryFacadeKind) {
+  testing::TempDir dir;
+  synth::SynthOptions o;
+  o.buildings = 12;
+  o.seed = 7;
+  o.bad_placements = 0.1;
+  ASSERT_TRUE(synth::write_district(dir / "d", o).ok());
+  Result<PlacementSet> placements = io::read_placements(dir / "d/placements.geojson");
+  Result<std::vector<Component>> library = io::read_component_library(dir / "d/components");
+  Result<FootprintSet> footprints = io::read_footprints(dir / "d/footprints.gpkg");
+  ASSERT_TRUE(placements.ok() && library.ok() && footprints.ok());
+
+  std::map<std::string, std::array<size_t, 2>> by_kind;  // fused, valid
+  size_t bad = 0, bad_rejected = 0;
+  for (const Footprint& f : footprints->footprints) {
+    Result<MeshSoup> soup = io::read_obj(dir / "d/buildings" / (f.id + ".obj"));
+    ASSERT_TRUE(soup.ok() && soup->frame);
+    const size_t loops_before = analyze_topology(*soup).border_loops;
+    const size_t faces_before = soup->face_count();
+    Result<Mesh> mesh = build_mesh(*soup);
+    ASSERT_TRUE(mesh.ok()) << f.id;
+    std::vector<Placement> local;
+    for (Placement p : placements->placements) {
+      if (p.building != f.id) continue;
+      for (int k = 0; k < 3; ++k)
+        p.centre[k] -= soup->frame->origin[k];
+      local.push_back(p);
+    }
+    BuildingFuseOptions options;
+    options.building = f.id;
+    const BuildingFuseResult r = fuse_building(*mesh, local, *library, options);
+    ASSERT_EQ(r.components.size(), local.size());
+    for (size_t i = 0; i < r.components.size(); ++i) {
+      const ComponentResult& c = r.components[i];
+      const Placement& p = local[r.placement[i]];
+      if (p.expect == "fuse") {
+        by_kind[f.facade_kind][1]++;
+        by_kind[f.facade_kind][0] += c.status == ComponentResult::Status::Fused;
+      } else {
+        ++bad;
+        bad_rejected += c.status != ComponentResult::Status::Fused;
+        EXPECT_NE(c.status, ComponentResult::Status::Fused)
+            << p.id << " (" << p.reason << ") was fused";
+        EXPECT_FALSE(c.reason.empty()) << p.id;
+      }
+    }
+    const MeshSoup out = to_soup(*mesh);
+    const TopologyReport t = analyze_topology(out);
+    EXPECT_LE(t.border_loops, loops_before) << f.id;
+    EXPECT_EQ(t.non_manifold_edges + t.non_manifold_vertices, 0u) << f.id;
+    const double gamma = face_count_ratio(out.face_count(), faces_before, r.library_faces_fused);
+    EXPECT_GE(gamma, 0.9) << f.id;
+    EXPECT_LE(gamma, 1.5) << f.id;
+  }
+  ASSERT_EQ(by_kind.size(), 3u);
+  size_t fused = 0, valid = 0;
+  for (const auto& [kind, n] : by_kind) {
+    EXPECT_GE(static_cast<double>(n[0]), 0.95 * static_cast<double>(n[1])) << kind;
+    fused += n[0];
+    valid += n[1];
+  }
+  EXPECT_GE(static_cast<double>(fused), 0.98 * static_cast<double>(valid));
+  EXPECT_GT(bad, 10u);
+  EXPECT_EQ(bad_rejected, bad);
+}
+
+}  // namespace
+}  // namespace semanticmesh::fusion

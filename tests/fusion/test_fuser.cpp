@@ -1,0 +1,191 @@
+// The fusion of one component into a planar textured wall: what the method promises
+// about the original surface (kept exactly outside the rim) and about the component.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "semanticmesh/core/mesh.hpp"
+#include "semanticmesh/core/topology.hpp"
+#include "semanticmesh/fusion/fuse_building.hpp"
+#include "semanticmesh/synth/components.hpp"
+#include "test_support.hpp"
+
+namespace semanticmesh::fusion {
+namespace {
+
+// A 12 m x 10 m wall in the plane z = 0 facing +z, 1 m grid, uv = position / size.
+Mesh wall() {
+  Result<Mesh> m = build_mesh(testing::grid_soup(12, 10, true, false));
+  EXPECT_TRUE(m.ok());
+  return std::move(*m);
+}
+
+Placement window_at(double x, double y, const std::string& id = "w") {
+  Placement p;
+  p.id = id;
+  p.component = "window";
+  p.centre = {x, y, 0};
+  p.normal = {0, 0, 1};
+  p.up = {0, 1, 0};
+  p.width = 1.2;
+  p.height = 1.4;
+  return p;
+}
+
+TEST(Fuser, KeepsTheOriginalSurfaceExactlyOutsideTheRim) {
+  Mesh mesh = wall();
+  const MeshSoup before = to_soup(mesh);
+  Fuser fuser(mesh, synth::default_component_library());
+  const ComponentResult r = fuser.fuse(window_at(6.3, 5.2), 7);
+  ASSERT_EQ(r.status, ComponentResult::Status::Fused) << r.reason;
+  EXPECT_EQ(r.group, "window_0007");
+  EXPECT_EQ(r.frames, "surface");
+  const MeshSoup after = to_soup(mesh);
+
+  std::map<Vec3, size_t> original;
+  for (size_t i = 0; i < before.positions.size(); ++i)
+    original[before.positions[i]] = i;
+  const SemanticGroup* window = nullptr;
+  for (const SemanticGroup& g : after.groups) {
+    if (g.name == "window_0007") window = &g;
+  }
+  ASSERT_NE(window, nullptr);
+  size_t strip_faces = 0, component_faces = 0, kept = 0;
+  for (size_t f = 0; f < after.triangles.size(); ++f) {
+    const bool comp =
+        after.face_group[f] != kNone && after.groups[after.face_group[f]].name == "window_0007";
+    if (comp) {
+      ++component_faces;
+      continue;
+    }
+    ++strip_faces;
+    // Every face of the surface lies inside one original triangle (the grid's cells are
+    // split by their diagonal from (i, j) to (i+1, j+1)), with interpolated uv.
+    const Tri& t = after.triangles[f];
+    double cx = 0, cy = 0;
+    for (int32_t v : t) {
+      cx += after.positions[v][0] / 3;
+      cy += after.positions[v][1] / 3;
+    }
+    const double i0 = std::floor(cx), j0 = std::floor(cy);
+    const bool lower =
+        (cx - i0) > (cy - j0);  // below the diagonal: triangle (i,j),(i+1,j),(i+1,j+1)
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& p = after.positions[t[k]];
+      EXPECT_EQ(p[2], 0.0);
+      const double dx = p[0] - i0, dy = p[1] - j0;
+      EXPECT_GE(dx, -1e-12);
+      EXPECT_LE(dx, 1 + 1e-12);
+      EXPECT_GE(dy, -1e-12);
+      EXPECT_LE(dy, 1 + 1e-12);
+      EXPECT_TRUE(lower ? dx >= dy - 1e-12 : dy >= dx - 1e-12)
+          << "corner outside the original triangle";
+      const Vec2& uv = after.texcoords[after.triangle_texcoords[f][k]];
+      EXPECT_NEAR(uv[0], p[0] / 12, 1e-12);
+      EXPECT_NEAR(uv[1], p[1] / 10, 1e-12);
+      if (original.count(p)) {  // an original vertex: position and uv exactly as they were
+        ++kept;
+        EXPECT_EQ(uv[0], before.positions[original[p]][0] / 12);
+        EXPECT_EQ(uv[1], before.positions[original[p]][1] / 10);
+      }
+    }
+  }
+  EXPECT_GT(kept, 300u);
+  EXPECT_GT(component_faces, 150u);
+  // Vertices well away from the window are all still there.
+  size_t far_vertices = 0, far_kept = 0;
+  for (const Vec3& p : before.positions) {
+    if (std::abs(p[0] - 6.3) < 1.5 && std::abs(p[1] - 5.2) < 1.5) continue;
+    ++far_vertices;
+    bool found = false;
+    for (const Vec3& q : after.positions)
+      found = found || q == p;
+    far_kept += found;
+  }
+  EXPECT_EQ(far_kept, far_vertices);
+  // One border loop before, one after: the component closed its hole.
+  const TopologyReport topo = analyze_topology(after);
+  EXPECT_EQ(topo.border_loops, 1u);
+  EXPECT_EQ(topo.non_manifold_edges + topo.non_manifold_vertices + topo.inconsistent_edges, 0u);
+}
+
+TEST(Fuser, OnAPlaneTheComponentKeepsItsRigidShape) {
+  Mesh mesh = wall();
+  const std::vector<Component> lib = synth::default_component_library();
+  Fuser fuser(mesh, lib);
+  ASSERT_EQ(fuser.fuse(window_at(4.5, 4.5), 1).status, ComponentResult::Status::Fused);
+  const MeshSoup after = to_soup(mesh);
+  // Every library vertex appears rigidly posed (up = +y, normal = +z, so right = +x).
+  const MeshSoup& window = lib[0].mesh;
+  size_t found = 0;
+  for (const Vec3& q : window.positions) {
+    const Vec3 expect{4.5 + q[0], 4.5 + q[1], q[2]};
+    for (const Vec3& p : after.positions) {
+      if (std::abs(p[0] - expect[0]) < 1e-9 && std::abs(p[1] - expect[1]) < 1e-9 &&
+          std::abs(p[2] - expect[2]) < 1e-9) {
+        ++found;
+        break;
+      }
+    }
+  }
+  EXPECT_EQ(found, window.positions.size());
+}
+
+TEST(Fuser, RejectsWhatCannotBeFusedAndSaysWhy) {
+  Mesh mesh = wall();
+  const size_t faces = mesh.surface().number_of_faces();
+  Fuser fuser(mesh, synth::default_component_library());
+  auto reason = [&](Placement p) {
+    const ComponentResult r = fuser.fuse(p, 1);
+    EXPECT_EQ(r.status, ComponentResult::Status::Rejected) << p.id;
+    return r.reason;
+  };
+  Placement p = window_at(6, 5, "unknown");
+  p.component = "skylight";
+  EXPECT_NE(reason(p).find("unknown component 'skylight'"), std::string::npos);
+  p = window_at(6, 5, "far");
+  p.centre[2] = 3;
+  EXPECT_NE(reason(p).find("off the facade"), std::string::npos);
+  p = window_at(6, 5, "huge");
+  p.width = 40;
+  EXPECT_NE(reason(p).find("absurd size"), std::string::npos);
+  p = window_at(6, 5, "inward");
+  p.normal = {0, 0, -1};
+  EXPECT_NE(reason(p).find("points into the building"), std::string::npos);
+  p = window_at(6, 5, "nan");
+  p.centre[0] = std::nan("");
+  EXPECT_NE(reason(p).find("non-finite"), std::string::npos);
+  p = window_at(6, 5, "edge");
+  p.centre = {0.2, 5, 0};  // the rim would leave the wall
+  EXPECT_FALSE(reason(p).empty());
+  EXPECT_EQ(mesh.surface().number_of_faces(), faces);  // nothing changed
+  ASSERT_EQ(fuser.fuse(window_at(6, 5, "first"), 1).status, ComponentResult::Status::Fused);
+  EXPECT_NE(reason(window_at(6.5, 5.3, "second")).find("overlaps window_0001"), std::string::npos);
+}
+
+TEST(FuseBuilding, NumbersInstancesPerClassAndGroupsSurfaces) {
+  Mesh mesh = wall();
+  std::vector<Placement> ps{window_at(3, 3, "a"), window_at(9, 3, "b"), window_at(3, 7, "c")};
+  ps[1].component = "door";
+  ps[1].height = 2.2;
+  ps[1].width = 1.1;
+  const BuildingFuseResult r = fuse_building(mesh, ps, synth::default_component_library());
+  ASSERT_EQ(r.components.size(), 3u);
+  EXPECT_EQ(r.components[0].group, "window_0001");
+  EXPECT_EQ(r.components[1].group, "door_0001");
+  EXPECT_EQ(r.components[2].group, "window_0002");
+  MeshSoup out = to_soup(mesh);
+  group_surfaces_by_normal(out);
+  std::map<std::string, size_t> faces;
+  for (int32_t g : out.face_group)
+    faces[out.groups[g].name]++;
+  // The test wall lies in z = 0 facing up, so by its normal it is a roof.
+  EXPECT_GT(faces["roof"], 100u);
+  EXPECT_EQ(faces.count("wall"), 0u);
+  EXPECT_GT(faces["window_0002"], 100u);
+}
+
+}  // namespace
+}  // namespace semanticmesh::fusion
