@@ -8,15 +8,18 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "commands.hpp"
 #include "semanticmesh/core/repair.hpp"
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/fusion/fuse_building.hpp"
+#include "semanticmesh/fusion/hausdorff.hpp"
 #include "semanticmesh/fusion/quality.hpp"
 #include "semanticmesh/io/component_library.hpp"
 #include "semanticmesh/io/mesh_file.hpp"
+#include "semanticmesh/io/obj.hpp"
 #include "semanticmesh/io/placements.hpp"
 #include "semanticmesh/pipeline/cli.hpp"
 
@@ -26,7 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct FuseArgs {
-  std::string mesh, placements, building, library, out, report, frames = "auto", origin;
+  std::string mesh, placements, building, library, out, report, frames = "auto", origin, reference;
   double max_distance = 2.0;
 };
 
@@ -87,6 +90,13 @@ int run_fuse(const FuseArgs& a) {
   Result<std::vector<Component>> library = io::read_component_library(library_dir);
   print_diagnostics(library.diagnostics);
   if (!library) return kExitInputError;
+  std::optional<MeshSoup> reference;
+  if (!a.reference.empty()) {
+    Result<MeshSoup> ref = io::read_mesh(a.reference);
+    print_diagnostics(ref.diagnostics);
+    if (!ref) return kExitInputError;
+    reference = std::move(*ref);
+  }
   std::vector<Placement> local = placements->placements;
   for (Placement& p : local) {
     for (int k = 0; k < 3; ++k)
@@ -119,6 +129,7 @@ int run_fuse(const FuseArgs& a) {
   size_t fused = 0, rejected = 0, failed = 0, expected_fuse = 0, fused_as_expected = 0,
          expected_reject = 0, rejected_as_expected = 0;
   nlohmann::ordered_json jr = nlohmann::ordered_json::array();
+  double beta_max = 0;
   for (size_t i = 0; i < results.size(); ++i) {
     const auto& r = results[i];
     fused += r.status == fusion::ComponentResult::Status::Fused;
@@ -143,6 +154,16 @@ int run_fuse(const FuseArgs& a) {
                                 {"faces_added", r.faces_added},
                                 {"seconds", r.seconds}};
     if (!used[i]->expect.empty()) j["expect"] = used[i]->expect;
+    if (reference && r.status == fusion::ComponentResult::Status::Fused) {
+      // β of the component: against the same instance in the reference.
+      const MeshSoup ref_part = fusion::extract_group(*reference, r.group);
+      if (!ref_part.triangles.empty()) {
+        const double beta =
+            fusion::hausdorff_distance(fusion::extract_group(out, r.group), ref_part, {0.05});
+        j["beta"] = beta;
+        beta_max = std::max(beta_max, beta);
+      }
+    }
     jr.push_back(std::move(j));
   }
   const double gamma = fusion::face_count_ratio(out.face_count(), input_faces, library_faces);
@@ -170,6 +191,11 @@ int run_fuse(const FuseArgs& a) {
       {"success_rate", success},
       {"gamma", gamma},
       {"alpha", success * quality.mean},  // mean of k(Q) q(S') over components
+      {"beta_component_max",
+       reference ? nlohmann::ordered_json(beta_max) : nlohmann::ordered_json()},
+      {"beta_building",
+       reference ? nlohmann::ordered_json(fusion::hausdorff_distance(out, *reference, {0.25}))
+                 : nlohmann::ordered_json()},
       {"expected_fuse", expected_fuse},
       {"fused_as_expected", fused_as_expected},
       {"expected_reject", expected_reject},
@@ -213,6 +239,10 @@ void add_fuse_command(CLI::App& app, int& exit_code) {
                   "deformation frames: auto (from rim roughness), surface or component")
       ->capture_default_str();
   cmd->add_option("--origin", a->origin, "override the frame origin X,Y,Z of the mesh");
+  cmd->add_option(
+      "--reference", a->reference,
+      "exact reference model (e.g. reference/<id>.obj of a synthetic district): adds beta "
+      "(Hausdorff, metres) per component and for the building to the report");
   cmd->add_option("--max-distance", a->max_distance,
                   "without --building: placements within this many metres of the mesh are used")
       ->capture_default_str();

@@ -56,6 +56,16 @@ struct Bump {
   double s, z, sigma, amplitude;
 };
 
+// 0.3 inside an opening's box, rising to 1 at 1 m from it.
+double opening_weight(const std::vector<std::array<double, 4>>& boxes, double s, double z) {
+  double nearest = 1.0;
+  for (const auto& b : boxes) {
+    const double ds = std::max({b[0] - s, 0.0, s - b[1]}), dz = std::max({b[2] - z, 0.0, z - b[3]});
+    nearest = std::min(nearest, std::hypot(ds, dz));
+  }
+  return 0.3 + 0.7 * nearest;
+}
+
 // The walls' top row per ring and wall (plan points with their s), so the roof meets
 // them vertex to vertex.
 struct TopRow {
@@ -284,6 +294,13 @@ PhotoBuilding make_photogrammetric(const BuildingPlan& p,
                            (rng.chance(0.5) ? 1 : -1) * rng.uniform(0.1, 0.5)});
         }
       }
+      std::vector<std::array<double, 4>>
+          openings;  // valid component boxes on this wall (s0, s1, z0, z1)
+      for (const PlannedComponent& pc : comps) {
+        if (!pc.valid || pc.ring != static_cast<int>(r) || pc.wall != static_cast<int>(w)) continue;
+        openings.push_back({pc.s - pc.exact.width / 2, pc.s + pc.exact.width / 2,
+                            pc.z - pc.exact.height / 2, pc.z + pc.exact.height / 2});
+      }
       const size_t ns = s_breaks.size(), nz = z_breaks.size();
       const auto first = static_cast<int32_t>(m.positions.size());
       for (size_t j = 0; j < nz; ++j) {
@@ -301,10 +318,14 @@ PhotoBuilding make_photogrammetric(const BuildingPlan& p,
             const double taper =
                 std::clamp(std::min({s, wall.length - s, z - p.base_z, p.eave_z - z}), 0.0, 1.0);
             d = sp.noise * rng.normal();
+            double bulge = 0;
             for (const Bump& b : bumps) {
               const double r2 = (s - b.s) * (s - b.s) + (z - b.z) * (z - b.z);
-              d += b.amplitude * std::exp(-r2 / (2 * b.sigma * b.sigma));
+              bulge += b.amplitude * std::exp(-r2 / (2 * b.sigma * b.sigma));
             }
+            // Under an opening a bulge is flattened to 30 %: a fusion that keeps the
+            // surface cannot be nearer the truth than the surface itself is.
+            d += bulge * opening_weight(openings, s, z);
             d *= taper;
           }
           add_vertex(m, facade_point(wall, s, z, d),

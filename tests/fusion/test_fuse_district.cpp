@@ -3,10 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <map>
 
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/fusion/fuse_building.hpp"
+#include "semanticmesh/fusion/hausdorff.hpp"
 #include "semanticmesh/fusion/quality.hpp"
 #include "semanticmesh/io/component_library.hpp"
 #include "semanticmesh/io/footprints.hpp"
@@ -33,6 +36,7 @@ TEST(FuseDistrict, FusesValidPlacementsAndRejectsBadOnesOnEveryFacadeKind) {
   ASSERT_TRUE(placements.ok() && library.ok() && footprints.ok());
 
   std::map<std::string, std::array<size_t, 2>> by_kind;  // fused, valid
+  std::map<std::string, double> worst_beta;              // per façade kind, over components
   size_t bad = 0, bad_rejected = 0;
   for (const Footprint& f : footprints->footprints) {
     Result<MeshSoup> soup = io::read_obj(dir / "d/buildings" / (f.id + ".obj"));
@@ -67,6 +71,20 @@ TEST(FuseDistrict, FusesValidPlacementsAndRejectsBadOnesOnEveryFacadeKind) {
       }
     }
     const MeshSoup out = to_soup(*mesh);
+    // β per component: the fused component against the same instance in the exact reference.
+    Result<MeshSoup> reference = io::read_obj(dir / "d/reference" / (f.id + ".obj"));
+    ASSERT_TRUE(reference.ok());
+    for (size_t i = 0; i < r.components.size(); i += 3) {  // every third: the test stays fast
+      const ComponentResult& c = r.components[i];
+      if (c.status != ComponentResult::Status::Fused || local[r.placement[i]].expect != "fuse")
+        continue;
+      const double beta = hausdorff_distance(extract_group(out, c.group),
+                                             extract_group(*reference, c.group), {0.05});
+      double& worst = worst_beta[f.facade_kind];
+      worst = std::max(worst, beta);
+      EXPECT_LT(beta, f.facade_kind == "noisy" ? 0.25 : 0.15)
+          << c.id << " on a " << f.facade_kind << " facade";
+    }
     const TopologyReport t = analyze_topology(out);
     EXPECT_LE(t.border_loops, loops_before) << f.id;
     EXPECT_EQ(t.non_manifold_edges + t.non_manifold_vertices, 0u) << f.id;
@@ -82,6 +100,8 @@ TEST(FuseDistrict, FusesValidPlacementsAndRejectsBadOnesOnEveryFacadeKind) {
     valid += n[1];
   }
   EXPECT_GE(static_cast<double>(fused), 0.98 * static_cast<double>(valid));
+  for (const auto& [kind, beta] : worst_beta)
+    std::printf("worst component beta on %s facades: %.4f m\n", kind.c_str(), beta);
   EXPECT_GT(bad, 10u);
   EXPECT_EQ(bad_rejected, bad);
 }

@@ -134,6 +134,49 @@ TEST(Cli, ConvertIntoAnUnwritablePlaceExitsOne) {
   EXPECT_NE(r.err.find("error:"), std::string::npos);
 }
 
+TEST(Cli, SynthThenFuseABuildingWithItsReference) {
+  TempDir dir;
+  const std::string d = (dir / "d").string();
+  const auto synth =
+      run_semanticmesh({"synth", "--out", d, "--buildings", "3", "--bad-placements", "0.1"});
+  ASSERT_EQ(synth.exit_code, 0) << synth.err;
+  EXPECT_NE(synth.out.find("wrote 3 buildings"), std::string::npos) << synth.out;
+  const std::string out = (dir / "f/b0001.obj").string(), report = (dir / "f/b0001.json").string();
+  const auto fuse =
+      run_semanticmesh({"fuse", "--mesh", d + "/buildings/b0001.obj", "--placements",
+                        d + "/placements.geojson", "--building", "b0001", "--out", out, "--report",
+                        report, "--reference", d + "/reference/b0001.obj"});
+  ASSERT_EQ(fuse.exit_code, 0) << fuse.err;
+  const auto j = nlohmann::json::parse(testing::read_text(report));
+  EXPECT_GE(j["totals"]["fused_as_expected"].get<double>(),
+            0.95 * j["totals"]["expected_fuse"].get<double>());
+  EXPECT_EQ(j["totals"]["rejected_as_expected"], j["totals"]["expected_reject"]);
+  EXPECT_GT(j["totals"]["expected_reject"].get<int>(), 0);
+  EXPECT_LT(j["totals"]["beta_component_max"].get<double>(), 0.25);
+  for (const auto& c : j["components"]) {
+    EXPECT_TRUE(c["status"] == "fused" || !c["reason"].get<std::string>().empty()) << c.dump();
+  }
+  const auto info = nlohmann::json::parse(run_semanticmesh({"info", "--json", out}).out);
+  bool has_window = false;
+  for (const auto& g : info["groups"])
+    has_window = has_window || g["name"] == "window_0001";
+  EXPECT_TRUE(has_window);
+  EXPECT_EQ(info["topology"]["non_manifold_edges"], 0);
+}
+
+TEST(Cli, FuseInputAndUsageErrors) {
+  TempDir dir;
+  EXPECT_EQ(run_semanticmesh({"fuse", "--mesh", "/nonexistent.obj", "--placements", "p.geojson",
+                              "--out", (dir / "o.obj").string(), "--library", dir.path().string()})
+                .exit_code,
+            1);
+  EXPECT_EQ(run_semanticmesh({"fuse", "--mesh", "m.obj", "--placements", "p.geojson", "--out",
+                              "o.obj", "--frames", "sideways"})
+                .exit_code,
+            2);
+  EXPECT_EQ(run_semanticmesh({"fuse", "--mesh", "m.obj"}).exit_code, 2);
+}
+
 TEST(RealData, InfoOnTheSceauxMesh) {
   const auto data = testing::shared_data_dir();
   if (data.empty() || !std::filesystem::exists(data / "sceaux/scene_mesh.ply")) {
