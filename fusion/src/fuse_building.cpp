@@ -21,7 +21,8 @@ BuildingFuseResult fuse_building(Mesh& mesh, const std::vector<Placement>& place
     const Placement& p = placements[i];
     if (!options.building.empty()) {
       if (p.building != options.building) continue;
-    } else if (!(fuser.distance_to_surface(p.centre) <= options.max_distance)) {
+    } else if (!(fuser.distance_to_surface(p.centre, options.max_distance) <=
+                 options.max_distance)) {
       continue;  // another building's
     }
     const auto it = class_of.find(p.component);

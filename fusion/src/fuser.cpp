@@ -7,12 +7,15 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
+#include <unordered_map>
 
 #include "embed.hpp"
 #include "patch.hpp"
 #include "semanticmesh/core/geometry.hpp"
+#include "semanticmesh/core/text.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/fusion/deform.hpp"
 
@@ -100,7 +103,6 @@ struct Fuser::Impl {
   TriangleList triangles;  // the faces as they were when the Fuser was made
   std::vector<FaceIndex> triangle_face;
   Tree tree;
-  std::vector<FaceIndex> added;  // faces added since: searched by hand (few)
 
   Impl(Mesh& m, std::vector<Component> lib, FuseOptions o) : mesh(m), options(o) {
     for (Component& c : lib) {
@@ -147,37 +149,85 @@ struct Fuser::Impl {
     return e.material = static_cast<int32_t>(mats.size() - 1);
   }
 
+  std::unordered_map<std::string, int32_t> group_index;  // name -> index in mesh.groups()
+
   int32_t group_for(SemanticClass c, int instance) {
     const std::string name = group_name(c, instance);
     auto& groups = mesh.groups();
-    for (size_t i = 0; i < groups.size(); ++i) {
-      if (groups[i].name == name) return static_cast<int32_t>(i);
+    if (group_index.empty()) {
+      for (size_t i = 0; i < groups.size(); ++i)
+        group_index.emplace(groups[i].name, static_cast<int32_t>(i));
     }
-    groups.push_back(parse_group_name(name));
-    return static_cast<int32_t>(groups.size() - 1);
+    auto [it, fresh] = group_index.try_emplace(name, static_cast<int32_t>(groups.size()));
+    if (fresh) groups.push_back(parse_group_name(name));
+    return it->second;
   }
 
-  // Closest surface point to c: the tree, or a face added since when the tree's is gone.
-  std::pair<FaceIndex, Vec3> closest(const Vec3& c) {
+  // Faces added since the tree was built, bucketed in a grid of 2 m cells: the seed search
+  // looks at the cells near the point only, so its cost does not grow with the number of
+  // components fused before.
+  static constexpr double kCell = 2.0;
+  std::unordered_map<uint64_t, std::vector<FaceIndex>> added_cells;
+
+  static uint64_t cell_key(int64_t x, int64_t y, int64_t z) {
+    const auto pack = [](int64_t v) {
+      return static_cast<uint64_t>(v + (int64_t{1} << 20)) & 0x1FFFFFull;
+    };
+    return pack(x) | pack(y) << 21 | pack(z) << 42;
+  }
+  static int64_t cell_of(double v) { return static_cast<int64_t>(std::floor(v / kCell)); }
+
+  void remember_added(FaceIndex f) {
+    const SurfaceMesh& sm = mesh.surface();
+    Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    for (VertexIndex v : CGAL::vertices_around_face(sm.halfedge(f), sm)) {
+      const Vec3 p = to_vec(sm.point(v));
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], p[k]);
+        hi[k] = std::max(hi[k], p[k]);
+      }
+    }
+    for (int64_t x = cell_of(lo[0]); x <= cell_of(hi[0]); ++x) {
+      for (int64_t y = cell_of(lo[1]); y <= cell_of(hi[1]); ++y) {
+        for (int64_t z = cell_of(lo[2]); z <= cell_of(hi[2]); ++z)
+          added_cells[cell_key(x, y, z)].push_back(f);
+      }
+    }
+  }
+
+  // Closest live surface point to c within `reach` (the tree's faces, and the faces
+  // added since); a null face when there is none.
+  std::pair<FaceIndex, Vec3> closest(const Vec3& c, double reach) {
     const SurfaceMesh& sm = mesh.surface();
     auto [point, primitive] = tree.closest_point_and_primitive(to_point(c));
     const FaceIndex face = triangle_face[static_cast<size_t>(primitive - triangles.cbegin())];
-    FaceIndex best_face = face;
+    FaceIndex best_face = SurfaceMesh::null_face();
     Vec3 best = to_vec(point);
-    double best_d = norm(sub(best, c));
-    const bool gone = sm.is_removed(face);
-    if (gone) best_d = 1e300;
-    for (FaceIndex f : added) {
-      if (sm.is_removed(f)) continue;
-      const HalfedgeIndex h = sm.halfedge(f);
-      const Vec3 p = closest_point_on_triangle(c, to_vec(sm.point(sm.source(h))),
-                                               to_vec(sm.point(sm.target(h))),
-                                               to_vec(sm.point(sm.target(sm.next(h)))));
-      const double d = distance(p, c);
-      if (d < best_d) {
-        best_d = d;
-        best_face = f;
-        best = p;
+    double best_d = reach;
+    if (!sm.is_removed(face) && norm(sub(best, c)) <= reach) {
+      best_face = face;
+      best_d = norm(sub(best, c));
+    }
+    std::set<uint32_t> seen;
+    for (int64_t x = cell_of(c[0] - best_d); x <= cell_of(c[0] + best_d); ++x) {
+      for (int64_t y = cell_of(c[1] - best_d); y <= cell_of(c[1] + best_d); ++y) {
+        for (int64_t z = cell_of(c[2] - best_d); z <= cell_of(c[2] + best_d); ++z) {
+          auto it = added_cells.find(cell_key(x, y, z));
+          if (it == added_cells.end()) continue;
+          for (FaceIndex f : it->second) {
+            if (sm.is_removed(f) || !seen.insert(f.idx()).second) continue;
+            const HalfedgeIndex h = sm.halfedge(f);
+            const Vec3 p = closest_point_on_triangle(c, to_vec(sm.point(sm.source(h))),
+                                                     to_vec(sm.point(sm.target(h))),
+                                                     to_vec(sm.point(sm.target(sm.next(h)))));
+            const double d = distance(p, c);
+            if (d <= best_d) {
+              best_d = d;
+              best_face = f;
+              best = p;
+            }
+          }
+        }
       }
     }
     return {best_face, best};
@@ -194,8 +244,10 @@ ComponentResult Fuser::fuse(const Placement& placement, int instance) {
   return impl_->fuse(placement, instance);
 }
 
-double Fuser::distance_to_surface(const Vec3& point) {
-  return norm(sub(impl_->closest(point).second, point));
+double Fuser::distance_to_surface(const Vec3& point, double reach) {
+  const auto [face, p] = impl_->closest(point, reach);
+  return face == SurfaceMesh::null_face() ? std::numeric_limits<double>::infinity()
+                                          : norm(sub(p, point));
 }
 
 ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
@@ -243,11 +295,10 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   }
 
   // Step 2: seed and radius.
-  const auto [seed_face, seed_point] = closest(pose.centre);
-  const double seed_distance = norm(sub(seed_point, pose.centre));
-  if (seed_distance > options.max_seed_distance) {
-    return reject("off the facade: the nearest surface is " + std::to_string(seed_distance) +
-                  " m away");
+  const auto [seed_face, seed_point] = closest(pose.centre, options.max_seed_distance);
+  if (seed_face == SurfaceMesh::null_face()) {
+    return reject("off the facade: no surface within " + format_double(options.max_seed_distance) +
+                  " m of the placement's centre");
   }
   SurfaceMesh& sm = mesh.surface();
   if (const int32_t g = mesh.group()[seed_face];
@@ -538,7 +589,7 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
       }
       const FaceIndex f = sm.add_face(v[0], v[1], v[2]);
       if (f == SurfaceMesh::null_face()) continue;
-      added.push_back(f);
+      remember_added(f);
       mesh.material()[f] = rec.material;
       mesh.group()[f] = rec.group;
       for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
@@ -551,7 +602,8 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return r;
   }
-  added.insert(added.end(), new_faces.begin(), new_faces.end());
+  for (FaceIndex f : new_faces)
+    remember_added(f);
   r.status = ComponentResult::Status::Fused;
   r.group = group_name(spec.semantic, instance);
   r.faces_removed = removed.size();

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <map>
 
+#include "semanticmesh/core/geometry_checks.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/fusion/fuse_building.hpp"
 #include "semanticmesh/fusion/hausdorff.hpp"
@@ -43,6 +44,7 @@ TEST(FuseDistrict, FusesValidPlacementsAndRejectsBadOnesOnEveryFacadeKind) {
     ASSERT_TRUE(soup.ok() && soup->frame);
     const size_t loops_before = analyze_topology(*soup).border_loops;
     const size_t faces_before = soup->face_count();
+    const size_t intersections_before = find_self_intersections(*soup).face_pairs.size();
     Result<Mesh> mesh = build_mesh(*soup);
     ASSERT_TRUE(mesh.ok()) << f.id;
     std::vector<Placement> local;
@@ -87,6 +89,7 @@ TEST(FuseDistrict, FusesValidPlacementsAndRejectsBadOnesOnEveryFacadeKind) {
     }
     const TopologyReport t = analyze_topology(out);
     EXPECT_LE(t.border_loops, loops_before) << f.id;
+    EXPECT_LE(find_self_intersections(out).face_pairs.size(), intersections_before) << f.id;
     EXPECT_EQ(t.non_manifold_edges + t.non_manifold_vertices, 0u) << f.id;
     const double gamma = face_count_ratio(out.face_count(), faces_before, r.library_faces_fused);
     EXPECT_GE(gamma, 0.9) << f.id;

@@ -56,8 +56,9 @@ class Fuser {
   // `instance` numbers the component's group: "<class>_<instance>".
   ComponentResult fuse(const Placement& placement, int instance);
 
-  // Distance from a point (mesh frame) to the surface as it is now.
-  double distance_to_surface(const Vec3& point);
+  // Distance from a point (mesh frame) to the surface as it is now; infinity when no
+  // surface is within `reach` metres.
+  double distance_to_surface(const Vec3& point, double reach = 10.0);
 
  private:
   struct Impl;
