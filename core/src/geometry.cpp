@@ -2,17 +2,10 @@
 
 #include <cmath>
 
+#include "semanticmesh/core/vec_math.hpp"
+
 namespace semanticmesh {
-namespace {
-
-Vec3 sub(const Vec3& u, const Vec3& v) {
-  return {u[0] - v[0], u[1] - v[1], u[2] - v[2]};
-}
-double dot(const Vec3& u, const Vec3& v) {
-  return u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
-}
-
-}  // namespace
+namespace {}  // namespace
 
 double distance(const Vec3& a, const Vec3& b) {
   return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);

@@ -17,6 +17,7 @@
 #include "semanticmesh/core/geometry.hpp"
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/core/topology.hpp"
+#include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/fusion/deform.hpp"
 
 namespace semanticmesh::fusion {
@@ -30,19 +31,10 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
 
 constexpr double kPi = 3.141592653589793;
 
-Vec3 sub(const Vec3& a, const Vec3& b) {
-  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-}
-double dot(const Vec3& a, const Vec3& b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-Vec3 cross3(const Vec3& a, const Vec3& b) {
+Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
-double norm(const Vec3& a) {
-  return std::sqrt(dot(a, a));
-}
-Vec3 unit(const Vec3& a) {
+Vec3 normalized(const Vec3& a) {
   const double n = norm(a);
   return {a[0] / n, a[1] / n, a[2] / n};
 }
@@ -276,13 +268,13 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
     return reject("the normal or up vector is zero");
   Pose pose;
   pose.centre = pl.centre;
-  pose.normal = unit(pl.normal);
+  pose.normal = normalized(pl.normal);
   const Vec3 up_raw = sub(
       pl.up, {pose.normal[0] * dot(pl.up, pose.normal), pose.normal[1] * dot(pl.up, pose.normal),
               pose.normal[2] * dot(pl.up, pose.normal)});
   if (norm(up_raw) < 1e-6) return reject("the up vector is parallel to the normal");
-  pose.up = unit(up_raw);
-  pose.right = cross3(pose.up, pose.normal);
+  pose.up = normalized(up_raw);
+  pose.right = cross(pose.up, pose.normal);
   pose.kx = pl.width / spec.width;
   pose.ky = pl.height / spec.height;
   pose.kz = pl.depth ? *pl.depth / spec.depth : 1.0;
@@ -330,10 +322,11 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
     u = parameterize_geodesic_vectors(patch.geometry);
     // ∂Q in the seed frame: projected on the seed vertex's tangent plane.
     const Vec3 p1 = patch.geometry.positions[patch.geometry.seed];
-    const Vec3 n1 = unit(vertex_normals(patch.geometry)[patch.geometry.seed]);
-    const Vec3 x = unit(sub(pose.right, {n1[0] * dot(pose.right, n1), n1[1] * dot(pose.right, n1),
-                                         n1[2] * dot(pose.right, n1)}));
-    const Vec3 y = cross3(n1, x);
+    const Vec3 n1 = normalized(vertex_normals(patch.geometry)[patch.geometry.seed]);
+    const Vec3 x =
+        normalized(sub(pose.right, {n1[0] * dot(pose.right, n1), n1[1] * dot(pose.right, n1),
+                                    n1[2] * dot(pose.right, n1)}));
+    const Vec3 y = cross(n1, x);
     std::vector<Vec2> rim2d;
     for (const Vec3& q : rim3d)
       rim2d.push_back({dot(sub(q, p1), x), dot(sub(q, p1), y)});

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/fusion/parameterize.hpp"
 
 namespace semanticmesh::fusion {
@@ -36,18 +37,6 @@ class Random {
   uint64_t state_;
 };
 
-Vec3 sub(const Vec3& a, const Vec3& b) {
-  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-}
-double dot(const Vec3& a, const Vec3& b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double norm(const Vec3& a) {
-  return std::sqrt(dot(a, a));
-}
 double dist2d(const Vec2& a, const Vec2& b) {
   return std::hypot(a[0] - b[0], a[1] - b[1]);
 }
