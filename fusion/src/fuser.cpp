@@ -225,6 +225,26 @@ struct Fuser::Impl {
     return {best_face, best};
   }
 
+  // True when the new strip would reuse, in the same direction, an edge that a face the
+  // rim does not touch already has: the flattened patch then lies over itself there.
+  bool overlaps_untouched(const detail::Patch& patch, const detail::Embedding& emb) const {
+    const SurfaceMesh& sm = mesh.surface();
+    std::set<uint32_t> replaced;
+    for (int32_t f : emb.replaced_faces)
+      replaced.insert(patch.faces[f].idx());
+    for (const Tri& t : emb.strip) {
+      for (int k = 0; k < 3; ++k) {
+        const int32_t a = emb.original[t[k]], b = emb.original[t[(k + 1) % 3]];
+        if (a == kNone || b == kNone) continue;
+        const HalfedgeIndex h = sm.halfedge(patch.vertices[a], patch.vertices[b]);
+        if (h != SurfaceMesh::null_halfedge() && !sm.is_border(h) &&
+            !replaced.count(sm.face(h).idx()))
+          return true;
+      }
+    }
+    return false;
+  }
+
   ComponentResult fuse(const Placement& pl, int instance);
 };
 
@@ -311,7 +331,11 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   detail::Embedding emb;
   std::vector<Vec2> u;
   std::string last_problem;
-  for (int attempt = 0; attempt < 4; ++attempt, radius *= 1.35) {
+  // Radii to try: the planned one, smaller ones (a patch reaching a saddle vertex, such as
+  // an inner corner under the roof, cannot be flattened without overlap), then larger.
+  const double base_radius = radius;
+  for (double factor : {1.0, 0.8, 0.68, 1.35, 1.8, 2.4}) {
+    radius = base_radius * factor;
     patch = detail::select_patch(mesh, seed_face, seed_point, radius);
     if (!patch.is_disk) {
       last_problem =
@@ -332,6 +356,9 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
       rim2d.push_back({dot(sub(q, p1), x), dot(sub(q, p1), y)});
     emb = detail::embed_rim(patch.geometry, u, patch.face_uv, rim2d);
     r.patch_radius = radius;
+    if (emb.problem.empty() && overlaps_untouched(patch, emb)) {
+      emb.problem = "the parameterization overlaps itself around the rim (a saddle vertex nearby)";
+    }
     if (emb.problem.empty()) break;
     last_problem = emb.problem;
   }
