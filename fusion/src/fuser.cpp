@@ -19,6 +19,7 @@
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/fusion/deform.hpp"
+#include "semanticmesh/fusion/quality.hpp"
 
 namespace semanticmesh::fusion {
 namespace {
@@ -629,6 +630,15 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   r.faces_removed = removed.size();
   r.faces_added = new_faces.size();
   r.component_faces = comp_faces.size();
+  // α of eq. 8 for this component: k(Q) = 1 (fused intact), q = mean shape quality of the
+  // new patch V_i (strip and component).
+  double q = 0;
+  for (FaceIndex f : new_faces) {
+    const HalfedgeIndex h = sm.halfedge(f);
+    q += triangle_quality(to_vec(sm.point(sm.source(h))), to_vec(sm.point(sm.target(h))),
+                          to_vec(sm.point(sm.target(sm.next(h)))));
+  }
+  r.quality = new_faces.empty() ? 0 : q / static_cast<double>(new_faces.size());
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

@@ -129,10 +129,12 @@ int run_fuse(const FuseArgs& a) {
   size_t fused = 0, rejected = 0, failed = 0, expected_fuse = 0, fused_as_expected = 0,
          expected_reject = 0, rejected_as_expected = 0;
   nlohmann::ordered_json jr = nlohmann::ordered_json::array();
+  double alpha_sum = 0;
   double beta_max = 0;
   for (size_t i = 0; i < results.size(); ++i) {
     const auto& r = results[i];
     fused += r.status == fusion::ComponentResult::Status::Fused;
+    if (r.status == fusion::ComponentResult::Status::Fused) alpha_sum += r.quality;
     rejected += r.status == fusion::ComponentResult::Status::Rejected;
     failed += r.status == fusion::ComponentResult::Status::Failed;
     if (used[i]->expect == "fuse") {
@@ -142,17 +144,19 @@ int run_fuse(const FuseArgs& a) {
       ++expected_reject;
       rejected_as_expected += r.status != fusion::ComponentResult::Status::Fused;
     }
-    nlohmann::ordered_json j = {{"id", r.id},
-                                {"component", r.component},
-                                {"status", fusion::status_name(r.status)},
-                                {"reason", r.reason},
-                                {"group", r.group},
-                                {"frames", r.frames},
-                                {"rim_noise", r.rim_noise},
-                                {"patch_radius", r.patch_radius},
-                                {"faces_removed", r.faces_removed},
-                                {"faces_added", r.faces_added},
-                                {"seconds", r.seconds}};
+    nlohmann::ordered_json j = {
+        {"id", r.id},
+        {"component", r.component},
+        {"status", fusion::status_name(r.status)},
+        {"reason", r.reason},
+        {"group", r.group},
+        {"frames", r.frames},
+        {"rim_noise", r.rim_noise},
+        {"patch_radius", r.patch_radius},
+        {"faces_removed", r.faces_removed},
+        {"faces_added", r.faces_added},
+        {"alpha", r.status == fusion::ComponentResult::Status::Fused ? r.quality : 0.0},
+        {"seconds", r.seconds}};
     if (!used[i]->expect.empty()) j["expect"] = used[i]->expect;
     if (reference && r.status == fusion::ComponentResult::Status::Fused) {
       // β of the component: against the same instance in the reference.
@@ -190,7 +194,7 @@ int run_fuse(const FuseArgs& a) {
       {"failed", failed},
       {"success_rate", success},
       {"gamma", gamma},
-      {"alpha", success * quality.mean},  // mean of k(Q) q(S') over components
+      {"alpha", results.empty() ? 0.0 : alpha_sum / static_cast<double>(results.size())},
       {"beta_component_max",
        reference ? nlohmann::ordered_json(beta_max) : nlohmann::ordered_json()},
       {"beta_building",

@@ -39,6 +39,8 @@ struct ComponentResult {
   double rim_noise = 0;  // metres: RMS off the best quadratic through the rim
   double patch_radius = 0;
   size_t faces_removed = 0, faces_added = 0, component_faces = 0;
+  double quality =
+      0;  // mean triangle quality of the new patch; α = k(Q) x quality (0 unless fused)
   double seconds = 0;
 };
 
