@@ -13,8 +13,9 @@ namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 struct VInfo {
-  int32_t id = kNone;   // patch-local vertex, or kNone for a vertex the embedding made
-  int32_t rim = kNone;  // index of the ∂q vertex it is, if any
+  int32_t id = kNone;    // patch-local vertex, or kNone for a vertex the embedding made
+  int32_t rim = kNone;   // index of the ∂q vertex it is, if any
+  bool steiner = false;  // a free vertex added to shape the strip (step 7)
 };
 using Vb = CGAL::Triangulation_vertex_base_with_info_2<VInfo, K>;
 using Fb = CGAL::Constrained_triangulation_face_base_2<K>;
@@ -153,6 +154,67 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     return best;
   };
 
+  // Step 7, the remeshing half: rings of free vertices around the rim, where they fit
+  // inside the touched faces, so the strip is not a fan of slivers from the rim to the far
+  // corners of huge photogrammetric triangles. They lie in original triangles, so the
+  // surface and its texture stay exactly as they were.
+  {
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300, perimeter = 0;
+    for (size_t k = 0; k < rim.size(); ++k) {
+      x0 = std::min(x0, rim[k][0]);
+      x1 = std::max(x1, rim[k][0]);
+      y0 = std::min(y0, rim[k][1]);
+      y1 = std::max(y1, rim[k][1]);
+      const Vec2& n = rim[(k + 1) % rim.size()];
+      perimeter += std::hypot(n[0] - rim[k][0], n[1] - rim[k][1]);
+    }
+    const double edge = perimeter / static_cast<double>(rim.size());
+    std::map<std::pair<int32_t, int32_t>, int> uses;
+    for (int32_t f : touched) {
+      for (int i = 0; i < 3; ++i) {
+        const int32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
+        uses[{std::min(a, b), std::max(a, b)}]++;
+      }
+    }
+    std::vector<std::pair<Vec2, Vec2>> outline;
+    for (const auto& [ab, count] : uses) {
+      if (count == 1) outline.push_back({u[ab.first], u[ab.second]});
+    }
+    auto segment_distance = [](const Vec2& p, const Vec2& a, const Vec2& b) {
+      const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
+      const double t =
+          l2 > 0 ? std::clamp(((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2, 0.0, 1.0) : 0.0;
+      return std::hypot(p[0] - a[0] - t * dx, p[1] - a[1] - t * dy);
+    };
+    std::vector<Vec2> placed;
+    for (auto [offset, spacing] :
+         {std::pair{2.5 * edge, 3.0 * edge}, std::pair{8.0 * edge, 8.0 * edge}}) {
+      const double ax = x0 - offset, bx = x1 + offset, ay = y0 - offset, by = y1 + offset;
+      const Vec2 corners[4] = {{ax, ay}, {bx, ay}, {bx, by}, {ax, by}};
+      for (int side = 0; side < 4; ++side) {
+        const Vec2 &a = corners[side], &b = corners[(side + 1) % 4];
+        const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
+        const int count = std::max(1, static_cast<int>(std::round(len / spacing)));
+        for (int i = 0; i < count; ++i) {
+          const Vec2 p{a[0] + (b[0] - a[0]) * i / count, a[1] + (b[1] - a[1]) * i / count};
+          std::array<double, 3> bary{};
+          if (holder(p, bary) == kNone || std::min({bary[0], bary[1], bary[2]}) <= 1e-6) continue;
+          bool clear = true;
+          for (const auto& [sa, sb] : outline)
+            clear = clear && segment_distance(p, sa, sb) >= 0.5 * spacing;
+          for (const auto& [id, h] : handle)
+            clear = clear && std::hypot(p[0] - u[id][0], p[1] - u[id][1]) >= 0.5 * spacing;
+          for (const Vec2& q : placed)
+            clear = clear && std::hypot(p[0] - q[0], p[1] - q[1]) >= 0.5 * spacing;
+          if (!clear) continue;
+          Cdt::Vertex_handle h = cdt.insert(K::Point_2(p[0], p[1]));
+          if (h->info().id == kNone && h->info().rim == kNone) h->info().steiner = true;
+          placed.push_back(p);
+        }
+      }
+    }
+  }
+
   // Strip vertices: every CDT vertex, with its 3D position.
   std::map<Cdt::Vertex_handle, int32_t> strip_id;
   std::vector<std::pair<double, int32_t>> on_rim;
@@ -168,7 +230,7 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
       std::array<double, 3> b{};
       face = holder(p, b);
     } else {
-      if (param < 0) {
+      if (param < 0 && !v->info().steiner) {
         e.problem =
             "patch edges cross each other under the component (the parameterization overlaps)";
         return e;
