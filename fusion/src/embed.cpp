@@ -71,9 +71,122 @@ double rim_parameter(const std::vector<Vec2>& rim, const Vec2& p) {
 }  // namespace
 
 Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
-                    const std::vector<std::array<Vec2, 3>>& face_uv, const std::vector<Vec2>& rim) {
+                    const std::vector<std::array<Vec2, 3>>& face_uv,
+                    const std::vector<Vec2>& rim_in) {
   Embedding e;
   const auto& tris = patch.triangles;
+  // Step 7, the collapsing half, done before cutting so the slivers are never made: a rim
+  // vertex a hair from a patch vertex moves onto it, and a patch vertex a hair from a rim
+  // edge is threaded onto the rim. A hair is 0.2 of the rim's mean edge. The rim moves
+  // by less than that; the original surface not at all.
+  const size_t n = rim_in.size();
+  double perimeter_in = 0;
+  for (size_t k = 0; k < n; ++k) {
+    const Vec2 &a = rim_in[k], &b = rim_in[(k + 1) % n];
+    perimeter_in += std::hypot(b[0] - a[0], b[1] - a[1]);
+  }
+  const double hair = 0.2 * perimeter_in / static_cast<double>(std::max<size_t>(n, 1));
+  std::vector<Vec2> moved = rim_in;
+  std::vector<bool> on_rim_already(patch.positions.size(), false);
+  for (size_t k = 0; k < n; ++k) {
+    int32_t best = kNone;
+    double best_d = hair;
+    for (size_t v = 0; v < u.size(); ++v) {
+      if (on_rim_already[v] || !std::isfinite(u[v][0])) continue;
+      const double d = std::hypot(u[v][0] - rim_in[k][0], u[v][1] - rim_in[k][1]);
+      if (d < best_d) {
+        best_d = d;
+        best = static_cast<int32_t>(v);
+      }
+    }
+    if (best != kNone) {
+      moved[k] = u[best];
+      on_rim_already[best] = true;
+    }
+  }
+  // A rim vertex between two collinear rim edges may slide along them: where a patch
+  // edge crosses the rim a hair from it, it steps away, so no tiny rim edge is cut. The
+  // rim's shape does not change; corners and vertex 0 stay. `place[k]` says where on the
+  // original rim (k + t) vertex k went; the component's rest shape follows it.
+  std::vector<double> place(n);
+  for (size_t k = 0; k < n; ++k)
+    place[k] = static_cast<double>(k);
+  for (size_t k = 1; k < n; ++k) {
+    const Vec2 &prev = moved[k - 1], &next = moved[(k + 1) % n];
+    Vec2& q = moved[k];
+    const double ax = next[0] - prev[0], ay = next[1] - prev[1], len = std::hypot(ax, ay);
+    if (len == 0 || std::abs(ax * (q[1] - prev[1]) - ay * (q[0] - prev[0])) > 1e-9 * len * len)
+      continue;
+    bool snapped = false;
+    for (size_t v = 0; v < u.size() && !snapped; ++v)
+      snapped = u[v] == q;
+    if (snapped) continue;
+    const Vec2 dir{ax / len, ay / len};
+    const double original_here = (q[0] - prev[0]) * dir[0] + (q[1] - prev[1]) * dir[1];
+    double here = original_here;
+    for (const Tri& t : tris) {
+      for (int i = 0; i < 3; ++i) {
+        const Vec2 &a = u[t[i]], &b = u[t[(i + 1) % 3]];
+        if (!std::isfinite(a[0]) || !std::isfinite(b[0])) continue;
+        const double ex = b[0] - a[0], ey = b[1] - a[1];
+        const double den = ax * ey - ay * ex;
+        if (std::abs(den) < 1e-12) continue;
+        const double s_rim = ((a[0] - prev[0]) * ey - (a[1] - prev[1]) * ex) / den;
+        const double s_edge = ((a[0] - prev[0]) * ay - (a[1] - prev[1]) * ax) / den;
+        if (s_edge <= 0 || s_edge >= 1 || s_rim <= 0 || s_rim >= 1) continue;
+        const double at = s_rim * len;
+        if (std::abs(at - here) >= hair) continue;
+        const double to = at + (here < at ? -hair : hair);
+        if (to < 2 * hair || to > len - 2 * hair) continue;  // no room: leave it
+        if (here == original_here) here = to;                // one step at most
+      }
+    }
+    if (here == original_here) continue;
+    q = {prev[0] + dir[0] * here, prev[1] + dir[1] * here};
+    const double len_prev =
+        std::hypot(rim_in[k][0] - rim_in[k - 1][0], rim_in[k][1] - rim_in[k - 1][1]);
+    const double len_next =
+        std::hypot(rim_in[(k + 1) % n][0] - rim_in[k][0], rim_in[(k + 1) % n][1] - rim_in[k][1]);
+    const double shift = here - original_here;
+    place[k] = shift > 0 ? static_cast<double>(k) + shift / len_next
+                         : static_cast<double>(k) - 1 + (len_prev + shift) / len_prev;
+  }
+  std::vector<std::vector<std::pair<double, int32_t>>> inserts(n);
+  for (size_t v = 0; v < u.size(); ++v) {
+    if (on_rim_already[v] || !std::isfinite(u[v][0])) continue;
+    for (size_t k = 0; k < n; ++k) {
+      const Vec2 &a = moved[k], &b = moved[(k + 1) % n];
+      const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
+      if (l2 == 0) continue;
+      const double t = ((u[v][0] - a[0]) * dx + (u[v][1] - a[1]) * dy) / l2;
+      if (t < 0.15 || t > 0.85) continue;
+      if (std::hypot(u[v][0] - a[0] - t * dx, u[v][1] - a[1] - t * dy) < hair) {
+        inserts[k].push_back({t, static_cast<int32_t>(v)});
+        on_rim_already[v] = true;
+        break;
+      }
+    }
+  }
+  // The rim as cut: its points, and each point's place on the original rim (k + t).
+  std::vector<Vec2> rim;
+  std::vector<double> rim_place;
+  for (size_t k = 0; k < n; ++k) {
+    rim.push_back(moved[k]);
+    rim_place.push_back(place[k]);
+    std::sort(inserts[k].begin(), inserts[k].end());
+    for (const auto& [t, v] : inserts[k]) {
+      rim.push_back(u[v]);
+      rim_place.push_back(static_cast<double>(k) + t);
+    }
+  }
+  // A place on the cut rim (edge j at fraction t) as a place on the original rim.
+  auto original_place = [&](double cut) {
+    const auto j = static_cast<size_t>(std::floor(cut));
+    const double t = cut - static_cast<double>(j);
+    const double from = rim_place[j % rim.size()];
+    const double to = j + 1 < rim.size() ? rim_place[j + 1] : static_cast<double>(n);
+    return from + t * (to - from);
+  };
   auto tri2d = [&](int32_t f) {
     return std::array<Vec2, 3>{u[tris[f][0]], u[tris[f][1]], u[tris[f][2]]};
   };
@@ -165,8 +278,8 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
       x1 = std::max(x1, rim[k][0]);
       y0 = std::min(y0, rim[k][1]);
       y1 = std::max(y1, rim[k][1]);
-      const Vec2& n = rim[(k + 1) % rim.size()];
-      perimeter += std::hypot(n[0] - rim[k][0], n[1] - rim[k][1]);
+      const Vec2& next = rim[(k + 1) % rim.size()];
+      perimeter += std::hypot(next[0] - rim[k][0], next[1] - rim[k][1]);
     }
     const double edge = perimeter / static_cast<double>(rim.size());
     std::map<std::pair<int32_t, int32_t>, int> uses;
@@ -221,8 +334,9 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
   for (Cdt::Finite_vertices_iterator v = cdt.finite_vertices_begin();
        v != cdt.finite_vertices_end(); ++v) {
     const Vec2 p{v->point().x(), v->point().y()};
-    const double param =
+    const double cut =
         v->info().rim >= 0 ? static_cast<double>(v->info().rim) : rim_parameter(rim, p);
+    const double param = cut < 0 ? -1.0 : original_place(cut);
     Vec3 pos;
     int32_t face = kNone;
     if (v->info().id >= 0) {
@@ -264,7 +378,7 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
   // Points a rounding error apart on the rim (a rim vertex sitting on a patch edge, and
   // that edge's intersection with the rim) are one point: keep the first, preferring an
   // original vertex, and let the strip use it. Params wrap around: n is param 0 again.
-  const double n_rim = static_cast<double>(rim.size());
+  const double n_rim = static_cast<double>(n);
   std::vector<int32_t> same_as(e.positions.size());
   for (size_t i = 0; i < same_as.size(); ++i)
     same_as[i] = static_cast<int32_t>(i);
@@ -295,6 +409,15 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     e.rim.pop_back();
     e.rim_param.pop_back();
     e.rim_face.pop_back();
+  }
+
+  e.rim_vertex_place = place;
+  e.rim_vertex_entry.assign(n, kNone);
+  for (size_t k = 0, i = 0; k < n; ++k) {
+    while (i < e.rim_param.size() && e.rim_param[i] < place[k])
+      ++i;
+    if (i < e.rim_param.size() && e.rim_param[i] == place[k])
+      e.rim_vertex_entry[k] = static_cast<int32_t>(i);
   }
 
   // Strip triangles: inside a touched face and outside ∂q.

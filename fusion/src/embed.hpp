@@ -23,7 +23,11 @@ struct Embedding {
   std::vector<int32_t> rim;                   // strip vertices along ∂q, in ∂q's order
   std::vector<double> rim_param;              // k + t: on ∂q's edge k at fraction t
   std::vector<int32_t> rim_face;  // patch-local face each rim vertex lies in (for normals)
-  std::string problem;            // non-empty: the rim cannot be embedded, and why
+  // Per vertex k of ∂q as given: where on it (k + t) the vertex ended after sliding away
+  // from near-crossings, and which entry of `rim` stands for it (kNone: merged away).
+  std::vector<double> rim_vertex_place;
+  std::vector<int32_t> rim_vertex_entry;
+  std::string problem;  // non-empty: the rim cannot be embedded, and why
 };
 
 // `u`: parameter coordinates of the patch vertices; `face_uv`: texture coordinates per

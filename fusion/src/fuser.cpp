@@ -385,21 +385,34 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   const size_t n_rim = entry.rim.size();
   std::vector<int32_t> rim_ids(emb.rim.size());  // component vertex of each embedded rim vertex
   std::map<std::pair<int32_t, int32_t>, std::vector<int32_t>> inserted;  // rim edge -> new vertices
+  // Each embedded rim point is either a vertex of ∂q (which may have slid along its side,
+  // and then takes its rest position there too, so a flat wall keeps the component rigid)
+  // or a new point between two of them.
+  std::vector<int32_t> vertex_of_entry(emb.rim.size(), kNone);
+  for (size_t k = 0; k < n_rim; ++k) {
+    if (emb.rim_vertex_entry[k] == kNone) return reject("a rim vertex was lost in the embedding");
+    vertex_of_entry[emb.rim_vertex_entry[k]] = static_cast<int32_t>(k);
+  }
+  std::vector<Vec3> posed_rim;
+  for (int32_t v : entry.rim)
+    posed_rim.push_back(comp.positions[v]);
+  auto along = [&](double place) {
+    const auto k = static_cast<size_t>(std::floor(place));
+    const double t = place - static_cast<double>(k);
+    const Vec3 &a = posed_rim[k % n_rim], &b = posed_rim[(k + 1) % n_rim];
+    return Vec3{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])};
+  };
+  size_t last_k = 0;
   for (size_t i = 0; i < emb.rim.size(); ++i) {
-    const double param = emb.rim_param[i];
-    const auto k = static_cast<size_t>(std::floor(param));
-    const double t = param - static_cast<double>(k);
-    if (t == 0.0) {
-      rim_ids[i] = entry.rim[k % n_rim];
+    if (vertex_of_entry[i] != kNone) {
+      last_k = static_cast<size_t>(vertex_of_entry[i]);
+      rim_ids[i] = entry.rim[last_k];
+      comp.positions[entry.rim[last_k]] = along(emb.rim_vertex_place[last_k]);
       continue;
     }
-    const int32_t a = entry.rim[k % n_rim], b = entry.rim[(k + 1) % n_rim];
-    Vec3 q;
-    for (int c = 0; c < 3; ++c)
-      q[c] = comp.positions[a][c] + t * (comp.positions[b][c] - comp.positions[a][c]);
-    comp.positions.push_back(q);
+    comp.positions.push_back(along(emb.rim_param[i]));
     rim_ids[i] = static_cast<int32_t>(comp.positions.size() - 1);
-    inserted[{a, b}].push_back(rim_ids[i]);
+    inserted[{entry.rim[last_k], entry.rim[(last_k + 1) % n_rim]}].push_back(rim_ids[i]);
   }
   // Fan-split the one component face on each rim edge that received new vertices.
   std::vector<Tri> comp_faces;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "semanticmesh/core/geometry.hpp"
 #include "semanticmesh/core/mesh.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/fusion/fuse_building.hpp"
@@ -131,6 +132,46 @@ TEST(Fuser, OnAPlaneTheComponentKeepsItsRigidShape) {
     }
   }
   EXPECT_EQ(found, window.positions.size());
+}
+
+TEST(Fuser, RimVerticesSlideAwayFromNearCrossingsAndTheComponentStaysRigid) {
+  // Centre x = 6.01: the rim's bottom and top sides have vertices at x = 6.01, a centimetre
+  // from the grid line x = 6, which would cut a 1 cm rim edge and slivers around it.
+  Mesh mesh = wall();
+  const std::vector<Component> lib = synth::default_component_library();
+  Fuser fuser(mesh, lib);
+  ASSERT_EQ(fuser.fuse(window_at(6.01, 5.2), 1).status, ComponentResult::Status::Fused);
+  const MeshSoup after = to_soup(mesh);
+  const auto loops = border_loops(lib[0].mesh);
+  ASSERT_EQ(loops.size(), 1u);
+  std::vector<bool> on_rim(lib[0].mesh.positions.size(), false);
+  for (int32_t v : loops[0])
+    on_rim[v] = true;
+  size_t slid = 0;
+  for (size_t i = 0; i < lib[0].mesh.positions.size(); ++i) {
+    const Vec3& q = lib[0].mesh.positions[i];
+    const Vec3 expect{6.01 + q[0], 5.2 + q[1], q[2]};
+    double best = 1e300;
+    for (const Vec3& p : after.positions)
+      best = std::min(best, distance(p, expect));
+    if (!on_rim[i]) {
+      EXPECT_LT(best, 1e-9) << "interior vertex " << i << " moved";
+    } else if (best > 1e-9) {
+      ++slid;
+      EXPECT_LT(best, 0.2 * 0.2 + 1e-9) << "rim vertex " << i << " slid too far";
+    }
+  }
+  EXPECT_GE(slid, 2u);  // the bottom and the top vertex at x = 6.01
+  // No rim edge shorter than a fifth of the rim's: the cut made no sliver there.
+  size_t short_edges = 0;
+  for (size_t f = 0; f < after.triangles.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 &a = after.positions[after.triangles[f][k]],
+                 &b = after.positions[after.triangles[f][(k + 1) % 3]];
+      if (a[2] == 0 && b[2] == 0 && distance(a, b) < 0.02) ++short_edges;
+    }
+  }
+  EXPECT_EQ(short_edges, 0u);
 }
 
 TEST(Fuser, RejectsWhatCannotBeFusedAndSaysWhy) {
