@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <unordered_map>
 
@@ -92,6 +93,7 @@ const char* status_name(ComponentResult::Status s) {
 struct Fuser::Impl {
   Mesh& mesh;
   FuseOptions options;
+  std::optional<FuseOptions::Frames> forced_frames;  // set while retrying with the other frames
   std::map<std::string, LibraryEntry> library;
   TriangleList triangles;  // the faces as they were when the Fuser was made
   std::vector<FaceIndex> triangle_face;
@@ -254,7 +256,23 @@ Fuser::Fuser(Mesh& mesh, std::vector<Component> library, FuseOptions options)
 Fuser::~Fuser() = default;
 
 ComponentResult Fuser::fuse(const Placement& placement, int instance) {
-  return impl_->fuse(placement, instance);
+  ComponentResult r = impl_->fuse(placement, instance);
+  // With Auto frames, a patch that intersects the surface around it is tried once more
+  // with the other frames: on a bulging façade the rigid component frame often clears
+  // the bulge where the surface frames bend the component into it (and vice versa).
+  if (impl_->options.frames == FuseOptions::Frames::Auto &&
+      r.status == ComponentResult::Status::Failed &&
+      r.reason.find("intersects") != std::string::npos) {
+    impl_->forced_frames =
+        r.frames == "surface" ? FuseOptions::Frames::Component : FuseOptions::Frames::Surface;
+    ComponentResult second = impl_->fuse(placement, instance);
+    impl_->forced_frames.reset();
+    if (second.status == ComponentResult::Status::Fused) {
+      second.seconds += r.seconds;
+      return second;
+    }
+  }
+  return r;
 }
 
 double Fuser::distance_to_surface(const Vec3& point, double reach) {
@@ -445,9 +463,10 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   for (int32_t v : emb.rim)
     rim_points.push_back(emb.positions[v]);
   r.rim_noise = detail::quadric_residual(rim_points, pose.centre, pose.right, pose.up, pose.normal);
+  const FuseOptions::Frames frames = forced_frames.value_or(options.frames);
   const bool component_frames =
-      options.frames == FuseOptions::Frames::Component ||
-      (options.frames == FuseOptions::Frames::Auto && r.rim_noise > options.rim_noise_threshold);
+      frames == FuseOptions::Frames::Component ||
+      (frames == FuseOptions::Frames::Auto && r.rim_noise > options.rim_noise_threshold);
   r.frames = component_frames ? "component" : "surface";
   DeformInput in;
   in.rest = comp.positions;
