@@ -66,12 +66,6 @@ double opening_weight(const std::vector<std::array<double, 4>>& boxes, double s,
   return 0.3 + 0.7 * nearest;
 }
 
-// The walls' top row per ring and wall (plan points with their s), so the roof meets
-// them vertex to vertex.
-struct TopRow {
-  std::vector<double> s;
-};
-
 // Strip triangulation between two polylines that both run from t = 0 to t = 1 ("zipper"),
 // `bottom` and `top` given as parameters t with their vertex ids; faces face the side
 // the (bottom[i], bottom[i+1], top[j]) order gives.

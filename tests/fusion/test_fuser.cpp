@@ -23,6 +23,14 @@ Mesh wall() {
   return std::move(*m);
 }
 
+// Distance from p to the nearest of `positions`.
+double nearest(const std::vector<Vec3>& positions, const Vec3& p) {
+  double best = 1e300;
+  for (const Vec3& q : positions)
+    best = std::min(best, distance(p, q));
+  return best;
+}
+
 Placement window_at(double x, double y, const std::string& id = "w") {
   Placement p;
   p.id = id;
@@ -100,10 +108,7 @@ TEST(Fuser, KeepsTheOriginalSurfaceExactlyOutsideTheRim) {
   for (const Vec3& p : before.positions) {
     if (std::abs(p[0] - 6.3) < 1.5 && std::abs(p[1] - 5.2) < 1.5) continue;
     ++far_vertices;
-    bool found = false;
-    for (const Vec3& q : after.positions)
-      found = found || q == p;
-    far_kept += found;
+    far_kept += nearest(after.positions, p) == 0.0;
   }
   EXPECT_EQ(far_kept, far_vertices);
   // One border loop before, one after: the component closed its hole.
@@ -121,16 +126,8 @@ TEST(Fuser, OnAPlaneTheComponentKeepsItsRigidShape) {
   // Every library vertex appears rigidly posed (up = +y, normal = +z, so right = +x).
   const MeshSoup& window = lib[0].mesh;
   size_t found = 0;
-  for (const Vec3& q : window.positions) {
-    const Vec3 expect{4.5 + q[0], 4.5 + q[1], q[2]};
-    for (const Vec3& p : after.positions) {
-      if (std::abs(p[0] - expect[0]) < 1e-9 && std::abs(p[1] - expect[1]) < 1e-9 &&
-          std::abs(p[2] - expect[2]) < 1e-9) {
-        ++found;
-        break;
-      }
-    }
-  }
+  for (const Vec3& q : window.positions)
+    found += nearest(after.positions, {4.5 + q[0], 4.5 + q[1], q[2]}) < 1e-9;
   EXPECT_EQ(found, window.positions.size());
 }
 
@@ -151,9 +148,7 @@ TEST(Fuser, RimVerticesSlideAwayFromNearCrossingsAndTheComponentStaysRigid) {
   for (size_t i = 0; i < lib[0].mesh.positions.size(); ++i) {
     const Vec3& q = lib[0].mesh.positions[i];
     const Vec3 expect{6.01 + q[0], 5.2 + q[1], q[2]};
-    double best = 1e300;
-    for (const Vec3& p : after.positions)
-      best = std::min(best, distance(p, expect));
+    const double best = nearest(after.positions, expect);
     if (!on_rim[i]) {
       EXPECT_LT(best, 1e-9) << "interior vertex " << i << " moved";
     } else if (best > 1e-9) {
