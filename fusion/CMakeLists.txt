@@ -1,12 +1,15 @@
 # fusion: the method of ../shared/design/method.md on one building. Knows no files.
-# CGAL is compiled in embed.cpp (2D constrained triangulation), fuser.cpp (AABB tree,
+# CGAL is compiled in embed.cpp (2D constrained triangulation), refine_strip.cpp (its
+# Delaunay refinement, Mesh_2), fuser.cpp (AABB tree,
 # Euler operations), patch.cpp (Surface_mesh traversal) and hausdorff.cpp (AABB trees).
 semanticmesh_module(fusion
   src/quality.cpp
   src/parameterize.cpp
   src/deform.cpp
   src/patch.cpp
+  src/plane2d.cpp
   src/embed.cpp
+  src/refine_strip.cpp
   src/fuser.cpp
   src/fuse_building.cpp
   src/hausdorff.cpp

@@ -1,78 +1,40 @@
 #include "embed.hpp"
 
-#include <CGAL/Constrained_Delaunay_triangulation_2.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Triangulation_vertex_base_with_info_2.h>
-
 #include <algorithm>
 #include <cmath>
 #include <map>
 
+#include "plane2d.hpp"
+#include "strip_cdt.hpp"
+
 namespace semanticmesh::fusion::detail {
 namespace {
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-struct VInfo {
-  int32_t id = kNone;    // patch-local vertex, or kNone for a vertex the embedding made
-  int32_t rim = kNone;   // index of the ∂q vertex it is, if any
-  bool steiner = false;  // a free vertex added to shape the strip (step 7)
-};
-using Vb = CGAL::Triangulation_vertex_base_with_info_2<VInfo, K>;
-using Fb = CGAL::Constrained_triangulation_face_base_2<K>;
-using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
-// Exact_predicates_tag: crossing constraints (rim edges over patch edges) are split at
-// their intersection, which is how the "intersection points" of the method arise.
-using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
-
 constexpr double kEps = 1e-9;
 
-double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
-  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-}
-
-// Barycentric coordinates of p in triangle abc (2D).
-std::array<double, 3> barycentric(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c) {
-  const double area = cross(a, b, c);
-  return {cross(p, b, c) / area, cross(a, p, c) / area, cross(a, b, p) / area};
-}
-
-bool segments_cross(const Vec2& p, const Vec2& q, const Vec2& a, const Vec2& b) {
-  const double d1 = cross(a, b, p), d2 = cross(a, b, q), d3 = cross(p, q, a), d4 = cross(p, q, b);
-  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
-}
-
-bool inside_polygon(const std::vector<Vec2>& poly, const Vec2& p) {
-  bool in = false;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Vec2 &a = poly[i], &b = poly[j];
-    if ((a[1] > p[1]) != (b[1] > p[1]) &&
-        p[0] < (b[0] - a[0]) * (p[1] - a[1]) / (b[1] - a[1]) + a[0])
-      in = !in;
+// Edges of `faces` that only one of them has: where the remeshed region meets the rest.
+std::vector<Segment> region_outline(const std::vector<Tri>& tris, const std::vector<Vec2>& u,
+                                    const std::vector<int32_t>& faces) {
+  std::map<std::pair<int32_t, int32_t>, int> uses;
+  for (int32_t f : faces) {
+    for (int i = 0; i < 3; ++i) {
+      const int32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
+      uses[{std::min(a, b), std::max(a, b)}]++;
+    }
   }
-  return in;
-}
-
-// Position of p along the rim as k + t when it lies on edge k (within kEps), or -1.
-double rim_parameter(const std::vector<Vec2>& rim, const Vec2& p) {
-  for (size_t k = 0; k < rim.size(); ++k) {
-    const Vec2& a = rim[k];
-    const Vec2& b = rim[(k + 1) % rim.size()];
-    const double dx = b[0] - a[0], dy = b[1] - a[1], len2 = dx * dx + dy * dy;
-    if (len2 == 0) continue;
-    const double t = ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2;
-    if (t < -kEps || t > 1 + kEps) continue;
-    const double ex = p[0] - a[0] - t * dx, ey = p[1] - a[1] - t * dy;
-    if (ex * ex + ey * ey <= kEps * kEps * std::max(1.0, len2))
-      return static_cast<double>(k) + std::clamp(t, 0.0, 1.0);
+  std::vector<Segment> outline;
+  for (const auto& [ab, count] : uses) {
+    if (count == 1) outline.push_back({u[ab.first], u[ab.second]});
   }
-  return -1;
+  return outline;
 }
 
 }  // namespace
 
 Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
                     const std::vector<std::array<Vec2, 3>>& face_uv,
-                    const std::vector<Vec2>& rim_in) {
+                    const std::vector<Vec2>& rim_in, const std::vector<bool>& remeshable,
+                    size_t max_added_faces) {
   Embedding e;
   const auto& tris = patch.triangles;
   // Step 7, the collapsing half, done before cutting so the slivers are never made: a rim
@@ -80,12 +42,7 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
   // edge is threaded onto the rim. A hair is 0.2 of the rim's mean edge. The rim moves
   // by less than that; the original surface not at all.
   const size_t n = rim_in.size();
-  double perimeter_in = 0;
-  for (size_t k = 0; k < n; ++k) {
-    const Vec2 &a = rim_in[k], &b = rim_in[(k + 1) % n];
-    perimeter_in += std::hypot(b[0] - a[0], b[1] - a[1]);
-  }
-  const double hair = 0.2 * perimeter_in / static_cast<double>(std::max<size_t>(n, 1));
+  const double hair = 0.2 * mean_edge(rim_in);
   std::vector<Vec2> moved = rim_in;
   std::vector<bool> on_rim_already(patch.positions.size(), false);
   for (size_t k = 0; k < n; ++k) {
@@ -227,34 +184,89 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     return e;
   }
 
-  Cdt cdt;
-  std::map<int32_t, Cdt::Vertex_handle> handle;
-  for (int32_t f : touched) {
-    for (int32_t v : tris[f]) {
-      if (handle.count(v)) continue;
-      Cdt::Vertex_handle h = cdt.insert(K::Point_2(u[v][0], u[v][1]));
-      h->info().id = v;
-      handle[v] = h;
+  // Step 7 remeshes the touched faces together with their neighbours across an edge, so
+  // the long edges of big photogrammetric triangles next to the rim can be split; the
+  // neighbours' far edges stay. Neighbours that hold a component, turn away (roof, corner)
+  // or fold over in u stay as they are.
+  std::vector<int32_t> region = touched;
+  {
+    std::vector<bool> in_touched(tris.size(), false);
+    for (int32_t f : touched)
+      in_touched[f] = true;
+    std::map<std::pair<int32_t, int32_t>, std::vector<int32_t>> faces_of_edge;
+    for (size_t f = 0; f < tris.size(); ++f) {
+      for (int i = 0; i < 3; ++i) {
+        const int32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
+        faces_of_edge[{std::min(a, b), std::max(a, b)}].push_back(static_cast<int32_t>(f));
+      }
+    }
+    std::vector<bool> added(tris.size(), false);
+    for (int32_t f : touched) {
+      for (int i = 0; i < 3; ++i) {
+        const int32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
+        for (int32_t g : faces_of_edge[{std::min(a, b), std::max(a, b)}]) {
+          if (in_touched[g] || added[g] || !remeshable[g]) continue;
+          const auto t = tri2d(g);
+          bool finite = true;
+          for (const Vec2& p : t)
+            finite = finite && std::isfinite(p[0]) && std::isfinite(p[1]);
+          if (!finite || cross(t[0], t[1], t[2]) <= 0) continue;
+          added[g] = true;
+          region.push_back(g);
+        }
+      }
     }
   }
-  for (int32_t f : touched) {
-    for (int i = 0; i < 3; ++i)
-      cdt.insert_constraint(handle[tris[f][i]], handle[tris[f][(i + 1) % 3]]);
-  }
-  std::vector<Cdt::Vertex_handle> rim_handles;
-  for (size_t k = 0; k < rim.size(); ++k) {
-    Cdt::Vertex_handle h = cdt.insert(K::Point_2(rim[k][0], rim[k][1]));
-    h->info().rim = static_cast<int32_t>(k);
-    rim_handles.push_back(h);
-  }
-  for (size_t k = 0; k < rim.size(); ++k)
-    cdt.insert_constraint(rim_handles[k], rim_handles[(k + 1) % rim.size()]);
 
-  // The touched face holding a 2D point best (largest smallest barycentric coordinate).
+  Cdt cdt;
+  // Builds the CDT of `faces` with the rim inserted; false when patch edges cross (the
+  // parameterization overlaps there).
+  auto build = [&](const std::vector<int32_t>& faces) {
+    cdt.clear();
+    std::map<int32_t, Cdt::Vertex_handle> handle;
+    for (int32_t f : faces) {
+      for (int32_t v : tris[f]) {
+        if (handle.count(v)) continue;
+        Cdt::Vertex_handle h = cdt.insert(K::Point_2(u[v][0], u[v][1]));
+        h->info().id = v;
+        handle[v] = h;
+      }
+    }
+    for (int32_t f : faces) {
+      for (int i = 0; i < 3; ++i)
+        cdt.insert_constraint(handle[tris[f][i]], handle[tris[f][(i + 1) % 3]]);
+    }
+    std::vector<Cdt::Vertex_handle> rim_handles;
+    for (size_t k = 0; k < rim.size(); ++k) {
+      Cdt::Vertex_handle h = cdt.insert(K::Point_2(rim[k][0], rim[k][1]));
+      h->info().rim = static_cast<int32_t>(k);
+      rim_handles.push_back(h);
+    }
+    for (size_t k = 0; k < rim.size(); ++k)
+      cdt.insert_constraint(rim_handles[k], rim_handles[(k + 1) % rim.size()]);
+    // Constraints that crossed each other made a vertex; only the rim may cross patch edges.
+    for (Cdt::Finite_vertices_iterator v = cdt.finite_vertices_begin();
+         v != cdt.finite_vertices_end(); ++v) {
+      if (v->info().id == kNone && v->info().rim == kNone &&
+          rim_parameter(rim, to_vec2(v->point())) < 0)
+        return false;
+    }
+    return true;
+  };
+  if (!build(region)) {
+    region = touched;  // a neighbour overlaps in u: remesh the touched faces alone
+    if (!build(region)) {
+      e.problem =
+          "patch edges cross each other under the component (the parameterization overlaps)";
+      return e;
+    }
+  }
+
+  // The region face holding a 2D point best (largest smallest barycentric coordinate).
   auto holder = [&](const Vec2& p, std::array<double, 3>& bary) -> int32_t {
     int32_t best = kNone;
     double best_min = -1e-7;
-    for (int32_t f : touched) {
+    for (int32_t f : region) {
       const auto t = tri2d(f);
       const auto b = barycentric(p, t[0], t[1], t[2]);
       const double m = std::min({b[0], b[1], b[2]});
@@ -267,75 +279,23 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     return best;
   };
 
-  // Step 7, the remeshing half: rings of free vertices around the rim, where they fit
-  // inside the touched faces, so the strip is not a fan of slivers from the rim to the far
-  // corners of huge photogrammetric triangles. They lie in original triangles, so the
-  // surface and its texture stay exactly as they were.
-  {
-    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300, perimeter = 0;
-    for (size_t k = 0; k < rim.size(); ++k) {
-      x0 = std::min(x0, rim[k][0]);
-      x1 = std::max(x1, rim[k][0]);
-      y0 = std::min(y0, rim[k][1]);
-      y1 = std::max(y1, rim[k][1]);
-      const Vec2& next = rim[(k + 1) % rim.size()];
-      perimeter += std::hypot(next[0] - rim[k][0], next[1] - rim[k][1]);
-    }
-    const double edge = perimeter / static_cast<double>(rim.size());
-    std::map<std::pair<int32_t, int32_t>, int> uses;
-    for (int32_t f : touched) {
-      for (int i = 0; i < 3; ++i) {
-        const int32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
-        uses[{std::min(a, b), std::max(a, b)}]++;
-      }
-    }
-    std::vector<std::pair<Vec2, Vec2>> outline;
-    for (const auto& [ab, count] : uses) {
-      if (count == 1) outline.push_back({u[ab.first], u[ab.second]});
-    }
-    auto segment_distance = [](const Vec2& p, const Vec2& a, const Vec2& b) {
-      const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
-      const double t =
-          l2 > 0 ? std::clamp(((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2, 0.0, 1.0) : 0.0;
-      return std::hypot(p[0] - a[0] - t * dx, p[1] - a[1] - t * dy);
-    };
-    std::vector<Vec2> placed;
-    for (auto [offset, spacing] :
-         {std::pair{2.5 * edge, 3.0 * edge}, std::pair{8.0 * edge, 8.0 * edge}}) {
-      const double ax = x0 - offset, bx = x1 + offset, ay = y0 - offset, by = y1 + offset;
-      const Vec2 corners[4] = {{ax, ay}, {bx, ay}, {bx, by}, {ax, by}};
-      for (int side = 0; side < 4; ++side) {
-        const Vec2 &a = corners[side], &b = corners[(side + 1) % 4];
-        const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
-        const int count = std::max(1, static_cast<int>(std::round(len / spacing)));
-        for (int i = 0; i < count; ++i) {
-          const Vec2 p{a[0] + (b[0] - a[0]) * i / count, a[1] + (b[1] - a[1]) * i / count};
-          std::array<double, 3> bary{};
-          if (holder(p, bary) == kNone || std::min({bary[0], bary[1], bary[2]}) <= 1e-6) continue;
-          bool clear = true;
-          for (const auto& [sa, sb] : outline)
-            clear = clear && segment_distance(p, sa, sb) >= 0.5 * spacing;
-          for (const auto& [id, h] : handle)
-            clear = clear && std::hypot(p[0] - u[id][0], p[1] - u[id][1]) >= 0.5 * spacing;
-          for (const Vec2& q : placed)
-            clear = clear && std::hypot(p[0] - q[0], p[1] - q[1]) >= 0.5 * spacing;
-          if (!clear) continue;
-          Cdt::Vertex_handle h = cdt.insert(K::Point_2(p[0], p[1]));
-          if (h->info().id == kNone && h->info().rim == kNone) h->info().steiner = true;
-          placed.push_back(p);
-        }
-      }
-    }
-  }
+  refine_strip(
+      cdt, rim, region_outline(tris, u, region), 0.5 * mean_edge(rim), region.size(),
+      max_added_faces, [&](const Vec2& c) {
+        std::array<double, 3> b{};
+        const int32_t face = holder(c, b);
+        return face != kNone && std::min({b[0], b[1], b[2]}) >= 0 && !inside_polygon(rim, c);
+      });
 
   // Strip vertices: every CDT vertex, with its 3D position.
   std::map<Cdt::Vertex_handle, int32_t> strip_id;
   std::vector<std::pair<double, int32_t>> on_rim;
   for (Cdt::Finite_vertices_iterator v = cdt.finite_vertices_begin();
        v != cdt.finite_vertices_end(); ++v) {
-    const Vec2 p{v->point().x(), v->point().y()};
-    const double cut =
-        v->info().rim >= 0 ? static_cast<double>(v->info().rim) : rim_parameter(rim, p);
+    const Vec2 p = to_vec2(v->point());
+    const double cut = v->info().rim >= 0  ? static_cast<double>(v->info().rim)
+                       : v->info().steiner ? -1.0
+                                           : rim_parameter(rim, p);
     const double param = cut < 0 ? -1.0 : original_place(cut);
     Vec3 pos;
     int32_t face = kNone;
@@ -344,11 +304,6 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
       std::array<double, 3> b{};
       face = holder(p, b);
     } else {
-      if (param < 0 && !v->info().steiner) {
-        e.problem =
-            "patch edges cross each other under the component (the parameterization overlaps)";
-        return e;
-      }
       std::array<double, 3> b{};
       face = holder(p, b);
       if (face == kNone) {
@@ -420,23 +375,24 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
       e.rim_vertex_entry[k] = static_cast<int32_t>(i);
   }
 
-  // Strip triangles: inside a touched face and outside ∂q.
+  // Strip triangles: inside a region face and outside ∂q.
   for (Cdt::Finite_faces_iterator f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (!f->is_in_domain()) continue;
     Vec2 c{0, 0};
     for (int i = 0; i < 3; ++i) {
-      c[0] += f->vertex(i)->point().x() / 3;
-      c[1] += f->vertex(i)->point().y() / 3;
+      const Vec2 q = to_vec2(f->vertex(i)->point());
+      c[0] += q[0] / 3;
+      c[1] += q[1] / 3;
     }
-    if (inside_polygon(rim, c)) continue;
     std::array<double, 3> b{};
     const int32_t face = holder(c, b);
-    if (face == kNone || std::min({b[0], b[1], b[2]}) < 0) continue;  // outside the touched region
+    if (face == kNone) continue;
     Tri t{};
     std::array<Vec2, 3> uv{};
     const auto orig = tri2d(face);
     for (int i = 0; i < 3; ++i) {
       t[i] = strip_id.at(f->vertex(i));
-      const Vec2 p{f->vertex(i)->point().x(), f->vertex(i)->point().y()};
+      const Vec2 p = to_vec2(f->vertex(i)->point());
       const auto w = barycentric(p, orig[0], orig[1], orig[2]);
       for (int k = 0; k < 2; ++k) {
         uv[i][k] =
@@ -456,7 +412,7 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     e.strip_face.push_back(face);
     e.strip_uv.push_back(uv);
   }
-  e.replaced_faces = touched;
+  e.replaced_faces = region;
   return e;
 }
 

@@ -3,8 +3,9 @@
 // patch's parameter plane u, is inserted by a 2D constrained Delaunay triangulation that
 // keeps every edge of the patch triangles it touches, so each new triangle lies inside
 // one original triangle; new vertices get their 3D position and texture coordinates by
-// barycentric interpolation there. Triangles inside ∂q are dropped. Faces the rim does
-// not touch are left alone entirely: the edit stays as small as the rim.
+// barycentric interpolation there. Triangles inside ∂q are dropped. Step 7 then refines
+// the strip - the touched faces and their neighbours across an edge - by Delaunay
+// refinement inside the original triangles; faces farther out are left alone entirely.
 
 #include <string>
 #include <vector>
@@ -31,8 +32,12 @@ struct Embedding {
 };
 
 // `u`: parameter coordinates of the patch vertices; `face_uv`: texture coordinates per
-// face corner; `rim`: ∂q, a simple polygon, counter-clockwise.
+// face corner; `rim`: ∂q, a simple polygon, counter-clockwise; `remeshable`: per patch
+// face, whether step 7 may re-triangulate it when the rim does not touch it;
+// `max_added_faces`: how many more faces than it replaces the strip may have at most
+// (step 7's refinement stops there, which bounds gamma).
 Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
-                    const std::vector<std::array<Vec2, 3>>& face_uv, const std::vector<Vec2>& rim);
+                    const std::vector<std::array<Vec2, 3>>& face_uv, const std::vector<Vec2>& rim,
+                    const std::vector<bool>& remeshable, size_t max_added_faces);
 
 }  // namespace semanticmesh::fusion::detail

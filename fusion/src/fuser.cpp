@@ -373,7 +373,18 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
     std::vector<Vec2> rim2d;
     for (const Vec3& q : rim3d)
       rim2d.push_back({dot(sub(q, p1), x), dot(sub(q, p1), y)});
-    emb = detail::embed_rim(patch.geometry, u, patch.face_uv, rim2d);
+    // Step 7 may re-triangulate a face next to the rim unless it holds a component or
+    // turns away from the façade (a roof across the eaves, the next wall round a corner).
+    std::vector<bool> remeshable(patch.faces.size());
+    for (size_t f = 0; f < patch.faces.size(); ++f) {
+      const int32_t g = mesh.group()[patch.faces[f]];
+      remeshable[f] = (g == kNone || !is_component_class(mesh.groups()[g].semantic)) &&
+                      angle_deg(detail::face_normal(sm, patch.faces[f]), pose.normal) <=
+                          options.max_normal_angle_deg;
+    }
+    const auto budget = static_cast<size_t>(
+        options.strip_face_budget * static_cast<double>(entry.component.mesh.triangles.size()));
+    emb = detail::embed_rim(patch.geometry, u, patch.face_uv, rim2d, remeshable, budget);
     r.patch_radius = radius;
     if (emb.problem.empty() && overlaps_untouched(patch, emb)) {
       emb.problem = "the parameterization overlaps itself around the rim (a saddle vertex nearby)";

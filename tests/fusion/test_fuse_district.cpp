@@ -38,6 +38,7 @@ TEST(FuseDistrict, FusesValidPlacementsAndRejectsBadOnesOnEveryFacadeKind) {
 
   std::map<std::string, std::array<size_t, 2>> by_kind;  // fused, valid
   std::map<std::string, double> worst_beta;              // per façade kind, over components
+  std::map<std::string, double> worst_quality;           // per façade kind, over buildings
   size_t bad = 0, bad_rejected = 0;
   for (const Footprint& f : footprints->footprints) {
     Result<MeshSoup> soup = io::read_obj(dir / "d/buildings" / (f.id + ".obj"));
@@ -87,6 +88,23 @@ TEST(FuseDistrict, FusesValidPlacementsAndRejectsBadOnesOnEveryFacadeKind) {
       EXPECT_LT(beta, f.facade_kind == "noisy" ? 0.25 : 0.15)
           << c.id << " on a " << f.facade_kind << " facade";
     }
+    // Step 7: the surface around the components (the strips and the faces untouched) keeps
+    // a fair shape. Worst building here: planar 0.51, curved 0.60, noisy 0.63; the input
+    // meshes are 0.65 to 0.77, and strips cut but not refined fall to 0.37 to 0.47.
+    double quality_sum = 0;
+    size_t surface_faces = 0;
+    for (size_t k = 0; k < out.triangles.size(); ++k) {
+      const int32_t g = out.face_group[k];
+      if (g != kNone && out.groups[g].instance >= 0) continue;  // a component
+      const Tri& tri = out.triangles[k];
+      quality_sum +=
+          triangle_quality(out.positions[tri[0]], out.positions[tri[1]], out.positions[tri[2]]);
+      ++surface_faces;
+    }
+    const double surface_quality = quality_sum / static_cast<double>(surface_faces);
+    double& worst_q = worst_quality.try_emplace(f.facade_kind, 1.0).first->second;
+    worst_q = std::min(worst_q, surface_quality);
+    EXPECT_GE(surface_quality, 0.45) << f.id << " (" << f.facade_kind << ")";
     const TopologyReport t = analyze_topology(out);
     EXPECT_LE(t.border_loops, loops_before) << f.id;
     EXPECT_LE(find_self_intersections(out).face_pairs.size(), intersections_before) << f.id;
@@ -105,6 +123,8 @@ TEST(FuseDistrict, FusesValidPlacementsAndRejectsBadOnesOnEveryFacadeKind) {
   EXPECT_GE(static_cast<double>(fused), 0.98 * static_cast<double>(valid));
   for (const auto& [kind, beta] : worst_beta)
     std::printf("worst component beta on %s facades: %.4f m\n", kind.c_str(), beta);
+  for (const auto& [kind, q] : worst_quality)
+    std::printf("worst surface mean quality on %s facades: %.3f\n", kind.c_str(), q);
   EXPECT_GT(bad, 10u);
   EXPECT_EQ(bad_rejected, bad);
 }

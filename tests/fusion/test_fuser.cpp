@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "semanticmesh/core/geometry.hpp"
 #include "semanticmesh/core/mesh.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/fusion/fuse_building.hpp"
+#include "semanticmesh/fusion/quality.hpp"
 #include "semanticmesh/synth/components.hpp"
 #include "test_support.hpp"
 
@@ -167,6 +169,57 @@ TEST(Fuser, RimVerticesSlideAwayFromNearCrossingsAndTheComponentStaysRigid) {
     }
   }
   EXPECT_EQ(short_edges, 0u);
+}
+
+// Mean quality of the faces outside `group`, and how many of them there are.
+std::pair<double, size_t> surface_quality(const MeshSoup& soup, const std::string& group) {
+  double sum = 0;
+  size_t n = 0;
+  for (size_t f = 0; f < soup.triangles.size(); ++f) {
+    if (soup.face_group[f] != kNone && soup.groups[soup.face_group[f]].name == group) continue;
+    const Tri& t = soup.triangles[f];
+    sum += triangle_quality(soup.positions[t[0]], soup.positions[t[1]], soup.positions[t[2]]);
+    ++n;
+  }
+  return {n > 0 ? sum / static_cast<double>(n) : 0.0, n};
+}
+
+TEST(Fuser, Step7RefinesTheStripOfBigTrianglesWithinItsFaceBudget) {
+  // 4 m cells, as on a planar photogrammetric façade: cutting a 1.2 m window out of them
+  // leaves slivers from the rim to far corners unless step 7 remeshes the strip.
+  auto coarse_wall = [] {
+    MeshSoup soup = testing::grid_soup(6, 5, true, false);
+    for (Vec3& p : soup.positions)
+      p = {4 * p[0], 4 * p[1], p[2]};
+    Result<Mesh> m = build_mesh(soup);
+    EXPECT_TRUE(m.ok());
+    return std::move(*m);
+  };
+  const std::vector<Component> lib = synth::default_component_library();
+  std::array<double, 2> quality{};
+  for (int refine = 0; refine < 2; ++refine) {
+    Mesh mesh = coarse_wall();
+    FuseOptions options;
+    if (refine == 0) options.strip_face_budget = 0;
+    Fuser fuser(mesh, lib, options);
+    const ComponentResult r = fuser.fuse(window_at(13.1, 10.3), 1);
+    ASSERT_EQ(r.status, ComponentResult::Status::Fused) << r.reason;
+    const MeshSoup after = to_soup(mesh);
+    const auto [q, faces] = surface_quality(after, "window_0001");
+    quality[refine] = q;
+    const size_t strip_faces = r.faces_added - r.component_faces;
+    EXPECT_EQ(faces, 60 - r.faces_removed + strip_faces);
+    if (refine == 1) {  // the budget: at most 0.4 x the component's faces more than replaced
+      EXPECT_LE(strip_faces, r.faces_removed + static_cast<size_t>(0.4 * r.component_faces));
+    }
+    // The surface keeps its exact plane and texture whichever way it is triangulated.
+    for (const Vec3& p : after.positions) {
+      if (std::abs(p[0] - 13.1) > 0.7 || std::abs(p[1] - 10.3) > 0.8) EXPECT_EQ(p[2], 0.0);
+    }
+  }
+  std::printf("surface mean quality: %.3f cut only, %.3f refined (original 0.87)\n", quality[0],
+              quality[1]);
+  EXPECT_GT(quality[1], quality[0] + 0.1);
 }
 
 TEST(Fuser, RejectsWhatCannotBeFusedAndSaysWhy) {

@@ -26,6 +26,9 @@ struct FuseOptions {
   double max_seed_distance = 1.0;
   double max_normal_angle_deg = 35;          // placement normal vs the surface normal under the rim
   double min_scale = 0.25, max_scale = 4.0;  // placement size / library size
+  // Step 7 may give the strip at most this many more faces than it replaces, as a share
+  // of the component's faces: with 0.4, gamma stays at or below 1.4 (plus the cut itself).
+  double strip_face_budget = 0.4;
 };
 
 struct ComponentResult {

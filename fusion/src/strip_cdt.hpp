@@ -1,0 +1,48 @@
+#pragma once
+// The constrained triangulation of the strip (internal to fusion; CGAL stays out of the
+// public headers): step 5 cuts the rim into it, step 7 refines it.
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_mesh_face_base_2.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <functional>
+#include <utility>
+#include <vector>
+
+#include "semanticmesh/core/vec.hpp"
+
+namespace semanticmesh::fusion::detail {
+
+// Exact constructions: the rim's crossings with patch edges and the refinement's split
+// points then lie exactly on their edges, which Mesh_2 relies on (with rounded ones it
+// meets flat triangles it cannot handle). The CDT is small, so the cost stays local.
+using K = CGAL::Exact_predicates_exact_constructions_kernel;
+struct VInfo {
+  int32_t id = kNone;    // patch-local vertex, or kNone for a vertex the embedding made
+  int32_t rim = kNone;   // index of the ∂q vertex it is, if any
+  bool steiner = false;  // a vertex step 7's refinement added inside the strip
+};
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<VInfo, K>;
+using Fb = CGAL::Delaunay_mesh_face_base_2<K, CGAL::Constrained_triangulation_face_base_2<K>>;
+using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+// Exact_predicates_tag: crossing constraints (rim edges over patch edges) are split at
+// their intersection, which is how the "intersection points" of the method arise.
+using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
+
+inline Vec2 to_vec2(const K::Point_2& p) {
+  return {CGAL::to_double(p.x()), CGAL::to_double(p.y())};
+}
+
+using Segment = std::pair<Vec2, Vec2>;
+
+// Step 7, the remeshing half: refines the faces of `cdt` that `in_strip` accepts (by
+// centroid) and marks the vertices it adds `steiner`. The rim (`rim`) and the region's
+// `outline` are never split; triangles with an edge shorter than `min_edge` are left to
+// the collapse step; at most `max_added_faces` more faces than `region_faces` result.
+void refine_strip(Cdt& cdt, const std::vector<Vec2>& rim, const std::vector<Segment>& outline,
+                  double min_edge, size_t region_faces, size_t max_added_faces,
+                  const std::function<bool(const Vec2&)>& in_strip);
+
+}  // namespace semanticmesh::fusion::detail
