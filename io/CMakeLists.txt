@@ -5,11 +5,13 @@ semanticmesh_module(io
   src/file_bytes.cpp
   src/polygon_triangulation.cpp
   src/obj_reader.cpp
+  src/obj_bounds.cpp
   src/obj_writer.cpp
   src/mtl.cpp
   src/ply_off.cpp
   src/mesh_file.cpp
   src/tileset_metadata.cpp
+  src/tileset.cpp
   src/json_file.cpp
   src/placements.cpp
   src/footprints.cpp

@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -26,9 +28,10 @@ void register_gdal() {
 }
 
 // GDAL reports problems through a callback that prints to stderr by default. While one
-// of these lives (per thread, as GDAL's handler stack is), failures are collected to go
-// into our diagnostics instead; GDAL's warnings (e.g. about a ".part" extension) are
-// dropped because every condition we care about is checked here.
+// of these lives (per thread, as GDAL's handler stack is; the innermost one gets them),
+// failures are collected to go into our diagnostics instead. Warnings are kept apart:
+// most (e.g. about a ".part" extension) are dropped because every condition we care
+// about is checked here, but GEOS says why a geometry is invalid through one.
 class GdalErrors {
  public:
   GdalErrors() {
@@ -44,13 +47,19 @@ class GdalErrors {
   std::string last(std::string fallback) const {
     return messages_.empty() ? fallback : messages_.back();
   }
+  // GDAL's last warning, or `fallback` when it gave none.
+  std::string last_warning(std::string fallback) const {
+    return warnings_.empty() ? fallback : warnings_.back();
+  }
 
  private:
   static void CPL_STDCALL collect(CPLErr severity, CPLErrorNum, const char* message) {
     auto* self = static_cast<GdalErrors*>(CPLGetErrorHandlerUserData());
     if (severity >= CE_Failure) self->messages_.emplace_back(message ? message : "");
+    if (severity == CE_Warning) self->warnings_.emplace_back(message ? message : "");
   }
   std::vector<std::string> messages_;
+  std::vector<std::string> warnings_;
 };
 
 // Sets a GDAL configuration option for this thread only, restoring it afterwards.
@@ -130,11 +139,10 @@ Ring ring_of(const OGRLinearRing& r, bool swap_xy, std::string& problem) {
     ring.push_back(p);
   }
   if (ring.size() > 1 && ring.back() == ring.front()) ring.pop_back();
-  if (ring.size() < 3) {
+  // Zero area is left to the validity check: a symmetric bow-tie has zero signed area
+  // but two lobes worth keeping.
+  if (ring.size() < 3)
     problem = "a ring has " + std::to_string(ring.size()) + " distinct points, at least 3 needed";
-  } else if (signed_area(ring) == 0) {
-    problem = "a ring has zero area";
-  }
   return ring;
 }
 
@@ -185,6 +193,58 @@ std::vector<FootprintPolygon> polygons_of(const OGRGeometry* g, bool swap_xy,
   }
   if (!problem.empty()) out.clear();
   return out;
+}
+
+// The non-empty polygons in `g` (a Polygon, or inside multi-geometries and collections,
+// as MakeValid returns them) added to `out`; lines and points are dropped.
+void add_polygons(const OGRGeometry& g, OGRMultiPolygon& out) {
+  const OGRwkbGeometryType type = wkbFlatten(g.getGeometryType());
+  if (type == wkbPolygon) {
+    if (!g.IsEmpty()) out.addGeometry(&g);
+  } else if (OGR_GT_IsSubClassOf(type, wkbGeometryCollection)) {
+    const OGRGeometryCollection& c = *g.toGeometryCollection();
+    for (int i = 0; i < c.getNumGeometries(); ++i)
+      add_polygons(*c.getGeometryRef(i), out);
+  }
+}
+
+struct Repair {
+  std::string reason;                      // GEOS's words for what is wrong
+  std::string method;                      // the repair that worked
+  std::unique_ptr<OGRMultiPolygon> parts;  // its polygonal parts, possibly none
+};
+
+// nullopt when OGR (GEOS) finds `g` valid, else its repair. MakeValid's STRUCTURE method
+// first (GEOS >= 3.10): parts are unioned and holes subtracted, which is what a footprint
+// means (the default LINEWORK turns overlapping parts into holes); then the default
+// method; then Buffer(0), which keeps only one lobe of a bow-tie but is all older GDALs
+// have.
+std::optional<Repair> repair_if_invalid(const OGRGeometry& g) {
+  GdalErrors geos;  // GEOS's messages go into the warning, not to stderr
+  if (g.IsValid()) return std::nullopt;
+  Repair r;
+  r.reason = geos.last_warning("GEOS gave no reason");
+  const char* const structure[] = {"METHOD=STRUCTURE", nullptr};
+  std::unique_ptr<OGRGeometry> fixed(g.MakeValid(structure));
+  r.method = "MakeValid";
+  if (!fixed) fixed.reset(g.MakeValid());
+  if (!fixed) {
+    fixed.reset(g.Buffer(0));
+    r.method = "Buffer(0)";
+  }
+  r.parts = std::make_unique<OGRMultiPolygon>();
+  if (fixed) add_polygons(*fixed, *r.parts);
+  return r;
+}
+
+bool has_zero_area_ring(const std::vector<FootprintPolygon>& polygons) {
+  for (const FootprintPolygon& p : polygons) {
+    if (signed_area(p.outer) == 0) return true;
+    for (const Ring& h : p.holes) {
+      if (signed_area(h) == 0) return true;
+    }
+  }
+  return false;
 }
 
 bool is_integer(OGRFieldType t) {
@@ -290,11 +350,18 @@ Result<FootprintSet> read_footprints(const fs::path& path, const FootprintReadOp
     set.crs = crs_of(*srs);
     swap_xy = northing_first(*srs);
   }
+  const bool have_geos = OGRGeometryFactory::haveGEOS();
+  if (!have_geos) {
+    diags.warning(file, 0,
+                  "this GDAL is built without GEOS: footprints are not checked for validity "
+                  "(self-intersections, holes outside their shell) and are used as they are");
+  }
   std::unordered_set<std::string> seen;
   layer->ResetReading();
   for (const OGRFeatureUniquePtr& feature : *layer) {
     Footprint f;
     std::string problem;
+    std::string repaired;  // what the repair did, reported when the feature is kept
     if (feature->IsFieldSetAndNotNull(id_index)) {
       f.id = is_integer(id_type) ? std::to_string(feature->GetFieldAsInteger64(id_index))
                                  : feature->GetFieldAsString(id_index);
@@ -302,7 +369,25 @@ Result<FootprintSet> read_footprints(const fs::path& path, const FootprintReadOp
     if (f.id.empty()) {
       problem = "no id";
     } else {
-      f.polygons = polygons_of(feature->GetGeometryRef(), swap_xy, problem);
+      const OGRGeometry* g = feature->GetGeometryRef();
+      f.polygons = polygons_of(g, swap_xy, problem);
+      if (problem.empty() && !have_geos && has_zero_area_ring(f.polygons)) {
+        problem = "a ring has zero area";
+      } else if (problem.empty() && have_geos) {
+        if (std::optional<Repair> r = repair_if_invalid(*g)) {
+          const std::string wrong = "invalid geometry (" + r->reason + ")";
+          const int n = r->parts->getNumGeometries();
+          if (n == 0) {
+            problem = wrong + " and nothing polygonal is left after repairing it with " +
+                      r->method + " (it collapses to lines or points)";
+          } else {
+            f.polygons = polygons_of(r->parts.get(), swap_xy, problem);
+            if (!problem.empty()) problem = wrong + "; its repair is unusable too: " + problem;
+          }
+          repaired = wrong + " repaired with " + r->method + " into " + std::to_string(n) +
+                     (n == 1 ? " polygon" : " polygons");
+        }
+      }
       // Only usable features claim their id, so a bad one does not shadow a good one.
       if (problem.empty() && !seen.insert(f.id).second)
         problem = "duplicate id (the first usable feature with it is kept)";
@@ -314,6 +399,7 @@ Result<FootprintSet> read_footprints(const fs::path& path, const FootprintReadOp
       diags.warning(file, 0, std::move(m));
       continue;
     }
+    if (!repaired.empty()) diags.warning(file, 0, "footprint " + f.id + ": " + repaired);
     if (height_index >= 0 && feature->IsFieldSetAndNotNull(height_index))
       f.height = feature->GetFieldAsDouble(height_index);
     if (kind_index >= 0 && feature->IsFieldSetAndNotNull(kind_index))

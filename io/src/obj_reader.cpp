@@ -3,16 +3,14 @@
 // bench/obj_parse_bench.cpp measures it against tinyobjloader, assimp and plain reading;
 // the README records the ratio that justifies keeping it.
 
-#include <fast_float/fast_float.h>
-
 #include <cmath>
-#include <cstring>
 #include <fstream>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
 
 #include "file_bytes.hpp"
+#include "obj_lexing.hpp"
 #include "polygon_triangulation.hpp"
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/io/mtl.hpp"
@@ -23,15 +21,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-inline bool is_space(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
-}
-
-inline const char* skip_space(const char* p, const char* end) {
-  while (p < end && is_space(*p))
-    ++p;
-  return p;
-}
+using detail::is_obj_space;
+using detail::skip_obj_space;
 
 struct Corner {
   int64_t v, vt, vn;  // as written (1-based, negative = relative); 0 = absent
@@ -44,28 +35,12 @@ class ObjParser {
       : text_(text), name_(name), base_dir_(base_dir), options_(options) {}
 
   Result<MeshSoup> run() {
-    const char* p = text_.data();
-    const char* end = p + text_.size();
-    if (text_.size() >= 3 && std::memcmp(p, "\xEF\xBB\xBF", 3) == 0) p += 3;  // UTF-8 BOM
     reserve_for(text_.size());
-    while (p < end) {
-      const char* eol =
-          static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
-      const char* next = eol ? eol + 1 : end;
-      if (!eol) eol = end;
-      // A lone '\r' also ends a line (old Mac files, or a mixed file).
-      if (const void* cr = std::memchr(p, '\r', static_cast<size_t>(eol - p))) {
-        const char* c = static_cast<const char*>(cr);
-        if (c + 1 < eol) {
-          eol = c;
-          next = c + 1;
-        }
-      }
+    detail::for_each_obj_line(text_, [this](const char* p, const char* eol, bool unterminated) {
       ++line_;
-      last_line_unterminated_ = next == end && (eol == end);
+      last_line_unterminated_ = unterminated;
       parse_line(p, eol);
-      p = next;
-    }
+    });
     finish();
     return make_result(std::move(soup_), std::move(diags_));
   }
@@ -86,8 +61,7 @@ class ObjParser {
   void error(std::string message) {
     ++error_count_;
     if (error_count_ <= options_.max_errors) {
-      if (last_line_unterminated_)
-        message += " (the file ends in the middle of this line: truncated?)";
+      if (last_line_unterminated_) message += detail::kObjTruncatedNote;
       diags_.error(name_, line_, std::move(message));
     }
   }
@@ -97,14 +71,14 @@ class ObjParser {
   }
 
   void parse_line(const char* p, const char* end) {
-    p = skip_space(p, end);
+    p = skip_obj_space(p, end);
     if (p == end) return;
     if (*p == '#') return parse_comment(p + 1, end);
     const char* kw = p;
-    while (p < end && !is_space(*p))
+    while (p < end && !is_obj_space(*p))
       ++p;
     const std::string_view keyword(kw, static_cast<size_t>(p - kw));
-    p = skip_space(p, end);
+    p = skip_obj_space(p, end);
     if (keyword == "v") return parse_vertex(p, end);
     if (keyword == "f") return parse_face(p, end);
     if (keyword == "vt") return parse_texcoord(p, end);
@@ -150,42 +124,17 @@ class ObjParser {
     }
   }
 
-  // Reads up to `max` numbers; returns how many were read, or -1 on a malformed token.
-  int read_numbers(const char*& p, const char* end, double* out, int max) {
-    int n = 0;
-    while (true) {
-      p = skip_space(p, end);
-      if (p == end) return n;
-      if (n == max) return n;  // more values than wanted: caller decides
-      const char* start = p;
-      if (*start == '+') ++start;
-      auto [ptr, ec] = fast_float::from_chars(start, end, out[n]);
-      if (ec != std::errc() || (ptr < end && !is_space(*ptr))) return -1;
-      p = ptr;
-      ++n;
-    }
-  }
-
   void parse_vertex(const char* p, const char* end) {
-    double c[3];
-    const int n = read_numbers(p, end, c, 3);
-    if (n < 3) {
-      error(n < 0 ? "malformed number in vertex ('v x y z')"
-                  : "vertex has " + std::to_string(n) + " coordinates, expected 3");
-      soup_.positions.push_back({0, 0, 0});  // keep later indices aligned
-      return;
-    }
-    if (!std::isfinite(c[0]) || !std::isfinite(c[1]) || !std::isfinite(c[2])) {
-      error("vertex " + std::to_string(soup_.positions.size() + 1) +
-            " has a non-finite coordinate (NaN or infinity)");
-    }
-    if (skip_space(p, end) != end) warn_once("v+", "extra vertex values (w or colour) ignored");
-    soup_.positions.push_back({c[0], c[1], c[2]});
+    const detail::ObjVertex v = detail::read_obj_vertex(p, end);
+    if (v.status != detail::ObjVertex::Status::Ok)
+      error(detail::obj_vertex_problem(v, soup_.positions.size() + 1));
+    if (v.extra) warn_once("v+", "extra vertex values (w or colour) ignored");
+    soup_.positions.push_back(v.xyz);  // a bad vertex too (0,0,0): later indices stay aligned
   }
 
   void parse_texcoord(const char* p, const char* end) {
     double c[3] = {0, 0, 0};
-    const int n = read_numbers(p, end, c, 3);
+    const int n = detail::read_obj_numbers(p, end, c, 3);
     if (n < 1) {
       error("malformed texture coordinate ('vt u v')");
     } else if (!std::isfinite(c[0]) || !std::isfinite(c[1])) {
@@ -197,7 +146,7 @@ class ObjParser {
 
   void parse_normal(const char* p, const char* end) {
     double c[3] = {0, 0, 0};
-    const int n = read_numbers(p, end, c, 3);
+    const int n = detail::read_obj_numbers(p, end, c, 3);
     if (n != 3) {
       error("malformed normal ('vn x y z')");
     } else if (!std::isfinite(c[0]) || !std::isfinite(c[1]) || !std::isfinite(c[2])) {
@@ -238,7 +187,7 @@ class ObjParser {
 
   void parse_face(const char* p, const char* end) {
     corners_.clear();
-    while ((p = skip_space(p, end)) < end) {
+    while ((p = skip_obj_space(p, end)) < end) {
       Corner c{0, 0, 0};
       if (!read_index(p, end, c.v))
         return error("malformed face corner (expected v, v/vt, v//vn or v/vt/vn)");
@@ -251,7 +200,8 @@ class ObjParser {
           if (!read_index(p, end, c.vn)) return error("malformed normal index in face corner");
         }
       }
-      if (p < end && !is_space(*p)) return error("malformed face corner (unexpected character)");
+      if (p < end && !is_obj_space(*p))
+        return error("malformed face corner (unexpected character)");
       corners_.push_back(c);
     }
     if (corners_.size() < 3) {

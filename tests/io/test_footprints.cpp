@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -165,6 +166,87 @@ TEST(Footprints, ReadsGeoJsonReorientsRingsAndSkipsBadFeatures) {
                 "footprint 46: skipped: no geometry",
             }));
   EXPECT_EQ(r.diagnostics.warning_count(), 5u);
+}
+
+// A GeoJSON feature with a Polygon of the given rings (as JSON coordinate arrays).
+std::string polygon_feature(const std::string& id, const std::string& rings) {
+  return "{\"type\":\"Feature\",\"properties\":{\"id\":\"" + id +
+         "\"},\"geometry\":{\"type\":\"Polygon\",\"coordinates\":[" + rings + "]}}";
+}
+
+bool has_point(const std::vector<Point2>& points, const Point2& p) {
+  return std::find(points.begin(), points.end(), p) != points.end();
+}
+
+TEST(Footprints, InvalidPolygonsAreRepairedOrSkippedWithWarnings) {
+  TempDir dir;
+  write_text(
+      dir / "p.geojson",
+      "{\"type\":\"FeatureCollection\",\"features\":[\n" +
+          // a bow-tie whose lobes (areas 1 and 4) cross at (1,1): signed area -3
+          polygon_feature("bowtie", "[[0,0],[3,3],[3,-1],[0,2],[0,0]]") + ",\n" +
+          // a symmetric bow-tie: zero signed area, but two lobes of area 1
+          polygon_feature("even", "[[0,0],[2,2],[2,0],[0,2],[0,0]]") + ",\n" +
+          // three collinear points: MakeValid collapses the ring to a line
+          polygon_feature("flat", "[[0,0],[2,0],[1,0],[0,0]]") + ",\n" +
+          polygon_feature("fine", "[[0,0],[4,0],[4,4],[0,4],[0,0]],[[1,1],[1,2],[2,2],[1,1]]") +
+          "\n]}\n");
+  const Result<FootprintSet> r = read_footprints(dir / "p.geojson");
+  ASSERT_TRUE(r.ok()) << format(r.diagnostics.items().at(0));
+  ASSERT_EQ(r->footprints.size(), 3u);
+
+  // Each repaired piece is a counter-clockwise open triangle on the input's points and
+  // the crossing point; the areas are those of the lobes.
+  auto check_lobes = [](const Footprint& f, const std::vector<Point2>& points,
+                        std::vector<double> expected_areas) {
+    SCOPED_TRACE(f.id);
+    ASSERT_EQ(f.polygons.size(), 2u);
+    std::vector<double> areas;
+    for (const FootprintPolygon& p : f.polygons) {
+      EXPECT_TRUE(p.holes.empty());
+      ASSERT_EQ(p.outer.size(), 3u);
+      EXPECT_GT(signed_area(p.outer), 0);
+      for (const Point2& q : p.outer)
+        EXPECT_TRUE(has_point(points, q)) << q[0] << "," << q[1];
+      areas.push_back(signed_area(p.outer));
+    }
+    std::sort(areas.begin(), areas.end());
+    ASSERT_EQ(areas.size(), expected_areas.size());
+    for (size_t i = 0; i < areas.size(); ++i)
+      EXPECT_NEAR(areas[i], expected_areas[i], 1e-12);
+  };
+  EXPECT_EQ(r->footprints[0].id, "bowtie");
+  check_lobes(r->footprints[0], {{0, 0}, {3, 3}, {3, -1}, {0, 2}, {1, 1}}, {1, 4});
+  EXPECT_EQ(r->footprints[1].id, "even");
+  check_lobes(r->footprints[1], {{0, 0}, {2, 2}, {2, 0}, {0, 2}, {1, 1}}, {1, 1});
+  const Footprint& fine = r->footprints[2];
+  EXPECT_EQ(fine.id, "fine");
+  ASSERT_EQ(fine.polygons.size(), 1u);
+  EXPECT_EQ(fine.polygons[0].outer, (Ring{{0, 0}, {4, 0}, {4, 4}, {0, 4}}));
+  EXPECT_EQ(fine.polygons[0].holes, (std::vector<Ring>{{{1, 1}, {1, 2}, {2, 2}}}));
+
+  // GEOS words the reason ("Self-intersection at or near point 1 1"); the rest is ours.
+  const std::vector<std::string> m = messages(r.diagnostics);
+  ASSERT_EQ(m.size(), 3u);
+  EXPECT_EQ(r.diagnostics.warning_count(), 3u);
+  const std::vector<std::string> repaired = {"bowtie", "even"};
+  for (size_t i = 0; i < repaired.size(); ++i) {
+    EXPECT_TRUE(m[i].starts_with("footprint " + repaired[i] + ": invalid geometry (")) << m[i];
+    EXPECT_NE(m[i].find("ntersection"), std::string::npos) << m[i];
+    EXPECT_TRUE(m[i].ends_with(") repaired with MakeValid into 2 polygons")) << m[i];
+  }
+  EXPECT_TRUE(m[2].starts_with("footprint flat: skipped: invalid geometry (")) << m[2];
+  EXPECT_TRUE(
+      m[2].ends_with(") and nothing polygonal is left after repairing it with MakeValid "
+                     "(it collapses to lines or points)"))
+      << m[2];
+
+  // The repaired polygons are valid: written and read again, nothing is said about them.
+  ASSERT_TRUE(write_footprints(dir / "r.gpkg", *r).empty());
+  const Result<FootprintSet> again = read_footprints(dir / "r.gpkg");
+  ASSERT_TRUE(again.ok());
+  EXPECT_TRUE(again.diagnostics.empty()) << messages(again.diagnostics).at(0);
+  expect_same(*r, *again);
 }
 
 TEST(Footprints, XIsLongitudeEvenWhereTheFileSaysLatitudeFirst) {

@@ -7,9 +7,16 @@
 // null), `facade_kind` (a string field, optional). Polygon and MultiPolygon geometries
 // (2.5D ones flattened); features with other geometries, no geometry, an empty or
 // duplicate id, non-finite coordinates or a ring with fewer than 3 distinct points are
-// skipped with a warning. Rings come open (no repeated closing point), outer rings
-// counter-clockwise, holes clockwise (re-oriented where the file has them otherwise,
-// keeping the first point first). x is easting / longitude whatever the CRS's
+// skipped with a warning. A geometry OGR (GEOS) finds invalid - a self-intersecting ring
+// such as a bow-tie, a hole outside or across its shell, overlapping parts, a ring of
+// zero area - is repaired with MakeValid (STRUCTURE method: parts unioned, holes
+// subtracted; Buffer(0) where MakeValid is unavailable) and only its polygonal parts
+// are kept, with a warning naming the feature, GEOS's reason and the repair; when
+// nothing polygonal is left (a ring collapsed to a line) the feature is skipped with a
+// warning. Without GEOS in GDAL nothing is checked (a warning says so) and rings of zero
+// area are skipped. Rings, repaired ones too, come open (no repeated closing point),
+// outer rings counter-clockwise, holes clockwise (re-oriented where the file has them
+// otherwise, keeping the first point first). x is easting / longitude whatever the CRS's
 // official axis order. The CRS is the layer's: EPSG when OGR identifies a code, else
 // its WKT2; no CRS in the file: FootprintSet::crs is empty.
 //

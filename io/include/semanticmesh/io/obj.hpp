@@ -29,6 +29,14 @@ Result<MeshSoup> parse_obj(std::string_view text, const std::string& display_nam
                            const std::filesystem::path& base_dir,
                            const ObjReadOptions& options = {});
 
+// The extent of an OBJ's `v` lines (min and max of x, y, z), without building the mesh:
+// one pass over the mapped file, other statements skipped unread, so a tile's box is
+// known before it is read. Coordinates as written (relative to the file's frame origin);
+// unreferenced vertices count too, as in bounds(MeshSoup). Errors (the value is then
+// absent): the file cannot be read, a `v` line read_obj would reject (the first one,
+// with its line), no `v` line at all.
+Result<Bounds> scan_obj_bounds(const std::filesystem::path& obj);
+
 struct ObjWriteOptions {
   bool write_mtl = true;  // write <stem>.mtl beside the .obj when there are materials
   std::string comment;    // extra header comment line (e.g. the program that wrote it)

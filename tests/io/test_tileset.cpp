@@ -1,0 +1,303 @@
+#include <gtest/gtest.h>
+
+#include <utility>
+
+#include "io_test_helpers.hpp"
+#include "semanticmesh/io/obj.hpp"
+#include "semanticmesh/io/tileset.hpp"
+#include "semanticmesh/io/tileset_metadata.hpp"
+#include "test_support.hpp"
+
+namespace semanticmesh::io {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::TempDir;
+using testing::write_text;
+
+const LocalFrame kFrame{*parse_crs("EPSG:32650"), {512000, 3456000, 0}};
+const std::string kTriangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+
+// A ContextCapture tile set under `dir`: metadata.xml and Data/ with the given files
+// (paths relative to Data), each a one-triangle OBJ.
+void make_tileset(const fs::path& dir, const std::vector<std::string>& data_files) {
+  fs::create_directories(dir / "Data");
+  ASSERT_TRUE(write_tileset_metadata(dir / "metadata.xml", kFrame).empty());
+  for (const std::string& f : data_files) {
+    fs::create_directories((dir / "Data" / f).parent_path());
+    write_text(dir / "Data" / f, kTriangle);
+  }
+}
+
+// Two tiles with levels 15 and 16, one with only its root, and things to ignore.
+void make_district(const fs::path& dir) {
+  make_tileset(dir, {
+                        "Tile_-001_+000/Tile_-001_+000.obj",
+                        "Tile_+001_+000/Tile_+001_+000.obj",
+                        "Tile_+001_+000/Tile_+001_+000_L16_1.obj",
+                        "Tile_+001_+000/Tile_+001_+000_L16_0.obj",
+                        "Tile_+000_+000/Tile_+000_+000_L16_01.obj",
+                        "Tile_+000_+000/Tile_+000_+000.obj",
+                        "Tile_+000_+000/Tile_+000_+000_L15_0.obj",
+                        "Tile_+000_+000/Tile_+000_+000_L16_00.obj",
+                        "Tile_+000_+000/Tile_+000_+000_L160_0.obj",  // level 160, not 16
+                        "Tile_+000_+000/other.obj",
+                        "Tile_+000_+000/Tile_+000_+000.mtl",
+                        "Other/Tile_x.obj",
+                        "Tile_file.obj",  // a file, not a tile folder
+                        "notes.txt",
+                    });
+}
+
+std::vector<std::string> tile_names(const TileSetLayout& layout) {
+  std::vector<std::string> names;
+  for (const TileFiles& t : layout.tiles)
+    names.push_back(t.name);
+  return names;
+}
+
+TEST(TileSet, RootObjsOnlyByDefaultSortedByName) {
+  TempDir dir;
+  make_district(dir.path());
+  const Result<TileSetLayout> r = read_tileset_layout(dir.path());
+  ASSERT_TRUE(r.ok()) << format(r.diagnostics.items().at(0));
+  EXPECT_TRUE(r.diagnostics.empty());
+  EXPECT_EQ(r->frame, kFrame);
+  EXPECT_EQ(r->dir, dir.path());
+  ASSERT_EQ(tile_names(*r),
+            (std::vector<std::string>{"Tile_+000_+000", "Tile_+001_+000", "Tile_-001_+000"}));
+  const fs::path data = dir / "Data";
+  EXPECT_EQ(r->tiles[0].objs,
+            std::vector<fs::path>{data / "Tile_+000_+000" / "Tile_+000_+000.obj"});
+  EXPECT_EQ(r->tiles[1].objs,
+            std::vector<fs::path>{data / "Tile_+001_+000" / "Tile_+001_+000.obj"});
+  EXPECT_EQ(r->tiles[2].objs,
+            std::vector<fs::path>{data / "Tile_-001_+000" / "Tile_-001_+000.obj"});
+}
+
+TEST(TileSet, LodSelectsAllFilesOfThatLevelSortedAndSkipsTilesWithout) {
+  TempDir dir;
+  make_district(dir.path());
+  const Result<TileSetLayout> r = read_tileset_layout(dir.path(), {.lod = 16});
+  ASSERT_TRUE(r.ok()) << format(r.diagnostics.items().at(0));
+  const fs::path data = dir / "Data";
+  ASSERT_EQ(tile_names(*r), (std::vector<std::string>{"Tile_+000_+000", "Tile_+001_+000"}));
+  EXPECT_EQ(r->tiles[0].objs, (std::vector<fs::path>{
+                                  data / "Tile_+000_+000" / "Tile_+000_+000_L16_00.obj",
+                                  data / "Tile_+000_+000" / "Tile_+000_+000_L16_01.obj",
+                              }));
+  EXPECT_EQ(r->tiles[1].objs, (std::vector<fs::path>{
+                                  data / "Tile_+001_+000" / "Tile_+001_+000_L16_0.obj",
+                                  data / "Tile_+001_+000" / "Tile_+001_+000_L16_1.obj",
+                              }));
+  ASSERT_EQ(r.diagnostics.items().size(), 1u);
+  const Diagnostic& w = r.diagnostics.items()[0];
+  EXPECT_EQ(w.severity, Severity::Warning);
+  EXPECT_EQ(w.file, (data / "Tile_-001_+000").string());
+  EXPECT_EQ(w.message,
+            "no files of level of detail 16 (Tile_-001_+000_L16_*.obj); the tile is skipped (it "
+            "has no level-of-detail files)");
+
+  const Result<TileSetLayout> l15 = read_tileset_layout(dir.path(), {.lod = 15});
+  ASSERT_TRUE(l15.ok());
+  ASSERT_EQ(tile_names(*l15), std::vector<std::string>{"Tile_+000_+000"});
+  EXPECT_EQ(l15->tiles[0].objs,
+            std::vector<fs::path>{data / "Tile_+000_+000" / "Tile_+000_+000_L15_0.obj"});
+  EXPECT_EQ(messages(l15.diagnostics),
+            (std::vector<std::string>{
+                "no files of level of detail 15 (Tile_+001_+000_L15_*.obj); the tile is skipped "
+                "(levels there: 16)",
+                "no files of level of detail 15 (Tile_-001_+000_L15_*.obj); the tile is skipped "
+                "(it has no level-of-detail files)"}));
+}
+
+TEST(TileSet, TileWithoutRootObjWarnsAndIsSkipped) {
+  TempDir dir;
+  make_tileset(dir.path(),
+               {"Tile_+000_+000/Tile_+000_+000.obj", "Tile_+001_+000/Tile_+001_+000_L15_0.obj",
+                "Tile_+001_+000/Tile_+001_+000_L17_0.obj", "Tile_+002_+000/x.obj"});
+  fs::create_directories(dir / "Data" / "Tile_+003_+000" / "Tile_+003_+000.obj");  // a folder
+  const Result<TileSetLayout> r = read_tileset_layout(dir.path());
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(tile_names(*r), std::vector<std::string>{"Tile_+000_+000"});
+  ASSERT_EQ(r.diagnostics.warning_count(), 3u);
+  EXPECT_EQ(r.diagnostics.items()[0].file, (dir / "Data" / "Tile_+001_+000").string());
+  EXPECT_EQ(messages(r.diagnostics),
+            (std::vector<std::string>{
+                "no root OBJ Tile_+001_+000.obj in this tile folder; the tile is skipped (it has "
+                "levels of detail 15, 17: read one of those instead)",
+                "no root OBJ Tile_+002_+000.obj in this tile folder; the tile is skipped (nor has "
+                "it level-of-detail files)",
+                "no root OBJ Tile_+003_+000.obj in this tile folder; the tile is skipped (nor has "
+                "it level-of-detail files)"}));
+}
+
+TEST(TileSet, NoUsableTileIsAnErrorThatKeepsTheWarnings) {
+  TempDir dir;
+  make_tileset(dir.path(), {"Tile_+000_+000/a.obj", "Tile_+001_+000/b.obj"});
+  const Result<TileSetLayout> r = read_tileset_layout(dir.path());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics.warning_count(), 2u);
+  ASSERT_EQ(r.diagnostics.error_count(), 1u);
+  EXPECT_EQ(r.diagnostics.items().back().file, (dir / "Data").string());
+  EXPECT_EQ(r.diagnostics.items().back().message,
+            "none of the 2 Tile_* folders has its root OBJ (see the warnings): no tile to read");
+  EXPECT_EQ(read_tileset_layout(dir.path(), {.lod = 3}).diagnostics.items().back().message,
+            "none of the 2 Tile_* folders has files of level of detail 3 (see the warnings): no "
+            "tile to read");
+
+  TempDir empty;
+  make_tileset(empty.path(), {"notes.txt"});
+  EXPECT_EQ(messages(read_tileset_layout(empty.path()).diagnostics),
+            std::vector<std::string>{"no Tile_* folder: a ContextCapture tile set folder holds "
+                                     "metadata.xml and Data/Tile_<x>_<y>/ (one folder per tile)"});
+}
+
+// The only diagnostic of a failed read: file and message.
+std::pair<std::string, std::string> only_error(const Result<TileSetLayout>& r) {
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics.items().size(), 1u);
+  if (r.diagnostics.empty()) return {};
+  EXPECT_EQ(r.diagnostics.items()[0].severity, Severity::Error);
+  return {r.diagnostics.items()[0].file, r.diagnostics.items()[0].message};
+}
+
+TEST(TileSet, MissingFolderMetadataOrDataAreErrors) {
+  TempDir dir;
+  EXPECT_EQ(
+      only_error(read_tileset_layout(dir / "none")),
+      std::make_pair((dir / "none").string(),
+                     std::string("not found: expected a tile set folder (a ContextCapture "
+                                 "tile set folder holds metadata.xml and Data/Tile_<x>_<y>/)")));
+  write_text(dir / "mesh.obj", kTriangle);
+  EXPECT_EQ(only_error(read_tileset_layout(dir / "mesh.obj")),
+            std::make_pair((dir / "mesh.obj").string(),
+                           std::string("is not a folder: a ContextCapture tile set folder holds "
+                                       "metadata.xml and Data/Tile_<x>_<y>/; to use one mesh file "
+                                       "instead, give its frame with --srs and --origin")));
+  fs::create_directories(dir / "Data" / "Tile_+000_+000");
+  EXPECT_EQ(only_error(read_tileset_layout(dir.path())),
+            std::make_pair((dir / "metadata.xml").string(),
+                           std::string("not found: a ContextCapture tile set folder holds "
+                                       "metadata.xml and Data/Tile_<x>_<y>/; to use one mesh file "
+                                       "instead, give its frame with --srs and --origin")));
+  EXPECT_EQ(only_error(read_tileset_layout(dir.path(), {.lod = -1})).second,
+            "level of detail -1 is invalid: levels are numbers >= 0 (the n of Tile_*_L<n>_*.obj)");
+
+  TempDir no_data;
+  ASSERT_TRUE(write_tileset_metadata(no_data / "metadata.xml", kFrame).empty());
+  EXPECT_EQ(only_error(read_tileset_layout(no_data.path())),
+            std::make_pair((no_data / "Data").string(),
+                           std::string("not found: a ContextCapture tile set folder holds "
+                                       "metadata.xml and Data/Tile_<x>_<y>/ (the tiles are in "
+                                       "Data)")));
+  write_text(no_data / "Data", "");
+  EXPECT_EQ(only_error(read_tileset_layout(no_data.path())).second,
+            "is not a folder: a ContextCapture tile set folder holds metadata.xml and "
+            "Data/Tile_<x>_<y>/ (the tiles are in Data)");
+}
+
+TEST(TileSet, MetadataErrorsPassThrough) {
+  TempDir dir;
+  make_tileset(dir.path(), {"Tile_+000_+000/Tile_+000_+000.obj"});
+  write_text(dir / "metadata.xml", "<ModelMetadata>\n<SRS>UTM50</SRS>\n</ModelMetadata>\n");
+  const Result<TileSetLayout> r = read_tileset_layout(dir.path());
+  ASSERT_FALSE(r.ok());
+  ASSERT_EQ(r.diagnostics.items().size(), 1u);
+  const Diagnostic& d = r.diagnostics.items()[0];
+  EXPECT_EQ(d.file, (dir / "metadata.xml").string());
+  EXPECT_EQ(d.line, 2);
+  EXPECT_EQ(d.message,
+            "unknown SRS 'UTM50': expected EPSG:<code>, ENU:<lat>,<lon> or a WKT definition");
+}
+
+TEST(TileSet, SingleMeshIsOneTileNamedAfterTheFile) {
+  const TileSetLayout t = single_mesh_tileset("/data/b/house_12.obj", kFrame);
+  EXPECT_EQ(t.frame, kFrame);
+  EXPECT_EQ(t.dir, fs::path("/data/b"));
+  ASSERT_EQ(t.tiles.size(), 1u);
+  EXPECT_EQ(t.tiles[0].name, "house_12");
+  EXPECT_EQ(t.tiles[0].objs, std::vector<fs::path>{"/data/b/house_12.obj"});
+}
+
+TEST(ObjBounds, ExactOverVertexLinesOnly) {
+  TempDir dir;
+  // vt, vn, comments and faces hold larger numbers that must not count; CRLF, a BOM, a
+  // 'w' value, a '+' sign, tabs and a last line without its end are all read as read_obj does.
+  write_text(dir / "a.obj",
+             "\xEF\xBB\xBF# SRS: EPSG:32650\r\n# v 1000 1000 1000\r\nmtllib none.mtl\r\n"
+             "v 0.30000000000000004 -2.5 1e-300\r\n"
+             "vt 99 99\r\nvn 0 0 50\r\n"
+             "  v\t-0.0 +7 -3 1\r\n"
+             "v 512345.123456789 3.25 -1e-300\r\n"
+             "vp 1e9 1e9\r\nf 1 2 3\r\n"
+             "v 1 2 3");
+  const Result<Bounds> b = scan_obj_bounds(dir / "a.obj");
+  ASSERT_TRUE(b.ok()) << format(b.diagnostics.items().at(0));
+  EXPECT_TRUE(b.diagnostics.empty());
+  EXPECT_FALSE(b->empty);
+  EXPECT_EQ(b->min, (Vec3{-0.0, -2.5, -3}));
+  EXPECT_EQ(b->max, (Vec3{512345.123456789, 7, 3}));
+
+  // The same as the bounds of the mesh read in full, on a written file.
+  MeshSoup grid = testing::grid_soup(7, 5);
+  grid.positions[3] = {0.1 + 0.2, -1.0 / 3.0, 12.75};
+  ASSERT_TRUE(write_obj(grid, dir / "grid.obj").empty());
+  const Result<Bounds> g = scan_obj_bounds(dir / "grid.obj");
+  ASSERT_TRUE(g.ok());
+  const Bounds full = bounds(*read_obj(dir / "grid.obj"));
+  EXPECT_EQ(g->min, full.min);
+  EXPECT_EQ(g->max, full.max);
+  EXPECT_EQ(g->min, (Vec3{0, -1.0 / 3.0, 0}));
+  EXPECT_EQ(g->max, (Vec3{7, 5, 12.75}));
+}
+
+TEST(ObjBounds, BadVertexLineNamesFileAndLine) {
+  struct Case {
+    std::string text;
+    int64_t line;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {"v 0 0 0\n# x\nv 1 2\nv 1 x 3\n", 3, "vertex has 2 coordinates, expected 3"},
+      {"v 0 0 0\r\nv 1 x 3\r\n", 2, "malformed number in vertex ('v x y z')"},
+      {"v 0 0 0\nvt 0 0\nv 1 nan 3\n", 3, "vertex 2 has a non-finite coordinate (NaN or infinity)"},
+      {"v 0 0 0\nv 1 2", 2,
+       "vertex has 2 coordinates, expected 3 (the file ends in the middle of this line: "
+       "truncated?)"},
+  };
+  TempDir dir;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.text);
+    write_text(dir / "bad.obj", c.text);
+    const Result<Bounds> r = scan_obj_bounds(dir / "bad.obj");
+    ASSERT_FALSE(r.ok());
+    ASSERT_EQ(r.diagnostics.items().size(), 1u);  // the first bad line ends the scan
+    const Diagnostic& d = r.diagnostics.items()[0];
+    EXPECT_EQ(d.file, (dir / "bad.obj").string());
+    EXPECT_EQ(d.line, c.line);
+    EXPECT_EQ(d.message, c.message);
+    // read_obj says the same about that line.
+    const Result<MeshSoup> full = read_obj(dir / "bad.obj");
+    ASSERT_FALSE(full.ok());
+    EXPECT_EQ(full.diagnostics.items().at(0).line, c.line);
+    EXPECT_EQ(full.diagnostics.items().at(0).message, c.message);
+  }
+}
+
+TEST(ObjBounds, NoVerticesOrNoFileIsAnError) {
+  TempDir dir;
+  write_text(dir / "none.obj", "# only a comment\nvt 0 0\nvn 0 0 1\n");
+  EXPECT_EQ(messages(scan_obj_bounds(dir / "none.obj").diagnostics),
+            std::vector<std::string>{
+                "has no vertices ('v x y z' lines): not an OBJ mesh, or an empty one"});
+  write_text(dir / "empty.obj", "");
+  EXPECT_EQ(messages(scan_obj_bounds(dir / "empty.obj").diagnostics),
+            std::vector<std::string>{"the file is empty (0 bytes)"});
+  const Result<Bounds> missing = scan_obj_bounds(dir / "missing.obj");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.diagnostics.items().at(0).file, (dir / "missing.obj").string());
+}
+
+}  // namespace
+}  // namespace semanticmesh::io
