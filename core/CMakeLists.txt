@@ -6,6 +6,7 @@ semanticmesh_module(core
   src/text.cpp
   src/frame.cpp
   src/mesh_soup.cpp
+  src/soup_edit.cpp
   src/footprint.cpp
   src/geometry.cpp
   src/topology.cpp

@@ -1,5 +1,7 @@
 #include "semanticmesh/fusion/hausdorff.hpp"
 
+#include "semanticmesh/core/soup_edit.hpp"
+
 // Why not CGAL::Polygon_mesh_processing::approximate_Hausdorff_distance (distance.h,
 // CGAL 5.5)? It samples, and measures distances to, a whole TriangleMesh (a FaceListGraph
 // such as Surface_mesh): every soup, and every group of one, would first have to pass
@@ -199,43 +201,20 @@ double max_distance(const MeshSoup& from, const Surface& to, double spacing) {
 }  // namespace
 
 MeshSoup extract_group(const MeshSoup& soup, const std::string& group_name) {
-  MeshSoup out;
   std::vector<char> wanted(soup.groups.size(), 0);
+  int32_t first = kNone;
   for (size_t g = 0; g < soup.groups.size(); ++g) {
     if (soup.groups[g].name != group_name) continue;
     wanted[g] = 1;
-    if (out.groups.empty()) out.groups.push_back(soup.groups[g]);
+    if (first == kNone) first = static_cast<int32_t>(g);
   }
-  if (out.groups.empty()) return out;
-  out.materials = soup.materials;
-  out.material_libraries = soup.material_libraries;
-  out.frame = soup.frame;
-
-  // Old index -> new index per attribute array, kNone until first used.
-  auto remap = [](const Tri& corners, const auto& from, auto& to, std::vector<int32_t>& ids) {
-    Tri renamed{kNone, kNone, kNone};
-    for (int c = 0; c < 3; ++c) {
-      const int32_t old = corners[c];
-      if (old == kNone) continue;
-      if (ids[old] == kNone) {
-        ids[old] = static_cast<int32_t>(to.size());
-        to.push_back(from[old]);
-      }
-      renamed[c] = ids[old];
-    }
-    return renamed;
-  };
-  std::vector<int32_t> position_ids(soup.positions.size(), kNone);
-  std::vector<int32_t> texcoord_ids(soup.texcoords.size(), kNone);
-  std::vector<int32_t> normal_ids(soup.normals.size(), kNone);
-  for (size_t f = 0; f < soup.triangles.size(); ++f) {
-    const int32_t g = soup.face_group[f];
-    if (g == kNone || !wanted[g]) continue;
-    const Tri t = remap(soup.triangles[f], soup.positions, out.positions, position_ids);
-    const Tri uv = remap(soup.triangle_texcoords[f], soup.texcoords, out.texcoords, texcoord_ids);
-    const Tri n = remap(soup.triangle_normals[f], soup.normals, out.normals, normal_ids);
-    out.add_triangle(t, soup.face_material[f], 0, uv, n);
-  }
+  if (first == kNone) return {};
+  std::vector<char> keep(soup.triangles.size(), 0);
+  for (size_t f = 0; f < soup.triangles.size(); ++f)
+    keep[f] = soup.face_group[f] != kNone && wanted[soup.face_group[f]];
+  MeshSoup out = select_faces(soup, keep);
+  out.groups = {soup.groups[first]};
+  std::fill(out.face_group.begin(), out.face_group.end(), 0);
   return out;
 }
 

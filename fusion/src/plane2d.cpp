@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "semanticmesh/core/footprint.hpp"
+
 namespace semanticmesh::fusion::detail {
 namespace {
 constexpr double kEps = 1e-9;
@@ -23,14 +25,7 @@ bool segments_cross(const Vec2& p, const Vec2& q, const Vec2& a, const Vec2& b) 
 }
 
 bool inside_polygon(const std::vector<Vec2>& poly, const Vec2& p) {
-  bool in = false;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Vec2 &a = poly[i], &b = poly[j];
-    if ((a[1] > p[1]) != (b[1] > p[1]) &&
-        p[0] < (b[0] - a[0]) * (p[1] - a[1]) / (b[1] - a[1]) + a[0])
-      in = !in;
-  }
-  return in;
+  return ring_contains(poly, p);
 }
 
 double rim_parameter(const std::vector<Vec2>& rim, const Vec2& p) {

@@ -124,12 +124,7 @@ class TileBuilder {
 };
 
 bool inside(const Ring& ring, double x, double y) {
-  bool in = false;
-  for (size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
-    const Point2 &a = ring[i], &b = ring[j];
-    if ((a[1] > y) != (b[1] > y) && x < (b[0] - a[0]) * (y - a[1]) / (b[1] - a[1]) + a[0]) in = !in;
-  }
-  return in;
+  return ring_contains(ring, {x, y});
 }
 
 bool under_building(const std::vector<const BuildingPlan*>& near,

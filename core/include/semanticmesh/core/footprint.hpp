@@ -34,5 +34,7 @@ struct FootprintSet {
 };
 
 double signed_area(const Ring& ring);  // positive when counter-clockwise
+// Even-odd test: whether p is inside the ring (points on an edge may go either way).
+bool ring_contains(const Ring& ring, const Point2& p);
 
 }  // namespace semanticmesh
