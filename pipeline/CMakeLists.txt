@@ -5,6 +5,7 @@ semanticmesh_module(pipeline
   src/command_info.cpp
   src/command_convert.cpp
   src/command_synth.cpp
+  src/command_split.cpp
   src/command_fuse.cpp
 )
 target_link_libraries(semanticmesh_pipeline

@@ -25,9 +25,15 @@ semanticmesh_test(test_core
 semanticmesh_test(test_io
   SOURCES io/test_obj.cpp io/test_mtl.cpp io/test_ply_off.cpp io/test_tileset_metadata.cpp
           io/test_placements.cpp io/test_footprints.cpp io/test_jpeg.cpp
-          io/test_component_library.cpp
+          io/test_component_library.cpp io/test_tileset.cpp
   LIBS semanticmesh::io)
-semanticmesh_test(test_tiling SOURCES tiling/test_geodesy.cpp LIBS semanticmesh::tiling)
+semanticmesh_test(test_tiling
+  SOURCES tiling/test_geodesy.cpp tiling/test_footprint_index.cpp tiling/test_split.cpp
+  LIBS semanticmesh::tiling)
+target_include_directories(test_tiling PRIVATE ${GeographicLib_INCLUDE_DIRS})
+target_link_libraries(test_tiling PRIVATE ${GeographicLib_LIBRARIES})
+semanticmesh_test(test_split SOURCES tiling/test_split_district.cpp
+  LIBS semanticmesh::tiling semanticmesh::io semanticmesh::synth semanticmesh::fusion)
 semanticmesh_test(test_fusion SOURCES fusion/test_quality.cpp fusion/test_deform.cpp fusion/test_parameterize.cpp fusion/test_hausdorff.cpp LIBS semanticmesh::fusion)
 semanticmesh_test(test_cli SOURCES pipeline/test_cli.cpp LIBS semanticmesh::io nlohmann_json::nlohmann_json)
 add_dependencies(test_cli semanticmesh)

@@ -1,7 +1,11 @@
-# tiling: everything about space (CRS transforms, frames; later: tile sets, footprints,
-# splitting and welding). GDAL and GeographicLib stay out of its public headers.
+# tiling: everything about space (CRS transforms, frames, footprints, splitting tiles into
+# buildings and welding them). Knows no files: the caller reads tiles and hands them in.
+# GDAL, GeographicLib and Boost.Geometry stay out of its public headers.
 semanticmesh_module(tiling
   src/geodesy.cpp
+  src/footprint_index.cpp
+  src/seam_weld.cpp
+  src/split.cpp
 )
 target_link_libraries(semanticmesh_tiling
   PUBLIC semanticmesh::core

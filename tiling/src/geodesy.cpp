@@ -88,6 +88,9 @@ Result<Vec3> FrameToGlobe::to_ecef(const Vec3& local) const {
 namespace semanticmesh::tiling {
 
 struct CrsTransform::Impl {
+  // An ENU end is a tangent plane PROJ does not know: GeographicLib maps it to WGS84
+  // geodetic coordinates, and PROJ does the rest (none when both ends are ENU).
+  std::optional<GeographicLib::LocalCartesian> from_enu, to_enu;
   std::unique_ptr<OGRCoordinateTransformation> transform;
 };
 
@@ -97,22 +100,29 @@ CrsTransform& CrsTransform::operator=(CrsTransform&&) noexcept = default;
 CrsTransform::~CrsTransform() = default;
 
 Result<CrsTransform> CrsTransform::create(const Crs& from, const Crs& to) {
+  auto impl = std::make_unique<Impl>();
+  Crs wgs84;
+  wgs84.epsg = 4326;
+  Crs proj_from = from, proj_to = to;
+  if (from.kind == Crs::Kind::Enu) {
+    impl->from_enu.emplace(from.lat, from.lon, 0.0, GeographicLib::Geocentric::WGS84());
+    proj_from = wgs84;
+  }
+  if (to.kind == Crs::Kind::Enu) {
+    impl->to_enu.emplace(to.lat, to.lon, 0.0, GeographicLib::Geocentric::WGS84());
+    proj_to = wgs84;
+  }
+  if (impl->from_enu && impl->to_enu) return make_result(CrsTransform(std::move(impl)), {});
   OGRSpatialReference source, target;
   source.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
   target.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  for (auto [crs, ref] : {std::pair{&from, &source}, std::pair{&to, &target}}) {
+  for (auto [crs, ref] : {std::pair{&proj_from, &source}, std::pair{&proj_to, &target}}) {
     const std::string definition = to_string(*crs);
-    if (crs->kind == Crs::Kind::Enu) {
-      return make_error<CrsTransform>("", 0,
-                                      "cannot transform to or from the local frame '" + definition +
-                                          "': give an EPSG code or WKT");
-    }
     if (ref->SetFromUserInput(definition.c_str()) != OGRERR_NONE) {
       return make_error<CrsTransform>(
           "", 0, "PROJ does not know the CRS '" + definition.substr(0, 80) + "'");
     }
   }
-  auto impl = std::make_unique<Impl>();
   impl->transform.reset(OGRCreateCoordinateTransformation(&source, &target));
   if (!impl->transform) {
     return make_error<CrsTransform>("", 0,
@@ -124,10 +134,19 @@ Result<CrsTransform> CrsTransform::create(const Crs& from, const Crs& to) {
 
 Result<Vec3> CrsTransform::apply(const Vec3& p) const {
   double x = p[0], y = p[1], z = p[2];
-  if (!impl_->transform->Transform(1, &x, &y, &z)) {
+  if (impl_->from_enu) {
+    double lat = 0, lon = 0, h = 0;
+    impl_->from_enu->Reverse(x, y, z, lat, lon, h);
+    x = lon, y = lat, z = h;
+  }
+  if (impl_->transform && !impl_->transform->Transform(1, &x, &y, &z)) {
     return make_error<Vec3>("", 0,
                             "PROJ cannot transform the point (" + std::to_string(p[0]) + ", " +
                                 std::to_string(p[1]) + ")");
+  }
+  if (impl_->to_enu) {
+    const double lon = x, lat = y, h = z;
+    impl_->to_enu->Forward(lat, lon, h, x, y, z);
   }
   return make_result(Vec3{x, y, z}, {});
 }

@@ -47,7 +47,9 @@ class FrameToGlobe {
 namespace semanticmesh::tiling {
 
 // Point transformation between two CRSs (GDAL/PROJ, GIS axis order: x = easting or
-// longitude). ENU frames are not CRSs PROJ knows: they are refused with a message.
+// longitude). An ENU end (east, north, up metres from its tangent point on the WGS84
+// ellipsoid) goes through WGS84 geodetic coordinates with GeographicLib; PROJ does not
+// know such local planes.
 // Thread safety: as FrameToGlobe, one per thread.
 class CrsTransform {
  public:

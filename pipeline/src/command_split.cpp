@@ -1,0 +1,275 @@
+// `semanticmesh split --tiles DIR --footprints F --out DIR`: one mesh per building from a
+// tile set, plus each tile's remainder and an account of where every face went - what
+// the district job hands to fusion, written out for inspection.
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "semanticmesh/core/soup_edit.hpp"
+#include "semanticmesh/core/text.hpp"
+#include "semanticmesh/io/footprints.hpp"
+#include "semanticmesh/io/mesh_file.hpp"
+#include "semanticmesh/io/obj.hpp"
+#include "semanticmesh/io/tileset.hpp"
+#include "semanticmesh/pipeline/cli.hpp"
+#include "semanticmesh/tiling/footprint_index.hpp"
+#include "semanticmesh/tiling/split.hpp"
+
+namespace semanticmesh::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+struct SplitArgs {
+  std::string tiles, footprints, out, id_field = "id", layer, srs, origin;
+  int lod = -1;
+  tiling::SplitOptions options;
+};
+
+// An id as a file name: characters other than letters, digits and - _ . + become '_'
+// (footprint ids come from GIS attributes and may hold anything).
+std::string file_stem(const std::string& id) {
+  std::string s = id;
+  for (char& c : s) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.' &&
+        c != '+')
+      c = '_';
+  }
+  return s.empty() || s[0] == '.' ? "_" + s : s;
+}
+
+// The tile set: a ContextCapture folder, or one mesh file with --srs (or its own frame).
+Result<io::TileSetLayout> open_tileset(const SplitArgs& a) {
+  if (!fs::is_regular_file(a.tiles)) {
+    io::TileSetReadOptions options;
+    if (a.lod >= 0) options.lod = a.lod;
+    if (!a.srs.empty() || !a.origin.empty()) {
+      return make_error<io::TileSetLayout>(a.tiles, 0,
+                                           "--srs and --origin are for a single mesh file; a tile "
+                                           "set folder has them in metadata.xml");
+    }
+    return io::read_tileset_layout(a.tiles, options);
+  }
+  LocalFrame frame;
+  if (a.srs.empty()) {
+    return make_error<io::TileSetLayout>(
+        a.tiles, 0, "a single mesh needs --srs (EPSG:n, ENU:lat,lon or WKT) and usually --origin");
+  }
+  Result<Crs> crs = parse_crs(a.srs);
+  if (!crs) return {std::nullopt, std::move(crs.diagnostics)};
+  frame.crs = *crs;
+  if (!a.origin.empty()) {
+    Result<Vec3> o = parse_origin(a.origin);
+    if (!o) return {std::nullopt, std::move(o.diagnostics)};
+    frame.origin = *o;
+  }
+  return make_result(io::single_mesh_tileset(a.tiles, frame), {});
+}
+
+// A tile's faces: its OBJ files (the root, or a level of detail's children) together.
+Result<MeshSoup> read_tile(const io::TileFiles& tile) {
+  MeshSoup soup;
+  Diagnostics d;
+  for (const fs::path& path : tile.objs) {
+    Result<MeshSoup> part = io::read_mesh(path);
+    d.append(part.diagnostics);
+    if (!part) return {std::nullopt, std::move(d)};
+    append_soup(soup, *part);
+  }
+  return make_result(std::move(soup), std::move(d));
+}
+
+ordered_json account_json(const tiling::TileAccount& t) {
+  return {{"tile", t.name},
+          {"faces_in", t.faces_in},
+          {"faces_to_buildings", t.faces_to_buildings},
+          {"faces_to_remainder", t.faces_to_remainder},
+          {"area_in", t.area_in},
+          {"area_to_buildings", t.area_to_buildings},
+          {"area_to_remainder", t.area_to_remainder},
+          {"pieces", t.pieces},
+          {"pieces_split_face_by_face", t.pieces_split}};
+}
+
+int run_split(const SplitArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
+  Result<io::TileSetLayout> layout = open_tileset(a);
+  print_diagnostics(layout.diagnostics);
+  if (!layout) return kExitInputError;
+  io::FootprintReadOptions fo;
+  fo.id_field = a.id_field;
+  fo.layer = a.layer;
+  Result<FootprintSet> read = io::read_footprints(a.footprints, fo);
+  print_diagnostics(read.diagnostics);
+  if (!read) return kExitInputError;
+  Result<FootprintSet> footprints = tiling::footprints_in_frame(*read, layout->frame);
+  print_diagnostics(footprints.diagnostics);
+  if (!footprints) return kExitInputError;
+
+  // Each tile's extent first (a scan of its vertices), so the splitter knows which tiles
+  // a building waits for. A single mesh is read once, here.
+  const bool single = layout->tiles.size() == 1 && fs::is_regular_file(a.tiles);
+  std::optional<MeshSoup> single_mesh;
+  std::vector<tiling::TileExtent> extents;
+  std::vector<char> unreadable(layout->tiles.size(), 0);
+  ordered_json failed = ordered_json::array();
+  for (size_t k = 0; k < layout->tiles.size(); ++k) {
+    const io::TileFiles& tile = layout->tiles[k];
+    Bounds box;
+    if (single) {
+      Result<MeshSoup> m = read_tile(tile);
+      print_diagnostics(m.diagnostics);
+      if (!m) return kExitInputError;
+      box = bounds(*m);
+      single_mesh = std::move(*m);
+    } else {
+      for (const fs::path& obj : tile.objs) {
+        Result<Bounds> b = io::scan_obj_bounds(obj);
+        print_diagnostics(b.diagnostics);
+        if (!b) {
+          unreadable[k] = 1;
+          break;
+        }
+        for (int i = 0; i < 3; ++i) {
+          box.min[i] = box.empty ? b->min[i] : std::min(box.min[i], b->min[i]);
+          box.max[i] = box.empty ? b->max[i] : std::max(box.max[i], b->max[i]);
+        }
+        box.empty = false;
+      }
+    }
+    extents.push_back({tile.name, {box.min[0], box.min[1]}, {box.max[0], box.max[1]}});
+  }
+
+  std::error_code ec;
+  fs::create_directories(fs::path(a.out) / "buildings", ec);
+  fs::create_directories(fs::path(a.out) / "remainder", ec);
+  if (ec) {
+    std::cerr << a.out << ": error: cannot create the output folders: " << ec.message() << "\n";
+    return kExitInputError;
+  }
+  tiling::Splitter splitter(layout->frame, footprints->footprints, extents, a.options);
+  ordered_json buildings = ordered_json::array(), tiles = ordered_json::array();
+  bool write_failed = false;
+  size_t written = 0;
+  auto write_building = [&](const tiling::SplitBuilding& b) {
+    const fs::path path = fs::path(a.out) / "buildings" / (file_stem(b.id) + ".obj");
+    io::ObjWriteOptions wo;
+    wo.comment = "building " + b.id + " split from " + a.tiles + " by semanticmesh split";
+    const Diagnostics d = io::write_obj(b.mesh, path, wo);
+    print_diagnostics(d);
+    write_failed = write_failed || d.has_errors();
+    ++written;
+    buildings.push_back(
+        {{"id", b.id},
+         {"file", fs::relative(path, a.out).generic_string()},
+         {"complete", b.complete},
+         {"tiles", b.tiles},
+         {"faces", b.faces},
+         {"area", b.area},
+         {"seam_vertices_welded", b.seam_vertices_welded},
+         {"faces_collapsed_by_weld", b.faces_collapsed},
+         {"origin", {b.mesh.frame->origin[0], b.mesh.frame->origin[1], b.mesh.frame->origin[2]}}});
+  };
+  const std::vector<size_t> order = splitter.visit_order();
+  for (size_t step = 0; step < order.size(); ++step) {
+    const size_t k = order[step];
+    const io::TileFiles& tile = layout->tiles[k];
+    Result<MeshSoup> mesh = single_mesh     ? make_result(std::move(*single_mesh), {})
+                            : unreadable[k] ? make_error<MeshSoup>(tile.objs.front().string(), 0,
+                                                                   "skipped: its vertices could "
+                                                                   "not be scanned")
+                                            : read_tile(tile);
+    print_diagnostics(mesh.diagnostics);
+    if (!mesh) {
+      failed.push_back(tile.name);
+      continue;
+    }
+    tiling::TileOutput out = splitter.add_tile(k, *mesh);
+    out.remainder.frame = layout->frame;
+    const fs::path rest = fs::path(a.out) / "remainder" / (file_stem(tile.name) + ".obj");
+    const Diagnostics d = io::write_obj(out.remainder, rest);
+    print_diagnostics(d);
+    write_failed = write_failed || d.has_errors();
+    tiles.push_back(account_json(out.account));
+    for (const tiling::SplitBuilding& b : out.released)
+      write_building(b);
+    std::cerr << "split: " << step + 1 << "/" << order.size() << " tiles, " << written
+              << " buildings written, " << splitter.waiting() << " waiting\n";
+  }
+  for (const tiling::SplitBuilding& b : splitter.finish()) {
+    std::cerr << "warning: building " << b.id
+              << " is incomplete: a tile under it could not be read\n";
+    write_building(b);
+  }
+
+  ordered_json report;
+  report["inputs"] = {
+      {"tiles", a.tiles},
+      {"footprints", a.footprints},
+      {"srs", to_string(layout->frame.crs)},
+      {"srs_origin", {layout->frame.origin[0], layout->frame.origin[1], layout->frame.origin[2]}},
+      {"tolerance", a.options.tolerance},
+      {"piece_share", a.options.piece_share},
+      {"weld_tolerance", a.options.weld_tolerance}};
+  report["totals"] = {
+      {"tiles", layout->tiles.size()},
+      {"tiles_failed", failed.size()},
+      {"footprints", footprints->footprints.size()},
+      {"buildings", written},
+      {"footprints_without_faces", splitter.empty_footprints()},
+      {"max_buildings_waiting", splitter.max_waiting()},
+      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
+  report["failed_tiles"] = failed;
+  report["buildings"] = std::move(buildings);
+  report["tiles"] = std::move(tiles);
+  const fs::path report_path = fs::path(a.out) / "split.json";
+  std::ofstream rf(report_path, std::ios::binary);
+  rf << report.dump(2) << '\n';
+  if (!rf) {
+    std::cerr << report_path.string() << ": error: cannot write the report\n";
+    return kExitInputError;
+  }
+  std::cout << "split " << layout->tiles.size() - failed.size() << " of " << layout->tiles.size()
+            << " tiles into " << written << " buildings (" << splitter.empty_footprints().size()
+            << " footprints without faces); wrote " << a.out << "\n";
+  return failed.empty() && !write_failed ? kExitOk : kExitInputError;
+}
+
+}  // namespace
+
+void add_split_command(CLI::App& app, int& exit_code) {
+  auto a = std::make_shared<SplitArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "split",
+      "Split a tile set into one mesh per building footprint (welded across tile seams) "
+      "plus each tile's remainder, and account for every face in split.json.");
+  cmd->add_option("--tiles", a->tiles,
+                  "tile set folder (ContextCapture: metadata.xml, Data/Tile_*/), or one mesh "
+                  "file (.obj, .ply, .off) with --srs and --origin")
+      ->required();
+  cmd->add_option("--footprints", a->footprints,
+                  "building footprints: any OGR vector source (GeoPackage, GeoJSON, "
+                  "Shapefile) in any CRS")
+      ->required();
+  cmd->add_option("--out", a->out, "output folder: buildings/, remainder/, split.json")->required();
+  cmd->add_option("--id-field", a->id_field, "the footprints' id field")->capture_default_str();
+  cmd->add_option("--layer", a->layer, "the footprints' layer (default: the first)");
+  cmd->add_option("--srs", a->srs, "a single mesh's CRS: EPSG:n, ENU:lat,lon or WKT");
+  cmd->add_option("--origin", a->origin, "a single mesh's SRSOrigin X,Y,Z (default 0,0,0)");
+  cmd->add_option("--lod", a->lod,
+                  "read each tile's level-of-detail children _L<n>_ instead of its root OBJ");
+  cmd->add_option("--tolerance", a->options.tolerance,
+                  "metres a face may lie outside its footprint and still belong to it")
+      ->capture_default_str();
+  cmd->add_option("--weld", a->options.weld_tolerance,
+                  "metres: vertices of neighbouring tiles closer than this are merged")
+      ->capture_default_str();
+  cmd->callback([a, &exit_code] { exit_code = run_split(*a); });
+}
+
+}  // namespace semanticmesh::pipeline
