@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "semanticmesh/io/obj.hpp"
@@ -164,6 +165,44 @@ TEST(Cli, SynthThenFuseABuildingWithItsReference) {
   EXPECT_EQ(info["topology"]["non_manifold_edges"], 0);
 }
 
+TEST(Cli, SplitADistrictIntoBuildingsAndRemainders) {
+  TempDir dir;
+  const std::string d = (dir / "d").string(), out = (dir / "s").string();
+  ASSERT_EQ(run_semanticmesh({"synth", "--out", d, "--buildings", "4"}).exit_code, 0);
+  const auto r = run_semanticmesh(
+      {"split", "--tiles", d + "/tiles", "--footprints", d + "/footprints.gpkg", "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("split: 1/"), std::string::npos) << r.err;  // progress per tile
+  const auto j = nlohmann::json::parse(testing::read_text(dir / "s/split.json"));
+  EXPECT_EQ(j["totals"]["buildings"], 4);
+  EXPECT_TRUE(j["totals"]["footprints_without_faces"].empty());
+  for (const auto& t : j["tiles"]) {
+    EXPECT_EQ(t["faces_to_buildings"].get<size_t>() + t["faces_to_remainder"].get<size_t>(),
+              t["faces_in"].get<size_t>());
+    EXPECT_TRUE(
+        std::filesystem::exists(dir / "s/remainder" / (t["tile"].get<std::string>() + ".obj")));
+  }
+  for (const auto& b : j["buildings"]) {
+    Result<MeshSoup> m = io::read_obj(dir / "s" / b["file"].get<std::string>());
+    ASSERT_TRUE(m.ok()) << b.dump();
+    EXPECT_EQ(m->face_count(), b["faces"].get<size_t>());
+    ASSERT_TRUE(m->frame.has_value());  // and the texture it references exists (read checks)
+  }
+}
+
+TEST(Cli, SplitInputAndUsageErrors) {
+  TempDir dir;
+  write_text(dir / "m.obj", kTriangleObj);
+  const auto no_srs = run_semanticmesh({"split", "--tiles", (dir / "m.obj").string(),
+                                        "--footprints", "f.gpkg", "--out", (dir / "o").string()});
+  EXPECT_EQ(no_srs.exit_code, 1);
+  EXPECT_NE(no_srs.err.find("--srs"), std::string::npos) << no_srs.err;
+  const auto no_tiles = run_semanticmesh({"split", "--tiles", (dir / "none").string(),
+                                          "--footprints", "f.gpkg", "--out", (dir / "o").string()});
+  EXPECT_EQ(no_tiles.exit_code, 1);
+  EXPECT_EQ(run_semanticmesh({"split", "--tiles", "t"}).exit_code, 2);
+}
+
 TEST(Cli, FuseInputAndUsageErrors) {
   TempDir dir;
   EXPECT_EQ(run_semanticmesh({"fuse", "--mesh", "/nonexistent.obj", "--placements", "p.geojson",
@@ -190,6 +229,44 @@ TEST(RealData, InfoOnTheSceauxMesh) {
   EXPECT_EQ(j["faces"], 14709);
   EXPECT_EQ(j["topology"]["non_manifold_edges"], 0);
   EXPECT_EQ(j["checks"]["self_intersecting_pairs"], 8);  // as the data's README leads to expect
+}
+
+TEST(RealData, SplitTheSceauxMeshAsOneBuilding) {
+  const auto data = testing::shared_data_dir();
+  if (data.empty() || !std::filesystem::exists(data / "sceaux/scene_mesh.ply")) {
+    GTEST_SKIP() << "../shared/data/sceaux is absent";
+  }
+  // A single-mesh tile set in an ENU frame, a footprint in EPSG:4326 drawn around it (its
+  // box plus 2 m, turned into longitudes and latitudes on the ENU tangent plane).
+  const std::string mesh = (data / "sceaux/scene_mesh.ply").string();
+  const auto info = nlohmann::json::parse(run_semanticmesh({"info", "--json", mesh}).out);
+  const auto lo = info["bounding_box"]["min"], hi = info["bounding_box"]["max"];
+  const double lat0 = 48.7767, lon0 = 2.2994, m_per_deg_lat = 111132.0,
+               m_per_deg_lon = 111320.0 * std::cos(lat0 * 3.14159265358979 / 180);
+  auto lonlat = [&](double x, double y) {
+    std::string s = "[";
+    s += std::to_string(lon0 + x / m_per_deg_lon);
+    s += ",";
+    s += std::to_string(lat0 + y / m_per_deg_lat);
+    return s + "]";
+  };
+  const double x0 = lo[0].get<double>() - 2, y0 = lo[1].get<double>() - 2,
+               x1 = hi[0].get<double>() + 2, y1 = hi[1].get<double>() + 2;
+  TempDir dir;
+  write_text(dir / "f.geojson",
+             std::string(R"({"type":"FeatureCollection","features":[{"type":"Feature",)") +
+                 R"("properties":{"id":"castle"},"geometry":{"type":"Polygon","coordinates":[[)" +
+                 lonlat(x0, y0) + "," + lonlat(x1, y0) + "," + lonlat(x1, y1) + "," +
+                 lonlat(x0, y1) + "," + lonlat(x0, y0) + "]]}}]}");
+  const auto r = run_semanticmesh({"split", "--tiles", mesh, "--srs", "ENU:48.7767,2.2994",
+                                   "--origin", "0,0,0", "--footprints",
+                                   (dir / "f.geojson").string(), "--out", (dir / "s").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(testing::read_text(dir / "s/split.json"));
+  ASSERT_EQ(j["buildings"].size(), 1u);
+  EXPECT_EQ(j["buildings"][0]["id"], "castle");
+  EXPECT_EQ(j["buildings"][0]["faces"], 14709);
+  EXPECT_EQ(j["tiles"][0]["faces_to_remainder"], 0);
 }
 
 }  // namespace
