@@ -12,25 +12,6 @@
 namespace semanticmesh::tiling {
 namespace {
 
-// Position along a Hilbert curve filling a 2^16 x 2^16 grid (the classic xy2d).
-uint64_t hilbert_index(uint32_t x, uint32_t y) {
-  uint64_t d = 0;
-  for (uint32_t s = 1u << 15; s > 0; s >>= 1) {
-    const uint32_t rx = (x & s) ? 1 : 0, ry = (y & s) ? 1 : 0;
-    d += static_cast<uint64_t>(s) * s * ((3 * rx) ^ ry);
-    if (ry == 0) {
-      if (rx == 1) {
-        x = s - 1 - (x & (s - 1)) + (x & ~(s - 1));
-        y = s - 1 - (y & (s - 1)) + (y & ~(s - 1));
-        x &= (s << 1) - 1;
-        y &= (s << 1) - 1;
-      }
-      std::swap(x, y);
-    }
-  }
-  return d;
-}
-
 // Area-weighted centroid of the footprint's polygons (holes subtracted).
 Point2 centroid(const Footprint& f) {
   double a = 0, cx = 0, cy = 0;
@@ -166,22 +147,32 @@ std::vector<size_t> Splitter::visit_order() const {
   std::vector<size_t> order(tiles.size());
   std::iota(order.begin(), order.end(), 0);
   if (tiles.empty()) return order;
+  // Sweep rows across the shorter side, so the buildings waiting are those on one row's
+  // edge; alternate the direction of travel so consecutive tiles stay neighbours.
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
   std::vector<Point2> centre(tiles.size());
+  std::vector<double> sizes;
   for (size_t k = 0; k < tiles.size(); ++k) {
     centre[k] = {(tiles[k].lo[0] + tiles[k].hi[0]) / 2, (tiles[k].lo[1] + tiles[k].hi[1]) / 2};
     x0 = std::min(x0, centre[k][0]), x1 = std::max(x1, centre[k][0]);
     y0 = std::min(y0, centre[k][1]), y1 = std::max(y1, centre[k][1]);
   }
-  const double span = std::max({x1 - x0, y1 - y0, 1e-9});
-  std::vector<uint64_t> key(tiles.size());
-  for (size_t k = 0; k < tiles.size(); ++k) {
-    const auto gx = static_cast<uint32_t>(std::floor((centre[k][0] - x0) / span * 65535));
-    const auto gy = static_cast<uint32_t>(std::floor((centre[k][1] - y0) / span * 65535));
-    key[k] = hilbert_index(gx, gy);
-  }
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    return key[a] != key[b] ? key[a] < key[b] : tiles[a].name < tiles[b].name;
+  const int across = x1 - x0 <= y1 - y0 ? 0 : 1;  // rows run along this axis
+  const int along = 1 - across;
+  for (const TileExtent& t : tiles)
+    sizes.push_back(t.hi[along] - t.lo[along]);
+  std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
+  const double row_height = std::max(sizes[sizes.size() / 2], 1e-9);
+  const double start = along == 1 ? y0 : x0;
+  std::vector<int64_t> row(tiles.size());
+  for (size_t k = 0; k < tiles.size(); ++k)
+    row[k] = std::llround((centre[k][along] - start) / row_height);
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    if (row[a] != row[b]) return row[a] < row[b];
+    const bool forward = row[a] % 2 == 0;
+    if (centre[a][across] != centre[b][across])
+      return forward == (centre[a][across] < centre[b][across]);
+    return tiles[a].name < tiles[b].name;
   });
   return order;
 }

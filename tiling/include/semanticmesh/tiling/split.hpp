@@ -75,8 +75,9 @@ class Splitter {
   Splitter& operator=(Splitter&&) noexcept;
   ~Splitter();
 
-  // Tile indices in an order that keeps few buildings waiting: along a Hilbert curve
-  // through the tiles' centres, so neighbours follow each other.
+  // Tile indices in an order that keeps few buildings waiting: rows of tiles swept across
+  // the tile set's shorter side, each row in the opposite direction of the last
+  // (boustrophedon), so only buildings on the edge of the current row wait.
   std::vector<size_t> visit_order() const;
   // Splits tile `tile` (its mesh in the tile set's frame). Each tile once.
   TileOutput add_tile(size_t tile, const MeshSoup& mesh);
