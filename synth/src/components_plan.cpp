@@ -60,11 +60,20 @@ void add_bad_placements(const BuildingPlan& plan, std::vector<PlannedComponent>&
         p.reason = "overlaps placement " + base.written.id;
         break;
       }
-      case 2:
+      case 2: {
+        // Centred on the top of its wall: the eaves, or on a gable end the roof line
+        // rising to the ridge there (a window at eave height on a gable is just a window).
         p.centre = base.exact.centre;
         p.centre[2] = plan.eave_z;
+        const bool gable_end = plan.roof == Roof::Gable && base.ring == 0 &&
+                               (plan.gable_along_x ? base.wall % 2 == 1 : base.wall % 2 == 0);
+        if (gable_end) {
+          const double half = plan.rings[0][base.wall].length / 2;
+          p.centre[2] += plan.ridge_rise * (1 - std::abs(base.s - half) / half);
+        }
         p.reason = "crosses the roof edge";
         break;
+      }
       case 3:
         p.width = 40.0;
         p.reason = "absurd size: 40 m wide";
