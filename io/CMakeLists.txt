@@ -3,6 +3,7 @@
 # in the JSON formats' .cpp files.
 semanticmesh_module(io
   src/file_bytes.cpp
+  src/text_file.cpp
   src/polygon_triangulation.cpp
   src/obj_reader.cpp
   src/obj_bounds.cpp

@@ -5,13 +5,19 @@ semanticmesh_module(pipeline
   src/command_info.cpp
   src/command_convert.cpp
   src/command_synth.cpp
+  src/tileset_input.cpp
   src/command_split.cpp
   src/command_fuse.cpp
+  src/journal.cpp
+  src/progress.cpp
+  src/run_report.cpp
+  src/run_job.cpp
+  src/command_run.cpp
 )
 target_link_libraries(semanticmesh_pipeline
   PUBLIC semanticmesh::core
   PRIVATE semanticmesh::io semanticmesh::tiling semanticmesh::fusion semanticmesh::synth
-          CLI11::CLI11 nlohmann_json::nlohmann_json)
+          CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 
 add_executable(semanticmesh src/main.cpp)
 target_link_libraries(semanticmesh PRIVATE semanticmesh::pipeline)

@@ -28,6 +28,7 @@ int run_cli(int argc, char** argv) {
   add_convert_command(app, exit_code);
   add_synth_command(app, exit_code);
   add_split_command(app, exit_code);
+  add_run_command(app, exit_code);
   add_fuse_command(app, exit_code);
 
   try {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "run_report.hpp"
 #include "semanticmesh/core/soup_edit.hpp"
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/io/footprints.hpp"
@@ -18,6 +19,7 @@
 #include "semanticmesh/pipeline/cli.hpp"
 #include "semanticmesh/tiling/footprint_index.hpp"
 #include "semanticmesh/tiling/split.hpp"
+#include "tileset_input.hpp"
 
 namespace semanticmesh::pipeline {
 namespace {
@@ -31,76 +33,12 @@ struct SplitArgs {
   tiling::SplitOptions options;
 };
 
-// An id as a file name: characters other than letters, digits and - _ . + become '_'
-// (footprint ids come from GIS attributes and may hold anything).
-std::string file_stem(const std::string& id) {
-  std::string s = id;
-  for (char& c : s) {
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.' &&
-        c != '+')
-      c = '_';
-  }
-  return s.empty() || s[0] == '.' ? "_" + s : s;
-}
-
-// The tile set: a ContextCapture folder, or one mesh file with --srs (or its own frame).
-Result<io::TileSetLayout> open_tileset(const SplitArgs& a) {
-  if (!fs::is_regular_file(a.tiles)) {
-    io::TileSetReadOptions options;
-    if (a.lod >= 0) options.lod = a.lod;
-    if (!a.srs.empty() || !a.origin.empty()) {
-      return make_error<io::TileSetLayout>(a.tiles, 0,
-                                           "--srs and --origin are for a single mesh file; a tile "
-                                           "set folder has them in metadata.xml");
-    }
-    return io::read_tileset_layout(a.tiles, options);
-  }
-  LocalFrame frame;
-  if (a.srs.empty()) {
-    return make_error<io::TileSetLayout>(
-        a.tiles, 0, "a single mesh needs --srs (EPSG:n, ENU:lat,lon or WKT) and usually --origin");
-  }
-  Result<Crs> crs = parse_crs(a.srs);
-  if (!crs) return {std::nullopt, std::move(crs.diagnostics)};
-  frame.crs = *crs;
-  if (!a.origin.empty()) {
-    Result<Vec3> o = parse_origin(a.origin);
-    if (!o) return {std::nullopt, std::move(o.diagnostics)};
-    frame.origin = *o;
-  }
-  return make_result(io::single_mesh_tileset(a.tiles, frame), {});
-}
-
-// A tile's faces: its OBJ files (the root, or a level of detail's children) together.
-Result<MeshSoup> read_tile(const io::TileFiles& tile) {
-  MeshSoup soup;
-  Diagnostics d;
-  for (const fs::path& path : tile.objs) {
-    Result<MeshSoup> part = io::read_mesh(path);
-    d.append(part.diagnostics);
-    if (!part) return {std::nullopt, std::move(d)};
-    append_soup(soup, *part);
-  }
-  return make_result(std::move(soup), std::move(d));
-}
-
-ordered_json account_json(const tiling::TileAccount& t) {
-  return {{"tile", t.name},
-          {"faces_in", t.faces_in},
-          {"faces_to_buildings", t.faces_to_buildings},
-          {"faces_to_remainder", t.faces_to_remainder},
-          {"area_in", t.area_in},
-          {"area_to_buildings", t.area_to_buildings},
-          {"area_to_remainder", t.area_to_remainder},
-          {"pieces", t.pieces},
-          {"pieces_split_face_by_face", t.pieces_split}};
-}
-
 int run_split(const SplitArgs& a) {
   const auto start = std::chrono::steady_clock::now();
-  Result<io::TileSetLayout> layout = open_tileset(a);
-  print_diagnostics(layout.diagnostics);
-  if (!layout) return kExitInputError;
+  Result<TilesetInput> input = open_tileset_input({a.tiles, a.srs, a.origin, a.lod});
+  print_diagnostics(input.diagnostics);
+  if (!input) return kExitInputError;
+  const io::TileSetLayout* layout = &input->layout;
   io::FootprintReadOptions fo;
   fo.id_field = a.id_field;
   fo.layer = a.layer;
@@ -111,40 +49,10 @@ int run_split(const SplitArgs& a) {
   print_diagnostics(footprints.diagnostics);
   if (!footprints) return kExitInputError;
 
-  // Each tile's extent first (a scan of its vertices), so the splitter knows which tiles
-  // a building waits for. A single mesh is read once, here.
-  const bool single = layout->tiles.size() == 1 && fs::is_regular_file(a.tiles);
-  std::optional<MeshSoup> single_mesh;
-  std::vector<tiling::TileExtent> extents;
-  std::vector<char> unreadable(layout->tiles.size(), 0);
+  std::optional<MeshSoup>& single_mesh = input->single_mesh;
+  const std::vector<tiling::TileExtent>& extents = input->extents;
+  const std::vector<char>& unreadable = input->unreadable;
   ordered_json failed = ordered_json::array();
-  for (size_t k = 0; k < layout->tiles.size(); ++k) {
-    const io::TileFiles& tile = layout->tiles[k];
-    Bounds box;
-    if (single) {
-      Result<MeshSoup> m = read_tile(tile);
-      print_diagnostics(m.diagnostics);
-      if (!m) return kExitInputError;
-      box = bounds(*m);
-      single_mesh = std::move(*m);
-    } else {
-      for (const fs::path& obj : tile.objs) {
-        Result<Bounds> b = io::scan_obj_bounds(obj);
-        print_diagnostics(b.diagnostics);
-        if (!b) {
-          unreadable[k] = 1;
-          break;
-        }
-        for (int i = 0; i < 3; ++i) {
-          box.min[i] = box.empty ? b->min[i] : std::min(box.min[i], b->min[i]);
-          box.max[i] = box.empty ? b->max[i] : std::max(box.max[i], b->max[i]);
-        }
-        box.empty = false;
-      }
-    }
-    extents.push_back({tile.name, {box.min[0], box.min[1]}, {box.max[0], box.max[1]}});
-  }
-
   std::error_code ec;
   fs::create_directories(fs::path(a.out) / "buildings", ec);
   fs::create_directories(fs::path(a.out) / "remainder", ec);
@@ -195,7 +103,7 @@ int run_split(const SplitArgs& a) {
     const Diagnostics d = io::write_obj(out.remainder, rest);
     print_diagnostics(d);
     write_failed = write_failed || d.has_errors();
-    tiles.push_back(account_json(out.account));
+    tiles.push_back(run_report::account_json(out.account));
     for (const tiling::SplitBuilding& b : out.released)
       write_building(b);
     std::cerr << "split: " << step + 1 << "/" << order.size() << " tiles, " << written

@@ -13,6 +13,7 @@ void add_convert_command(CLI::App& app, int& exit_code);
 void add_synth_command(CLI::App& app, int& exit_code);
 void add_fuse_command(CLI::App& app, int& exit_code);
 void add_split_command(CLI::App& app, int& exit_code);
+void add_run_command(CLI::App& app, int& exit_code);
 
 // Writes diagnostics to stderr, one per line, "file:line: error: message".
 void print_diagnostics(const Diagnostics& diagnostics);

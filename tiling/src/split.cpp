@@ -73,7 +73,7 @@ struct Splitter::Impl {
   std::vector<size_t> tiles_missing;           // per footprint: how many not added yet
   std::vector<std::vector<std::pair<size_t, MeshSoup>>> pieces;  // per footprint: (tile, faces)
   std::vector<std::vector<int32_t>> footprints_of_tile;
-  std::vector<char> added, released;
+  std::vector<char> added, released, incomplete;
   std::vector<double> footprint_area;
   size_t waiting = 0, max_waiting = 0;
 
@@ -84,6 +84,7 @@ struct Splitter::Impl {
     pieces.resize(footprints.size());
     added.assign(tiles.size(), 0);
     released.assign(footprints.size(), 0);
+    incomplete.assign(footprints.size(), 0);
     for (const Footprint& fp : footprints) {
       double area = 0;
       for (const FootprintPolygon& poly : fp.polygons) {
@@ -250,10 +251,27 @@ TileOutput Splitter::add_tile(size_t tile, const MeshSoup& mesh) {
   // Buildings whose last tile this was are complete.
   for (int32_t b : s.footprints_of_tile[tile]) {
     if (--s.tiles_missing[b] > 0 || s.pieces[b].empty()) continue;
-    out.released.push_back(s.assemble(b, true));
+    out.released.push_back(s.assemble(b, !s.incomplete[b]));
     --s.waiting;
   }
   return out;
+}
+
+std::vector<SplitBuilding> Splitter::skip_tile(size_t tile) {
+  Impl& s = *impl_;
+  std::vector<SplitBuilding> out;
+  s.added[tile] = 1;
+  for (int32_t b : s.footprints_of_tile[tile]) {
+    s.incomplete[b] = 1;
+    if (--s.tiles_missing[b] > 0 || s.pieces[b].empty()) continue;
+    out.push_back(s.assemble(b, false));
+    --s.waiting;
+  }
+  return out;
+}
+
+const std::vector<int32_t>& Splitter::footprints_of_tile(size_t tile) const {
+  return impl_->footprints_of_tile[tile];
 }
 
 std::vector<SplitBuilding> Splitter::finish() {

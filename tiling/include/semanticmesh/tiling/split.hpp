@@ -81,9 +81,14 @@ class Splitter {
   std::vector<size_t> visit_order() const;
   // Splits tile `tile` (its mesh in the tile set's frame). Each tile once.
   TileOutput add_tile(size_t tile, const MeshSoup& mesh);
+  // A tile not read (a resumed run that needs nothing from it, or one that failed to
+  // load): buildings that waited only for it are released, marked incomplete.
+  std::vector<SplitBuilding> skip_tile(size_t tile);
   // Releases the buildings still waiting (tiles never added), marked incomplete.
   std::vector<SplitBuilding> finish();
 
+  // Footprints (indices into the footprints given) whose box meets the tile's extent.
+  const std::vector<int32_t>& footprints_of_tile(size_t tile) const;
   size_t waiting() const;      // buildings holding pieces until more tiles come
   size_t max_waiting() const;  // the most that ever waited at once
   // Footprints that no tile gave a face (known once every tile under them is in).

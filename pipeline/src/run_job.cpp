@@ -1,0 +1,534 @@
+#include "run_job.hpp"
+
+#include <oneapi/tbb/flow_graph.h>
+#include <oneapi/tbb/info.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "commands.hpp"
+#include "journal.hpp"
+#include "progress.hpp"
+#include "run_report.hpp"
+#include "semanticmesh/core/repair.hpp"
+#include "semanticmesh/fusion/fuse_building.hpp"
+#include "semanticmesh/fusion/quality.hpp"
+#include "semanticmesh/io/component_library.hpp"
+#include "semanticmesh/io/footprints.hpp"
+#include "semanticmesh/io/obj.hpp"
+#include "semanticmesh/io/placements.hpp"
+#include "semanticmesh/pipeline/cli.hpp"
+#include "semanticmesh/synth/components.hpp"
+#include "semanticmesh/tiling/footprint_index.hpp"
+#include "semanticmesh/tiling/geodesy.hpp"
+
+namespace semanticmesh::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+namespace flow = oneapi::tbb::flow;
+using nlohmann::ordered_json;
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+struct TileMsg {
+  size_t seq = 0, tile = 0;
+  bool skip = false;  // resumed: nothing of it is needed any more
+};
+
+struct LoadedTile {
+  size_t seq = 0, tile = 0;
+  bool skip = false;
+  std::optional<MeshSoup> mesh;  // absent: skipped, or it could not be read
+  Diagnostics diagnostics;
+  double seconds = 0;
+};
+
+// A tile's share of the limiter: returned once every building it released is written.
+struct TileToken {
+  std::atomic<size_t> pending{0};
+};
+
+struct BuildingJob {
+  tiling::SplitBuilding building;
+  int32_t footprint = kNone;
+  std::shared_ptr<TileToken> token;
+};
+
+struct BuildingDone {
+  MeshSoup mesh;
+  ordered_json record;
+  size_t components = 0;
+  std::shared_ptr<TileToken> token;
+};
+
+// Everything the graph's nodes share. Read-only after setup except where a mutex says.
+struct Job {
+  const RunOptions& o;
+  TilesetInput input;
+  std::vector<Footprint> footprints;               // in the tile set's frame
+  std::vector<Placement> placements;               // centres in the tile set's CRS
+  std::vector<std::vector<size_t>> placements_of;  // per footprint, in file order
+  std::vector<size_t> unassigned;                  // placements on no footprint
+  std::map<std::string, int32_t> footprint_of_id;
+  std::vector<Component> library;
+  std::set<std::string> done_buildings, done_tiles;  // from the journal (resume)
+
+  std::mutex mutex;  // guards everything below
+  std::optional<Journal> journal;
+  std::vector<ordered_json> buildings, tiles;
+  std::vector<std::string> failed_tiles;
+  bool write_failed = false;
+  Diagnostics diagnostics;
+
+  explicit Job(const RunOptions& options) : o(options) {}
+
+  fs::path out(const std::string& sub) const { return fs::path(o.out) / sub; }
+  void record(const ordered_json& entry, std::vector<ordered_json>& into) {
+    std::lock_guard<std::mutex> lock(mutex);
+    into.push_back(entry["record"]);
+    if (!journal->append(entry)) write_failed = true;
+  }
+  void say(const Diagnostics& d) {
+    std::lock_guard<std::mutex> lock(mutex);
+    print_diagnostics(d);
+    diagnostics.append(d);
+  }
+};
+
+ordered_json component_record(const fusion::ComponentResult& r, const Placement& p, size_t index,
+                              const std::string& building) {
+  const bool fused = r.status == fusion::ComponentResult::Status::Fused;
+  ordered_json j = {{"index", index},
+                    {"id", p.id},
+                    {"building", building},
+                    {"component", p.component},
+                    {"status", fusion::status_name(r.status)},
+                    {"reason", r.reason},
+                    {"group", r.group},
+                    {"frames", r.frames},
+                    {"rim_noise", r.rim_noise},
+                    {"faces_removed", r.faces_removed},
+                    {"faces_added", r.faces_added},
+                    {"alpha", fused ? r.quality : 0.0},
+                    {"seconds", {{"fuse", r.seconds}}}};
+  if (!p.expect.empty()) j["expect"] = p.expect;
+  return j;
+}
+
+ordered_json not_tried(const Placement& p, size_t index, const std::string& building,
+                       const std::string& status, const std::string& reason) {
+  fusion::ComponentResult r;
+  r.status = status == "failed" ? fusion::ComponentResult::Status::Failed
+                                : fusion::ComponentResult::Status::Rejected;
+  r.reason = reason;
+  return component_record(r, p, index, building);
+}
+
+// Fusion of one building (runs in parallel with others): every placement it holds, in
+// file order, fused one after another into its mesh.
+BuildingDone fuse_one(const Job& job, BuildingJob in) {
+  const auto start = Clock::now();
+  tiling::SplitBuilding& b = in.building;
+  BuildingDone done;
+  done.token = in.token;
+  const std::vector<size_t>& mine = job.placements_of[in.footprint];
+  done.components = mine.size();
+  ordered_json comps = ordered_json::array();
+  MeshSoup out = std::move(b.mesh);
+  size_t library_faces = 0;
+  std::string problem;
+  if (!b.complete) problem = "the building is incomplete: a tile under it could not be read";
+  std::optional<Mesh> mesh;
+  if (problem.empty()) {
+    if (!is_polygon_mesh(out)) repair_soup(out);
+    Result<Mesh> built = build_mesh(out);
+    if (built) {
+      mesh = std::move(*built);
+    } else {
+      problem = "the building's mesh cannot be made a manifold: " +
+                built.diagnostics.items().front().message;
+    }
+  }
+  if (!problem.empty()) {
+    for (size_t i : mine)
+      comps.push_back(not_tried(job.placements[i], i, b.id, "failed", problem));
+  } else {
+    std::vector<Placement> local;
+    const Vec3 o = out.frame->origin;
+    for (size_t i : mine) {
+      Placement p = job.placements[i];
+      p.building = b.id;  // placements found by location, too
+      for (int k = 0; k < 3; ++k)
+        p.centre[k] -= o[k];
+      local.push_back(std::move(p));
+    }
+    fusion::BuildingFuseOptions bo;
+    bo.fuse = job.o.fuse;
+    bo.building = b.id;
+    const fusion::BuildingFuseResult r = fusion::fuse_building(*mesh, local, job.library, bo);
+    library_faces = r.library_faces_fused;
+    std::vector<char> seen(mine.size(), 0);
+    for (size_t k = 0; k < r.components.size(); ++k) {
+      const size_t i = mine[r.placement[k]];
+      seen[r.placement[k]] = 1;
+      comps.push_back(component_record(r.components[k], job.placements[i], i, b.id));
+    }
+    for (size_t k = 0; k < mine.size(); ++k) {
+      if (!seen[k])
+        comps.push_back(not_tried(job.placements[mine[k]], mine[k], b.id, "failed", "not tried"));
+    }
+    MeshSoup fused = to_soup(*mesh);
+    fused.frame = out.frame;
+    out = std::move(fused);
+  }
+  fusion::group_surfaces_by_normal(out);
+  std::sort(comps.begin(), comps.end(), [](const ordered_json& a, const ordered_json& c) {
+    return a["index"].get<size_t>() < c["index"].get<size_t>();
+  });
+  done.record = {{"id", b.id},
+                 {"file", "buildings/" + file_stem(b.id) + ".obj"},
+                 {"complete", b.complete},
+                 {"tiles", b.tiles},
+                 {"faces_in", b.faces},
+                 {"faces_out", out.face_count()},
+                 {"gamma", fusion::face_count_ratio(out.face_count(), b.faces, library_faces)},
+                 {"seam_vertices_welded", b.seam_vertices_welded},
+                 {"components", std::move(comps)},
+                 {"seconds", {{"fuse", since(start)}}}};
+  done.mesh = std::move(out);
+  return done;
+}
+
+// Reads footprints, placements and the library, and assigns placements to footprints.
+bool prepare(Job& job) {
+  const RunOptions& o = job.o;
+  Result<TilesetInput> input = open_tileset_input(o.tiles);
+  job.say(input.diagnostics);
+  if (!input) return false;
+  job.input = std::move(*input);
+  const LocalFrame& frame = job.input.layout.frame;
+
+  io::FootprintReadOptions fo;
+  fo.id_field = o.id_field;
+  fo.layer = o.layer;
+  Result<FootprintSet> read = io::read_footprints(o.footprints, fo);
+  job.say(read.diagnostics);
+  if (!read) return false;
+  Result<FootprintSet> local = tiling::footprints_in_frame(*read, frame);
+  job.say(local.diagnostics);
+  if (!local) return false;
+  job.footprints = std::move(local->footprints);
+  for (size_t f = 0; f < job.footprints.size(); ++f)
+    job.footprint_of_id.emplace(job.footprints[f].id, static_cast<int32_t>(f));
+
+  Result<PlacementSet> placements = io::read_placements(o.placements);
+  job.say(placements.diagnostics);
+  if (!placements) return false;
+  job.placements = std::move(placements->placements);
+  if (placements->crs && !(*placements->crs == frame.crs)) {
+    Result<tiling::CrsTransform> t = tiling::CrsTransform::create(*placements->crs, frame.crs);
+    job.say(t.diagnostics);
+    if (!t) return false;
+    for (Placement& p : job.placements) {
+      Result<Vec3> c = t->apply(p.centre);
+      if (!c) {
+        job.say(c.diagnostics);
+        return false;
+      }
+      p.centre = *c;
+    }
+  }
+  if (o.library.empty()) {
+    job.library = synth::default_component_library();
+  } else {
+    Result<std::vector<Component>> library = io::read_component_library(o.library);
+    job.say(library.diagnostics);
+    if (!library) return false;
+    job.library = std::move(*library);
+  }
+
+  job.placements_of.resize(job.footprints.size());
+  const tiling::FootprintIndex index(job.footprints);
+  for (size_t i = 0; i < job.placements.size(); ++i) {
+    const Placement& p = job.placements[i];
+    int32_t f = kNone;
+    if (!p.building.empty()) {
+      auto it = job.footprint_of_id.find(p.building);
+      if (it != job.footprint_of_id.end()) f = it->second;
+    } else {
+      f = index.owner({p.centre[0] - frame.origin[0], p.centre[1] - frame.origin[1]},
+                      o.placement_tolerance);
+    }
+    if (f == kNone)
+      job.unassigned.push_back(i);
+    else
+      job.placements_of[f].push_back(i);
+  }
+  return true;
+}
+
+ordered_json inputs_json(const RunOptions& o) {
+  return {{"tiles", o.tiles.tiles},
+          {"srs", o.tiles.srs},
+          {"origin", o.tiles.origin},
+          {"lod", o.tiles.lod},
+          {"footprints", o.footprints},
+          {"id_field", o.id_field},
+          {"layer", o.layer},
+          {"placements", o.placements},
+          {"library", o.library.empty() ? "(shipped)" : o.library},
+          {"tolerance", o.split.tolerance},
+          {"weld_tolerance", o.split.weld_tolerance},
+          {"frames", o.fuse.frames == fusion::FuseOptions::Frames::Auto      ? "auto"
+                     : o.fuse.frames == fusion::FuseOptions::Frames::Surface ? "surface"
+                                                                             : "component"}};
+}
+
+// The journal: a fresh one, or (with --resume) the finished work of an earlier run of
+// the same inputs.
+bool open_journal(Job& job, const ordered_json& inputs) {
+  const fs::path path = job.out("journal.jsonl");
+  if (job.o.resume) {
+    for (const nlohmann::json& e : Journal::read(path)) {
+      const std::string type = e.value("type", "");
+      if (type == "run" && e["inputs"] != nlohmann::json(inputs)) {
+        std::cerr << path.string()
+                  << ": error: this journal is of a run with other inputs; resume with the "
+                     "same options, or choose a new --out\n";
+        return false;
+      }
+      if (type == "building") {
+        job.done_buildings.insert(e["record"]["id"].get<std::string>());
+        job.buildings.push_back(ordered_json(e["record"]));
+      } else if (type == "tile") {
+        job.done_tiles.insert(e["record"]["tile"].get<std::string>());
+        job.tiles.push_back(ordered_json(e["record"]));
+      }
+    }
+  } else if (fs::exists(path)) {
+    std::cerr << path.string()
+              << ": error: the output folder holds an earlier run; add --resume to finish it, "
+                 "or choose a new --out\n";
+    return false;
+  }
+  Result<Journal> journal = Journal::open(path, job.o.resume);
+  job.say(journal.diagnostics);
+  if (!journal) return false;
+  job.journal.emplace(std::move(*journal));
+  if (!job.o.resume || !fs::exists(path) || fs::file_size(path) == 0)
+    job.journal->append({{"type", "run"}, {"inputs", inputs}});
+  return true;
+}
+
+}  // namespace
+
+int run_district_job(const RunOptions& o) {
+  const auto start = Clock::now();
+  Job job(o);
+  std::error_code ec;
+  fs::create_directories(job.out("buildings"), ec);
+  fs::create_directories(job.out("remainder"), ec);
+  if (ec) {
+    std::cerr << o.out << ": error: cannot create the output folders: " << ec.message() << "\n";
+    return kExitInputError;
+  }
+  if (!prepare(job)) return kExitInputError;
+  const ordered_json inputs = inputs_json(o);
+  if (!open_journal(job, inputs)) return kExitInputError;
+
+  const io::TileSetLayout& layout = job.input.layout;
+  tiling::Splitter splitter(layout.frame, job.footprints, job.input.extents, o.split);
+  const std::vector<size_t> order = splitter.visit_order();
+  // A tile is needed while its remainder or a building on it is not done.
+  std::vector<char> needed(layout.tiles.size(), 0);
+  for (size_t k = 0; k < layout.tiles.size(); ++k) {
+    needed[k] = !job.done_tiles.count(layout.tiles[k].name);
+    for (int32_t f : splitter.footprints_of_tile(k))
+      needed[k] = needed[k] || !job.done_buildings.count(job.footprints[f].id);
+  }
+  size_t buildings_total = 0;
+  for (size_t f = 0; f < job.footprints.size(); ++f)
+    buildings_total += !job.done_buildings.count(job.footprints[f].id);
+
+  const int threads = o.threads > 0 ? o.threads : oneapi::tbb::info::default_concurrency();
+  // Tiles in flight (read, split, or with buildings not yet written): the memory bound.
+  const size_t in_flight = 2 * static_cast<size_t>(threads) + 2;
+  std::optional<Progress> progress;
+  progress.emplace("run", layout.tiles.size(), buildings_total, job.placements.size());
+  double load_seconds = 0, split_seconds = 0, write_seconds = 0;
+
+  oneapi::tbb::task_arena arena(threads);
+  arena.execute([&] {
+    flow::graph g;
+    size_t next = 0;
+    flow::input_node<TileMsg> source(g, [&](oneapi::tbb::flow_control& fc) -> TileMsg {
+      if (next == order.size()) {
+        fc.stop();
+        return {};
+      }
+      const size_t k = order[next];
+      TileMsg m{next++, k, !needed[k]};
+      return m;
+    });
+    flow::limiter_node<TileMsg> limiter(g, in_flight);
+    flow::function_node<TileMsg, LoadedTile> load(g, flow::unlimited, [&](const TileMsg& m) {
+      LoadedTile t{m.seq, m.tile, m.skip, std::nullopt, {}, 0};
+      if (m.skip) return t;
+      const auto t0 = Clock::now();
+      if (job.input.single_mesh) {
+        t.mesh = *job.input.single_mesh;
+      } else if (job.input.unreadable[m.tile]) {
+        t.diagnostics.error(layout.tiles[m.tile].objs.front().string(), 0,
+                            "tile skipped: its vertices could not be read");
+      } else {
+        Result<MeshSoup> r = read_tile(layout.tiles[m.tile]);
+        t.diagnostics = std::move(r.diagnostics);
+        t.mesh = std::move(r.value);
+      }
+      t.seconds = since(t0);
+      return t;
+    });
+    flow::sequencer_node<LoadedTile> in_order(g, [](const LoadedTile& t) { return t.seq; });
+    flow::function_node<BuildingDone, flow::continue_msg> write(
+        g, flow::serial, [&](BuildingDone d) {
+          const auto t0 = Clock::now();
+          io::ObjWriteOptions wo;
+          wo.comment = "building " + d.record["id"].get<std::string>() + " by semanticmesh run";
+          const Diagnostics w =
+              io::write_obj(d.mesh, job.out(d.record["file"].get<std::string>()), wo);
+          job.say(w);
+          d.record["seconds"]["write"] = since(t0);
+          write_seconds += since(t0);
+          if (w.has_errors()) {
+            std::lock_guard<std::mutex> lock(job.mutex);
+            job.write_failed = true;
+          } else {
+            job.record({{"type", "building"}, {"record", d.record}}, job.buildings);
+          }
+          progress->building_done(d.components);
+          if (--d.token->pending == 0) limiter.decrementer().try_put(flow::continue_msg());
+          return flow::continue_msg();
+        });
+    flow::function_node<BuildingJob, BuildingDone> fuse(
+        g, flow::unlimited, [&](BuildingJob b) { return fuse_one(job, std::move(b)); });
+    flow::function_node<LoadedTile, flow::continue_msg> split(g, flow::serial, [&](LoadedTile t) {
+      const auto t0 = Clock::now();
+      const std::string& name = layout.tiles[t.tile].name;
+      std::vector<tiling::SplitBuilding> released;
+      if (!t.mesh) {
+        if (!t.skip) {
+          job.say(t.diagnostics);
+          std::lock_guard<std::mutex> lock(job.mutex);
+          job.failed_tiles.push_back(name);
+        }
+        released = splitter.skip_tile(t.tile);
+      } else {
+        job.say(t.diagnostics);
+        tiling::TileOutput out = splitter.add_tile(t.tile, *t.mesh);
+        t.mesh.reset();
+        released = std::move(out.released);
+        if (!job.done_tiles.count(name)) {
+          out.remainder.frame = layout.frame;
+          const Diagnostics w =
+              io::write_obj(out.remainder, job.out("remainder/" + file_stem(name) + ".obj"));
+          job.say(w);
+          ordered_json rec = run_report::account_json(out.account);
+          rec["seconds"] = {{"load", t.seconds}, {"split", since(t0)}};
+          if (!w.has_errors()) job.record({{"type", "tile"}, {"record", rec}}, job.tiles);
+        }
+      }
+      load_seconds += t.seconds;
+      split_seconds += since(t0);
+      auto token = std::make_shared<TileToken>();
+      std::vector<BuildingJob> jobs;
+      for (tiling::SplitBuilding& b : released) {
+        if (job.done_buildings.count(b.id)) continue;
+        const int32_t f = job.footprint_of_id.at(b.id);
+        jobs.push_back({std::move(b), f, token});
+      }
+      token->pending = jobs.size() + 1;  // +1: this node's own hold until all are sent
+      for (BuildingJob& j : jobs)
+        fuse.try_put(std::move(j));
+      progress->tile_done();
+      if (--token->pending == 0) limiter.decrementer().try_put(flow::continue_msg());
+      return flow::continue_msg();
+    });
+    flow::make_edge(source, limiter);
+    flow::make_edge(limiter, load);
+    flow::make_edge(load, in_order);
+    flow::make_edge(in_order, split);
+    flow::make_edge(fuse, write);
+    source.activate();
+    g.wait_for_all();
+  });
+  progress.reset();
+
+  // Buildings no tile gave a face, and placements on no footprint: reported, not lost.
+  std::vector<ordered_json> others;
+  std::map<int32_t, std::string> lost;  // footprint -> an unreadable tile under it
+  for (size_t k = 0; k < layout.tiles.size(); ++k) {
+    if (std::find(job.failed_tiles.begin(), job.failed_tiles.end(), layout.tiles[k].name) ==
+        job.failed_tiles.end())
+      continue;
+    for (int32_t f : splitter.footprints_of_tile(k))
+      lost.emplace(f, layout.tiles[k].name);
+  }
+  std::vector<std::string> lost_buildings;
+  for (const std::string& id : splitter.empty_footprints()) {
+    if (job.done_buildings.count(id)) continue;  // written by the run this one resumes
+    const int32_t f = job.footprint_of_id.at(id);
+    const auto it = lost.find(f);
+    if (it != lost.end()) lost_buildings.push_back(id);
+    for (size_t i : job.placements_of[f]) {
+      others.push_back(it != lost.end() ? not_tried(job.placements[i], i, id, "failed",
+                                                    "building " + id + " lies on tile " +
+                                                        it->second + ", which could not be read")
+                                        : not_tried(job.placements[i], i, id, "rejected",
+                                                    "the tile set has no faces of building " + id));
+    }
+  }
+  for (size_t i : job.unassigned) {
+    const Placement& p = job.placements[i];
+    others.push_back(not_tried(
+        p, i, p.building, "rejected",
+        p.building.empty() ? "on no footprint" : "no footprint has the id " + p.building));
+  }
+  run_report::Summary summary;
+  summary.inputs = inputs;
+  summary.buildings = job.buildings;
+  summary.tiles = job.tiles;
+  summary.others = std::move(others);
+  for (const std::string& name : job.failed_tiles)
+    summary.failed_tiles.push_back(name);
+  summary.lost_buildings = lost_buildings;
+  summary.tiles_total = layout.tiles.size();
+  summary.threads = threads;
+  summary.seconds = {{"wall", since(start)},
+                     {"load", load_seconds},
+                     {"split", split_seconds},
+                     {"write", write_seconds}};
+  const run_report::Totals totals = run_report::write(fs::path(o.out), summary);
+  const bool complete = job.failed_tiles.empty() && !job.write_failed && totals.written &&
+                        totals.incomplete_buildings == 0 && lost_buildings.empty();
+  std::cout << (complete ? "run complete: " : "run INCOMPLETE: ") << totals.fused << " of "
+            << totals.placements << " placements fused (" << totals.rejected << " rejected, "
+            << totals.failed << " failed) on " << totals.buildings << " buildings; "
+            << job.failed_tiles.size() << " tiles unreadable; report in "
+            << (fs::path(o.out) / "report.json").string() << "\n";
+  return complete ? kExitOk : kExitInputError;
+}
+
+}  // namespace semanticmesh::pipeline

@@ -1,0 +1,292 @@
+// `semanticmesh run`, the district job, as an overnight user runs it: every placement
+// reported once, the same bytes whatever the thread count, a bad tile isolated, and a
+// SIGKILL at any moment followed by --resume giving the uninterrupted run's outputs.
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <thread>
+
+#include "test_support.hpp"
+
+extern char** environ;
+
+namespace semanticmesh {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::read_text;
+using testing::run_semanticmesh;
+using testing::TempDir;
+
+// One synthetic district for every test here (made once: synth takes a second or two).
+const fs::path& district() {
+  static TempDir dir;
+  static const fs::path d = [] {
+    const fs::path p = dir / "d";
+    const auto r = run_semanticmesh(
+        {"synth", "--out", p.string(), "--buildings", "6", "--bad-placements", "0.1"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return p;
+  }();
+  return d;
+}
+
+std::vector<std::string> run_args(const fs::path& d, const fs::path& out) {
+  return {"run",
+          "--tiles",
+          (d / "tiles").string(),
+          "--footprints",
+          (d / "footprints.gpkg").string(),
+          "--placements",
+          (d / "placements.geojson").string(),
+          "--out",
+          out.string()};
+}
+
+json without_timings(json j) {
+  if (j.is_object()) {
+    j.erase("seconds");
+    for (auto& [k, v] : j.items())
+      v = without_timings(v);
+  } else if (j.is_array()) {
+    for (auto& v : j)
+      v = without_timings(v);
+  }
+  return j;
+}
+
+std::string csv_without_timings(const fs::path& csv) {
+  std::string out, line;
+  std::ifstream in(csv);
+  while (std::getline(in, line))
+    out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+// Equal texts, or a failure that shows where they part (not both whole texts).
+void expect_same_text(const std::string& a, const std::string& b, const std::string& what) {
+  if (a == b) return;
+  size_t i = 0;
+  while (i < a.size() && i < b.size() && a[i] == b[i])
+    ++i;
+  const size_t from = i > 200 ? i - 200 : 0;
+  ADD_FAILURE() << what << " differs at byte " << i << ":\n  " << a.substr(from, 300) << "\nvs\n  "
+                << b.substr(from, 300);
+}
+
+// Everything the run writes but its journal: the same files with the same bytes, and the
+// same report and CSV once their timings are left out.
+void expect_same_outputs(const fs::path& a, const fs::path& b) {
+  for (const char* sub : {"buildings", "remainder"}) {
+    std::set<std::string> names_a, names_b;
+    for (const auto& e : fs::directory_iterator(a / sub))
+      names_a.insert(e.path().filename().string());
+    for (const auto& e : fs::directory_iterator(b / sub))
+      names_b.insert(e.path().filename().string());
+    EXPECT_EQ(names_a, names_b) << sub;
+    for (const std::string& n : names_a) {
+      if (names_b.count(n)) {
+        EXPECT_EQ(read_text(a / sub / n), read_text(b / sub / n)) << n;
+      }
+    }
+  }
+  expect_same_text(without_timings(json::parse(read_text(a / "report.json"))).dump(1),
+                   without_timings(json::parse(read_text(b / "report.json"))).dump(1),
+                   "report.json");
+  expect_same_text(csv_without_timings(a / "components.csv"),
+                   csv_without_timings(b / "components.csv"), "components.csv");
+}
+
+// The uninterrupted two-thread run every other test compares with.
+const fs::path& reference_run() {
+  static TempDir dir;
+  static const fs::path out = [] {
+    const fs::path p = dir / "ref";
+    auto args = run_args(district(), p);
+    args.insert(args.end(), {"--threads", "2"});
+    const auto r = run_semanticmesh(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("run complete"), std::string::npos) << r.out;
+    return p;
+  }();
+  return out;
+}
+
+TEST(Run, ReportsEveryPlacementOnceWithAStatus) {
+  const fs::path& out = reference_run();
+  const json placements = json::parse(read_text(district() / "placements.geojson"));
+  const json report = json::parse(read_text(out / "report.json"));
+  std::multiset<std::string> ids;
+  for (const auto& b : report["buildings"]) {
+    for (const auto& c : b["components"])
+      ids.insert(c["id"].get<std::string>());
+  }
+  for (const auto& c : report["placements_without_building"])
+    ids.insert(c["id"].get<std::string>());
+  std::multiset<std::string> given;
+  for (const auto& f : placements["features"])
+    given.insert(f["properties"]["id"].get<std::string>());
+  EXPECT_EQ(ids, given);
+  const json& t = report["totals"];
+  EXPECT_EQ(t["placements"].get<size_t>(), given.size());
+  EXPECT_EQ(t["fused"].get<size_t>() + t["rejected"].get<size_t>() + t["failed"].get<size_t>(),
+            given.size());
+  EXPECT_EQ(t["rejected_as_expected"], t["expected_reject"]);
+  EXPECT_GT(t["expected_reject"].get<int>(), 5);
+  EXPECT_GE(t["fused_as_expected"].get<double>(), 0.98 * t["expected_fuse"].get<double>());
+  EXPECT_EQ(t["buildings"], 6);
+  EXPECT_EQ(t["incomplete_buildings"], 0);
+  // One CSV line per placement, after the header.
+  const std::string csv = read_text(out / "components.csv");
+  EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), given.size() + 1);
+  for (const auto& b : report["buildings"])
+    EXPECT_TRUE(fs::exists(out / b["file"].get<std::string>())) << b["id"];
+  EXPECT_TRUE(report["seconds"].contains("components_per_second"));
+}
+
+TEST(Run, OneThreadAndTwoGiveTheSameBytes) {
+  TempDir dir;
+  auto args = run_args(district(), dir / "one");
+  args.insert(args.end(), {"--threads", "1"});
+  ASSERT_EQ(run_semanticmesh(args).exit_code, 0);
+  expect_same_outputs(reference_run(), dir / "one");
+}
+
+// Starts the run, waits until its journal holds `lines` lines, kills it with SIGKILL.
+void run_and_kill(const fs::path& out, size_t lines) {
+  std::vector<std::string> args = run_args(district(), out);
+  args.insert(args.begin(), SEMANTICMESH_BINARY);
+  args.insert(args.end(), {"--threads", "2"});
+  std::vector<char*> argv;
+  for (std::string& a : args)
+    argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  int status = 0;
+  while (std::chrono::steady_clock::now() < deadline) {
+    const std::string journal =
+        fs::exists(out / "journal.jsonl") ? read_text(out / "journal.jsonl") : "";
+    if (static_cast<size_t>(std::count(journal.begin(), journal.end(), '\n')) >= lines) break;
+    if (waitpid(pid, &status, WNOHANG) == pid) return;  // finished before the kill point
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+}
+
+TEST(Run, KilledAtAnyPointAndResumedGivesTheSameOutputs) {
+  // Kill points through the run: after the header, amid tiles, amid buildings. (Between
+  // journal lines the process may be anywhere: reading, fusing, halfway through a file.)
+  for (size_t lines : {1u, 3u, 6u, 9u}) {
+    TempDir dir;
+    const fs::path out = dir / "killed";
+    run_and_kill(out, lines);
+    auto args = run_args(district(), out);
+    args.push_back("--resume");
+    const auto r = run_semanticmesh(args);
+    ASSERT_EQ(r.exit_code, 0) << "killed after " << lines << " journal lines: " << r.err;
+    expect_same_outputs(reference_run(), out);
+    // A resume of a finished run redoes nothing and still says the same.
+    ASSERT_EQ(run_semanticmesh(args).exit_code, 0);
+    expect_same_outputs(reference_run(), out);
+  }
+}
+
+TEST(Run, RefusesToMixRuns) {
+  const fs::path& out = reference_run();
+  // Again without --resume: the folder holds a run.
+  const auto again = run_semanticmesh(run_args(district(), out));
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_NE(again.err.find("--resume"), std::string::npos) << again.err;
+  // --resume with other inputs.
+  TempDir dir;
+  fs::copy(out, dir / "copy", fs::copy_options::recursive);
+  auto other = run_args(district(), dir / "copy");
+  other.insert(other.end(), {"--resume", "--tolerance", "0.4"});
+  const auto r = run_semanticmesh(other);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("other inputs"), std::string::npos) << r.err;
+}
+
+TEST(Run, AnUnreadableTileIsIsolated) {
+  TempDir dir;
+  fs::copy(district(), dir / "d", fs::copy_options::recursive);
+  // Break a tile that holds a building spanning two tiles: a face with a vertex that does
+  // not exist (its vertices still scan, so its extent is known).
+  const json ref = json::parse(read_text(reference_run() / "report.json"));
+  // Of the tiles under a building that spans several, the one fewest buildings stand on.
+  std::map<std::string, size_t> on_tile;
+  for (const auto& b : ref["buildings"]) {
+    for (const auto& t : b["tiles"])
+      ++on_tile[t.get<std::string>()];
+  }
+  std::string broken, spanning;
+  for (const auto& b : ref["buildings"]) {
+    if (b["tiles"].size() < 2) continue;
+    for (const auto& t : b["tiles"]) {
+      if (broken.empty() || on_tile[t.get<std::string>()] < on_tile[broken]) {
+        broken = t.get<std::string>();
+        spanning = b["id"].get<std::string>();
+      }
+    }
+  }
+  ASSERT_FALSE(broken.empty());
+  const fs::path obj = dir / "d/tiles/Data" / broken / (broken + ".obj");
+  testing::write_text(obj, read_text(obj) + "f 1 2 99999999\n");
+  const auto r = run_semanticmesh(run_args(dir / "d", dir / "out"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("INCOMPLETE"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find(broken), std::string::npos) << r.err;  // the reader's error, named
+  const json report = json::parse(read_text(dir / "out/report.json"));
+  EXPECT_EQ(report["failed_tiles"], json::array({broken}));
+  EXPECT_EQ(report["totals"]["placements"], ref["totals"]["placements"]);  // all reported
+  size_t incomplete = 0, fused_elsewhere = 0;
+  bool saw_spanning = false;
+  for (const auto& b : report["buildings"]) {
+    bool on_broken = false;
+    for (const auto& t : b["tiles"])
+      on_broken = on_broken || t == broken;
+    EXPECT_FALSE(on_broken) << b["id"];  // nothing came from the broken tile
+    if (b["id"] == spanning) {
+      saw_spanning = true;
+      EXPECT_FALSE(b["complete"].get<bool>());
+      for (const auto& c : b["components"]) {
+        EXPECT_EQ(c["status"], "failed");
+        EXPECT_NE(c["reason"].get<std::string>().find("incomplete"), std::string::npos);
+      }
+    }
+    if (!b["complete"].get<bool>()) ++incomplete;
+    for (const auto& c : b["components"])
+      fused_elsewhere += c["status"] == "fused";
+  }
+  EXPECT_TRUE(saw_spanning) << spanning << " should be written, marked incomplete";
+  EXPECT_EQ(report["totals"]["incomplete_buildings"].get<size_t>(), incomplete);
+  EXPECT_GE(incomplete, 1u);
+  EXPECT_GT(fused_elsewhere, 0u);  // the rest went on
+  for (const auto& c : report["placements_without_building"]) {
+    if (c["status"] == "failed") {
+      EXPECT_NE(c["reason"].get<std::string>().find(broken), std::string::npos) << c.dump();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace semanticmesh
