@@ -10,3 +10,7 @@ semanticmesh_target_defaults(bench_obj_parse)
 add_executable(bench_synth synth_bench.cpp)
 target_link_libraries(bench_synth PRIVATE semanticmesh::synth benchmark::benchmark)
 semanticmesh_target_defaults(bench_synth)
+
+add_executable(bench_run run_bench.cpp)
+target_link_libraries(bench_run PRIVATE semanticmesh::pipeline semanticmesh::synth benchmark::benchmark)
+semanticmesh_target_defaults(bench_run)

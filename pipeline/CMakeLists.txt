@@ -15,8 +15,8 @@ semanticmesh_module(pipeline
   src/command_run.cpp
 )
 target_link_libraries(semanticmesh_pipeline
-  PUBLIC semanticmesh::core
-  PRIVATE semanticmesh::io semanticmesh::tiling semanticmesh::fusion semanticmesh::synth
+  PUBLIC semanticmesh::core semanticmesh::tiling semanticmesh::fusion  # district_job.hpp's options
+  PRIVATE semanticmesh::io semanticmesh::synth
           CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 
 add_executable(semanticmesh src/main.cpp)

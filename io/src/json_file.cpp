@@ -12,9 +12,10 @@ Result<nlohmann::json> read_json_file(const std::filesystem::path& path) {
   return parse_json(*bytes, path.string());
 }
 
-Result<nlohmann::json> parse_json(std::string_view text, const std::string& file) {
+Result<nlohmann::json> parse_json(std::string_view text, const std::string& file,
+                                  const nlohmann::json::parser_callback_t& callback) {
   try {
-    return make_result(nlohmann::json::parse(text), {});
+    return make_result(nlohmann::json::parse(text, callback), {});
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte is the 1-based position of the last character read: the offending one.
     const size_t pos = e.byte == 0 ? 0 : e.byte - 1;

@@ -15,7 +15,10 @@ namespace semanticmesh::io::detail {
 // Reads and parses a whole file; a missing file or a syntax error is an error naming the
 // file (and, for syntax errors, the line).
 Result<nlohmann::json> read_json_file(const std::filesystem::path& path);
-Result<nlohmann::json> parse_json(std::string_view text, const std::string& file);
+// `callback` (nlohmann's parser callback) may consume values as they complete and drop
+// them from the tree: how a large file is read without holding all of it as JSON.
+Result<nlohmann::json> parse_json(std::string_view text, const std::string& file,
+                                  const nlohmann::json::parser_callback_t& callback = nullptr);
 
 // What a value is, for messages: "null", "a string", "an array of 2 values", ...
 std::string describe(const nlohmann::json& value);

@@ -209,35 +209,24 @@ ordered_json feature_json(const Placement& p) {
 
 Result<PlacementSet> read_placements(const fs::path& path) {
   const std::string file = path.string();
-  Result<json> doc = detail::read_json_file(path);
-  if (!doc) return {std::nullopt, std::move(doc.diagnostics)};
-  const json& root = *doc;
-  if (!root.is_object() || root.value("type", json()) != "FeatureCollection") {
-    return make_error<PlacementSet>(file, 0,
-                                    "not a GeoJSON FeatureCollection (expected {\"type\": "
-                                    "\"FeatureCollection\", \"features\": [...]})");
-  }
-  const auto features = root.find("features");
-  if (features == root.end() || !features->is_array()) {
-    return make_error<PlacementSet>(file, 0,
-                                    "the FeatureCollection has no \"features\" array (write "
-                                    "\"features\": [] for none)");
-  }
+  Result<std::string> text = detail::read_file_bytes(path);
+  if (!text) return {std::nullopt, std::move(text.diagnostics)};
+  // Features are turned into placements as the parser completes each one, and dropped
+  // from the tree: a district's file is tens of MB, its JSON tree ten times that.
   PlacementSet set;
-  std::string problem;
-  set.crs = parse_crs_member(root, problem);
-  if (!problem.empty()) return make_error<PlacementSet>(file, 0, problem);
-
   Diagnostics diags;
   std::unordered_map<std::string, size_t> first_with_id;
-  for (size_t i = 0; i < features->size(); ++i) {
-    const json& f = (*features)[i];
+  std::string top_key;
+  size_t index = 0;
+  auto feature = [&](const json& f) {
+    const size_t i = index++;
+    std::string problem;
     std::optional<Placement> p = parse_feature(f, problem);
     if (p) {
       const auto [it, fresh] = first_with_id.emplace(p->id, i);
       if (fresh) {
         set.placements.push_back(std::move(*p));
-        continue;
+        return;
       }
       problem =
           "duplicate id (features[" + std::to_string(it->second) + "] has it too and is kept)";
@@ -253,7 +242,34 @@ Result<PlacementSet> read_placements(const fs::path& path) {
     m += ": skipped: ";
     m += problem;
     diags.warning(file, 0, std::move(m));
+  };
+  const json::parser_callback_t consume = [&](int depth, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::key && depth == 1) top_key = parsed.get<std::string>();
+    if (depth == 2 && top_key == "features" &&
+        (event == json::parse_event_t::object_end || event == json::parse_event_t::array_end ||
+         event == json::parse_event_t::value)) {
+      feature(parsed);
+      return false;
+    }
+    return true;
+  };
+  Result<json> doc = detail::parse_json(*text, file, consume);
+  if (!doc) return {std::nullopt, std::move(doc.diagnostics)};
+  const json& root = *doc;
+  if (!root.is_object() || root.value("type", json()) != "FeatureCollection") {
+    return make_error<PlacementSet>(file, 0,
+                                    "not a GeoJSON FeatureCollection (expected {\"type\": "
+                                    "\"FeatureCollection\", \"features\": [...]})");
   }
+  const auto features = root.find("features");
+  if (features == root.end() || !features->is_array()) {
+    return make_error<PlacementSet>(file, 0,
+                                    "the FeatureCollection has no \"features\" array (write "
+                                    "\"features\": [] for none)");
+  }
+  std::string problem;
+  set.crs = parse_crs_member(root, problem);
+  if (!problem.empty()) return make_error<PlacementSet>(file, 0, problem);
   return make_result(std::move(set), std::move(diags));
 }
 

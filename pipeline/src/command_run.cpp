@@ -4,8 +4,8 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "run_job.hpp"
 #include "semanticmesh/pipeline/cli.hpp"
+#include "semanticmesh/pipeline/district_job.hpp"
 
 namespace semanticmesh::pipeline {
 namespace {

@@ -1,7 +1,5 @@
 #include "journal.hpp"
 
-#include <fstream>
-
 namespace semanticmesh::pipeline {
 
 Result<Journal> Journal::open(const std::filesystem::path& path, bool keep) {
@@ -24,17 +22,27 @@ bool Journal::append(const nlohmann::ordered_json& entry) {
   return std::fwrite(line.data(), 1, line.size(), file_) == line.size() && std::fflush(file_) == 0;
 }
 
-std::vector<nlohmann::json> Journal::read(const std::filesystem::path& path) {
-  std::vector<nlohmann::json> out;
+void Journal::for_each(const std::filesystem::path& path,
+                       const std::function<void(const nlohmann::json&, uint64_t)>& visit) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
+  uint64_t offset = 0;
   while (std::getline(in, line)) {
     if (in.eof()) break;  // no newline after it: the crash cut this line short
     nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
     if (j.is_discarded() || !j.is_object()) break;  // nothing after a bad line is trusted
-    out.push_back(std::move(j));
+    visit(j, offset);
+    offset += line.size() + 1;
   }
-  return out;
+}
+
+nlohmann::json Journal::read_at(std::ifstream& in, uint64_t offset) {
+  in.clear();
+  in.seekg(static_cast<std::streamoff>(offset));
+  std::string line;
+  if (!std::getline(in, line)) return nullptr;
+  nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+  return j.is_discarded() ? nlohmann::json() : j;
 }
 
 }  // namespace semanticmesh::pipeline

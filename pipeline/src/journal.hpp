@@ -5,6 +5,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -26,8 +28,12 @@ class Journal {
   // append() returned from. False when the write failed.
   bool append(const nlohmann::ordered_json& entry);
 
-  // The entries of an existing journal (none when there is no file), in order.
-  static std::vector<nlohmann::json> read(const std::filesystem::path& path);
+  // Calls `visit(entry, offset)` for each entry of an existing journal (none when there
+  // is no file), in order; `offset` is where its line starts, for read_at().
+  static void for_each(const std::filesystem::path& path,
+                       const std::function<void(const nlohmann::json&, uint64_t)>& visit);
+  // The entry whose line starts at `offset` (null when there is none).
+  static nlohmann::json read_at(std::ifstream& in, uint64_t offset);
 
  private:
   explicit Journal(std::FILE* f) : file_(f) {}

@@ -1,5 +1,3 @@
-#include "run_job.hpp"
-
 #include <oneapi/tbb/flow_graph.h>
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/task_arena.h>
@@ -27,9 +25,11 @@
 #include "semanticmesh/io/obj.hpp"
 #include "semanticmesh/io/placements.hpp"
 #include "semanticmesh/pipeline/cli.hpp"
+#include "semanticmesh/pipeline/district_job.hpp"
 #include "semanticmesh/synth/components.hpp"
 #include "semanticmesh/tiling/footprint_index.hpp"
 #include "semanticmesh/tiling/geodesy.hpp"
+#include "tileset_input.hpp"
 
 namespace semanticmesh::pipeline {
 namespace {
@@ -88,7 +88,6 @@ struct Job {
 
   std::mutex mutex;  // guards everything below
   std::optional<Journal> journal;
-  std::vector<ordered_json> buildings, tiles;
   std::vector<std::string> failed_tiles;
   bool write_failed = false;
   Diagnostics diagnostics;
@@ -96,9 +95,9 @@ struct Job {
   explicit Job(const RunOptions& options) : o(options) {}
 
   fs::path out(const std::string& sub) const { return fs::path(o.out) / sub; }
-  void record(const ordered_json& entry, std::vector<ordered_json>& into) {
+  // The journal is the record of finished work; the report is written from it.
+  void record(const ordered_json& entry) {
     std::lock_guard<std::mutex> lock(mutex);
-    into.push_back(entry["record"]);
     if (!journal->append(entry)) write_failed = true;
   }
   void say(const Diagnostics& d) {
@@ -302,21 +301,18 @@ ordered_json inputs_json(const RunOptions& o) {
 bool open_journal(Job& job, const ordered_json& inputs) {
   const fs::path path = job.out("journal.jsonl");
   if (job.o.resume) {
-    for (const nlohmann::json& e : Journal::read(path)) {
+    bool other_inputs = false;
+    Journal::for_each(path, [&](const nlohmann::json& e, uint64_t) {
       const std::string type = e.value("type", "");
-      if (type == "run" && e["inputs"] != nlohmann::json(inputs)) {
-        std::cerr << path.string()
-                  << ": error: this journal is of a run with other inputs; resume with the "
-                     "same options, or choose a new --out\n";
-        return false;
-      }
-      if (type == "building") {
-        job.done_buildings.insert(e["record"]["id"].get<std::string>());
-        job.buildings.push_back(ordered_json(e["record"]));
-      } else if (type == "tile") {
-        job.done_tiles.insert(e["record"]["tile"].get<std::string>());
-        job.tiles.push_back(ordered_json(e["record"]));
-      }
+      if (type == "run" && e["inputs"] != nlohmann::json(inputs)) other_inputs = true;
+      if (type == "building") job.done_buildings.insert(e["record"]["id"].get<std::string>());
+      if (type == "tile") job.done_tiles.insert(e["record"]["tile"].get<std::string>());
+    });
+    if (other_inputs) {
+      std::cerr << path.string()
+                << ": error: this journal is of a run with other inputs; resume with the "
+                   "same options, or choose a new --out\n";
+      return false;
     }
   } else if (fs::exists(path)) {
     std::cerr << path.string()
@@ -367,7 +363,8 @@ int run_district_job(const RunOptions& o) {
   // Tiles in flight (read, split, or with buildings not yet written): the memory bound.
   const size_t in_flight = 2 * static_cast<size_t>(threads) + 2;
   std::optional<Progress> progress;
-  progress.emplace("run", layout.tiles.size(), buildings_total, job.placements.size());
+  if (!o.quiet)
+    progress.emplace("run", layout.tiles.size(), buildings_total, job.placements.size());
   double load_seconds = 0, split_seconds = 0, write_seconds = 0;
 
   oneapi::tbb::task_arena arena(threads);
@@ -416,9 +413,9 @@ int run_district_job(const RunOptions& o) {
             std::lock_guard<std::mutex> lock(job.mutex);
             job.write_failed = true;
           } else {
-            job.record({{"type", "building"}, {"record", d.record}}, job.buildings);
+            job.record({{"type", "building"}, {"record", d.record}});
           }
-          progress->building_done(d.components);
+          if (progress) progress->building_done(d.components);
           if (--d.token->pending == 0) limiter.decrementer().try_put(flow::continue_msg());
           return flow::continue_msg();
         });
@@ -447,7 +444,7 @@ int run_district_job(const RunOptions& o) {
           job.say(w);
           ordered_json rec = run_report::account_json(out.account);
           rec["seconds"] = {{"load", t.seconds}, {"split", since(t0)}};
-          if (!w.has_errors()) job.record({{"type", "tile"}, {"record", rec}}, job.tiles);
+          if (!w.has_errors()) job.record({{"type", "tile"}, {"record", rec}});
         }
       }
       load_seconds += t.seconds;
@@ -462,7 +459,7 @@ int run_district_job(const RunOptions& o) {
       token->pending = jobs.size() + 1;  // +1: this node's own hold until all are sent
       for (BuildingJob& j : jobs)
         fuse.try_put(std::move(j));
-      progress->tile_done();
+      if (progress) progress->tile_done();
       if (--token->pending == 0) limiter.decrementer().try_put(flow::continue_msg());
       return flow::continue_msg();
     });
@@ -508,11 +505,9 @@ int run_district_job(const RunOptions& o) {
   }
   run_report::Summary summary;
   summary.inputs = inputs;
-  summary.buildings = job.buildings;
-  summary.tiles = job.tiles;
+  summary.journal = job.out("journal.jsonl");
   summary.others = std::move(others);
-  for (const std::string& name : job.failed_tiles)
-    summary.failed_tiles.push_back(name);
+  summary.failed_tiles = job.failed_tiles;
   summary.lost_buildings = lost_buildings;
   summary.tiles_total = layout.tiles.size();
   summary.threads = threads;
@@ -523,11 +518,12 @@ int run_district_job(const RunOptions& o) {
   const run_report::Totals totals = run_report::write(fs::path(o.out), summary);
   const bool complete = job.failed_tiles.empty() && !job.write_failed && totals.written &&
                         totals.incomplete_buildings == 0 && lost_buildings.empty();
-  std::cout << (complete ? "run complete: " : "run INCOMPLETE: ") << totals.fused << " of "
-            << totals.placements << " placements fused (" << totals.rejected << " rejected, "
-            << totals.failed << " failed) on " << totals.buildings << " buildings; "
-            << job.failed_tiles.size() << " tiles unreadable; report in "
-            << (fs::path(o.out) / "report.json").string() << "\n";
+  if (!o.quiet)
+    std::cout << (complete ? "run complete: " : "run INCOMPLETE: ") << totals.fused << " of "
+              << totals.placements << " placements fused (" << totals.rejected << " rejected, "
+              << totals.failed << " failed) on " << totals.buildings << " buildings; "
+              << job.failed_tiles.size() << " tiles unreadable; report in "
+              << (fs::path(o.out) / "report.json").string() << "\n";
   return complete ? kExitOk : kExitInputError;
 }
 

@@ -1,15 +1,17 @@
 #include "run_report.hpp"
 
 #include <algorithm>
+#include <fstream>
 #include <iostream>
+#include <map>
 
-#include "commands.hpp"
+#include "journal.hpp"
 #include "semanticmesh/core/text.hpp"
-#include "semanticmesh/io/text_file.hpp"
 
 namespace semanticmesh::pipeline::run_report {
 namespace {
 
+using nlohmann::json;
 using nlohmann::ordered_json;
 
 std::string csv_field(const std::string& s) {
@@ -22,9 +24,73 @@ std::string csv_field(const std::string& s) {
   return out + "\"";
 }
 
-std::string csv_number(const ordered_json& v) {
+std::string csv_number(const json& v) {
   return v.is_number_float() ? format_double(v.get<double>()) : v.dump();
 }
+
+std::string csv_line(const json& c) {
+  std::string l = csv_field(c["id"].get<std::string>());
+  for (const char* key : {"building", "component", "status", "reason", "group", "frames"}) {
+    l += ',';
+    l += csv_field(c[key].get<std::string>());
+  }
+  for (const char* key : {"rim_noise", "faces_removed", "faces_added", "alpha"}) {
+    l += ',';
+    l += csv_number(c[key]);
+  }
+  l += ',';
+  l += c.value("expect", "");
+  l += ',';
+  l += csv_number(c["seconds"]["fuse"]);
+  return l + "\n";
+}
+
+struct Counts {
+  Totals t;
+  size_t expected_fuse = 0, fused_as_expected = 0, expected_reject = 0, rejected_as_expected = 0;
+  double fuse_seconds = 0;
+
+  void add(const json& c) {
+    const std::string status = c["status"].get<std::string>();
+    const std::string expect = c.value("expect", "");
+    ++t.placements;
+    t.fused += status == "fused";
+    t.rejected += status == "rejected";
+    t.failed += status == "failed";
+    if (expect == "fuse") {
+      ++expected_fuse;
+      fused_as_expected += status == "fused";
+    } else if (expect == "reject") {
+      ++expected_reject;
+      rejected_as_expected += status != "fused";
+    }
+  }
+};
+
+// Streams to "<path>.part"; commit() renames it into place.
+class PartFile {
+ public:
+  explicit PartFile(std::filesystem::path path)
+      : path_(std::move(path)), part_(path_.string() + ".part"), out_(part_, std::ios::binary) {}
+  std::ofstream& stream() { return out_; }
+  bool commit() {
+    out_.close();
+    std::error_code ec;
+    if (out_.fail()) {
+      std::filesystem::remove(part_, ec);
+      std::cerr << path_.string() << ": error: cannot write (disk full?)\n";
+      return false;
+    }
+    std::filesystem::rename(part_, path_, ec);
+    if (ec)
+      std::cerr << path_.string() << ": error: cannot move into place: " << ec.message() << "\n";
+    return !ec;
+  }
+
+ private:
+  std::filesystem::path path_, part_;
+  std::ofstream out_;
+};
 
 }  // namespace
 
@@ -40,95 +106,91 @@ ordered_json account_json(const tiling::TileAccount& t) {
           {"pieces_split_face_by_face", t.pieces_split}};
 }
 
-Totals write(const std::filesystem::path& out, Summary s) {
-  auto by = [](const char* key) {
-    return [key](const ordered_json& a, const ordered_json& b) {
-      return a[key].get<std::string>() < b[key].get<std::string>();
-    };
-  };
-  std::sort(s.buildings.begin(), s.buildings.end(), by("id"));
-  std::sort(s.tiles.begin(), s.tiles.end(), by("tile"));
-  std::vector<const ordered_json*> all;
-  for (const ordered_json& b : s.buildings) {
-    for (const ordered_json& c : b["components"])
-      all.push_back(&c);
+Totals write(const std::filesystem::path& out, const Summary& s) {
+  // What the journal holds: the last line per building (their offsets) and per tile.
+  std::map<std::string, uint64_t> building_at;
+  std::map<std::string, json> tiles;
+  Journal::for_each(s.journal, [&](const json& e, uint64_t offset) {
+    const std::string type = e.value("type", "");
+    if (type == "building") building_at[e["record"]["id"].get<std::string>()] = offset;
+    if (type == "tile") tiles[e["record"]["tile"].get<std::string>()] = e["record"];
+  });
+  std::ifstream journal(s.journal, std::ios::binary);
+  auto building = [&](uint64_t offset) { return Journal::read_at(journal, offset)["record"]; };
+
+  Counts n;  // first pass: the totals, which the report states first
+  for (const auto& [id, offset] : building_at) {
+    const json b = building(offset);
+    ++n.t.buildings;
+    n.t.incomplete_buildings += !b["complete"].get<bool>();
+    n.fuse_seconds += b["seconds"].value("fuse", 0.0);
+    for (const json& c : b["components"])
+      n.add(c);
   }
   for (const ordered_json& c : s.others)
-    all.push_back(&c);
-  std::sort(all.begin(), all.end(), [](const ordered_json* a, const ordered_json* b) {
-    return (*a)["index"].get<size_t>() < (*b)["index"].get<size_t>();
-  });
+    n.add(json(c));
 
-  Totals t;
-  size_t expected_fuse = 0, fused_as_expected = 0, expected_reject = 0, rejected_as_expected = 0;
-  std::string csv =
-      "placement,building,component,status,reason,group,frames,rim_noise,faces_removed,"
-      "faces_added,alpha,expect,fuse_seconds\n";
-  for (const ordered_json* c : all) {
-    const std::string status = (*c)["status"].get<std::string>();
-    const std::string expect = c->value("expect", "");
-    ++t.placements;
-    t.fused += status == "fused";
-    t.rejected += status == "rejected";
-    t.failed += status == "failed";
-    if (expect == "fuse") {
-      ++expected_fuse;
-      fused_as_expected += status == "fused";
-    } else if (expect == "reject") {
-      ++expected_reject;
-      rejected_as_expected += status != "fused";
-    }
-    csv += csv_field((*c)["id"].get<std::string>()) + "," +
-           csv_field((*c)["building"].get<std::string>()) + "," +
-           csv_field((*c)["component"].get<std::string>()) + "," + status + "," +
-           csv_field((*c)["reason"].get<std::string>()) + "," +
-           csv_field((*c)["group"].get<std::string>()) + "," +
-           csv_field((*c)["frames"].get<std::string>()) + "," + csv_number((*c)["rim_noise"]) +
-           "," + csv_number((*c)["faces_removed"]) + "," + csv_number((*c)["faces_added"]) + "," +
-           csv_number((*c)["alpha"]) + "," + expect + "," + csv_number((*c)["seconds"]["fuse"]) +
-           "\n";
-  }
-  double fuse_seconds = 0;
-  for (const ordered_json& b : s.buildings) {
-    ++t.buildings;
-    t.incomplete_buildings += !b["complete"].get<bool>();
-    fuse_seconds += b["seconds"]["fuse"].get<double>();
-  }
-  const double wall = s.seconds.value("wall", 0.0);
-  s.seconds["fuse"] = fuse_seconds;
-  s.seconds["components_per_second"] = wall > 0 ? static_cast<double>(t.placements) / wall : 0.0;
-  s.seconds["buildings_per_second"] = wall > 0 ? static_cast<double>(t.buildings) / wall : 0.0;
-  s.seconds["threads"] = s.threads;
-
-  ordered_json report;
-  report["inputs"] = s.inputs;
-  report["totals"] = {
-      {"placements", t.placements},
-      {"fused", t.fused},
-      {"rejected", t.rejected},
-      {"failed", t.failed},
+  ordered_json seconds = s.seconds;
+  const double wall = seconds.value("wall", 0.0);
+  seconds["fuse"] = n.fuse_seconds;
+  seconds["components_per_second"] = wall > 0 ? static_cast<double>(n.t.placements) / wall : 0.0;
+  seconds["buildings_per_second"] = wall > 0 ? static_cast<double>(n.t.buildings) / wall : 0.0;
+  seconds["threads"] = s.threads;
+  ordered_json head;
+  head["inputs"] = s.inputs;
+  head["totals"] = {
+      {"placements", n.t.placements},
+      {"fused", n.t.fused},
+      {"rejected", n.t.rejected},
+      {"failed", n.t.failed},
       {"success_rate",
-       t.placements ? static_cast<double>(t.fused) / static_cast<double>(t.placements) : 0.0},
-      {"expected_fuse", expected_fuse},
-      {"fused_as_expected", fused_as_expected},
-      {"expected_reject", expected_reject},
-      {"rejected_as_expected", rejected_as_expected},
-      {"buildings", t.buildings},
-      {"incomplete_buildings", t.incomplete_buildings},
+       n.t.placements ? static_cast<double>(n.t.fused) / static_cast<double>(n.t.placements) : 0.0},
+      {"expected_fuse", n.expected_fuse},
+      {"fused_as_expected", n.fused_as_expected},
+      {"expected_reject", n.expected_reject},
+      {"rejected_as_expected", n.rejected_as_expected},
+      {"buildings", n.t.buildings},
+      {"incomplete_buildings", n.t.incomplete_buildings + s.lost_buildings.size()},
       {"tiles", s.tiles_total},
       {"tiles_unreadable", s.failed_tiles.size()},
       {"buildings_lost_with_their_tiles", s.lost_buildings}};
-  report["seconds"] = s.seconds;
-  report["failed_tiles"] = s.failed_tiles;
-  report["placements_without_building"] = s.others;
-  report["tiles"] = s.tiles;
-  report["buildings"] = s.buildings;
-  const Diagnostics a = io::write_text_file(out / "report.json", report.dump(1) + "\n");
-  const Diagnostics b = io::write_text_file(out / "components.csv", csv);
-  print_diagnostics(a);
-  print_diagnostics(b);
-  t.written = !a.has_errors() && !b.has_errors();
-  return t;
+  head["seconds"] = seconds;
+  head["failed_tiles"] = s.failed_tiles;
+  std::vector<ordered_json> others = s.others;
+  std::sort(others.begin(), others.end(), [](const ordered_json& a, const ordered_json& b) {
+    return a["index"].get<size_t>() < b["index"].get<size_t>();
+  });
+  head["placements_without_building"] = others;
+  head["tiles"] = ordered_json::array();
+  for (const auto& [name, t] : tiles)
+    head["tiles"].push_back(ordered_json(t));
+
+  // Second pass: the buildings, one line each, and the CSV alongside.
+  PartFile report(out / "report.json"), csv(out / "components.csv");
+  std::string text = head.dump(1, ' ', false, json::error_handler_t::replace);
+  text.pop_back();  // the closing brace: the buildings go in before it
+  while (!text.empty() && text.back() == '\n')
+    text.pop_back();
+  report.stream() << text << ",\n \"buildings\": [";
+  csv.stream() << "placement,building,component,status,reason,group,frames,rim_noise,"
+                  "faces_removed,faces_added,alpha,expect,fuse_seconds\n";
+  bool first = true;
+  for (const auto& [id, offset] : building_at) {
+    const json b = building(offset);
+    report.stream() << (first ? "\n  " : ",\n  ")
+                    << b.dump(-1, ' ', false, json::error_handler_t::replace);
+    first = false;
+    for (const json& c : b["components"])
+      csv.stream() << csv_line(c);
+  }
+  report.stream() << "\n ]\n}\n";
+  for (const ordered_json& c : others)
+    csv.stream() << csv_line(json(c));
+  const bool a = report.commit();
+  const bool b = csv.commit();
+  n.t.written = a && b;
+  n.t.incomplete_buildings += s.lost_buildings.size();
+  return n.t;
 }
 
 }  // namespace semanticmesh::pipeline::run_report

@@ -1,8 +1,9 @@
 #pragma once
-// report.json and components.csv of a district run (internal to pipeline): every
-// placement exactly once, with its status and reason, per building and per tile records,
-// totals. Timings sit under keys named "seconds", so the rest of the report can be
-// compared between runs byte for byte.
+// report.json and components.csv of a district run (internal to pipeline), written from
+// the run's journal - the record of every finished building and tile, this run's and the
+// runs it resumed - one building at a time, so memory does not grow with the district.
+// Every placement appears exactly once. Timings sit under keys named "seconds" and in the
+// CSV's last column, so the rest can be compared between runs byte for byte.
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -17,10 +18,9 @@ nlohmann::ordered_json account_json(const tiling::TileAccount& t);
 
 struct Summary {
   nlohmann::ordered_json inputs;
-  std::vector<nlohmann::ordered_json> buildings;  // records with their "components"
-  std::vector<nlohmann::ordered_json> tiles;      // account records
-  std::vector<nlohmann::ordered_json> others;     // placements no building took
-  std::vector<nlohmann::ordered_json> failed_tiles;
+  std::filesystem::path journal;
+  std::vector<nlohmann::ordered_json> others;  // placements no building took
+  std::vector<std::string> failed_tiles;
   std::vector<std::string> lost_buildings;  // only on unreadable tiles: nothing of them read
   size_t tiles_total = 0;
   int threads = 0;
@@ -33,8 +33,9 @@ struct Totals {
   bool written = false;  // both files are in place
 };
 
-// Sorts the records (buildings and tiles by name, placements by their order in the
-// input) and writes OUT/report.json and OUT/components.csv, each all or nothing.
-Totals write(const std::filesystem::path& out, Summary summary);
+// Writes OUT/report.json (buildings sorted by id, one per line; tiles by name) and
+// OUT/components.csv (by building, then input order; placements no building took last),
+// each to a .part file renamed when complete.
+Totals write(const std::filesystem::path& out, const Summary& summary);
 
 }  // namespace semanticmesh::pipeline::run_report

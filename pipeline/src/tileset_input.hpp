@@ -9,14 +9,10 @@
 
 #include "semanticmesh/core/mesh_soup.hpp"
 #include "semanticmesh/io/tileset.hpp"
+#include "semanticmesh/pipeline/district_job.hpp"
 #include "semanticmesh/tiling/split.hpp"
 
 namespace semanticmesh::pipeline {
-
-struct TilesetArgs {
-  std::string tiles, srs, origin;
-  int lod = -1;  // < 0: root OBJs
-};
 
 struct TilesetInput {
   io::TileSetLayout layout;

@@ -118,6 +118,8 @@ const fs::path& reference_run() {
     const auto r = run_semanticmesh(args);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("run complete"), std::string::npos) << r.out;
+    // Not a terminal: progress lines, the last one with everything done.
+    EXPECT_NE(r.err.find("run: tiles 4/4, buildings 6/6"), std::string::npos) << r.err;
     return p;
   }();
   return out;

@@ -1,23 +1,27 @@
 #pragma once
-// The district job behind `semanticmesh run` (internal to pipeline): tiles -> split ->
-// buildings -> fusion -> outputs, as a TBB flow graph with bounded memory, a journal for
-// resuming, and a report of every placement.
+// The district job (`semanticmesh run`) as a function, for the command line and the
+// benchmarks: tiles -> split -> buildings -> fusion -> outputs, as a TBB flow graph with
+// bounded memory, a journal for resuming, and a report of every placement.
 
 #include <string>
-#include <vector>
 
 #include "semanticmesh/fusion/fuser.hpp"
 #include "semanticmesh/tiling/split.hpp"
-#include "tileset_input.hpp"
 
 namespace semanticmesh::pipeline {
 
+struct TilesetArgs {
+  std::string tiles, srs, origin;  // a tile set folder, or one mesh with its CRS and origin
+  int lod = -1;                    // < 0: root OBJs
+};
+
 struct RunOptions {
   TilesetArgs tiles;
-  std::string footprints, placements, library, out;
+  std::string footprints, placements, library, out;  // library empty: the shipped one
   std::string id_field = "id", layer;
   int threads = 0;  // 0: all cores
   bool resume = false;
+  bool quiet = false;  // no progress on stderr, no summary line on stdout
   tiling::SplitOptions split;
   fusion::FuseOptions fuse;
   // Metres: a placement without a building id goes to the footprint its centre lies in or
