@@ -1,9 +1,20 @@
 #include <exception>
 #include <iostream>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "semanticmesh/pipeline/cli.hpp"
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // Long district runs free big meshes all the time. glibc's default raises its mmap and
+  // trim thresholds as it sees large frees and keeps the memory; with fixed thresholds and
+  // two arenas the freed pages go back, and peak RSS follows what is really in use
+  // (400 buildings: 173 -> 142 MB).
+  mallopt(M_TRIM_THRESHOLD, 1 << 20);
+  mallopt(M_ARENA_MAX, 2);
+#endif
   try {
     return semanticmesh::pipeline::run_cli(argc, argv);
   } catch (const std::bad_alloc&) {
