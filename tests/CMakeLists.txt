@@ -37,7 +37,7 @@ semanticmesh_test(test_split SOURCES tiling/test_split_district.cpp
 semanticmesh_test(test_fusion SOURCES fusion/test_quality.cpp fusion/test_deform.cpp fusion/test_parameterize.cpp fusion/test_hausdorff.cpp LIBS semanticmesh::fusion)
 semanticmesh_test(test_cli SOURCES pipeline/test_cli.cpp LIBS semanticmesh::io nlohmann_json::nlohmann_json)
 add_dependencies(test_cli semanticmesh)
-semanticmesh_test(test_run SOURCES pipeline/test_run.cpp LIBS nlohmann_json::nlohmann_json)
+semanticmesh_test(test_run SOURCES pipeline/test_run.cpp LIBS semanticmesh::io nlohmann_json::nlohmann_json)
 add_dependencies(test_run semanticmesh)
 semanticmesh_test(test_synth SOURCES synth/test_district.cpp LIBS semanticmesh::synth semanticmesh::io)
 semanticmesh_test(test_fuser SOURCES fusion/test_fuser.cpp fusion/test_fuse_district.cpp

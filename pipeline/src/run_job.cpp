@@ -24,6 +24,7 @@
 #include "semanticmesh/io/footprints.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "semanticmesh/io/placements.hpp"
+#include "semanticmesh/io/tileset_metadata.hpp"
 #include "semanticmesh/pipeline/cli.hpp"
 #include "semanticmesh/pipeline/district_job.hpp"
 #include "semanticmesh/synth/components.hpp"
@@ -89,6 +90,7 @@ struct Job {
   std::mutex mutex;  // guards everything below
   std::optional<Journal> journal;
   std::vector<std::string> failed_tiles;
+  std::set<std::string> copied;  // textures already in OUT/textures
   bool write_failed = false;
   Diagnostics diagnostics;
 
@@ -100,6 +102,34 @@ struct Job {
     std::lock_guard<std::mutex> lock(mutex);
     if (!journal->append(entry)) write_failed = true;
   }
+  // Textures go into OUT/textures/ (mirroring their place under the tile set folder), so
+  // the output folder can be moved; each is copied once, through a .part file.
+  void adopt_textures(MeshSoup& soup) {
+    const fs::path root = fs::weakly_canonical(o.tiles.tiles);
+    for (Material& m : soup.materials) {
+      if (m.texture_path.empty()) continue;
+      const fs::path from = fs::weakly_canonical(m.texture_path);
+      fs::path rel = from.lexically_relative(fs::is_directory(root) ? root : root.parent_path());
+      if (rel.empty() || *rel.begin() == "..") rel = fs::path("other") / from.filename();
+      const fs::path to = out("textures") / rel;
+      m.texture_path = to;
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!copied.insert(to.string()).second) continue;
+      std::error_code ec;
+      fs::create_directories(to.parent_path(), ec);
+      const fs::path part = to.string() + ".part";
+      fs::copy_file(from, part, fs::copy_options::overwrite_existing, ec);
+      if (!ec) fs::rename(part, to, ec);
+      if (ec) {
+        Diagnostics d;
+        d.error(from.string(), 0,
+                "cannot copy the texture into " + to.string() + ": " + ec.message());
+        print_diagnostics(d);
+        write_failed = true;
+      }
+    }
+  }
+
   void say(const Diagnostics& d) {
     std::lock_guard<std::mutex> lock(mutex);
     print_diagnostics(d);
@@ -344,6 +374,12 @@ int run_district_job(const RunOptions& o) {
   if (!prepare(job)) return kExitInputError;
   const ordered_json inputs = inputs_json(o);
   if (!open_journal(job, inputs)) return kExitInputError;
+  // The outputs' CRS and the tile set's origin, as ContextCapture states them; each OBJ
+  // also says its own frame (# SRS / # SRSOrigin: its building's origin).
+  const Diagnostics meta =
+      io::write_tileset_metadata(job.out("metadata.xml"), job.input.layout.frame);
+  job.say(meta);
+  if (meta.has_errors()) return kExitInputError;
 
   const io::TileSetLayout& layout = job.input.layout;
   tiling::Splitter splitter(layout.frame, job.footprints, job.input.extents, o.split);
@@ -404,6 +440,7 @@ int run_district_job(const RunOptions& o) {
           const auto t0 = Clock::now();
           io::ObjWriteOptions wo;
           wo.comment = "building " + d.record["id"].get<std::string>() + " by semanticmesh run";
+          job.adopt_textures(d.mesh);
           const Diagnostics w =
               io::write_obj(d.mesh, job.out(d.record["file"].get<std::string>()), wo);
           job.say(w);
@@ -439,6 +476,7 @@ int run_district_job(const RunOptions& o) {
         released = std::move(out.released);
         if (!job.done_tiles.count(name)) {
           out.remainder.frame = layout.frame;
+          job.adopt_textures(out.remainder);
           const Diagnostics w =
               io::write_obj(out.remainder, job.out("remainder/" + file_stem(name) + ".obj"));
           job.say(w);

@@ -16,6 +16,7 @@
 #include <set>
 #include <thread>
 
+#include "semanticmesh/io/obj.hpp"
 #include "test_support.hpp"
 
 extern char** environ;
@@ -88,17 +89,23 @@ void expect_same_text(const std::string& a, const std::string& b, const std::str
 // Everything the run writes but its journal: the same files with the same bytes, and the
 // same report and CSV once their timings are left out.
 void expect_same_outputs(const fs::path& a, const fs::path& b) {
-  for (const char* sub : {"buildings", "remainder"}) {
-    std::set<std::string> names_a, names_b;
-    for (const auto& e : fs::directory_iterator(a / sub))
-      names_a.insert(e.path().filename().string());
-    for (const auto& e : fs::directory_iterator(b / sub))
-      names_b.insert(e.path().filename().string());
-    EXPECT_EQ(names_a, names_b) << sub;
-    for (const std::string& n : names_a) {
-      if (names_b.count(n)) {
-        EXPECT_EQ(read_text(a / sub / n), read_text(b / sub / n)) << n;
-      }
+  // Every file but the journal and the two reports (compared below without timings).
+  auto files = [](const fs::path& root) {
+    std::set<std::string> names;
+    for (const auto& e : fs::recursive_directory_iterator(root)) {
+      const std::string rel = fs::relative(e.path(), root).generic_string();
+      if (e.is_regular_file() && rel != "journal.jsonl" && rel != "report.json" &&
+          rel != "components.csv")
+        names.insert(rel);
+    }
+    return names;
+  };
+  const std::set<std::string> names_a = files(a), names_b = files(b);
+  EXPECT_EQ(names_a, names_b);
+  EXPECT_TRUE(names_a.count("metadata.xml"));
+  for (const std::string& n : names_a) {
+    if (names_b.count(n)) {
+      EXPECT_EQ(read_text(a / n), read_text(b / n)) << n;
     }
   }
   expect_same_text(without_timings(json::parse(read_text(a / "report.json"))).dump(1),
@@ -155,6 +162,33 @@ TEST(Run, ReportsEveryPlacementOnceWithAStatus) {
   for (const auto& b : report["buildings"])
     EXPECT_TRUE(fs::exists(out / b["file"].get<std::string>())) << b["id"];
   EXPECT_TRUE(report["seconds"].contains("components_per_second"));
+}
+
+TEST(Run, BuildingsCarryTheirGroupsAndMoveWithTheirTextures) {
+  TempDir dir;
+  fs::copy(reference_run(), dir / "moved", fs::copy_options::recursive);
+  const json report = json::parse(read_text(dir / "moved/report.json"));
+  for (const auto& b : report["buildings"]) {
+    Result<MeshSoup> m = io::read_obj(dir / "moved" / b["file"].get<std::string>());
+    ASSERT_TRUE(m.ok()) << b["id"];
+    EXPECT_EQ(m.diagnostics.warning_count(), 0u) << b["id"];  // textures found where they moved
+    ASSERT_TRUE(m->frame.has_value());
+    std::set<std::string> groups;
+    for (const SemanticGroup& g : m->groups)
+      groups.insert(g.name);
+    EXPECT_TRUE(groups.count("wall")) << b["id"];
+    for (const auto& c : b["components"]) {
+      if (c["status"] == "fused") {
+        EXPECT_TRUE(groups.count(c["group"].get<std::string>())) << c["id"];
+      }
+    }
+    for (const Material& mat : m->materials) {
+      if (!mat.texture_path.empty()) {
+        EXPECT_TRUE(fs::exists(mat.texture_path)) << mat.texture_path;
+        EXPECT_EQ(fs::relative(mat.texture_path, dir / "moved").begin()->string(), "textures");
+      }
+    }
+  }
 }
 
 TEST(Run, OneThreadAndTwoGiveTheSameBytes) {
