@@ -1,6 +1,7 @@
 # io: file formats, nothing else. CGAL is compiled only in ply_off.cpp (its readers),
 # GDAL only in footprints.cpp, stb only in stb_impl.cpp and jpeg.cpp, nlohmann-json only
-# in the JSON formats' .cpp files.
+# in the JSON formats' .cpp files, tinygltf in the glb*.cpp files (its implementation in
+# tinygltf_impl.cpp).
 semanticmesh_module(io
   src/file_bytes.cpp
   src/text_file.cpp
@@ -14,12 +15,25 @@ semanticmesh_module(io
   src/tileset_metadata.cpp
   src/tileset.cpp
   src/json_file.cpp
+  src/tileset_json.cpp
   src/placements.cpp
   src/footprints.cpp
   src/stb_impl.cpp
   src/jpeg.cpp
   src/component_library.cpp
+  src/tinygltf_impl.cpp
+  src/glb_buffer.cpp
+  src/glb_features.cpp
+  src/glb_geometry.cpp
+  src/glb_materials.cpp
+  src/glb.cpp
 )
 target_link_libraries(semanticmesh_io
   PUBLIC semanticmesh::core
   PRIVATE FastFloat::fast_float GDAL::GDAL nlohmann_json::nlohmann_json)
+# tinygltf without its stb image codecs (textures are embedded as they are). Public: the
+# macros change tinygltf's class definitions, so every file that includes tiny_gltf.h and
+# links this library (tests reading GLBs back) must see the same ones. Debian's prebuilt
+# TinyGLTF::TinyGLTF is not linked: tinygltf_impl.cpp is the one implementation.
+target_compile_definitions(semanticmesh_io PUBLIC
+  TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE)

@@ -26,9 +26,12 @@ semanticmesh_test(test_io
   SOURCES io/test_obj.cpp io/test_mtl.cpp io/test_ply_off.cpp io/test_tileset_metadata.cpp
           io/test_placements.cpp io/test_footprints.cpp io/test_jpeg.cpp
           io/test_component_library.cpp io/test_tileset.cpp
+          io/test_tileset_json.cpp
   LIBS semanticmesh::io)
+target_link_libraries(test_io PRIVATE nlohmann_json::nlohmann_json)
 semanticmesh_test(test_tiling
   SOURCES tiling/test_geodesy.cpp tiling/test_footprint_index.cpp tiling/test_split.cpp
+          tiling/test_tile_tree.cpp
   LIBS semanticmesh::tiling)
 target_include_directories(test_tiling PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(test_tiling PRIVATE ${GeographicLib_LIBRARIES})

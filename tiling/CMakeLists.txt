@@ -3,6 +3,8 @@
 # GDAL, GeographicLib and Boost.Geometry stay out of its public headers.
 semanticmesh_module(tiling
   src/geodesy.cpp
+  src/enu_anchor.cpp
+  src/tile_tree.cpp
   src/footprint_index.cpp
   src/seam_weld.cpp
   src/split.cpp
