@@ -26,9 +26,11 @@ semanticmesh_test(test_io
   SOURCES io/test_obj.cpp io/test_mtl.cpp io/test_ply_off.cpp io/test_tileset_metadata.cpp
           io/test_placements.cpp io/test_footprints.cpp io/test_jpeg.cpp
           io/test_component_library.cpp io/test_tileset.cpp
-          io/test_tileset_json.cpp
+          io/test_tileset_json.cpp io/test_glb.cpp
   LIBS semanticmesh::io)
 target_link_libraries(test_io PRIVATE nlohmann_json::nlohmann_json)
+# test_glb runs scripts/validate_gltf.mjs with the validator scripts/setup puts in tools/.
+target_compile_definitions(test_io PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 semanticmesh_test(test_tiling
   SOURCES tiling/test_geodesy.cpp tiling/test_footprint_index.cpp tiling/test_split.cpp
           tiling/test_tile_tree.cpp
@@ -45,3 +47,24 @@ add_dependencies(test_run semanticmesh)
 semanticmesh_test(test_synth SOURCES synth/test_district.cpp LIBS semanticmesh::synth semanticmesh::io)
 semanticmesh_test(test_fuser SOURCES fusion/test_fuser.cpp fusion/test_fuse_district.cpp
   LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
+
+# End-to-end (label e2e; not in scripts/test, run with scripts/test-e2e): CesiumJS in
+# headless Chromium (tests/e2e/check_tileset.mjs) loads a tileset, waits for its tiles and
+# finds a feature whose `semantic` is Window. e2e.fixture writes a hand-made tileset
+# (tests/e2e/make_fixture.mjs) for it. Needs scripts/setup's chromium and npm tools/.
+find_program(SEMANTICMESH_NODE node)
+if(SEMANTICMESH_NODE)
+  set(e2e_dir ${CMAKE_CURRENT_SOURCE_DIR}/e2e)
+  set(e2e_fixture ${CMAKE_CURRENT_BINARY_DIR}/e2e/fixture)
+  add_test(NAME e2e.fixture
+    COMMAND ${SEMANTICMESH_NODE} ${e2e_dir}/make_fixture.mjs ${e2e_fixture})
+  set_tests_properties(e2e.fixture PROPERTIES
+    LABELS e2e FIXTURES_SETUP e2e_fixture TIMEOUT 60)
+  add_test(NAME e2e.cesium_fixture
+    COMMAND ${SEMANTICMESH_NODE} ${e2e_dir}/check_tileset.mjs ${e2e_fixture}
+            --expect-class Window --timeout 180)
+  set_tests_properties(e2e.cesium_fixture PROPERTIES
+    LABELS e2e FIXTURES_REQUIRED e2e_fixture TIMEOUT 300 RUN_SERIAL TRUE)
+else()
+  message(STATUS "node not found: the end-to-end tests (label e2e) are not registered")
+endif()

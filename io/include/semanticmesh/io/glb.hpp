@@ -1,0 +1,61 @@
+#pragma once
+// One building as binary glTF 2.0 (.glb), the content format of 3D Tiles 1.1: geometry
+// anchored at an east-north-up frame (float32 positions stay within millimetres), the
+// original textures embedded byte for byte, and the semantics twice - as the 3D Tiles
+// metadata extensions (EXT_mesh_features + EXT_structural_metadata: one feature per
+// semantic group, a property table with its class, id, building and library component)
+// and as plain node extras for viewers that know no extensions.
+// Thread safety: free function over its arguments; safe to call concurrently.
+
+#include <array>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "semanticmesh/core/diagnostics.hpp"
+#include "semanticmesh/core/mesh_soup.hpp"
+
+namespace semanticmesh::io {
+
+struct GlbOptions {
+  std::string building_id;  // required: every feature names its building
+  std::string crs_text;     // the soup's CRS as text (EPSG:n, ENU:lat,lon, WKT): scene extras
+  Vec3 origin{0, 0, 0};     // the soup's frame origin, in the CRS: scene extras
+  // Where the ENU frame is anchored, in the soup's coordinates (e.g. the centre of its
+  // bounding box). Positions are written relative to it, so they stay small.
+  Vec3 enu_origin_local{0, 0, 0};
+  // Row-major 3x3, soup axes -> local east-north-up axes: the identity when the soup is
+  // already east-north-up (a projected CRS, up to meridian convergence). Any invertible
+  // linear map works (e.g. a rotation times diag(s, s, 1) for a projection's scale
+  // factor); normals go through its inverse transpose. The caller (tiling) computes it.
+  std::array<double, 9> enu_rotation{1, 0, 0, 0, 1, 0, 0, 0, 1};
+  // Group name -> library component name ("window_0007" -> "window"); groups not listed
+  // (surfaces) get an empty `component`.
+  std::map<std::string, std::string> component_of_group;
+};
+
+// Writes `path` through "<path>.part", renamed when complete: all or nothing.
+//
+// Layout: the scene's root node (named building_id) has one child node per semantic group
+// present (named like the OBJ group, e.g. window_0007, in group order; faces without a
+// group form a last one, "unclassified"), whose mesh has one primitive per material.
+// Positions are float32 enu_rotation * (p - enu_origin_local) in glTF's y-up axes
+// (x east, y up, z south), as 3D Tiles expects of glTF content: a tile whose transform
+// is the ENU -> ECEF frame at the anchor places them. Vertices are split per unique
+// (position, texture coordinate, normal) corner within a primitive; normals come from
+// the soup where its corners have them, else are area-weighted face normals averaged per
+// (group, position) - sharp between groups, smooth within one. v is flipped (glTF's
+// texture origin is the top left). Feature id = the group's index among the groups
+// present, in `_FEATURE_ID_0` (FLOAT) of every vertex.
+//
+// Errors (nothing written): an empty mesh, inconsistent soup arrays, non-finite
+// positions or texture coordinates, an empty building_id, a singular enu_rotation,
+// strings that are not UTF-8, output over the 4 GiB GLB limit, write failures.
+// Warnings (written anyway): a texture that cannot be read or is neither JPEG nor PNG
+// (its material goes without it), corners without texture coordinates in a primitive
+// that has them (given (0, 0)), positions over 16 km from the anchor (float32 then loses
+// the millimetre).
+Diagnostics write_glb(const MeshSoup& soup, const std::filesystem::path& path,
+                      const GlbOptions& options);
+
+}  // namespace semanticmesh::io

@@ -1,0 +1,223 @@
+#!/usr/bin/env node
+// End-to-end check of a 3D Tiles tileset in a real client: CesiumJS in headless Chromium.
+//
+//   node tests/e2e/check_tileset.mjs TILESET_DIR [options]
+//
+// Serves TILESET_DIR, the Cesium build and tests/e2e/viewer.html on 127.0.0.1 (a free
+// port), opens the page in Debian's Chromium through playwright-core (WebGL through
+// SwiftShader), loads TILESET_DIR/tileset.json with Cesium3DTileset.fromUrl, zooms to it,
+// waits until every tile the view needs is loaded, then walks the loaded tiles' features
+// (EXT_mesh_features + EXT_structural_metadata property tables, or b3dm batch tables) for
+// one whose `semantic` is the expected class. Prints a JSON summary on stdout.
+//
+// Options:
+//   --expect-class NAME   the class to find (default Window)
+//   --property NAME       the property that holds the class (default semantic)
+//   --tileset FILE        the tileset file within TILESET_DIR (default tileset.json)
+//   --timeout S           give up loading after S seconds (default 120)
+//   --max-sse PX          the tileset's maximumScreenSpaceError (default 16, Cesium's;
+//                         0 refines down to the leaves of everything in view)
+//   --screenshot FILE     write a PNG of the view once loaded
+//   --allow-console-errors  report the page's console errors without failing on them
+// Environment: SEMANTICMESH_TOOLS_DIR (default <repo>/tools: npm's cesium and
+// playwright-core, from scripts/setup), CHROMIUM (default /usr/bin/chromium).
+//
+// Exit status: 0 the feature was found; 1 the check failed (the message says why: WebGL,
+// timeout, failed tiles, no such feature, page errors); 2 usage or a missing tool.
+import fs from "node:fs";
+import http from "node:http";
+import path from "node:path";
+import { createRequire } from "node:module";
+import { fileURLToPath } from "node:url";
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const repo = path.resolve(here, "../..");
+
+function usage(message) {
+  if (message) console.error(`check_tileset: ${message}`);
+  console.error("usage: node check_tileset.mjs TILESET_DIR [--expect-class NAME] [--property NAME] " +
+                "[--tileset FILE] [--timeout S] [--max-sse PX] [--screenshot FILE] [--allow-console-errors]");
+  process.exit(2);
+}
+
+const options = {
+  dir: null, expectClass: "Window", property: "semantic", tileset: "tileset.json",
+  timeout: 120, maxSse: 16, screenshot: null, allowConsoleErrors: false,
+};
+{
+  const args = process.argv.slice(2);
+  const value = (i) => (i + 1 < args.length ? args[i + 1] : usage(`${args[i]} needs a value`));
+  for (let i = 0; i < args.length; i += 1) {
+    const a = args[i];
+    if (a === "--help" || a === "-h") usage();
+    else if (a === "--expect-class") options.expectClass = value(i++);
+    else if (a === "--property") options.property = value(i++);
+    else if (a === "--tileset") options.tileset = value(i++);
+    else if (a === "--timeout") options.timeout = Number(value(i++));
+    else if (a === "--max-sse") options.maxSse = Number(value(i++));
+    else if (a === "--screenshot") options.screenshot = path.resolve(value(i++));
+    else if (a === "--allow-console-errors") options.allowConsoleErrors = true;
+    else if (a.startsWith("-")) usage(`unknown option ${a}`);
+    else if (options.dir === null) options.dir = path.resolve(a);
+    else usage(`unexpected argument ${a}`);
+  }
+  if (options.dir === null) usage("no tileset folder given");
+  if (!(options.timeout > 0)) usage("--timeout must be a positive number of seconds");
+  if (!(options.maxSse >= 0)) usage("--max-sse must be a number >= 0");
+}
+const tilesetFile = path.join(options.dir, options.tileset);
+if (!fs.existsSync(tilesetFile)) usage(`${tilesetFile} does not exist`);
+
+const toolsDir = path.resolve(process.env.SEMANTICMESH_TOOLS_DIR || path.join(repo, "tools"));
+const cesiumDir = path.join(toolsDir, "node_modules/cesium/Build/Cesium");
+const chromiumPath = process.env.CHROMIUM || "/usr/bin/chromium";
+if (!fs.existsSync(path.join(cesiumDir, "Cesium.js")))
+  usage(`no Cesium build at ${cesiumDir} (run scripts/setup)`);
+if (!fs.existsSync(chromiumPath)) usage(`no Chromium at ${chromiumPath} (run scripts/setup)`);
+let chromium;
+try {
+  ({ chromium } = createRequire(path.join(toolsDir, "package.json"))("playwright-core"));
+} catch (e) {
+  usage(`no playwright-core under ${toolsDir} (run scripts/setup): ${e.message}`);
+}
+
+// ---- static server: / viewer.html, /cesium/ the build, /tiles/ the tileset folder ----
+const mime = {
+  ".html": "text/html; charset=utf-8", ".js": "text/javascript", ".mjs": "text/javascript",
+  ".css": "text/css", ".json": "application/json", ".glb": "model/gltf-binary",
+  ".gltf": "model/gltf+json", ".b3dm": "application/octet-stream", ".i3dm": "application/octet-stream",
+  ".pnts": "application/octet-stream", ".cmpt": "application/octet-stream",
+  ".subtree": "application/octet-stream", ".bin": "application/octet-stream",
+  ".png": "image/png", ".jpg": "image/jpeg", ".jpeg": "image/jpeg", ".webp": "image/webp",
+  ".ktx2": "image/ktx2", ".svg": "image/svg+xml", ".wasm": "application/wasm", ".xml": "application/xml",
+};
+const missing = [];  // 404s under /tiles/: the tileset names a file it does not have
+let requests = 0;
+function serveFile(res, root, rel) {
+  const file = path.resolve(root, "." + path.sep + rel);
+  if (file !== root && !file.startsWith(root + path.sep)) return false;
+  let stat;
+  try { stat = fs.statSync(file); } catch { return false; }
+  if (!stat.isFile()) return false;
+  res.writeHead(200, {
+    "Content-Type": mime[path.extname(file).toLowerCase()] || "application/octet-stream",
+    "Content-Length": stat.size, "Cache-Control": "no-store",
+  });
+  fs.createReadStream(file).pipe(res);
+  return true;
+}
+const server = http.createServer((req, res) => {
+  requests += 1;
+  let pathname;
+  try { pathname = decodeURIComponent(new URL(req.url, "http://127.0.0.1").pathname); } catch { pathname = ""; }
+  let served = false;
+  if (pathname === "/" || pathname === "/index.html") served = serveFile(res, here, "viewer.html");
+  else if (pathname.startsWith("/cesium/")) served = serveFile(res, cesiumDir, pathname.slice(8));
+  else if (pathname.startsWith("/tiles/")) {
+    served = serveFile(res, options.dir, pathname.slice(7));
+    if (!served) missing.push(pathname.slice(7));
+  } else if (pathname === "/favicon.ico") { res.writeHead(204); res.end(); return; }
+  if (!served) { res.writeHead(404, { "Content-Type": "text/plain" }); res.end("not found\n"); }
+});
+await new Promise((resolve, reject) => { server.once("error", reject); server.listen(0, "127.0.0.1", resolve); });
+const origin = `http://127.0.0.1:${server.address().port}`;
+
+// ---- the browser ------------------------------------------------------------------
+const consoleErrors = [];
+const consoleWarnings = [];
+const pageErrors = [];
+const blocked = [];  // requests to anywhere but our server: refused (no network here)
+let browser;
+let exitCode = 1;
+let summary = { ok: false };
+const started = Date.now();
+try {
+  // playwright-core starts Chromium with its own new, empty profile.
+  browser = await chromium.launch({
+    executablePath: chromiumPath,
+    headless: true,
+    args: [
+      "--no-sandbox",                 // root on the test machines
+      "--use-angle=swiftshader",      // WebGL on the CPU: no GPU here
+      "--enable-unsafe-swiftshader",  // newer Chromium wants it for SwiftShader WebGL
+      "--ignore-gpu-blocklist",
+      // the machine's network is closed: no background connections, which it refuses
+      "--disable-background-networking", "--disable-component-update", "--disable-sync",
+      "--disable-quic", "--no-first-run",
+    ],
+    timeout: 60000,
+  });
+  const page = await browser.newPage({ viewport: { width: 640, height: 480 } });
+  page.on("console", (msg) => {
+    const text = msg.text();
+    if (msg.type() === "error") consoleErrors.push(text);
+    else if (msg.type() === "warning") consoleWarnings.push(text);
+  });
+  page.on("pageerror", (e) => pageErrors.push(String(e && e.stack ? e.stack : e)));
+  await page.route("**/*", (route) => {
+    const url = route.request().url();
+    if (url.startsWith(origin + "/") || url.startsWith("data:") || url.startsWith("blob:")) return route.continue();
+    blocked.push(url);
+    return route.abort("blockedbyclient");
+  });
+  await page.goto(origin + "/", { waitUntil: "load", timeout: 60000 });
+  await page.waitForFunction(() => window.pageReady === true && typeof Cesium !== "undefined", null, { timeout: 60000 });
+  const check = page.evaluate((o) => window.runCheck(o), {
+    tilesetUrl: "/tiles/" + options.tileset.split(path.sep).map(encodeURIComponent).join("/"),
+    expectClass: options.expectClass,
+    property: options.property,
+    timeoutMs: options.timeout * 1000,
+    maximumScreenSpaceError: options.maxSse,
+    settleFrames: 10,
+    highlight: options.screenshot !== null,
+  });
+  const guard = new Promise((_, reject) => setTimeout(
+    () => reject(new Error(`the page did not answer within ${options.timeout + 60} s`)),
+    (options.timeout + 60) * 1000).unref());
+  summary = await Promise.race([check, guard]);
+  if (options.screenshot) await page.screenshot({ path: options.screenshot });
+
+  const problems = [];
+  if (!summary.ok) problems.push(summary.error);
+  if (missing.length) problems.push(`the tileset names ${missing.length} file(s) it does not have: ${missing.slice(0, 5).join(", ")}`);
+  if (pageErrors.length) problems.push(`${pageErrors.length} uncaught error(s) in the page: ${pageErrors[0]}`);
+  if (consoleErrors.length && !options.allowConsoleErrors)
+    problems.push(`${consoleErrors.length} console error(s) in the page: ${consoleErrors[0]}`);
+  summary.ok = problems.length === 0;
+  if (problems.length) summary.error = problems.join("; ");
+  exitCode = summary.ok ? 0 : 1;
+} catch (e) {
+  summary = { ...summary, ok: false, error: `${e && e.message ? e.message : e}` };
+  exitCode = 1;
+} finally {
+  if (browser) await browser.close().catch(() => {});
+  server.close();
+}
+
+const report = {
+  ok: summary.ok,
+  error: summary.error,
+  tileset: tilesetFile,
+  expectClass: options.expectClass,
+  property: options.property,
+  cesium: summary.cesium,
+  chromium: browser ? browser.version() : undefined,
+  webgl: summary.webgl,
+  seconds: (Date.now() - started) / 1000,
+  pageSeconds: summary.seconds,      // in the page: viewer, tileset, zoom, tiles loaded, walk
+  loadSeconds: summary.loadSeconds,  // of which: from the zoom to all tiles loaded
+  frames: summary.frames,
+  tiles: summary.tiles,
+  failedTiles: summary.failedTiles,
+  featuresSeen: summary.featuresSeen,
+  classes: summary.classes,
+  found: summary.found,
+  http: { requests, missing },
+  blockedRequests: blocked,
+  page: { errors: pageErrors, consoleErrors, consoleWarnings },
+};
+console.log(JSON.stringify(report, null, 2));
+if (exitCode !== 0) console.error(`check_tileset: FAILED: ${summary.error}`);
+else console.error(`check_tileset: ok: found a ${options.property}=${options.expectClass} feature ` +
+                   `(${summary.featuresSeen} feature(s) in ${summary.tiles.contentReady} loaded tile(s))`);
+process.exit(exitCode);
