@@ -214,7 +214,9 @@ TEST(Fuser, Step7RefinesTheStripOfBigTrianglesWithinItsFaceBudget) {
     }
     // The surface keeps its exact plane and texture whichever way it is triangulated.
     for (const Vec3& p : after.positions) {
-      if (std::abs(p[0] - 13.1) > 0.7 || std::abs(p[1] - 10.3) > 0.8) EXPECT_EQ(p[2], 0.0);
+      if (std::abs(p[0] - 13.1) > 0.7 || std::abs(p[1] - 10.3) > 0.8) {
+        EXPECT_EQ(p[2], 0.0);
+      }
     }
   }
   std::printf("surface mean quality: %.3f cut only, %.3f refined (original 0.87)\n", quality[0],
