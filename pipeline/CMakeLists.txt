@@ -11,6 +11,7 @@ semanticmesh_module(pipeline
   src/journal.cpp
   src/progress.cpp
   src/run_report.cpp
+  src/glb_output.cpp
   src/run_job.cpp
   src/command_run.cpp
 )

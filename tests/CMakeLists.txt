@@ -42,8 +42,11 @@ semanticmesh_test(test_split SOURCES tiling/test_split_district.cpp
 semanticmesh_test(test_fusion SOURCES fusion/test_quality.cpp fusion/test_deform.cpp fusion/test_parameterize.cpp fusion/test_hausdorff.cpp LIBS semanticmesh::fusion)
 semanticmesh_test(test_cli SOURCES pipeline/test_cli.cpp LIBS semanticmesh::io nlohmann_json::nlohmann_json)
 add_dependencies(test_cli semanticmesh)
-semanticmesh_test(test_run SOURCES pipeline/test_run.cpp LIBS semanticmesh::io nlohmann_json::nlohmann_json)
+semanticmesh_test(test_run SOURCES pipeline/test_run.cpp
+  LIBS semanticmesh::io semanticmesh::tiling nlohmann_json::nlohmann_json)
 add_dependencies(test_run semanticmesh)
+target_include_directories(test_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)  # gltf_validator.hpp
+target_compile_definitions(test_run PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 semanticmesh_test(test_synth SOURCES synth/test_district.cpp LIBS semanticmesh::synth semanticmesh::io)
 semanticmesh_test(test_fuser SOURCES fusion/test_fuser.cpp fusion/test_fuse_district.cpp
   LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
@@ -65,6 +68,19 @@ if(SEMANTICMESH_NODE)
             --expect-class Window --timeout 180)
   set_tests_properties(e2e.cesium_fixture PROPERTIES
     LABELS e2e FIXTURES_REQUIRED e2e_fixture TIMEOUT 300 RUN_SERIAL TRUE)
+  # The project's own output: a 4-building district through `run --formats ...,3dtiles`,
+  # every leaf tile loaded (--max-sse 0), a window feature read back from its GLB.
+  set(e2e_district ${CMAKE_CURRENT_BINARY_DIR}/e2e/district)
+  add_test(NAME e2e.district_run
+    COMMAND ${CMAKE_COMMAND} -E env bash -c
+            "rm -rf '${e2e_district}' && '$<TARGET_FILE:semanticmesh>' synth --out '${e2e_district}/d' --buildings 4 && '$<TARGET_FILE:semanticmesh>' run --tiles '${e2e_district}/d/tiles' --footprints '${e2e_district}/d/footprints.gpkg' --placements '${e2e_district}/d/placements.geojson' --out '${e2e_district}/out' --formats obj,glb,3dtiles")
+  set_tests_properties(e2e.district_run PROPERTIES
+    LABELS e2e FIXTURES_SETUP e2e_district TIMEOUT 300)
+  add_test(NAME e2e.cesium_district
+    COMMAND ${SEMANTICMESH_NODE} ${e2e_dir}/check_tileset.mjs ${e2e_district}/out
+            --expect-class Window --max-sse 0 --timeout 180)
+  set_tests_properties(e2e.cesium_district PROPERTIES
+    LABELS e2e FIXTURES_REQUIRED e2e_district TIMEOUT 300 RUN_SERIAL TRUE)
 else()
   message(STATUS "node not found: the end-to-end tests (label e2e) are not registered")
 endif()

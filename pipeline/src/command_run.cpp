@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "semanticmesh/core/text.hpp"
 #include "semanticmesh/pipeline/cli.hpp"
 #include "semanticmesh/pipeline/district_job.hpp"
 
@@ -26,10 +27,19 @@ int run_run(RunArgs a) {
     std::cerr << "error: --frames must be auto, surface or component\n";
     return kExitUsageError;
   }
-  if (a.formats != "obj") {
-    std::cerr << "error: --formats: only obj is written so far (GLB and 3D Tiles are not "
-                 "implemented yet)\n";
-    return kExitUsageError;
+  a.options.obj = a.options.glb = a.options.tiles3d = false;
+  for (std::string_view f : split(a.formats, ",")) {
+    if (f == "obj")
+      a.options.obj = true;
+    else if (f == "glb")
+      a.options.glb = true;
+    else if (f == "3dtiles")
+      a.options.glb = a.options.tiles3d = true;  // tileset.json points at the GLBs
+    else {
+      std::cerr << "error: --formats takes obj, glb and 3dtiles, comma-separated; got '"
+                << std::string(f) << "'\n";
+      return kExitUsageError;
+    }
   }
   if (a.options.threads < 0) {
     std::cerr << "error: --threads must be 0 (all cores) or more\n";
@@ -67,7 +77,9 @@ void add_run_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_flag("--resume", o.resume,
                 "finish an interrupted run in --out: what its journal says is done is kept");
-  cmd->add_option("--formats", a->formats, "output formats: obj (GLB and 3D Tiles: not yet)")
+  cmd->add_option("--formats", a->formats,
+                  "outputs, comma-separated: obj, glb (per building and remainder tile, with "
+                  "feature metadata), 3dtiles (tileset.json over the GLBs; implies glb)")
       ->capture_default_str();
   cmd->add_option("--frames", a->frames, "deformation frames: auto, surface or component")
       ->capture_default_str();

@@ -14,6 +14,7 @@
 #include <set>
 
 #include "commands.hpp"
+#include "glb_output.hpp"
 #include "journal.hpp"
 #include "progress.hpp"
 #include "run_report.hpp"
@@ -24,6 +25,7 @@
 #include "semanticmesh/io/footprints.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "semanticmesh/io/placements.hpp"
+#include "semanticmesh/io/tileset_json.hpp"
 #include "semanticmesh/io/tileset_metadata.hpp"
 #include "semanticmesh/pipeline/cli.hpp"
 #include "semanticmesh/pipeline/district_job.hpp"
@@ -228,7 +230,7 @@ BuildingDone fuse_one(const Job& job, BuildingJob in) {
     return a["index"].get<size_t>() < c["index"].get<size_t>();
   });
   done.record = {{"id", b.id},
-                 {"file", "buildings/" + file_stem(b.id) + ".obj"},
+                 {"file", "buildings/" + file_stem(b.id) + (job.o.obj ? ".obj" : ".glb")},
                  {"complete", b.complete},
                  {"tiles", b.tiles},
                  {"faces_in", b.faces},
@@ -310,7 +312,14 @@ bool prepare(Job& job) {
 }
 
 ordered_json inputs_json(const RunOptions& o) {
+  std::string formats;
+  for (const auto& [on, name] : {std::pair{o.obj, "obj"}, {o.glb, "glb"}, {o.tiles3d, "3dtiles"}}) {
+    if (!on) continue;
+    if (!formats.empty()) formats += ',';
+    formats += name;
+  }
   return {{"tiles", o.tiles.tiles},
+          {"formats", formats},
           {"srs", o.tiles.srs},
           {"origin", o.tiles.origin},
           {"lod", o.tiles.lod},
@@ -403,6 +412,17 @@ int run_district_job(const RunOptions& o) {
     progress.emplace("run", layout.tiles.size(), buildings_total, job.placements.size());
   double load_seconds = 0, split_seconds = 0, write_seconds = 0;
 
+  // PROJ transformations keep state: one per serial node that writes GLBs.
+  std::optional<tiling::FrameToGlobe> globe_for_buildings, globe_for_remainders;
+  if (o.glb) {
+    for (auto* globe : {&globe_for_buildings, &globe_for_remainders}) {
+      Result<tiling::FrameToGlobe> g = tiling::FrameToGlobe::create(layout.frame);
+      job.say(g.diagnostics);
+      if (!g) return kExitInputError;
+      globe->emplace(std::move(*g));
+    }
+  }
+
   oneapi::tbb::task_arena arena(threads);
   arena.execute([&] {
     flow::graph g;
@@ -441,8 +461,22 @@ int run_district_job(const RunOptions& o) {
           io::ObjWriteOptions wo;
           wo.comment = "building " + d.record["id"].get<std::string>() + " by semanticmesh run";
           job.adopt_textures(d.mesh);
-          const Diagnostics w =
-              io::write_obj(d.mesh, job.out(d.record["file"].get<std::string>()), wo);
+          const std::string id = d.record["id"].get<std::string>();
+          Diagnostics w;
+          if (o.obj) w = io::write_obj(d.mesh, job.out(d.record["file"].get<std::string>()), wo);
+          if (o.glb && !w.has_errors()) {
+            std::map<std::string, std::string> component_of_group;
+            for (const auto& c : d.record["components"]) {
+              if (c["status"] == "fused")
+                component_of_group[c["group"].get<std::string>()] =
+                    c["component"].get<std::string>();
+            }
+            Result<ordered_json> glb = write_glb_content(
+                *globe_for_buildings, layout.frame, d.mesh, {0, 0, bounds(d.mesh).min[2]},
+                job.out(""), "buildings/" + file_stem(id) + ".glb", id, component_of_group);
+            w.append(glb.diagnostics);
+            if (glb) d.record["glb"] = std::move(*glb);
+          }
           job.say(w);
           d.record["seconds"]["write"] = since(t0);
           write_seconds += since(t0);
@@ -477,10 +511,21 @@ int run_district_job(const RunOptions& o) {
         if (!job.done_tiles.count(name)) {
           out.remainder.frame = layout.frame;
           job.adopt_textures(out.remainder);
-          const Diagnostics w =
-              io::write_obj(out.remainder, job.out("remainder/" + file_stem(name) + ".obj"));
-          job.say(w);
+          Diagnostics w;
+          if (o.obj)
+            w = io::write_obj(out.remainder, job.out("remainder/" + file_stem(name) + ".obj"));
           ordered_json rec = run_report::account_json(out.account);
+          if (o.glb && out.remainder.face_count() > 0 && !w.has_errors()) {
+            const Bounds box = bounds(out.remainder);
+            const Vec3 anchor{(box.min[0] + box.max[0]) / 2, (box.min[1] + box.max[1]) / 2,
+                              box.min[2]};
+            Result<ordered_json> glb =
+                write_glb_content(*globe_for_remainders, layout.frame, out.remainder, anchor,
+                                  job.out(""), "remainder/" + file_stem(name) + ".glb", name, {});
+            w.append(glb.diagnostics);
+            if (glb) rec["glb"] = std::move(*glb);
+          }
+          job.say(w);
           rec["seconds"] = {{"load", t.seconds}, {"split", since(t0)}};
           if (!w.has_errors()) job.record({{"type", "tile"}, {"record", rec}});
         }
@@ -541,6 +586,22 @@ int run_district_job(const RunOptions& o) {
         p, i, p.building, "rejected",
         p.building.empty() ? "on no footprint" : "no footprint has the id " + p.building));
   }
+  // tileset.json over every GLB the journal knows (this run's and the ones it resumed).
+  bool tileset_failed = false;
+  if (o.tiles3d) {
+    std::vector<tiling::TileContent> contents;
+    Journal::for_each(job.out("journal.jsonl"), [&](const nlohmann::json& e, uint64_t) {
+      if (e.contains("record") && e["record"].contains("glb"))
+        contents.push_back(tile_content(e["record"]["glb"]));
+    });
+    Result<TilesetNode> tree = tiling::build_tile_tree(contents);
+    job.say(tree.diagnostics);
+    const Diagnostics w =
+        tree ? io::write_tileset_json(job.out("tileset.json"), *tree) : Diagnostics{};
+    job.say(w);
+    tileset_failed = !tree || w.has_errors();
+  }
+
   run_report::Summary summary;
   summary.inputs = inputs;
   summary.journal = job.out("journal.jsonl");
@@ -555,7 +616,8 @@ int run_district_job(const RunOptions& o) {
                      {"write", write_seconds}};
   const run_report::Totals totals = run_report::write(fs::path(o.out), summary);
   const bool complete = job.failed_tiles.empty() && !job.write_failed && totals.written &&
-                        totals.incomplete_buildings == 0 && lost_buildings.empty();
+                        !tileset_failed && totals.incomplete_buildings == 0 &&
+                        lost_buildings.empty();
   if (!o.quiet)
     std::cout << (complete ? "run complete: " : "run INCOMPLETE: ") << totals.fused << " of "
               << totals.placements << " placements fused (" << totals.rejected << " rejected, "

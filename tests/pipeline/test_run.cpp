@@ -16,7 +16,10 @@
 #include <set>
 #include <thread>
 
+#include "gltf_validator.hpp"
+#include "semanticmesh/io/footprints.hpp"
 #include "semanticmesh/io/obj.hpp"
+#include "semanticmesh/tiling/geodesy.hpp"
 #include "test_support.hpp"
 
 extern char** environ;
@@ -188,6 +191,61 @@ TEST(Run, BuildingsCarryTheirGroupsAndMoveWithTheirTextures) {
         EXPECT_EQ(fs::relative(mat.texture_path, dir / "moved").begin()->string(), "textures");
       }
     }
+  }
+}
+
+TEST(Run, GlbAndTilesetAreValidAndGeoreferenced) {
+  TempDir dir;
+  auto args = run_args(district(), dir / "out");
+  args.insert(args.end(), {"--formats", "glb,3dtiles"});
+  const auto r = run_semanticmesh(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json tileset = json::parse(read_text(dir / "out/tileset.json"));
+  EXPECT_EQ(tileset["asset"]["version"], "1.1");
+  // Leaves: one content per building and per remainder tile, each GLB valid.
+  std::map<std::string, json> leaves;
+  std::vector<const json*> stack{&tileset["root"]};
+  while (!stack.empty()) {
+    const json* t = stack.back();
+    stack.pop_back();
+    if (t->contains("content")) leaves[(*t)["content"]["uri"].get<std::string>()] = *t;
+    if (t->contains("children")) {
+      for (const json& c : (*t)["children"])
+        stack.push_back(&c);
+    }
+  }
+  const json report = json::parse(read_text(dir / "out/report.json"));
+  EXPECT_EQ(leaves.size(), report["buildings"].size() + report["tiles"].size());
+  for (const auto& [uri, leaf] : leaves)
+    EXPECT_TRUE(io::passes_gltf_validator(dir / "out" / uri)) << uri;
+  EXPECT_FALSE(fs::exists(dir / "out/buildings/b0001.obj"));  // only what --formats asks
+  // Georeferencing: each building tile's ECEF origin, back in the tile set's CRS, lies
+  // within 1 m of its footprint's centroid.
+  Result<FootprintSet> fps = io::read_footprints(district() / "footprints.gpkg");
+  ASSERT_TRUE(fps.ok());
+  Result<tiling::CrsTransform> to_crs =
+      tiling::CrsTransform::create(*parse_crs("EPSG:4978"), *fps->crs);
+  ASSERT_TRUE(to_crs.ok());
+  for (const Footprint& f : fps->footprints) {
+    const auto it = leaves.find("buildings/" + f.id + ".glb");
+    ASSERT_NE(it, leaves.end()) << f.id;
+    const json& m = it->second["transform"];
+    Result<Vec3> p = to_crs->apply({m[12].get<double>(), m[13].get<double>(), m[14].get<double>()});
+    ASSERT_TRUE(p.ok());
+    // The centroid, relative to the first vertex (UTM coordinates squared lose metres).
+    double a = 0, cx = 0, cy = 0;
+    const Ring& ring = f.polygons[0].outer;
+    const Point2 o = ring[0];
+    for (size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
+      const double xj = ring[j][0] - o[0], yj = ring[j][1] - o[1];
+      const double xi = ring[i][0] - o[0], yi = ring[i][1] - o[1];
+      const double w = xj * yi - xi * yj;
+      a += w;
+      cx += (xj + xi) * w;
+      cy += (yj + yi) * w;
+    }
+    EXPECT_LT(std::hypot((*p)[0] - o[0] - cx / (3 * a), (*p)[1] - o[1] - cy / (3 * a)), 1.0)
+        << f.id;
   }
 }
 

@@ -22,6 +22,9 @@ struct RunOptions {
   int threads = 0;  // 0: all cores
   bool resume = false;
   bool quiet = false;  // no progress on stderr, no summary line on stdout
+  // Outputs: buildings and remainders as OBJ and/or GLB; tileset.json (3D Tiles 1.1) over
+  // the GLBs.
+  bool obj = true, glb = false, tiles3d = false;
   tiling::SplitOptions split;
   fusion::FuseOptions fuse;
   // Metres: a placement without a building id goes to the footprint its centre lies in or
