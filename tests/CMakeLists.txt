@@ -42,6 +42,8 @@ semanticmesh_test(test_split SOURCES tiling/test_split_district.cpp
 semanticmesh_test(test_fusion SOURCES fusion/test_quality.cpp fusion/test_deform.cpp fusion/test_parameterize.cpp fusion/test_hausdorff.cpp LIBS semanticmesh::fusion)
 semanticmesh_test(test_cli SOURCES pipeline/test_cli.cpp LIBS semanticmesh::io nlohmann_json::nlohmann_json)
 add_dependencies(test_cli semanticmesh)
+target_include_directories(test_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)  # gltf_validator.hpp
+target_compile_definitions(test_cli PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 semanticmesh_test(test_run SOURCES pipeline/test_run.cpp
   LIBS semanticmesh::io semanticmesh::tiling nlohmann_json::nlohmann_json)
 add_dependencies(test_run semanticmesh)

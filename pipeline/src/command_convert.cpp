@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "glb_output.hpp"
 #include "semanticmesh/core/repair.hpp"
 #include "semanticmesh/io/mesh_file.hpp"
 #include "semanticmesh/pipeline/cli.hpp"
@@ -20,8 +21,9 @@ struct ConvertOptions {
 };
 
 int run_convert(const ConvertOptions& opt) {
-  if (io::format_of(opt.output) != io::MeshFormat::Obj) {
-    std::cerr << opt.output << ": error: the output must be an .obj file\n";
+  if (io::format_of(opt.output) != io::MeshFormat::Obj &&
+      fs::path(opt.output).extension() != ".glb") {
+    std::cerr << opt.output << ": error: the output must be an .obj or a .glb file\n";
     return kExitUsageError;
   }
   Result<MeshSoup> read = io::read_mesh(opt.input);
@@ -47,7 +49,9 @@ int run_convert(const ConvertOptions& opt) {
   io::ObjWriteOptions write_options;
   write_options.comment = "converted from " + fs::path(opt.input).filename().string() +
                           (opt.repair ? " (repaired)" : "");
-  const Diagnostics written = io::write_mesh(soup, out, write_options);
+  const Diagnostics written = out.extension() == ".glb"
+                                  ? write_glb_file(soup, out, fs::path(opt.input).stem().string())
+                                  : io::write_mesh(soup, out, write_options);
   print_diagnostics(written);
   return written.has_errors() ? kExitInputError : kExitOk;
 }
@@ -58,10 +62,12 @@ void add_convert_command(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<ConvertOptions>();
   CLI::App* cmd = app.add_subcommand(
       "convert",
-      "Convert a mesh file (OBJ, PLY, OFF) to OBJ, keeping texture coordinates, "
+      "Convert a mesh file (OBJ, PLY, OFF) to OBJ or GLB, keeping texture coordinates, "
       "normals, groups and materials; --repair makes it an oriented 2-manifold.");
   cmd->add_option("IN", opt->input, "input mesh (.obj, .ply, .off)")->required();
-  cmd->add_option("OUT", opt->output, "output mesh (.obj; its .mtl is written beside it)")
+  cmd->add_option("OUT", opt->output,
+                  "output mesh: .obj (its .mtl is written beside it) or .glb (with feature "
+                  "metadata per group; georeferenced when the input has a frame)")
       ->required();
   cmd->add_flag("--repair", opt->repair,
                 "merge duplicate vertices, remove degenerate and duplicate faces, split "

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "glb_output.hpp"
 #include "semanticmesh/core/repair.hpp"
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/core/topology.hpp"
@@ -122,7 +123,17 @@ int run_fuse(const FuseArgs& a) {
   w.comment = "fused by semanticmesh fuse from " + fs::path(a.mesh).filename().string();
   std::error_code ec;
   if (fs::path(a.out).has_parent_path()) fs::create_directories(fs::path(a.out).parent_path(), ec);
-  const Diagnostics written = io::write_obj(out, a.out, w);
+  std::map<std::string, std::string> component_of_group;
+  for (const auto& r : results) {
+    if (r.status == fusion::ComponentResult::Status::Fused)
+      component_of_group[r.group] = r.component;
+  }
+  const Diagnostics written =
+      fs::path(a.out).extension() == ".glb"
+          ? write_glb_file(out, a.out,
+                           a.building.empty() ? fs::path(a.mesh).stem().string() : a.building,
+                           component_of_group)
+          : io::write_obj(out, a.out, w);
   print_diagnostics(written);
   if (written.has_errors()) return kExitInputError;
 
@@ -237,7 +248,8 @@ void add_fuse_command(CLI::App& app, int& exit_code) {
                   "use the placements of this building id (default: those on the mesh)");
   cmd->add_option("--library", a->library,
                   "component library folder (default: ../components beside the mesh's folder)");
-  cmd->add_option("--out", a->out, "the fused mesh (.obj)")->required();
+  cmd->add_option("--out", a->out, "the fused mesh (.obj, or .glb with feature metadata)")
+      ->required();
   cmd->add_option("--report", a->report, "write the report (JSON) here");
   cmd->add_option("--frames", a->frames,
                   "deformation frames: auto (from rim roughness), surface or component")

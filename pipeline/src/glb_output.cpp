@@ -45,6 +45,30 @@ Result<nlohmann::ordered_json> write_glb_content(
   return make_result(std::move(r), w);
 }
 
+Diagnostics write_glb_file(const MeshSoup& soup, const std::filesystem::path& path,
+                           const std::string& id,
+                           const std::map<std::string, std::string>& component_of_group) {
+  const Bounds box = bounds(soup);
+  const Vec3 anchor{(box.min[0] + box.max[0]) / 2, (box.min[1] + box.max[1]) / 2, box.min[2]};
+  if (soup.frame) {
+    Result<tiling::FrameToGlobe> globe = tiling::FrameToGlobe::create(*soup.frame);
+    if (!globe) return globe.diagnostics;
+    Result<nlohmann::ordered_json> r =
+        write_glb_content(*globe, *soup.frame, soup, anchor, path.parent_path(),
+                          path.filename().string(), id, component_of_group);
+    return r.diagnostics;
+  }
+  io::GlbOptions g;
+  g.building_id = id;
+  g.enu_origin_local = anchor;
+  g.component_of_group = component_of_group;
+  Diagnostics d = io::write_glb(soup, path, g);
+  d.warning(path.string(), 0,
+            "the mesh has no frame (# SRS / # SRSOrigin): the GLB is not georeferenced, its "
+            "axes are the mesh's taken as east, north, up");
+  return d;
+}
+
 tiling::TileContent tile_content(const nlohmann::json& r) {
   tiling::TileContent c;
   c.uri = r["uri"].get<std::string>();

@@ -22,6 +22,12 @@ Result<nlohmann::ordered_json> write_glb_content(
     const Vec3& anchor, const std::filesystem::path& out_dir, const std::string& uri,
     const std::string& id, const std::map<std::string, std::string>& component_of_group);
 
+// One mesh file as GLB (`convert`, `fuse` with a .glb output): in an ENU frame at its box
+// centre (ground level) when the soup has a frame, else as it is, with a warning.
+Diagnostics write_glb_file(const MeshSoup& soup, const std::filesystem::path& path,
+                           const std::string& id,
+                           const std::map<std::string, std::string>& component_of_group = {});
+
 // The record above as the tile tree's content.
 tiling::TileContent tile_content(const nlohmann::json& record);
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "gltf_validator.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "test_support.hpp"
 
@@ -201,6 +202,21 @@ TEST(Cli, SplitInputAndUsageErrors) {
                                           "--footprints", "f.gpkg", "--out", (dir / "o").string()});
   EXPECT_EQ(no_tiles.exit_code, 1);
   EXPECT_EQ(run_semanticmesh({"split", "--tiles", "t"}).exit_code, 2);
+}
+
+TEST(Cli, ConvertAndFuseWriteValidGlb) {
+  TempDir dir;
+  const std::string d = (dir / "d").string();
+  ASSERT_EQ(run_semanticmesh({"synth", "--out", d, "--buildings", "1"}).exit_code, 0);
+  const auto c =
+      run_semanticmesh({"convert", d + "/buildings/b0001.obj", (dir / "c.glb").string()});
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_TRUE(io::passes_gltf_validator(dir / "c.glb"));
+  const auto f = run_semanticmesh({"fuse", "--mesh", d + "/buildings/b0001.obj", "--placements",
+                                   d + "/placements.geojson", "--building", "b0001", "--out",
+                                   (dir / "f.glb").string()});
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  EXPECT_TRUE(io::passes_gltf_validator(dir / "f.glb"));
 }
 
 TEST(Cli, FuseInputAndUsageErrors) {
