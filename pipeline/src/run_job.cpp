@@ -1,3 +1,4 @@
+#include <oneapi/tbb/enumerable_thread_specific.h>
 #include <oneapi/tbb/flow_graph.h>
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/task_arena.h>
@@ -74,6 +75,7 @@ struct BuildingDone {
   MeshSoup mesh;
   ordered_json record;
   size_t components = 0;
+  bool written = false;
   std::shared_ptr<TileToken> token;
 };
 
@@ -413,14 +415,13 @@ int run_district_job(const RunOptions& o) {
   double load_seconds = 0, split_seconds = 0, write_seconds = 0;
 
   // PROJ transformations keep state: one per serial node that writes GLBs.
-  std::optional<tiling::FrameToGlobe> globe_for_buildings, globe_for_remainders;
+  std::optional<tiling::FrameToGlobe> globe_for_remainders;
+  oneapi::tbb::enumerable_thread_specific<std::optional<tiling::FrameToGlobe>> globes;
   if (o.glb) {
-    for (auto* globe : {&globe_for_buildings, &globe_for_remainders}) {
-      Result<tiling::FrameToGlobe> g = tiling::FrameToGlobe::create(layout.frame);
-      job.say(g.diagnostics);
-      if (!g) return kExitInputError;
-      globe->emplace(std::move(*g));
-    }
+    Result<tiling::FrameToGlobe> g = tiling::FrameToGlobe::create(layout.frame);
+    job.say(g.diagnostics);
+    if (!g) return kExitInputError;
+    globe_for_remainders.emplace(std::move(*g));
   }
 
   oneapi::tbb::task_arena arena(threads);
@@ -455,43 +456,59 @@ int run_district_job(const RunOptions& o) {
       return t;
     });
     flow::sequencer_node<LoadedTile> in_order(g, [](const LoadedTile& t) { return t.seq; });
+    // A building's files are written where it was fused (in parallel: different files);
+    // the journal line, the progress and the limiter's token then go through one node.
+    auto write_files = [&](BuildingDone& d) {
+      const auto t0 = Clock::now();
+      io::ObjWriteOptions wo;
+      wo.comment = "building " + d.record["id"].get<std::string>() + " by semanticmesh run";
+      job.adopt_textures(d.mesh);
+      const std::string id = d.record["id"].get<std::string>();
+      Diagnostics w;
+      if (o.obj) w = io::write_obj(d.mesh, job.out(d.record["file"].get<std::string>()), wo);
+      if (o.glb && !w.has_errors()) {
+        std::map<std::string, std::string> component_of_group;
+        for (const auto& c : d.record["components"]) {
+          if (c["status"] == "fused")
+            component_of_group[c["group"].get<std::string>()] = c["component"].get<std::string>();
+        }
+        std::optional<tiling::FrameToGlobe>& globe = globes.local();  // PROJ: one per thread
+        if (!globe) {
+          Result<tiling::FrameToGlobe> made = tiling::FrameToGlobe::create(layout.frame);
+          w.append(made.diagnostics);
+          if (made) globe.emplace(std::move(*made));
+        }
+        if (globe) {
+          Result<ordered_json> glb = write_glb_content(
+              *globe, layout.frame, d.mesh, {0, 0, bounds(d.mesh).min[2]}, job.out(""),
+              "buildings/" + file_stem(id) + ".glb", id, component_of_group);
+          w.append(glb.diagnostics);
+          if (glb) d.record["glb"] = std::move(*glb);
+        }
+      }
+      job.say(w);
+      d.record["seconds"]["write"] = since(t0);
+      d.mesh = MeshSoup();  // written: nothing more to hold
+      return !w.has_errors();
+    };
     flow::function_node<BuildingDone, flow::continue_msg> write(
         g, flow::serial, [&](BuildingDone d) {
-          const auto t0 = Clock::now();
-          io::ObjWriteOptions wo;
-          wo.comment = "building " + d.record["id"].get<std::string>() + " by semanticmesh run";
-          job.adopt_textures(d.mesh);
-          const std::string id = d.record["id"].get<std::string>();
-          Diagnostics w;
-          if (o.obj) w = io::write_obj(d.mesh, job.out(d.record["file"].get<std::string>()), wo);
-          if (o.glb && !w.has_errors()) {
-            std::map<std::string, std::string> component_of_group;
-            for (const auto& c : d.record["components"]) {
-              if (c["status"] == "fused")
-                component_of_group[c["group"].get<std::string>()] =
-                    c["component"].get<std::string>();
-            }
-            Result<ordered_json> glb = write_glb_content(
-                *globe_for_buildings, layout.frame, d.mesh, {0, 0, bounds(d.mesh).min[2]},
-                job.out(""), "buildings/" + file_stem(id) + ".glb", id, component_of_group);
-            w.append(glb.diagnostics);
-            if (glb) d.record["glb"] = std::move(*glb);
-          }
-          job.say(w);
-          d.record["seconds"]["write"] = since(t0);
-          write_seconds += since(t0);
-          if (w.has_errors()) {
+          write_seconds += d.record["seconds"]["write"].get<double>();
+          if (d.written) {
+            job.record({{"type", "building"}, {"record", d.record}});
+          } else {
             std::lock_guard<std::mutex> lock(job.mutex);
             job.write_failed = true;
-          } else {
-            job.record({{"type", "building"}, {"record", d.record}});
           }
           if (progress) progress->building_done(d.components);
           if (--d.token->pending == 0) limiter.decrementer().try_put(flow::continue_msg());
           return flow::continue_msg();
         });
-    flow::function_node<BuildingJob, BuildingDone> fuse(
-        g, flow::unlimited, [&](BuildingJob b) { return fuse_one(job, std::move(b)); });
+    flow::function_node<BuildingJob, BuildingDone> fuse(g, flow::unlimited, [&](BuildingJob b) {
+      BuildingDone d = fuse_one(job, std::move(b));
+      d.written = write_files(d);
+      return d;
+    });
     flow::function_node<LoadedTile, flow::continue_msg> split(g, flow::serial, [&](LoadedTile t) {
       const auto t0 = Clock::now();
       const std::string& name = layout.tiles[t.tile].name;
