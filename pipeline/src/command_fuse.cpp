@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "component_record.hpp"
 #include "glb_output.hpp"
 #include "semanticmesh/core/repair.hpp"
 #include "semanticmesh/core/text.hpp"
@@ -155,20 +156,9 @@ int run_fuse(const FuseArgs& a) {
       ++expected_reject;
       rejected_as_expected += r.status != fusion::ComponentResult::Status::Fused;
     }
-    nlohmann::ordered_json j = {
-        {"id", r.id},
-        {"component", r.component},
-        {"status", fusion::status_name(r.status)},
-        {"reason", r.reason},
-        {"group", r.group},
-        {"frames", r.frames},
-        {"rim_noise", r.rim_noise},
-        {"patch_radius", r.patch_radius},
-        {"faces_removed", r.faces_removed},
-        {"faces_added", r.faces_added},
-        {"alpha", r.status == fusion::ComponentResult::Status::Fused ? r.quality : 0.0},
-        {"seconds", r.seconds}};
-    if (!used[i]->expect.empty()) j["expect"] = used[i]->expect;
+    nlohmann::ordered_json j = component_fields(r, *used[i]);
+    j["patch_radius"] = r.patch_radius;
+    j["seconds"] = r.seconds;
     if (reference && r.status == fusion::ComponentResult::Status::Fused) {
       // β of the component: against the same instance in the reference.
       const MeshSoup ref_part = fusion::extract_group(*reference, r.group);

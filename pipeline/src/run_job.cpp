@@ -15,6 +15,7 @@
 #include <set>
 
 #include "commands.hpp"
+#include "component_record.hpp"
 #include "glb_output.hpp"
 #include "journal.hpp"
 #include "progress.hpp"
@@ -143,21 +144,9 @@ struct Job {
 
 ordered_json component_record(const fusion::ComponentResult& r, const Placement& p, size_t index,
                               const std::string& building) {
-  const bool fused = r.status == fusion::ComponentResult::Status::Fused;
-  ordered_json j = {{"index", index},
-                    {"id", p.id},
-                    {"building", building},
-                    {"component", p.component},
-                    {"status", fusion::status_name(r.status)},
-                    {"reason", r.reason},
-                    {"group", r.group},
-                    {"frames", r.frames},
-                    {"rim_noise", r.rim_noise},
-                    {"faces_removed", r.faces_removed},
-                    {"faces_added", r.faces_added},
-                    {"alpha", fused ? r.quality : 0.0},
-                    {"seconds", {{"fuse", r.seconds}}}};
-  if (!p.expect.empty()) j["expect"] = p.expect;
+  ordered_json j = {{"index", index}, {"building", building}};
+  j.update(component_fields(r, p));
+  j["seconds"] = {{"fuse", r.seconds}};
   return j;
 }
 

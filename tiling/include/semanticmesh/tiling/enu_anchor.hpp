@@ -1,8 +1,8 @@
 #pragma once
 // Where a mesh sits on the globe, in the terms 3D Tiles and glTF want: an east-north-up
 // frame at a point of the mesh, its transform to ECEF, and the rotation from the mesh's
-// own axes to it. A GLB anchored there holds R * (p - local_point) (z up) and its tile
-// carries `transform`.
+// own axes to it. A GLB anchored there holds R * (p - local_point), in glTF's y-up axes
+// (io::write_glb turns them), and its tile carries `transform`.
 // Thread safety: free functions; the FrameToGlobe overload uses that object (one per thread).
 
 #include <array>

@@ -16,8 +16,8 @@ namespace semanticmesh::tiling {
 
 struct TileContent {
   std::string uri;  // relative to tileset.json; unique
-  // Axis-aligned bounds of the content in its own ENU frame (the coordinates its GLB
-  // holds, z up).
+  // Axis-aligned bounds of the content in its own ENU frame (z up; its GLB holds the same
+  // points in glTF's y-up axes, which 3D Tiles turns back).
   Vec3 box_min{0, 0, 0};
   Vec3 box_max{0, 0, 0};
   std::array<double, 16> transform{};  // that frame -> ECEF, column-major (EnuAnchor)
