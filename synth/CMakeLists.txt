@@ -11,6 +11,7 @@ semanticmesh_module(synth
   src/building_mesh.cpp
   src/tiles.cpp
   src/district.cpp
+  src/facade_block.cpp
 )
 target_link_libraries(semanticmesh_synth
   PUBLIC semanticmesh::core

@@ -49,7 +49,7 @@ semanticmesh_test(test_run SOURCES pipeline/test_run.cpp
 add_dependencies(test_run semanticmesh)
 target_include_directories(test_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)  # gltf_validator.hpp
 target_compile_definitions(test_run PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-semanticmesh_test(test_synth SOURCES synth/test_district.cpp LIBS semanticmesh::synth semanticmesh::io)
+semanticmesh_test(test_synth SOURCES synth/test_district.cpp synth/test_facade_block.cpp LIBS semanticmesh::synth semanticmesh::io)
 semanticmesh_test(test_fuser SOURCES fusion/test_fuser.cpp fusion/test_fuse_district.cpp
   LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
 

@@ -131,9 +131,12 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     rim.push_back(moved[k]);
     rim_place.push_back(place[k]);
     std::sort(inserts[k].begin(), inserts[k].end());
+    // Between the places of the edge's ends, which may have slid: k + t could fall
+    // behind a vertex that slid back onto edge k, and the rim's order would swap there.
+    const double next_place = k + 1 < n ? place[k + 1] : static_cast<double>(n);
     for (const auto& [t, v] : inserts[k]) {
       rim.push_back(u[v]);
-      rim_place.push_back(static_cast<double>(k) + t);
+      rim_place.push_back(place[k] + t * (next_place - place[k]));
     }
   }
   // A place on the cut rim (edge j at fraction t) as a place on the original rim.

@@ -13,6 +13,7 @@
 #include "semanticmesh/fusion/fuse_building.hpp"
 #include "semanticmesh/fusion/quality.hpp"
 #include "semanticmesh/synth/components.hpp"
+#include "semanticmesh/synth/facade_block.hpp"
 #include "test_support.hpp"
 
 namespace semanticmesh::fusion {
@@ -276,6 +277,24 @@ TEST(FuseBuilding, NumbersInstancesPerClassAndGroupsSurfaces) {
   EXPECT_GT(faces["roof"], 100u);
   EXPECT_EQ(faces.count("wall"), 0u);
   EXPECT_GT(faces["window_0002"], 100u);
+}
+
+// The benchmarks' input: every window of the closed box fuses, and the box stays closed.
+TEST(FuseBuilding, FusesEveryWindowOfTheFacadeBlockAndKeepsItClosed) {
+  synth::FacadeBlockOptions o;
+  o.faces = 10000;
+  const synth::FacadeBlock block = synth::make_facade_block(o);
+  Result<Mesh> mesh = build_mesh(block.mesh);
+  ASSERT_TRUE(mesh.ok());
+  const BuildingFuseResult r =
+      fuse_building(*mesh, block.placements, synth::default_component_library());
+  ASSERT_EQ(r.components.size(), block.placements.size());
+  for (const ComponentResult& c : r.components)
+    EXPECT_EQ(c.status, ComponentResult::Status::Fused) << c.id << ": " << c.reason;
+  const TopologyReport t = analyze_topology(to_soup(*mesh));
+  EXPECT_EQ(t.border_edges, 0u);
+  EXPECT_EQ(t.non_manifold_edges, 0u);
+  EXPECT_EQ(t.inconsistent_edges, 0u);
 }
 
 }  // namespace
