@@ -3,6 +3,7 @@
 # Delaunay refinement, Mesh_2), fuser.cpp (AABB tree,
 # Euler operations), patch.cpp (Surface_mesh traversal) and hausdorff.cpp (AABB trees).
 semanticmesh_module(fusion
+  src/pose.cpp
   src/quality.cpp
   src/parameterize.cpp
   src/deform.cpp

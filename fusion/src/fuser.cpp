@@ -20,6 +20,7 @@
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/fusion/deform.hpp"
+#include "semanticmesh/fusion/pose.hpp"
 #include "semanticmesh/fusion/quality.hpp"
 
 namespace semanticmesh::fusion {
@@ -49,26 +50,11 @@ Vec3 to_vec(const Point3& p) {
 Point3 to_point(const Vec3& v) {
   return {v[0], v[1], v[2]};
 }
-bool finite(const Vec3& v) {
-  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
-}
 
 struct LibraryEntry {
   Component component;
   std::vector<int32_t> rim;  // the boundary loop, in its order
   int32_t material = kNone;  // in the building mesh's material table
-};
-
-// The component rigidly posed by a placement: x = width (up x normal), y = up, z = normal.
-struct Pose {
-  Vec3 centre, right, up, normal;
-  double kx = 1, ky = 1, kz = 1;
-  Vec3 apply(const Vec3& q) const {
-    Vec3 p = centre;
-    for (int i = 0; i < 3; ++i)
-      p[i] += right[i] * q[0] * kx + up[i] * q[1] * ky + normal[i] * q[2] * kz;
-    return p;
-  }
 };
 
 bool is_component_class(SemanticClass c) {
@@ -110,6 +96,10 @@ struct Fuser::Impl {
     SurfaceMesh& sm = mesh.surface();
     // Removed elements must keep their indices: the search tree still names old faces.
     sm.set_recycle_garbage(false);
+    // Room for the edits: growing the element arrays copies all of them, and a full
+    // mesh would pay that inside its first component (0.3 s on a 1M-face building).
+    sm.reserve(sm.number_of_vertices() * 5 / 4, sm.number_of_edges() * 5 / 4,
+               sm.number_of_faces() * 5 / 4);
     for (FaceIndex f : sm.faces()) {
       const HalfedgeIndex h = sm.halfedge(f);
       triangles.emplace_back(sm.point(sm.source(h)), sm.point(sm.target(h)),
@@ -117,6 +107,9 @@ struct Fuser::Impl {
       triangle_face.push_back(f);
     }
     tree.insert(triangles.cbegin(), triangles.cend());
+    // Built here, not lazily by the first query: that cost is the building's, and timing
+    // the first component with it would hide it as one slow component.
+    tree.build();
     tree.accelerate_distance_queries();
   }
 
@@ -300,30 +293,10 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   LibraryEntry& entry = it->second;
   if (entry.rim.empty()) return reject("the library component has no single rim loop");
   const ComponentSpec& spec = entry.component.spec;
-  if (!finite(pl.centre) || !finite(pl.normal) || !finite(pl.up) || !std::isfinite(pl.width) ||
-      !std::isfinite(pl.height))
-    return reject("the pose has a non-finite number");
-  if (norm(pl.normal) < 1e-9 || norm(pl.up) < 1e-9)
-    return reject("the normal or up vector is zero");
-  Pose pose;
-  pose.centre = pl.centre;
-  pose.normal = normalized(pl.normal);
-  const Vec3 up_raw = sub(
-      pl.up, {pose.normal[0] * dot(pl.up, pose.normal), pose.normal[1] * dot(pl.up, pose.normal),
-              pose.normal[2] * dot(pl.up, pose.normal)});
-  if (norm(up_raw) < 1e-6) return reject("the up vector is parallel to the normal");
-  pose.up = normalized(up_raw);
-  pose.right = cross(pose.up, pose.normal);
-  pose.kx = pl.width / spec.width;
-  pose.ky = pl.height / spec.height;
-  pose.kz = pl.depth ? *pl.depth / spec.depth : 1.0;
-  for (double k : {pose.kx, pose.ky, pose.kz}) {
-    if (!(k >= options.min_scale && k <= options.max_scale)) {
-      return reject("absurd size: " + std::to_string(pl.width) + " x " + std::to_string(pl.height) +
-                    " m for a " + spec.name + " of " + std::to_string(spec.width) + " x " +
-                    std::to_string(spec.height) + " m");
-    }
-  }
+  Result<ComponentPose> posed =
+      pose_from_placement(pl, spec, {options.min_scale, options.max_scale});
+  if (!posed) return reject(posed.diagnostics.items().front().message);
+  const ComponentPose& pose = *posed;
 
   // Step 2: seed and radius.
   const auto [seed_face, seed_point] = closest(pose.centre, options.max_seed_distance);
