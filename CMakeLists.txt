@@ -39,6 +39,7 @@ add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(tiling)
 add_subdirectory(fusion)
+add_subdirectory(baselines)
 add_subdirectory(synth)
 add_subdirectory(pipeline)
 

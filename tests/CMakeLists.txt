@@ -40,6 +40,8 @@ target_link_libraries(test_tiling PRIVATE ${GeographicLib_LIBRARIES})
 semanticmesh_test(test_split SOURCES tiling/test_split_district.cpp
   LIBS semanticmesh::tiling semanticmesh::io semanticmesh::synth semanticmesh::fusion)
 semanticmesh_test(test_fusion SOURCES fusion/test_quality.cpp fusion/test_deform.cpp fusion/test_parameterize.cpp fusion/test_hausdorff.cpp LIBS semanticmesh::fusion)
+semanticmesh_test(test_baselines SOURCES baselines/test_baselines.cpp
+  LIBS semanticmesh::baselines semanticmesh::synth)
 semanticmesh_test(test_cli SOURCES pipeline/test_cli.cpp LIBS semanticmesh::io nlohmann_json::nlohmann_json)
 add_dependencies(test_cli semanticmesh)
 target_include_directories(test_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)  # gltf_validator.hpp
