@@ -11,6 +11,17 @@ add_executable(bench_synth synth_bench.cpp)
 target_link_libraries(bench_synth PRIVATE semanticmesh::synth benchmark::benchmark)
 semanticmesh_target_defaults(bench_synth)
 
+# bench_run runs the semanticmesh program beside it (build/bin) as a child process.
 add_executable(bench_run run_bench.cpp)
-target_link_libraries(bench_run PRIVATE semanticmesh::pipeline semanticmesh::synth benchmark::benchmark)
+target_link_libraries(bench_run PRIVATE semanticmesh::synth benchmark::benchmark)
+add_dependencies(bench_run semanticmesh)
 semanticmesh_target_defaults(bench_run)
+
+# Fusion per component, the figure-15 series, the method's steps alone and the peers.
+# fusion/src is on the include path for patch.hpp only: step 3 is internal to fusion.
+add_executable(bench_fusion fusion_bench.cpp)
+target_link_libraries(bench_fusion PRIVATE
+  semanticmesh::fusion semanticmesh::baselines semanticmesh::synth semanticmesh::io
+  benchmark::benchmark)
+target_include_directories(bench_fusion PRIVATE ${CMAKE_SOURCE_DIR}/fusion/src)
+semanticmesh_target_defaults(bench_fusion)

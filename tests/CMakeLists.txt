@@ -55,6 +55,18 @@ semanticmesh_test(test_synth SOURCES synth/test_district.cpp synth/test_facade_b
 semanticmesh_test(test_fuser SOURCES fusion/test_fuser.cpp fusion/test_fuse_district.cpp
   LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
 
+# scripts/bench-report on the fixture runs in tests/bench_report (Debian's python3 with
+# matplotlib, as the script's shebang): slow-downs flagged, Table 3, targets, figure 15.
+if(EXISTS /usr/bin/python3)
+  foreach(case flags_slowdowns equal_runs_pass missing_run_folder partial_run)
+    add_test(NAME bench_report.${case}
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench_report/test_bench_report.py
+              ${case} ${CMAKE_SOURCE_DIR}/scripts/bench-report
+              ${CMAKE_CURRENT_BINARY_DIR}/bench_report_out)
+    set_tests_properties(bench_report.${case} PROPERTIES TIMEOUT 120)
+  endforeach()
+endif()
+
 # End-to-end (label e2e; not in scripts/test, run with scripts/test-e2e): CesiumJS in
 # headless Chromium (tests/e2e/check_tileset.mjs) loads a tileset, waits for its tiles and
 # finds a feature whose `semantic` is Window. e2e.fixture writes a hand-made tileset
