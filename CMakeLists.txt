@@ -34,6 +34,23 @@ find_package(TinyGLTF CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(FastFloat CONFIG REQUIRED)
+# Optional: MPI (Debian's Open MPI, from scripts/setup) for `semanticmesh run --mpi`:
+# SEMANTICMESH_MPI AUTO (default: when one is found), ON (required) or OFF. Its C API from
+# C++ (the CXX component of a C++-only project, without MPI's C++ bindings).
+set(SEMANTICMESH_MPI AUTO CACHE STRING "Build `run --mpi`: AUTO (when MPI is found), ON, OFF")
+set_property(CACHE SEMANTICMESH_MPI PROPERTY STRINGS AUTO ON OFF)
+set(SEMANTICMESH_WITH_MPI OFF)
+if(SEMANTICMESH_MPI)  # AUTO or ON (AUTO is a true value to CMake)
+  set(MPI_CXX_SKIP_MPICXX ON)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(SEMANTICMESH_WITH_MPI ON)
+  elseif(NOT SEMANTICMESH_MPI STREQUAL "AUTO")
+    message(FATAL_ERROR "SEMANTICMESH_MPI is ON but CMake found no MPI (scripts/setup installs "
+                        "Open MPI); configure with -DSEMANTICMESH_MPI=AUTO or OFF")
+  endif()
+endif()
+message(STATUS "run --mpi: ${SEMANTICMESH_WITH_MPI}")
 
 add_subdirectory(core)
 add_subdirectory(io)

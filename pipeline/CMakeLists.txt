@@ -1,5 +1,6 @@
-# pipeline: the command-line program (and later the flow graph, journal, report and the
-# distributed driver). The only module that knows every other.
+# pipeline: the command-line program, the district job's flow graph, journal and report,
+# and its drivers for many machines (shards, merge, MPI). The only module that knows every
+# other.
 semanticmesh_module(pipeline
   src/cli.cpp
   src/command_info.cpp
@@ -14,11 +15,21 @@ semanticmesh_module(pipeline
   src/glb_output.cpp
   src/run_job.cpp
   src/command_run.cpp
+  src/blocks.cpp
+  src/parts.cpp
+  src/command_merge.cpp
 )
 target_link_libraries(semanticmesh_pipeline
   PUBLIC semanticmesh::core semanticmesh::tiling semanticmesh::fusion  # district_job.hpp's options
   PRIVATE semanticmesh::io semanticmesh::synth
           CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+
+# `run --mpi` (mpi_driver.cpp), when the top level found MPI (SEMANTICMESH_MPI).
+if(SEMANTICMESH_WITH_MPI)
+  target_sources(semanticmesh_pipeline PRIVATE src/mpi_driver.cpp)
+  target_link_libraries(semanticmesh_pipeline PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(semanticmesh_pipeline PRIVATE SEMANTICMESH_HAVE_MPI)
+endif()
 
 add_executable(semanticmesh src/main.cpp)
 target_link_libraries(semanticmesh PRIVATE semanticmesh::pipeline)

@@ -51,6 +51,21 @@ semanticmesh_test(test_run SOURCES pipeline/test_run.cpp
 add_dependencies(test_run semanticmesh)
 target_include_directories(test_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)  # gltf_validator.hpp
 target_compile_definitions(test_run PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# test_shards: the block partition, `run --shard` + `merge`, and `run --mpi` under mpirun
+# (its Mpi.* tests carry the label mpi; without MPI in the build they check that --mpi says
+# so, and skip).
+add_executable(test_shards pipeline/test_shards.cpp)
+target_link_libraries(test_shards PRIVATE semanticmesh::pipeline semanticmesh::tiling
+                      nlohmann_json::nlohmann_json test_support GTest::gtest_main)
+semanticmesh_target_defaults(test_shards)
+add_dependencies(test_shards semanticmesh)
+if(SEMANTICMESH_WITH_MPI)
+  target_compile_definitions(test_shards PRIVATE SEMANTICMESH_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+gtest_discover_tests(test_shards TEST_FILTER "-Mpi.*" DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 300)
+gtest_discover_tests(test_shards TEST_FILTER "Mpi.*" DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 300 LABELS mpi)
 semanticmesh_test(test_synth SOURCES synth/test_district.cpp synth/test_facade_block.cpp LIBS semanticmesh::synth semanticmesh::io)
 semanticmesh_test(test_fuser SOURCES fusion/test_fuser.cpp fusion/test_fuse_district.cpp
   LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)

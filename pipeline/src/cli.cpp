@@ -29,6 +29,7 @@ int run_cli(int argc, char** argv) {
   add_synth_command(app, exit_code);
   add_split_command(app, exit_code);
   add_run_command(app, exit_code);
+  add_merge_command(app, exit_code);
   add_fuse_command(app, exit_code);
 
   try {

@@ -13,7 +13,8 @@ namespace {
 
 struct RunArgs {
   RunOptions options;
-  std::string frames = "auto", formats = "obj";
+  std::string frames = "auto", formats = "obj", shard;
+  int block_tiles = 16;
 };
 
 int run_run(RunArgs a) {
@@ -44,6 +45,28 @@ int run_run(RunArgs a) {
   if (a.options.threads < 0) {
     std::cerr << "error: --threads must be 0 (all cores) or more\n";
     return kExitUsageError;
+  }
+  if (a.block_tiles < 1) {
+    std::cerr << "error: --block-tiles must be 1 or more\n";
+    return kExitUsageError;
+  }
+  a.options.block_tiles = static_cast<size_t>(a.block_tiles);
+  if (!(a.options.mpi_timeout > 0)) {
+    std::cerr << "error: --mpi-timeout must be above 0 seconds\n";
+    return kExitUsageError;
+  }
+  if (!a.shard.empty()) {
+    if (a.options.mpi) {
+      std::cerr << "error: --shard and --mpi exclude each other: under mpirun rank 0 hands "
+                   "out the blocks\n";
+      return kExitUsageError;
+    }
+    Result<ShardSpec> shard = parse_shard(a.shard);
+    if (!shard) {
+      std::cerr << "error: " << shard.diagnostics.items().front().message << "\n";
+      return kExitUsageError;
+    }
+    a.options.shard = *shard;
   }
   return run_district_job(a.options);
 }
@@ -90,6 +113,22 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--lod", o.tiles.lod, "read each tile's _L<n>_ children instead of its root OBJ");
   cmd->add_option("--tolerance", o.split.tolerance,
                   "metres a face may lie outside its footprint and still belong to it")
+      ->capture_default_str();
+  cmd->add_option("--shard", a->shard,
+                  "process shard K of N (0-based: 0/3, 1/3, 2/3) of the district's blocks "
+                  "into --out, for `semanticmesh merge`; any batch scheduler can run the "
+                  "shards at once (same options for all)");
+  cmd->add_option("--block-tiles", a->block_tiles,
+                  "tiles per block (consecutive in visit order) for --shard and --mpi; the "
+                  "same for every shard")
+      ->capture_default_str();
+  cmd->add_flag("--mpi", o.mpi,
+                "under mpirun: rank 0 hands out blocks to every rank (each runs the flow "
+                "graph with its own --threads into OUT/parts/block-<b>/) and merges them "
+                "into --out; with --resume finished blocks are kept");
+  cmd->add_option("--mpi-timeout", o.mpi_timeout,
+                  "with --mpi: seconds a rank may say nothing (it says it is alive every "
+                  "tenth of this while on a block) before rank 0 takes it for dead")
       ->capture_default_str();
   cmd->callback([a, &exit_code] { exit_code = run_run(*a); });
 }

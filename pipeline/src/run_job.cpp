@@ -1,3 +1,5 @@
+#include "run_job.hpp"
+
 #include <oneapi/tbb/enumerable_thread_specific.h>
 #include <oneapi/tbb/flow_graph.h>
 #include <oneapi/tbb/info.h>
@@ -18,6 +20,7 @@
 #include "component_record.hpp"
 #include "glb_output.hpp"
 #include "journal.hpp"
+#include "parts.hpp"
 #include "progress.hpp"
 #include "run_report.hpp"
 #include "semanticmesh/core/repair.hpp"
@@ -42,7 +45,6 @@ namespace {
 namespace fs = std::filesystem;
 namespace flow = oneapi::tbb::flow;
 using nlohmann::ordered_json;
-using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
@@ -83,23 +85,20 @@ struct BuildingDone {
 // Everything the graph's nodes share. Read-only after setup except where a mutex says.
 struct Job {
   const RunOptions& o;
-  TilesetInput input;
-  std::vector<Footprint> footprints;               // in the tile set's frame
-  std::vector<Placement> placements;               // centres in the tile set's CRS
-  std::vector<std::vector<size_t>> placements_of;  // per footprint, in file order
-  std::vector<size_t> unassigned;                  // placements on no footprint
-  std::map<std::string, int32_t> footprint_of_id;
-  std::vector<Component> library;
+  const DistrictInputs& in;
+  const Selection& selection;                        // what this run reads and writes
   std::set<std::string> done_buildings, done_tiles;  // from the journal (resume)
 
   std::mutex mutex;  // guards everything below
   std::optional<Journal> journal;
-  std::vector<std::string> failed_tiles;
-  std::set<std::string> copied;  // textures already in OUT/textures
+  std::vector<std::string> failed_tiles;  // this run's own tiles that could not be read
+  std::vector<size_t> failed_reads;       // every tile it could not read (own or extra)
+  std::set<std::string> copied;           // textures already in OUT/textures
   bool write_failed = false;
   Diagnostics diagnostics;
 
-  explicit Job(const RunOptions& options) : o(options) {}
+  Job(const RunOptions& options, const DistrictInputs& inputs, const Selection& s)
+      : o(options), in(inputs), selection(s) {}
 
   fs::path out(const std::string& sub) const { return fs::path(o.out) / sub; }
   // The journal is the record of finished work; the report is written from it.
@@ -166,7 +165,7 @@ BuildingDone fuse_one(const Job& job, BuildingJob in) {
   tiling::SplitBuilding& b = in.building;
   BuildingDone done;
   done.token = in.token;
-  const std::vector<size_t>& mine = job.placements_of[in.footprint];
+  const std::vector<size_t>& mine = job.in.placements_of[in.footprint];
   done.components = mine.size();
   ordered_json comps = ordered_json::array();
   MeshSoup out = std::move(b.mesh);
@@ -186,12 +185,12 @@ BuildingDone fuse_one(const Job& job, BuildingJob in) {
   }
   if (!problem.empty()) {
     for (size_t i : mine)
-      comps.push_back(not_tried(job.placements[i], i, b.id, "failed", problem));
+      comps.push_back(not_tried(job.in.placements[i], i, b.id, "failed", problem));
   } else {
     std::vector<Placement> local;
     const Vec3 o = out.frame->origin;
     for (size_t i : mine) {
-      Placement p = job.placements[i];
+      Placement p = job.in.placements[i];
       p.building = b.id;  // placements found by location, too
       for (int k = 0; k < 3; ++k)
         p.centre[k] -= o[k];
@@ -200,17 +199,18 @@ BuildingDone fuse_one(const Job& job, BuildingJob in) {
     fusion::BuildingFuseOptions bo;
     bo.fuse = job.o.fuse;
     bo.building = b.id;
-    const fusion::BuildingFuseResult r = fusion::fuse_building(*mesh, local, job.library, bo);
+    const fusion::BuildingFuseResult r = fusion::fuse_building(*mesh, local, job.in.library, bo);
     library_faces = r.library_faces_fused;
     std::vector<char> seen(mine.size(), 0);
     for (size_t k = 0; k < r.components.size(); ++k) {
       const size_t i = mine[r.placement[k]];
       seen[r.placement[k]] = 1;
-      comps.push_back(component_record(r.components[k], job.placements[i], i, b.id));
+      comps.push_back(component_record(r.components[k], job.in.placements[i], i, b.id));
     }
     for (size_t k = 0; k < mine.size(); ++k) {
       if (!seen[k])
-        comps.push_back(not_tried(job.placements[mine[k]], mine[k], b.id, "failed", "not tried"));
+        comps.push_back(
+            not_tried(job.in.placements[mine[k]], mine[k], b.id, "failed", "not tried"));
     }
     MeshSoup fused = to_soup(*mesh);
     fused.frame = out.frame;
@@ -234,11 +234,65 @@ BuildingDone fuse_one(const Job& job, BuildingJob in) {
   return done;
 }
 
+// Errors always, warnings when asked.
+void say(const Diagnostics& d, bool warnings) {
+  for (const Diagnostic& item : d) {
+    if (warnings || item.severity == Severity::Error) std::cerr << format(item) << '\n';
+  }
+}
+
+// The journal: a fresh one, or (with --resume) the finished work of an earlier run of
+// the same inputs. A part's says which part it is (`shard`; null for a whole run), so a
+// resume cannot mix parts.
+bool open_journal(Job& job, const ordered_json& inputs, const ordered_json& shard) {
+  const fs::path path = job.out("journal.jsonl");
+  if (job.o.resume) {
+    bool other_inputs = false, other_part = false;
+    Journal::for_each(path, [&](const nlohmann::json& e, uint64_t) {
+      const std::string type = e.value("type", "");
+      if (type == "run" && e["inputs"] != nlohmann::json(inputs)) other_inputs = true;
+      if (type == "run" && e.value("shard", nlohmann::json()) != nlohmann::json(shard))
+        other_part = true;
+      if (type == "building") job.done_buildings.insert(e["record"]["id"].get<std::string>());
+      if (type == "tile") job.done_tiles.insert(e["record"]["tile"].get<std::string>());
+    });
+    if (other_inputs) {
+      std::cerr << path.string()
+                << ": error: this journal is of a run with other inputs; resume with the "
+                   "same options, or choose a new --out\n";
+      return false;
+    }
+    if (other_part) {
+      std::cerr << path.string()
+                << ": error: this journal is of another part of the district (--shard or "
+                   "--block-tiles differ, or one is a whole run); resume with the same "
+                   "--shard and --block-tiles, or choose a new --out\n";
+      return false;
+    }
+  } else if (fs::exists(path)) {
+    std::cerr << path.string()
+              << ": error: the output folder holds an earlier run; add --resume to finish it, "
+                 "or choose a new --out\n";
+    return false;
+  }
+  Result<Journal> journal = Journal::open(path, job.o.resume);
+  job.say(journal.diagnostics);
+  if (!journal) return false;
+  job.journal.emplace(std::move(*journal));
+  if (!job.o.resume || !fs::exists(path) || fs::file_size(path) == 0) {
+    ordered_json run = {{"type", "run"}, {"inputs", inputs}};
+    if (!shard.is_null()) run["shard"] = shard;
+    job.journal->append(run);
+  }
+  return true;
+}
+
+}  // namespace
+
 // Reads footprints, placements and the library, and assigns placements to footprints.
-bool prepare(Job& job) {
-  const RunOptions& o = job.o;
+bool prepare_inputs(DistrictInputs& job, const RunOptions& o, bool warnings) {
   Result<TilesetInput> input = open_tileset_input(o.tiles);
-  job.say(input.diagnostics);
+  say(input.diagnostics, warnings);
   if (!input) return false;
   job.input = std::move(*input);
   const LocalFrame& frame = job.input.layout.frame;
@@ -247,27 +301,27 @@ bool prepare(Job& job) {
   fo.id_field = o.id_field;
   fo.layer = o.layer;
   Result<FootprintSet> read = io::read_footprints(o.footprints, fo);
-  job.say(read.diagnostics);
+  say(read.diagnostics, warnings);
   if (!read) return false;
   Result<FootprintSet> local = tiling::footprints_in_frame(*read, frame);
-  job.say(local.diagnostics);
+  say(local.diagnostics, warnings);
   if (!local) return false;
   job.footprints = std::move(local->footprints);
   for (size_t f = 0; f < job.footprints.size(); ++f)
     job.footprint_of_id.emplace(job.footprints[f].id, static_cast<int32_t>(f));
 
   Result<PlacementSet> placements = io::read_placements(o.placements);
-  job.say(placements.diagnostics);
+  say(placements.diagnostics, warnings);
   if (!placements) return false;
   job.placements = std::move(placements->placements);
   if (placements->crs && !(*placements->crs == frame.crs)) {
     Result<tiling::CrsTransform> t = tiling::CrsTransform::create(*placements->crs, frame.crs);
-    job.say(t.diagnostics);
+    say(t.diagnostics, warnings);
     if (!t) return false;
     for (Placement& p : job.placements) {
       Result<Vec3> c = t->apply(p.centre);
       if (!c) {
-        job.say(c.diagnostics);
+        say(c.diagnostics, warnings);
         return false;
       }
       p.centre = *c;
@@ -277,7 +331,7 @@ bool prepare(Job& job) {
     job.library = synth::default_component_library();
   } else {
     Result<std::vector<Component>> library = io::read_component_library(o.library);
-    job.say(library.diagnostics);
+    say(library.diagnostics, warnings);
     if (!library) return false;
     job.library = std::move(*library);
   }
@@ -326,44 +380,59 @@ ordered_json inputs_json(const RunOptions& o) {
                                                                              : "component"}};
 }
 
-// The journal: a fresh one, or (with --resume) the finished work of an earlier run of
-// the same inputs.
-bool open_journal(Job& job, const ordered_json& inputs) {
-  const fs::path path = job.out("journal.jsonl");
-  if (job.o.resume) {
-    bool other_inputs = false;
-    Journal::for_each(path, [&](const nlohmann::json& e, uint64_t) {
-      const std::string type = e.value("type", "");
-      if (type == "run" && e["inputs"] != nlohmann::json(inputs)) other_inputs = true;
-      if (type == "building") job.done_buildings.insert(e["record"]["id"].get<std::string>());
-      if (type == "tile") job.done_tiles.insert(e["record"]["tile"].get<std::string>());
-    });
-    if (other_inputs) {
-      std::cerr << path.string()
-                << ": error: this journal is of a run with other inputs; resume with the "
-                   "same options, or choose a new --out\n";
-      return false;
-    }
-  } else if (fs::exists(path)) {
-    std::cerr << path.string()
-              << ": error: the output folder holds an earlier run; add --resume to finish it, "
-                 "or choose a new --out\n";
-    return false;
-  }
-  Result<Journal> journal = Journal::open(path, job.o.resume);
-  job.say(journal.diagnostics);
-  if (!journal) return false;
-  job.journal.emplace(std::move(*journal));
-  if (!job.o.resume || !fs::exists(path) || fs::file_size(path) == 0)
-    job.journal->append({{"type", "run"}, {"inputs", inputs}});
-  return true;
+bool write_tileset_from_journal(const fs::path& out) {
+  std::vector<tiling::TileContent> contents;
+  Journal::for_each(out / "journal.jsonl", [&](const nlohmann::json& e, uint64_t) {
+    if (e.contains("record") && e["record"].contains("glb"))
+      contents.push_back(tile_content(e["record"]["glb"]));
+  });
+  Result<TilesetNode> tree = tiling::build_tile_tree(contents);
+  print_diagnostics(tree.diagnostics);
+  const Diagnostics w = tree ? io::write_tileset_json(out / "tileset.json", *tree) : Diagnostics{};
+  print_diagnostics(w);
+  return tree && !w.has_errors();
 }
 
-}  // namespace
+void print_summary(const std::string& what, bool complete, const run_report::Totals& totals,
+                   size_t unreadable_tiles, const fs::path& out) {
+  std::cout << what << (complete ? " complete: " : " INCOMPLETE: ") << totals.fused << " of "
+            << totals.placements << " placements fused (" << totals.rejected << " rejected, "
+            << totals.failed << " failed) on " << totals.buildings << " buildings; "
+            << unreadable_tiles << " tiles unreadable; report in " << (out / "report.json").string()
+            << "\n";
+}
 
 int run_district_job(const RunOptions& o) {
+  if (o.mpi) {
+#ifdef SEMANTICMESH_HAVE_MPI
+    return run_mpi_job(o);
+#else
+    std::cerr << "error: --mpi: this build of semanticmesh has no MPI (configure with Open MPI "
+                 "installed, -DSEMANTICMESH_MPI=ON); use --shard K/N and merge instead\n";
+    return kExitUsageError;
+#endif
+  }
   const auto start = Clock::now();
-  Job job(o);
+  std::error_code ec;
+  fs::create_directories(fs::path(o.out), ec);
+  if (ec) {
+    std::cerr << o.out << ": error: cannot create the output folder: " << ec.message() << "\n";
+    return kExitInputError;
+  }
+  DistrictInputs in;
+  if (!prepare_inputs(in, o)) return kExitInputError;
+  if (!o.shard) return run_part(in, o, nullptr, start);
+  const BlockPartition partition = make_partition(in, o);
+  const Part part = make_part(partition, *o.shard);
+  return run_part(in, o, &part, start);
+}
+
+int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
+             Clock::time_point start) {
+  const Selection everything =
+      part ? Selection{} : select_all(in.input.layout.tiles.size(), in.footprints.size());
+  const Selection& selection = part ? part->selection : everything;
+  Job job(o, in, selection);
   std::error_code ec;
   fs::create_directories(job.out("buildings"), ec);
   fs::create_directories(job.out("remainder"), ec);
@@ -371,36 +440,51 @@ int run_district_job(const RunOptions& o) {
     std::cerr << o.out << ": error: cannot create the output folders: " << ec.message() << "\n";
     return kExitInputError;
   }
-  if (!prepare(job)) return kExitInputError;
   const ordered_json inputs = inputs_json(o);
-  if (!open_journal(job, inputs)) return kExitInputError;
+  const ordered_json shard = part ? ordered_json{{"index", part->shard.index},
+                                                 {"count", part->shard.count},
+                                                 {"block_tiles", part->partition->block_tiles}}
+                                  : ordered_json();
+  if (!open_journal(job, inputs, shard)) return kExitInputError;
+  // A part's manifest says it finished: gone until this run has.
+  if (part) fs::remove(job.out(kShardManifest), ec);
   // The outputs' CRS and the tile set's origin, as ContextCapture states them; each OBJ
   // also says its own frame (# SRS / # SRSOrigin: its building's origin).
   const Diagnostics meta =
-      io::write_tileset_metadata(job.out("metadata.xml"), job.input.layout.frame);
+      io::write_tileset_metadata(job.out("metadata.xml"), in.input.layout.frame);
   job.say(meta);
   if (meta.has_errors()) return kExitInputError;
 
-  const io::TileSetLayout& layout = job.input.layout;
-  tiling::Splitter splitter(layout.frame, job.footprints, job.input.extents, o.split);
+  const io::TileSetLayout& layout = in.input.layout;
+  tiling::Splitter splitter(layout.frame, in.footprints, in.input.extents, o.split);
   const std::vector<size_t> order = splitter.visit_order();
-  // A tile is needed while its remainder or a building on it is not done.
+  // A tile is needed while its remainder or a building on it is not done. A part skips
+  // the tiles it does not read: every building it owns has all its tiles read, in the
+  // same order as in a whole run, so it is assembled from the same pieces.
   std::vector<char> needed(layout.tiles.size(), 0);
+  size_t tiles_total = 0;
   for (size_t k = 0; k < layout.tiles.size(); ++k) {
-    needed[k] = !job.done_tiles.count(layout.tiles[k].name);
-    for (int32_t f : splitter.footprints_of_tile(k))
-      needed[k] = needed[k] || !job.done_buildings.count(job.footprints[f].id);
+    if (!selection.read_tile[k]) continue;
+    ++tiles_total;
+    needed[k] = selection.own_tile[k] && !job.done_tiles.count(layout.tiles[k].name);
+    for (int32_t f : splitter.footprints_of_tile(k)) {
+      needed[k] = needed[k] ||
+                  (selection.own_footprint[f] && !job.done_buildings.count(in.footprints[f].id));
+    }
   }
-  size_t buildings_total = 0;
-  for (size_t f = 0; f < job.footprints.size(); ++f)
-    buildings_total += !job.done_buildings.count(job.footprints[f].id);
+  size_t buildings_total = 0,
+         placements_total = selection.own_unassigned ? in.unassigned.size() : 0;
+  for (size_t f = 0; f < in.footprints.size(); ++f) {
+    if (!selection.own_footprint[f]) continue;
+    buildings_total += !job.done_buildings.count(in.footprints[f].id);
+    placements_total += in.placements_of[f].size();
+  }
 
   const int threads = o.threads > 0 ? o.threads : oneapi::tbb::info::default_concurrency();
   // Tiles in flight (read, split, or with buildings not yet written): the memory bound.
   const size_t in_flight = 2 * static_cast<size_t>(threads) + 2;
   std::optional<Progress> progress;
-  if (!o.quiet)
-    progress.emplace("run", layout.tiles.size(), buildings_total, job.placements.size());
+  if (!o.quiet) progress.emplace("run", tiles_total, buildings_total, placements_total);
   double load_seconds = 0, split_seconds = 0, write_seconds = 0;
 
   // PROJ transformations keep state: one per serial node that writes GLBs.
@@ -431,9 +515,9 @@ int run_district_job(const RunOptions& o) {
       LoadedTile t{m.seq, m.tile, m.skip, std::nullopt, {}, 0};
       if (m.skip) return t;
       const auto t0 = Clock::now();
-      if (job.input.single_mesh) {
-        t.mesh = *job.input.single_mesh;
-      } else if (job.input.unreadable[m.tile]) {
+      if (in.input.single_mesh) {
+        t.mesh = *in.input.single_mesh;
+      } else if (in.input.unreadable[m.tile]) {
         t.diagnostics.error(layout.tiles[m.tile].objs.front().string(), 0,
                             "tile skipped: its vertices could not be read");
       } else {
@@ -506,7 +590,8 @@ int run_district_job(const RunOptions& o) {
         if (!t.skip) {
           job.say(t.diagnostics);
           std::lock_guard<std::mutex> lock(job.mutex);
-          job.failed_tiles.push_back(name);
+          job.failed_reads.push_back(t.tile);
+          if (selection.own_tile[t.tile]) job.failed_tiles.push_back(name);
         }
         released = splitter.skip_tile(t.tile);
       } else {
@@ -514,7 +599,7 @@ int run_district_job(const RunOptions& o) {
         tiling::TileOutput out = splitter.add_tile(t.tile, *t.mesh);
         t.mesh.reset();
         released = std::move(out.released);
-        if (!job.done_tiles.count(name)) {
+        if (selection.own_tile[t.tile] && !job.done_tiles.count(name)) {
           out.remainder.frame = layout.frame;
           job.adopt_textures(out.remainder);
           Diagnostics w;
@@ -541,14 +626,15 @@ int run_district_job(const RunOptions& o) {
       auto token = std::make_shared<TileToken>();
       std::vector<BuildingJob> jobs;
       for (tiling::SplitBuilding& b : released) {
-        if (job.done_buildings.count(b.id)) continue;
-        const int32_t f = job.footprint_of_id.at(b.id);
+        const int32_t f = in.footprint_of_id.at(b.id);
+        // Another part's building (its pieces here are not all of it), or one done.
+        if (!selection.own_footprint[f] || job.done_buildings.count(b.id)) continue;
         jobs.push_back({std::move(b), f, token});
       }
       token->pending = jobs.size() + 1;  // +1: this node's own hold until all are sent
       for (BuildingJob& j : jobs)
         fuse.try_put(std::move(j));
-      if (progress) progress->tile_done();
+      if (progress && selection.read_tile[t.tile]) progress->tile_done();
       if (--token->pending == 0) limiter.decrementer().try_put(flow::continue_msg());
       return flow::continue_msg();
     });
@@ -562,59 +648,55 @@ int run_district_job(const RunOptions& o) {
   });
   progress.reset();
 
-  // Buildings no tile gave a face, and placements on no footprint: reported, not lost.
+  // Buildings no tile gave a face, and placements on no footprint: reported, not lost
+  // (each by the part that owns it).
   std::vector<ordered_json> others;
   std::map<int32_t, std::string> lost;  // footprint -> an unreadable tile under it
-  for (size_t k = 0; k < layout.tiles.size(); ++k) {
-    if (std::find(job.failed_tiles.begin(), job.failed_tiles.end(), layout.tiles[k].name) ==
-        job.failed_tiles.end())
-      continue;
+  std::sort(job.failed_reads.begin(), job.failed_reads.end());
+  for (size_t k : job.failed_reads) {
     for (int32_t f : splitter.footprints_of_tile(k))
       lost.emplace(f, layout.tiles[k].name);
   }
   std::vector<std::string> lost_buildings;
+  ordered_json lost_footprints = ordered_json::array();  // for merge: id and footprint index
   for (const std::string& id : splitter.empty_footprints()) {
+    const int32_t f = in.footprint_of_id.at(id);
+    if (!selection.own_footprint[f]) continue;   // another part's
     if (job.done_buildings.count(id)) continue;  // written by the run this one resumes
-    const int32_t f = job.footprint_of_id.at(id);
     const auto it = lost.find(f);
-    if (it != lost.end()) lost_buildings.push_back(id);
-    for (size_t i : job.placements_of[f]) {
-      others.push_back(it != lost.end() ? not_tried(job.placements[i], i, id, "failed",
+    if (it != lost.end()) {
+      lost_buildings.push_back(id);
+      lost_footprints.push_back({{"id", id}, {"footprint", f}});
+    }
+    for (size_t i : in.placements_of[f]) {
+      others.push_back(it != lost.end() ? not_tried(in.placements[i], i, id, "failed",
                                                     "building " + id + " lies on tile " +
                                                         it->second + ", which could not be read")
-                                        : not_tried(job.placements[i], i, id, "rejected",
+                                        : not_tried(in.placements[i], i, id, "rejected",
                                                     "the tile set has no faces of building " + id));
     }
   }
-  for (size_t i : job.unassigned) {
-    const Placement& p = job.placements[i];
-    others.push_back(not_tried(
-        p, i, p.building, "rejected",
-        p.building.empty() ? "on no footprint" : "no footprint has the id " + p.building));
+  if (selection.own_unassigned) {
+    for (size_t i : in.unassigned) {
+      const Placement& p = in.placements[i];
+      others.push_back(not_tried(
+          p, i, p.building, "rejected",
+          p.building.empty() ? "on no footprint" : "no footprint has the id " + p.building));
+    }
   }
   // tileset.json over every GLB the journal knows (this run's and the ones it resumed).
-  bool tileset_failed = false;
-  if (o.tiles3d) {
-    std::vector<tiling::TileContent> contents;
-    Journal::for_each(job.out("journal.jsonl"), [&](const nlohmann::json& e, uint64_t) {
-      if (e.contains("record") && e["record"].contains("glb"))
-        contents.push_back(tile_content(e["record"]["glb"]));
-    });
-    Result<TilesetNode> tree = tiling::build_tile_tree(contents);
-    job.say(tree.diagnostics);
-    const Diagnostics w =
-        tree ? io::write_tileset_json(job.out("tileset.json"), *tree) : Diagnostics{};
-    job.say(w);
-    tileset_failed = !tree || w.has_errors();
-  }
+  const bool tileset_failed = o.tiles3d && !write_tileset_from_journal(fs::path(o.out));
 
   run_report::Summary summary;
   summary.inputs = inputs;
   summary.journal = job.out("journal.jsonl");
-  summary.others = std::move(others);
+  if (part)
+    summary.others = others;  // and to its manifest, below
+  else
+    summary.others = std::move(others);
   summary.failed_tiles = job.failed_tiles;
   summary.lost_buildings = lost_buildings;
-  summary.tiles_total = layout.tiles.size();
+  summary.tiles_total = selection.own_tiles;
   summary.threads = threads;
   summary.seconds = {{"wall", since(start)},
                      {"load", load_seconds},
@@ -624,12 +706,18 @@ int run_district_job(const RunOptions& o) {
   const bool complete = job.failed_tiles.empty() && !job.write_failed && totals.written &&
                         !tileset_failed && totals.incomplete_buildings == 0 &&
                         lost_buildings.empty();
-  if (!o.quiet)
-    std::cout << (complete ? "run complete: " : "run INCOMPLETE: ") << totals.fused << " of "
-              << totals.placements << " placements fused (" << totals.rejected << " rejected, "
-              << totals.failed << " failed) on " << totals.buildings << " buildings; "
-              << job.failed_tiles.size() << " tiles unreadable; report in "
-              << (fs::path(o.out) / "report.json").string() << "\n";
+  if (part) {
+    // The manifest last: what merge needs of this part, and the sign that it finished.
+    PartEnd end{complete,          job.failed_tiles, std::move(lost_footprints),
+                std::move(others), threads,          summary.seconds};
+    if (!write_shard_manifest(fs::path(o.out), *part, in, order, inputs, end))
+      return kExitInputError;
+  }
+  if (!o.quiet) {
+    std::string what = part ? "shard " : "run";
+    if (part) what += to_string(part->shard);
+    print_summary(what, complete, totals, job.failed_tiles.size(), fs::path(o.out));
+  }
   return complete ? kExitOk : kExitInputError;
 }
 

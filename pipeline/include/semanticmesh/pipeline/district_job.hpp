@@ -3,9 +3,12 @@
 // benchmarks: tiles -> split -> buildings -> fusion -> outputs, as a TBB flow graph with
 // bounded memory, a journal for resuming, and a report of every placement.
 
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "semanticmesh/fusion/fuser.hpp"
+#include "semanticmesh/pipeline/blocks.hpp"
 #include "semanticmesh/tiling/split.hpp"
 
 namespace semanticmesh::pipeline {
@@ -30,9 +33,23 @@ struct RunOptions {
   // Metres: a placement without a building id goes to the footprint its centre lies in or
   // this close to.
   double placement_tolerance = 2.0;
+  // Runs on many machines (blocks.hpp): `shard` processes shard K of N of the district's
+  // blocks of `block_tiles` tiles into `out`, with a shard.json for `merge`; `mpi` (under
+  // mpirun) has rank 0 hand out blocks to every rank and merge their parts into `out`.
+  std::optional<ShardSpec> shard;
+  size_t block_tiles = 16;
+  bool mpi = false;
+  double mpi_timeout = 60;  // seconds: a rank that says nothing this long is taken for dead
 };
 
 // Runs the job; returns the exit status (0 complete, 1 inputs prevented parts of it).
 int run_district_job(const RunOptions& options);
+
+// Combines the output folders of shards 0/N .. N-1/N of one district into `out`, with the
+// files, journal, report.json, components.csv and tileset.json a one-process run writes.
+// Returns 0 (complete), 1 (the merged run is incomplete, or a file could not be written)
+// or 2 (a shard is missing, given twice, unfinished or of another run: the message names
+// it).
+int merge_shards(const std::vector<std::string>& shards, const std::string& out, bool quiet);
 
 }  // namespace semanticmesh::pipeline

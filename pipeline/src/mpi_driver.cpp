@@ -1,0 +1,319 @@
+// `semanticmesh run --mpi` under mpirun (compiled with SEMANTICMESH_MPI): every rank reads
+// the inputs and computes the same block partition; rank 0 hands out blocks one at a time
+// to whichever rank asks (its own worker thread included), each block runs the ordinary
+// flow graph with the rank's --threads into OUT/parts/block-<b>/ (a shard b/B with its
+// shard.json), and rank 0 merges the parts into OUT once every block has reported.
+//
+// Only the main thread of a process calls MPI (MPI_THREAD_FUNNELED): on rank 0 it serves
+// requests while a std::thread works through blocks. Waits poll every few milliseconds
+// rather than spin, so a rank waiting for work or for the others leaves its cores to them.
+// A rank that dies: Open MPI's mpirun then ends the whole job (its message names the rank);
+// with MPI_ERRORS_RETURN a failed receive or send is reported by rank 0, which stops
+// handing out work to the others and does the rest of the blocks itself; blocks that
+// never reported are named, nothing is merged, and the same command with --resume redoes
+// only them (finished parts are kept; an interrupted part resumes from its journal).
+
+#include <mpi.h>
+
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "parts.hpp"
+#include "run_job.hpp"
+#include "semanticmesh/pipeline/cli.hpp"
+
+namespace semanticmesh::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+// worker -> 0: {block finished or -1, its exit status} asks for the next block;
+// {kAlive, block} says the worker is still on it (no answer).
+constexpr int kTagRequest = 1;
+constexpr int kTagBlock = 2;  // 0 -> worker: the next block, or -1: no more
+constexpr int64_t kAlive = -2;
+
+class MpiSession {
+ public:
+  MpiSession() {
+    int provided = 0;
+    ok_ = MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided) == MPI_SUCCESS;
+    if (!ok_) return;
+    MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  }
+  ~MpiSession() {
+    if (ok_) MPI_Finalize();
+  }
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+  bool ok() const { return ok_; }
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+
+ private:
+  bool ok_ = false;
+  int rank_ = 0, size_ = 1;
+};
+
+std::string mpi_error(int code) {
+  char text[MPI_MAX_ERROR_STRING];
+  int length = 0;
+  MPI_Error_string(code, text, &length);
+  return std::string(text, static_cast<size_t>(length));
+}
+
+// Waits for `request` without spinning a core.
+int wait(MPI_Request& request, MPI_Status& status) {
+  for (;;) {
+    int done = 0;
+    const int rc = MPI_Test(&request, &done, &status);
+    if (rc != MPI_SUCCESS || done) return rc;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+fs::path part_dir(const fs::path& out, size_t block) {
+  std::string name = "block-";
+  name += std::to_string(block);
+  return out / "parts" / name;
+}
+
+// A part that finished complete, of these inputs and this partition: kept on --resume.
+bool part_finished(const fs::path& dir, const ordered_json& inputs, const BlockPartition& p,
+                   size_t block) {
+  std::ifstream in(dir / kShardManifest, std::ios::binary);
+  if (!in) return false;
+  std::stringstream text;
+  text << in.rdbuf();
+  const ordered_json m = ordered_json::parse(text.str(), nullptr, false);
+  return m.is_object() && m.value("complete", false) &&
+         m.value("inputs", ordered_json()) == inputs &&
+         m.value("block_tiles", size_t{0}) == p.block_tiles && m.contains("shard") &&
+         m["shard"].value("index", size_t{0}) == block &&
+         m["shard"].value("count", size_t{0}) == p.blocks;
+}
+
+// One block, as shard b/B, into its part folder.
+int run_block(const DistrictInputs& in, const RunOptions& o, const BlockPartition& p,
+              size_t block) {
+  RunOptions po = o;
+  po.out = part_dir(o.out, block).string();
+  po.quiet = true;
+  po.mpi = false;
+  po.shard = ShardSpec{block, p.blocks};
+  const Part part = make_part(p, *po.shard);
+  return run_part(in, po, &part, Clock::now());
+}
+
+int work(const MpiSession& mpi, const DistrictInputs& in, const RunOptions& o,
+         const BlockPartition& p) {
+  int64_t report[2] = {-1, 0};
+  const auto beat = std::chrono::duration<double>(o.mpi_timeout / 10);
+  for (;;) {
+    int rc = MPI_Send(report, 2, MPI_INT64_T, 0, kTagRequest, MPI_COMM_WORLD);
+    int64_t block = -1;
+    if (rc == MPI_SUCCESS) {
+      MPI_Request request;
+      MPI_Status status;
+      rc = MPI_Irecv(&block, 1, MPI_INT64_T, 0, kTagBlock, MPI_COMM_WORLD, &request);
+      if (rc == MPI_SUCCESS) rc = wait(request, status);
+    }
+    if (rc != MPI_SUCCESS) {
+      std::cerr << "error: mpi rank " << mpi.rank() << ": lost rank 0: " << mpi_error(rc) << "\n";
+      return kExitInputError;
+    }
+    if (block < 0) return kExitOk;
+    // The block in a thread of its own; this one, the only one that calls MPI, tells rank 0
+    // now and then that the rank is alive.
+    std::atomic<bool> finished{false};
+    int exit = kExitOk;
+    std::thread worker([&] {
+      exit = run_block(in, o, p, static_cast<size_t>(block));
+      finished = true;
+    });
+    auto last = Clock::now();
+    while (!finished) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      if (Clock::now() - last < beat) continue;
+      const int64_t alive[2] = {kAlive, block};
+      MPI_Send(alive, 2, MPI_INT64_T, 0, kTagRequest, MPI_COMM_WORLD);
+      last = Clock::now();
+    }
+    worker.join();
+    report[0] = block;
+    report[1] = exit;
+  }
+}
+
+int coordinate(const MpiSession& mpi, const DistrictInputs& in, const RunOptions& o,
+               const BlockPartition& p, Clock::time_point start) {
+  const fs::path out(o.out);
+  const ordered_json inputs = inputs_json(o);
+  std::vector<size_t> todo;
+  std::vector<int> status(p.blocks, -1), owner(p.blocks, -1);  // status -1: no result yet
+  for (size_t b = 0; b < p.blocks; ++b) {
+    if (o.resume && part_finished(part_dir(out, b), inputs, p, b))
+      status[b] = kExitOk;
+    else
+      todo.push_back(b);
+  }
+  if (!o.quiet) {
+    std::cerr << "mpi: " << p.blocks << " blocks of " << p.block_tiles << " tiles on " << mpi.size()
+              << " ranks";
+    if (todo.size() < p.blocks) std::cerr << "; " << p.blocks - todo.size() << " kept from before";
+    std::cerr << "\n";
+  }
+  std::mutex mutex;
+  size_t next = 0;
+  auto take = [&](int rank) -> int64_t {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (next == todo.size()) return -1;
+    const size_t b = todo[next++];
+    owner[b] = rank;
+    return static_cast<int64_t>(b);
+  };
+  auto done = [&](size_t b, int exit, int rank) {
+    std::lock_guard<std::mutex> lock(mutex);
+    status[b] = exit;
+    if (!o.quiet) {
+      std::cerr << "mpi: block " << b << "/" << p.blocks << " done on rank " << rank
+                << (exit == kExitOk ? "" : " (INCOMPLETE)") << "\n";
+    }
+  };
+  // Rank 0 works too, in a thread of its own: this one answers the other ranks.
+  std::thread local([&] {
+    for (int64_t b; (b = take(0)) >= 0;)
+      done(static_cast<size_t>(b), run_block(in, o, p, static_cast<size_t>(b)), 0);
+  });
+  // The other ranks: each asks for blocks until none are left, and says it is alive while
+  // on one. A rank silent for --mpi-timeout seconds is taken for dead (mpirun without
+  // recovery ends the whole job before that); it gets nothing more, and if it comes back
+  // it is told to stop.
+  const int ranks = mpi.size();
+  std::vector<char> active(ranks, 1);
+  std::vector<Clock::time_point> heard(ranks, Clock::now());
+  int waiting_for = ranks - 1;
+  int64_t msg[2] = {-1, 0};
+  MPI_Request request;
+  int rc = MPI_SUCCESS;
+  if (waiting_for > 0)
+    rc = MPI_Irecv(msg, 2, MPI_INT64_T, MPI_ANY_SOURCE, kTagRequest, MPI_COMM_WORLD, &request);
+  while (waiting_for > 0 && rc == MPI_SUCCESS) {
+    int arrived = 0;
+    MPI_Status st;
+    rc = MPI_Test(&request, &arrived, &st);
+    if (rc != MPI_SUCCESS) break;
+    if (!arrived) {
+      for (int r = 1; r < ranks; ++r) {
+        if (!active[r] ||
+            std::chrono::duration<double>(Clock::now() - heard[r]).count() < o.mpi_timeout)
+          continue;
+        active[r] = 0;
+        --waiting_for;
+        std::cerr << "error: mpi: rank " << r << " has said nothing for " << o.mpi_timeout
+                  << " s: taken for dead\n";
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      continue;
+    }
+    const int rank = st.MPI_SOURCE;
+    heard[rank] = Clock::now();
+    const int64_t finished = msg[0], exit = msg[1];
+    rc = MPI_Irecv(msg, 2, MPI_INT64_T, MPI_ANY_SOURCE, kTagRequest, MPI_COMM_WORLD, &request);
+    if (finished == kAlive) continue;
+    if (finished >= 0 && static_cast<size_t>(finished) < p.blocks)
+      done(static_cast<size_t>(finished), static_cast<int>(exit), rank);
+    const int64_t b = active[rank] ? take(rank) : -1;
+    const int sent = MPI_Send(&b, 1, MPI_INT64_T, rank, kTagBlock, MPI_COMM_WORLD);
+    if (sent != MPI_SUCCESS)
+      std::cerr << "error: mpi: rank " << rank << " cannot be reached: " << mpi_error(sent) << "\n";
+    if (active[rank] && (b < 0 || sent != MPI_SUCCESS)) {
+      active[rank] = 0;
+      --waiting_for;
+    }
+  }
+  if (rc != MPI_SUCCESS) {
+    std::cerr << "error: mpi: receiving from the other ranks failed (" << mpi_error(rc)
+              << "); rank 0 does the blocks left alone\n";
+  }
+  if (waiting_for == 0 && ranks > 1 && rc == MPI_SUCCESS) {
+    MPI_Cancel(&request);  // the receive posted for a message that will not come
+    MPI_Request_free(&request);
+  }
+  local.join();
+
+  bool missing = false;
+  for (size_t b = 0; b < p.blocks; ++b) {
+    if (status[b] >= 0) continue;
+    missing = true;
+    std::cerr << "error: mpi: block " << b << " has no result: rank " << owner[b]
+              << " stopped before reporting it; run the same command with --resume to redo "
+                 "it (finished blocks are kept)\n";
+  }
+  if (missing) return kExitInputError;
+  std::vector<fs::path> parts;
+  for (size_t b = 0; b < p.blocks; ++b)
+    parts.push_back(part_dir(out, b));
+  return merge_parts(parts, out, o.quiet, start, "mpi run");
+}
+
+}  // namespace
+
+int run_mpi_job(const RunOptions& o) {
+  const auto start = Clock::now();
+  MpiSession mpi;
+  if (!mpi.ok()) {
+    std::cerr << "error: --mpi: MPI could not start (run under mpirun)\n";
+    return kExitInputError;
+  }
+  // Rank 0 checks the output folder before any rank writes into it.
+  const fs::path out(o.out);
+  int go = 1;
+  if (mpi.rank() == 0) {
+    std::error_code ec;
+    if (!o.resume && (fs::exists(out / "journal.jsonl") || fs::exists(out / "parts"))) {
+      std::cerr << out.string()
+                << ": error: the output folder holds an earlier run; add --resume to finish "
+                   "it, or choose a new --out\n";
+      go = 0;
+    } else if (fs::create_directories(out / "parts", ec); ec) {
+      std::cerr << out.string() << ": error: cannot create the output folders: " << ec.message()
+                << "\n";
+      go = 0;
+    }
+  }
+  if (MPI_Bcast(&go, 1, MPI_INT, 0, MPI_COMM_WORLD) != MPI_SUCCESS || !go) return kExitInputError;
+
+  DistrictInputs in;
+  const int ready = prepare_inputs(in, o, mpi.rank() == 0) ? 1 : 0;
+  int all_ready = 0;
+  if (MPI_Allreduce(&ready, &all_ready, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD) != MPI_SUCCESS ||
+      !all_ready) {
+    if (mpi.rank() == 0 && ready)
+      std::cerr << "error: mpi: another rank could not read the inputs (its messages above)\n";
+    return kExitInputError;
+  }
+  const BlockPartition partition = make_partition(in, o);
+  // Every rank must see the same district (the same files on every node).
+  const int64_t blocks = static_cast<int64_t>(partition.blocks);
+  int64_t lowest = 0, highest = 0;
+  MPI_Allreduce(&blocks, &lowest, 1, MPI_INT64_T, MPI_MIN, MPI_COMM_WORLD);
+  MPI_Allreduce(&blocks, &highest, 1, MPI_INT64_T, MPI_MAX, MPI_COMM_WORLD);
+  if (lowest != highest) {
+    if (mpi.rank() == 0)
+      std::cerr << "error: mpi: the ranks see different tile sets (" << lowest << " to " << highest
+                << " blocks); every node needs the same input files\n";
+    return kExitInputError;
+  }
+  return mpi.rank() == 0 ? coordinate(mpi, in, o, partition, start) : work(mpi, in, o, partition);
+}
+
+}  // namespace semanticmesh::pipeline

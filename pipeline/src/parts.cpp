@@ -1,0 +1,379 @@
+#include "parts.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <tuple>
+
+#include "commands.hpp"
+#include "journal.hpp"
+#include "semanticmesh/pipeline/cli.hpp"
+#include "semanticmesh/tiling/split.hpp"
+
+namespace semanticmesh::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+struct Shard {
+  fs::path dir;
+  ordered_json manifest;
+  size_t index = 0;
+};
+
+std::string shard_name(size_t index, size_t count) {
+  return to_string(ShardSpec{index, count});
+}
+
+// A manifest, or a problem said in `problems`.
+std::optional<Shard> read_manifest(const fs::path& dir, std::vector<std::string>& problems) {
+  const fs::path path = dir / kShardManifest;
+  std::string p = dir.string();
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    problems.push_back(p + ": no such folder");
+    return std::nullopt;
+  }
+  if (!fs::exists(path, ec)) {
+    p += ": not a finished shard (no ";
+    p += kShardManifest;
+    p += ", which `run --shard K/N` writes last): finish it by running its command again "
+         "with --resume";
+    problems.push_back(p);
+    return std::nullopt;
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  Shard s{dir, ordered_json::parse(text.str(), nullptr, false), 0};
+  const ordered_json& m = s.manifest;
+  const bool shaped = m.is_object() && m.value("format", 0) == kShardFormat &&
+                      m.contains("shard") && m["shard"].contains("index") &&
+                      m["shard"].contains("count") && m["shard"]["index"].is_number_unsigned() &&
+                      m["shard"]["count"].is_number_unsigned() &&
+                      m["shard"]["index"].get<size_t>() < m["shard"]["count"].get<size_t>() &&
+                      m.contains("inputs") && m.contains("placements_without_building") &&
+                      m.contains("failed_tiles") && m.contains("lost_buildings");
+  if (!shaped) {
+    problems.push_back(path.string() + ": not a shard manifest of this version of semanticmesh");
+    return std::nullopt;
+  }
+  s.index = m["shard"]["index"].get<size_t>();
+  return s;
+}
+
+// `to` becomes the same file as `from`: a hard link where the file system allows (no
+// bytes copied, the shard folders stay whole), else a copy; through a .part name.
+bool link_or_copy(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  if (fs::exists(to, ec) && fs::equivalent(from, to, ec)) return true;
+  fs::create_directories(to.parent_path(), ec);
+  const fs::path part = to.string() + ".part";
+  fs::remove(part, ec);
+  fs::create_hard_link(from, part, ec);
+  if (ec) {
+    ec.clear();
+    fs::copy_file(from, part, fs::copy_options::overwrite_existing, ec);
+  }
+  if (!ec) fs::rename(part, to, ec);
+  if (ec) {
+    std::cerr << to.string() << ": error: cannot put " << from.string() << " here: " << ec.message()
+              << "\n";
+    return false;
+  }
+  return true;
+}
+
+// Does OUT hold something merge must not overwrite: a run (not an earlier merge)?
+bool holds_a_run(const fs::path& out) {
+  bool run = false, merged = false;
+  Journal::for_each(out / "journal.jsonl", [&](const json& e, uint64_t) {
+    if (e.value("type", "") != "run") return;
+    run = true;
+    merged = merged || e.contains("merged");
+  });
+  return run && !merged;
+}
+
+// The journal a one-process run would have: one run line, then every part's lines but
+// its run line, in shard order. Lines a crash cut short are left out, as Journal reads.
+bool merge_journals(const std::vector<Shard>& shards, const fs::path& out,
+                    const ordered_json& inputs, size_t count, size_t block_tiles) {
+  const fs::path path = out / "journal.jsonl", part = out / "journal.jsonl.part";
+  std::ofstream o(part, std::ios::binary);
+  const ordered_json run = {{"type", "run"},
+                            {"inputs", inputs},
+                            {"merged", {{"shards", count}, {"block_tiles", block_tiles}}}};
+  o << run.dump(-1, ' ', false, json::error_handler_t::replace) << "\n";
+  for (const Shard& s : shards) {
+    std::ifstream in(s.dir / "journal.jsonl", std::ios::binary);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (in.eof()) break;  // no newline after it: cut short
+      const json e = json::parse(line, nullptr, false);
+      if (e.is_discarded() || !e.is_object()) break;
+      if (e.value("type", "") == "run") continue;
+      o << line << "\n";
+    }
+  }
+  o.close();
+  std::error_code ec;
+  if (!o.fail()) fs::rename(part, path, ec);
+  if (o.fail() || ec) {
+    std::cerr << path.string() << ": error: cannot write the merged journal\n";
+    fs::remove(part, ec);
+    return false;
+  }
+  return true;
+}
+
+// The merge of one complete set of shards, in shard order.
+int merge_checked(const std::vector<Shard>& shards, const fs::path& out, bool quiet,
+                  Clock::time_point start, const std::string& what) {
+  const size_t count = shards.size();
+  std::error_code ec;
+  for (const Shard& s : shards) {
+    if (fs::exists(out, ec) && fs::equivalent(out, s.dir, ec)) {
+      std::cerr << out.string() << ": error: --out is one of the shards; choose a new folder\n";
+      return kExitUsageError;
+    }
+  }
+  if (holds_a_run(out)) {
+    std::cerr << out.string()
+              << ": error: the output folder holds a run; choose a new --out for the merge\n";
+    return kExitInputError;
+  }
+  fs::create_directories(out / "buildings", ec);
+  if (!ec) fs::create_directories(out / "remainder", ec);
+  if (ec) {
+    std::cerr << out.string() << ": error: cannot create the output folders: " << ec.message()
+              << "\n";
+    return kExitInputError;
+  }
+
+  // The files: buildings, remainders and textures of every shard (textures several shards
+  // use are the same file in each), and the tile set's metadata.xml.
+  bool write_failed = false;
+  for (const Shard& s : shards) {
+    for (const char* sub : {"buildings", "remainder", "textures"}) {
+      if (!fs::is_directory(s.dir / sub, ec)) continue;
+      for (fs::recursive_directory_iterator it(s.dir / sub, ec), end; !ec && it != end;
+           it.increment(ec)) {
+        if (!it->is_regular_file(ec) || it->path().extension() == ".part") continue;
+        const fs::path rel = it->path().lexically_relative(s.dir);
+        write_failed = !link_or_copy(it->path(), out / rel) || write_failed;
+      }
+      if (ec) {
+        std::cerr << (s.dir / sub).string() << ": error: cannot list: " << ec.message() << "\n";
+        write_failed = true;
+        ec.clear();
+      }
+    }
+  }
+  write_failed =
+      !link_or_copy(shards.front().dir / "metadata.xml", out / "metadata.xml") || write_failed;
+  const ordered_json& first = shards.front().manifest;
+  if (!merge_journals(shards, out, first["inputs"], count, first.value("block_tiles", 0)))
+    return kExitInputError;
+
+  // What each shard found at its end, in the order a one-process run finds it: tiles in
+  // visit order (shards hold consecutive blocks of it), lost buildings by footprint.
+  run_report::Summary summary;
+  summary.inputs = first["inputs"];
+  summary.journal = out / "journal.jsonl";
+  std::vector<std::pair<int64_t, std::string>> lost;
+  double load = 0, split = 0, write = 0, shards_wall = 0;
+  for (const Shard& s : shards) {
+    const ordered_json& m = s.manifest;
+    for (const auto& c : m["placements_without_building"])
+      summary.others.push_back(c);
+    for (const auto& t : m["failed_tiles"])
+      summary.failed_tiles.push_back(t.get<std::string>());
+    for (const auto& b : m["lost_buildings"])
+      lost.emplace_back(b["footprint"].get<int64_t>(), b["id"].get<std::string>());
+    summary.threads = std::max(summary.threads, m.value("threads", 0));
+    const ordered_json sec = m.value("seconds", ordered_json::object());
+    load += sec.value("load", 0.0);
+    split += sec.value("split", 0.0);
+    write += sec.value("write", 0.0);
+    shards_wall += sec.value("wall", 0.0);
+  }
+  std::sort(lost.begin(), lost.end());
+  for (const auto& [f, id] : lost)
+    summary.lost_buildings.push_back(id);
+  summary.tiles_total = first.value("tiles_total", size_t{0});
+  summary.seconds = {{"wall", since(start)},
+                     {"load", load},
+                     {"split", split},
+                     {"write", write},
+                     {"shards_wall", shards_wall}};
+
+  const std::string formats = first["inputs"].value("formats", "");
+  const bool tileset_failed =
+      formats.find("3dtiles") != std::string::npos && !write_tileset_from_journal(out);
+  const run_report::Totals totals = run_report::write(out, summary);
+  const bool complete = summary.failed_tiles.empty() && !write_failed && totals.written &&
+                        !tileset_failed && totals.incomplete_buildings == 0 &&
+                        summary.lost_buildings.empty();
+  if (!quiet) print_summary(what, complete, totals, summary.failed_tiles.size(), out);
+  return complete ? kExitOk : kExitInputError;
+}
+
+}  // namespace
+
+BlockPartition make_partition(const DistrictInputs& in, const RunOptions& o) {
+  const tiling::Splitter splitter(in.input.layout.frame, in.footprints, in.input.extents, o.split);
+  std::vector<std::vector<int32_t>> footprints_of_tile(in.input.extents.size());
+  for (size_t k = 0; k < footprints_of_tile.size(); ++k)
+    footprints_of_tile[k] = splitter.footprints_of_tile(k);
+  return partition_blocks(splitter.visit_order(), footprints_of_tile, in.footprints.size(),
+                          o.block_tiles);
+}
+
+Part make_part(const BlockPartition& partition, const ShardSpec& shard) {
+  Part p;
+  p.shard = shard;
+  p.partition = &partition;
+  std::tie(p.first, p.end) = shard_blocks(partition.blocks, shard);
+  p.selection = select_blocks(partition, p.first, p.end);
+  return p;
+}
+
+bool write_shard_manifest(const fs::path& out, const Part& part, const DistrictInputs& in,
+                          const std::vector<size_t>& visit_order, const ordered_json& inputs,
+                          const PartEnd& end) {
+  const Selection& s = part.selection;
+  const io::TileSetLayout& layout = in.input.layout;
+  ordered_json tiles = ordered_json::array(), extra = ordered_json::array();
+  for (size_t k : visit_order) {
+    if (s.own_tile[k])
+      tiles.push_back(layout.tiles[k].name);
+    else if (s.read_tile[k])
+      extra.push_back(layout.tiles[k].name);
+  }
+  ordered_json buildings = ordered_json::array();
+  for (size_t f = 0; f < in.footprints.size(); ++f) {
+    if (s.own_footprint[f]) buildings.push_back(in.footprints[f].id);
+  }
+  const ordered_json manifest = {
+      {"format", kShardFormat},
+      {"shard", {{"index", part.shard.index}, {"count", part.shard.count}}},
+      {"block_tiles", part.partition->block_tiles},
+      {"blocks_total", part.partition->blocks},
+      {"blocks", {part.first, part.end}},
+      {"inputs", inputs},
+      {"tiles_total", layout.tiles.size()},
+      {"complete", end.complete},
+      {"tiles", std::move(tiles)},
+      {"extra_tiles", std::move(extra)},
+      {"buildings", std::move(buildings)},
+      {"failed_tiles", end.failed_tiles},
+      {"lost_buildings", end.lost_buildings},
+      {"placements_without_building", end.others},
+      {"threads", end.threads},
+      {"seconds", end.seconds}};
+  const fs::path path = out / kShardManifest, tmp = path.string() + ".part";
+  std::ofstream o(tmp, std::ios::binary);
+  o << manifest.dump(1, ' ', false, json::error_handler_t::replace) << "\n";
+  o.close();
+  std::error_code ec;
+  if (!o.fail()) fs::rename(tmp, path, ec);
+  if (o.fail() || ec) {
+    std::cerr << path.string() << ": error: cannot write the shard manifest\n";
+    fs::remove(tmp, ec);
+    return false;
+  }
+  return true;
+}
+
+int merge_parts(const std::vector<fs::path>& dirs, const fs::path& out, bool quiet,
+                Clock::time_point start, const std::string& what) {
+  // The shards: one finished set of one run, each once.
+  std::vector<std::string> problems;
+  std::vector<Shard> loaded;
+  for (const fs::path& d : dirs) {
+    if (std::optional<Shard> s = read_manifest(d, problems)) loaded.push_back(std::move(*s));
+  }
+  if (dirs.empty()) problems.push_back("no shard folders given");
+  for (const Shard& s : loaded) {
+    const ordered_json &a = loaded.front().manifest, &b = s.manifest;
+    for (const char* key : {"inputs", "block_tiles", "blocks_total", "tiles_total"}) {
+      if (a.value(key, ordered_json()) == b.value(key, ordered_json())) continue;
+      std::string p = s.dir.string() + ": a shard of another run: its ";
+      p += key;
+      p += " differ from those of ";
+      p += loaded.front().dir.string();
+      problems.push_back(p);
+    }
+    if (a["shard"]["count"] != b["shard"]["count"]) {
+      std::string p = s.dir.string();
+      p += ": shard ";
+      p += shard_name(s.index, b["shard"]["count"].get<size_t>());
+      p += " of another split than ";
+      p += loaded.front().dir.string();
+      p += "'s (";
+      p += a["shard"]["count"].dump();
+      p += " shards)";
+      problems.push_back(p);
+    }
+  }
+  const size_t count = loaded.empty() ? 0 : loaded.front().manifest["shard"]["count"].get<size_t>();
+  std::vector<std::vector<const Shard*>> by_index(count);
+  if (problems.empty()) {
+    for (const Shard& s : loaded)
+      by_index[s.index].push_back(&s);
+    for (size_t k = 0; k < count; ++k) {
+      std::string p = "shard ";
+      p += shard_name(k, count);
+      if (by_index[k].size() > 1) {
+        p += " is given ";
+        p += std::to_string(by_index[k].size());
+        p += " times:";
+        for (const Shard* s : by_index[k]) {
+          p += ' ';
+          p += s->dir.string();
+        }
+        problems.push_back(p + " (keep one)");
+      } else if (by_index[k].empty()) {
+        p += " is missing: run it (`semanticmesh run` with the other shards' options and "
+             "--shard ";
+        p += shard_name(k, count);
+        p += ") and add its folder";
+        problems.push_back(p);
+      }
+    }
+  }
+  if (!problems.empty()) {
+    for (const std::string& p : problems)
+      std::cerr << "error: " << p << "\n";
+    return kExitUsageError;
+  }
+  std::vector<Shard> shards;  // in shard order
+  for (size_t k = 0; k < count; ++k)
+    shards.push_back(*by_index[k].front());
+
+  // A manifest that parses but holds values of the wrong kinds (edited by hand, of another
+  // version) is bad input like any other.
+  try {
+    return merge_checked(shards, out, quiet, start, what);
+  } catch (const nlohmann::json::exception& e) {
+    std::cerr << "error: a shard manifest or journal holds what merge cannot read (" << e.what()
+              << "); run that shard again\n";
+    return kExitUsageError;
+  }
+}
+
+int merge_shards(const std::vector<std::string>& shards, const std::string& out, bool quiet) {
+  const auto start = Clock::now();
+  std::vector<fs::path> dirs(shards.begin(), shards.end());
+  return merge_parts(dirs, fs::path(out), quiet, start);
+}
+
+}  // namespace semanticmesh::pipeline

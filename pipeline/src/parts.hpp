@@ -1,0 +1,59 @@
+#pragma once
+// Parts of a district run (internal to pipeline). A part - a shard (`run --shard K/N`),
+// or one block of an MPI run (shard b/B) - is the flow graph over some blocks of the
+// district (blocks.hpp) writing a normal run folder, plus shard.json, written last, so its
+// presence means the part finished: the shard, the blocks, the inputs, the tiles and
+// buildings it owns, and the end-of-run records merge needs (placements no building took,
+// its unreadable tiles, lost buildings). Merging links (or copies) the parts' files into
+// one folder and writes the journal, report.json, components.csv, tileset.json and
+// metadata.xml a one-process run would have written.
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "run_job.hpp"
+#include "semanticmesh/pipeline/blocks.hpp"
+
+namespace semanticmesh::pipeline {
+
+inline constexpr const char* kShardManifest = "shard.json";
+inline constexpr int kShardFormat = 1;
+
+// The district's blocks of o.block_tiles tiles, from the Splitter's visit order.
+BlockPartition make_partition(const DistrictInputs& in, const RunOptions& o);
+
+// One run's share of the district: shard K of N, its blocks [first, end), what it reads
+// and owns.
+struct Part {
+  ShardSpec shard;
+  const BlockPartition* partition = nullptr;
+  size_t first = 0, end = 0;
+  Selection selection;
+};
+Part make_part(const BlockPartition& partition, const ShardSpec& shard);
+
+// What a part found at its end (for the whole district, merge puts these together).
+struct PartEnd {
+  bool complete = false;
+  std::vector<std::string> failed_tiles;       // its own, in visit order
+  nlohmann::ordered_json lost_buildings;       // [{"id", "footprint": index}]
+  std::vector<nlohmann::ordered_json> others;  // placements no building took
+  int threads = 0;
+  nlohmann::ordered_json seconds;
+};
+
+// OUT/shard.json, through a .part file. False (said on stderr) when it cannot be written.
+bool write_shard_manifest(const std::filesystem::path& out, const Part& part,
+                          const DistrictInputs& in, const std::vector<size_t>& visit_order,
+                          const nlohmann::ordered_json& inputs, const PartEnd& end);
+
+// Merges the folders of shards 0/N .. N-1/N (in any order) into `out`; `what` starts the
+// closing line ("merge", "mpi run"). Exit status: 0 complete, 1 the merged run is
+// incomplete or a file could not be written, 2 the shards are not one complete set
+// (missing, twice, unfinished, of another run: each named).
+int merge_parts(const std::vector<std::filesystem::path>& parts, const std::filesystem::path& out,
+                bool quiet, Clock::time_point start, const std::string& what = "merge");
+
+}  // namespace semanticmesh::pipeline
