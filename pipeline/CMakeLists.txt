@@ -8,7 +8,10 @@ semanticmesh_module(pipeline
   src/command_synth.cpp
   src/tileset_input.cpp
   src/command_split.cpp
+  src/building_input.cpp
   src/command_fuse.cpp
+  src/compare.cpp
+  src/command_compare.cpp
   src/journal.cpp
   src/progress.cpp
   src/run_report.cpp
@@ -21,7 +24,7 @@ semanticmesh_module(pipeline
 )
 target_link_libraries(semanticmesh_pipeline
   PUBLIC semanticmesh::core semanticmesh::tiling semanticmesh::fusion  # district_job.hpp's options
-  PRIVATE semanticmesh::io semanticmesh::synth
+  PRIVATE semanticmesh::io semanticmesh::synth semanticmesh::baselines
           CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 
 # `run --mpi` (mpi_driver.cpp), when the top level found MPI (SEMANTICMESH_MPI).

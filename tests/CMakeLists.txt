@@ -69,6 +69,10 @@ gtest_discover_tests(test_shards TEST_FILTER "Mpi.*" DISCOVERY_TIMEOUT 60
 semanticmesh_test(test_synth SOURCES synth/test_district.cpp synth/test_facade_block.cpp LIBS semanticmesh::synth semanticmesh::io)
 semanticmesh_test(test_fuser SOURCES fusion/test_fuser.cpp fusion/test_fuse_district.cpp
   LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
+# `compare`: the fusion's ablations (re-triangulation, planar projection) and the command.
+semanticmesh_test(test_compare SOURCES fusion/test_fuse_variants.cpp pipeline/test_compare.cpp
+  LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
+add_dependencies(test_compare semanticmesh)
 
 # scripts/bench-report on the fixture runs in tests/bench_report (Debian's python3 with
 # matplotlib, as the script's shebang): slow-downs flagged, Table 3, targets, figure 15.

@@ -34,7 +34,8 @@ std::vector<Segment> region_outline(const std::vector<Tri>& tris, const std::vec
 Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
                     const std::vector<std::array<Vec2, 3>>& face_uv,
                     const std::vector<Vec2>& rim_in, const std::vector<bool>& remeshable,
-                    size_t max_added_faces) {
+                    size_t max_added_faces, EmbedMode mode,
+                    const std::vector<bool>& holds_component) {
   Embedding e;
   const auto& tris = patch.triangles;
   // Step 7, the collapsing half, done before cutting so the slivers are never made: a rim
@@ -187,12 +188,14 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     return e;
   }
 
+  e.touched_faces = touched;
+  const bool keep_edges = mode == EmbedMode::KeepOriginalEdges;
   // Step 7 remeshes the touched faces together with their neighbours across an edge, so
   // the long edges of big photogrammetric triangles next to the rim can be split; the
   // neighbours' far edges stay. Neighbours that hold a component, turn away (roof, corner)
   // or fold over in u stay as they are.
   std::vector<int32_t> region = touched;
-  {
+  if (keep_edges) {
     std::vector<bool> in_touched(tris.size(), false);
     for (int32_t f : touched)
       in_touched[f] = true;
@@ -256,11 +259,66 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     }
     return true;
   };
-  if (!build(region)) {
-    region = touched;  // a neighbour overlaps in u: remesh the touched faces alone
+  // Retriangulate: the whole patch but its components' faces and the faces folded in u;
+  // only the region's outline (shared with the faces that stay) and the rim constrain it.
+  auto build_free = [&](const std::vector<int32_t>& faces) {
+    cdt.clear();
+    std::map<int32_t, Cdt::Vertex_handle> handle;
+    std::map<std::pair<int32_t, int32_t>, int> uses;
+    for (int32_t f : faces) {
+      for (int i = 0; i < 3; ++i) {
+        const int32_t v = tris[f][i], w = tris[f][(i + 1) % 3];
+        uses[{std::min(v, w), std::max(v, w)}]++;
+        if (handle.count(v)) continue;
+        Cdt::Vertex_handle h = cdt.insert(K::Point_2(u[v][0], u[v][1]));
+        h->info().id = v;
+        handle[v] = h;
+      }
+    }
+    for (const auto& [vw, count] : uses) {
+      if (count == 1) cdt.insert_constraint(handle[vw.first], handle[vw.second]);
+    }
+    std::vector<Cdt::Vertex_handle> rim_handles;
+    for (size_t k = 0; k < rim.size(); ++k) {
+      Cdt::Vertex_handle h = cdt.insert(K::Point_2(rim[k][0], rim[k][1]));
+      h->info().rim = static_cast<int32_t>(k);
+      rim_handles.push_back(h);
+    }
+    for (size_t k = 0; k < rim.size(); ++k)
+      cdt.insert_constraint(rim_handles[k], rim_handles[(k + 1) % rim.size()]);
+    for (Cdt::Finite_vertices_iterator v = cdt.finite_vertices_begin();
+         v != cdt.finite_vertices_end(); ++v) {
+      if (v->info().id == kNone && v->info().rim == kNone &&
+          rim_parameter(rim, to_vec2(v->point())) < 0)
+        return false;
+    }
+    return true;
+  };
+  if (keep_edges) {
     if (!build(region)) {
-      e.problem =
-          "patch edges cross each other under the component (the parameterization overlaps)";
+      region = touched;  // a neighbour overlaps in u: remesh the touched faces alone
+      if (!build(region)) {
+        e.problem =
+            "patch edges cross each other under the component (the parameterization overlaps)";
+        return e;
+      }
+    }
+  } else {
+    std::vector<bool> in_region(tris.size(), false);
+    for (int32_t f : touched)
+      in_region[f] = true;
+    for (size_t f = 0; f < tris.size(); ++f) {
+      if (in_region[f] || (!holds_component.empty() && holds_component[f])) continue;
+      const auto t = tri2d(static_cast<int32_t>(f));
+      bool finite = true;
+      for (const Vec2& p : t)
+        finite = finite && std::isfinite(p[0]) && std::isfinite(p[1]);
+      if (!finite || cross(t[0], t[1], t[2]) <= 0) continue;
+      in_region[f] = true;
+      region.push_back(static_cast<int32_t>(f));
+    }
+    if (!build_free(region)) {
+      e.problem = "the patch's outline crosses itself in u (the parameterization overlaps)";
       return e;
     }
   }
@@ -282,13 +340,30 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     return best;
   };
 
-  refine_strip(
-      cdt, rim, region_outline(tris, u, region), 0.5 * mean_edge(rim), region.size(),
-      max_added_faces, [&](const Vec2& c) {
-        std::array<double, 3> b{};
-        const int32_t face = holder(c, b);
-        return face != kNone && std::min({b[0], b[1], b[2]}) >= 0 && !inside_polygon(rim, c);
-      });
+  auto in_strip = [&](const Vec2& c) {
+    std::array<double, 3> b{};
+    const int32_t face = holder(c, b);
+    return face != kNone && std::min({b[0], b[1], b[2]}) >= 0 && !inside_polygon(rim, c);
+  };
+  if (keep_edges) {
+    refine_strip(cdt, rim, region_outline(tris, u, region), 0.5 * mean_edge(rim), region.size(),
+                 max_added_faces, in_strip);
+  } else {
+    // No refinement: the faces the Delaunay triangulation makes are the result.
+    for (Cdt::All_faces_iterator f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
+      bool in = !cdt.is_infinite(f);
+      if (in) {
+        Vec2 c{0, 0};
+        for (int i = 0; i < 3; ++i) {
+          const Vec2 q = to_vec2(f->vertex(i)->point());
+          c[0] += q[0] / 3;
+          c[1] += q[1] / 3;
+        }
+        in = in_strip(c);
+      }
+      f->set_in_domain(in);
+    }
+  }
 
   // Strip vertices: every CDT vertex, with its 3D position.
   std::map<Cdt::Vertex_handle, int32_t> strip_id;
@@ -396,14 +471,27 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     for (int i = 0; i < 3; ++i) {
       t[i] = strip_id.at(f->vertex(i));
       const Vec2 p = to_vec2(f->vertex(i)->point());
-      const auto w = barycentric(p, orig[0], orig[1], orig[2]);
+      // Kept edges: the new triangle lies in `face`. Re-triangulated, it may span several
+      // original faces: each corner takes its texture coordinate from the original face
+      // under the triangle next to that corner, so a corner never reads a face it is not on.
+      int32_t src = face;
+      auto corner_tri = orig;
+      if (!keep_edges) {
+        const Vec2 q{p[0] + 0.01 * (c[0] - p[0]), p[1] + 0.01 * (c[1] - p[1])};
+        std::array<double, 3> bq{};
+        if (const int32_t g = holder(q, bq); g != kNone) {
+          src = g;
+          corner_tri = tri2d(g);
+        }
+      }
+      const auto w = barycentric(p, corner_tri[0], corner_tri[1], corner_tri[2]);
       for (int k = 0; k < 2; ++k) {
         uv[i][k] =
-            w[0] * face_uv[face][0][k] + w[1] * face_uv[face][1][k] + w[2] * face_uv[face][2][k];
+            w[0] * face_uv[src][0][k] + w[1] * face_uv[src][1][k] + w[2] * face_uv[src][2][k];
       }
       // Original corners keep their texture coordinates exactly.
       for (int j = 0; j < 3; ++j) {
-        if (f->vertex(i)->info().id == tris[face][j]) uv[i] = face_uv[face][j];
+        if (f->vertex(i)->info().id == tris[src][j]) uv[i] = face_uv[src][j];
       }
     }
     for (int32_t& v : t) {

@@ -21,6 +21,7 @@ struct Embedding {
   std::vector<int32_t> strip_face;            // patch-local face each kept triangle lies in
   std::vector<std::array<Vec2, 3>> strip_uv;  // per corner
   std::vector<int32_t> replaced_faces;        // patch-local faces the strip replaces
+  std::vector<int32_t> touched_faces;         // those of them the rim touches (or lies over)
   std::vector<int32_t> rim;                   // strip vertices along ∂q, in ∂q's order
   std::vector<double> rim_param;              // k + t: on ∂q's edge k at fraction t
   std::vector<int32_t> rim_face;  // patch-local face each rim vertex lies in (for normals)
@@ -31,13 +32,23 @@ struct Embedding {
   std::string problem;  // non-empty: the rim cannot be embedded, and why
 };
 
+// How the strip is triangulated. KeepOriginalEdges: the method (above). Retriangulate:
+// the ablation `compare` measures as the commercial tool's way - every patch face that
+// holds no component and does not fold in u is replaced by a constrained Delaunay
+// triangulation of the patch's vertices and the rim, whose only constraints are the rim
+// and the replaced region's outline: the original interior edges are lost; no step 7.
+enum class EmbedMode { KeepOriginalEdges, Retriangulate };
+
 // `u`: parameter coordinates of the patch vertices; `face_uv`: texture coordinates per
 // face corner; `rim`: ∂q, a simple polygon, counter-clockwise; `remeshable`: per patch
 // face, whether step 7 may re-triangulate it when the rim does not touch it;
 // `max_added_faces`: how many more faces than it replaces the strip may have at most
-// (step 7's refinement stops there, which bounds gamma).
+// (step 7's refinement stops there, which bounds gamma); `holds_component`: per patch
+// face (Retriangulate only; empty: none does).
 Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
                     const std::vector<std::array<Vec2, 3>>& face_uv, const std::vector<Vec2>& rim,
-                    const std::vector<bool>& remeshable, size_t max_added_faces);
+                    const std::vector<bool>& remeshable, size_t max_added_faces,
+                    EmbedMode mode = EmbedMode::KeepOriginalEdges,
+                    const std::vector<bool>& holds_component = {});
 
 }  // namespace semanticmesh::fusion::detail

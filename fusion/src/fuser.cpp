@@ -335,7 +335,6 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
       continue;
     }
     patch.geometry.x_axis = pose.right;
-    u = parameterize_geodesic_vectors(patch.geometry);
     // ∂Q in the seed frame: projected on the seed vertex's tangent plane.
     const Vec3 p1 = patch.geometry.positions[patch.geometry.seed];
     const Vec3 n1 = normalized(vertex_normals(patch.geometry)[patch.geometry.seed]);
@@ -343,21 +342,33 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
         normalized(sub(pose.right, {n1[0] * dot(pose.right, n1), n1[1] * dot(pose.right, n1),
                                     n1[2] * dot(pose.right, n1)}));
     const Vec3 y = cross(n1, x);
+    if (options.parameterization == FuseOptions::Parameterization::PlanarProjection) {
+      // The ablation: the patch projected on the same plane the rim is projected on.
+      u.clear();
+      for (const Vec3& q : patch.geometry.positions)
+        u.push_back({dot(sub(q, p1), x), dot(sub(q, p1), y)});
+    } else {
+      u = parameterize_geodesic_vectors(patch.geometry);
+    }
     std::vector<Vec2> rim2d;
     for (const Vec3& q : rim3d)
       rim2d.push_back({dot(sub(q, p1), x), dot(sub(q, p1), y)});
     // Step 7 may re-triangulate a face next to the rim unless it holds a component or
     // turns away from the façade (a roof across the eaves, the next wall round a corner).
-    std::vector<bool> remeshable(patch.faces.size());
+    std::vector<bool> remeshable(patch.faces.size()), holds_component(patch.faces.size());
     for (size_t f = 0; f < patch.faces.size(); ++f) {
       const int32_t g = mesh.group()[patch.faces[f]];
-      remeshable[f] = (g == kNone || !is_component_class(mesh.groups()[g].semantic)) &&
-                      angle_deg(detail::face_normal(sm, patch.faces[f]), pose.normal) <=
-                          options.max_normal_angle_deg;
+      holds_component[f] = g != kNone && is_component_class(mesh.groups()[g].semantic);
+      remeshable[f] = !holds_component[f] && angle_deg(detail::face_normal(sm, patch.faces[f]),
+                                                       pose.normal) <= options.max_normal_angle_deg;
     }
     const auto budget = static_cast<size_t>(
         options.strip_face_budget * static_cast<double>(entry.component.mesh.triangles.size()));
-    emb = detail::embed_rim(patch.geometry, u, patch.face_uv, rim2d, remeshable, budget);
+    emb = detail::embed_rim(patch.geometry, u, patch.face_uv, rim2d, remeshable, budget,
+                            options.embedding == FuseOptions::Embedding::Retriangulate
+                                ? detail::EmbedMode::Retriangulate
+                                : detail::EmbedMode::KeepOriginalEdges,
+                            holds_component);
     r.patch_radius = radius;
     if (emb.problem.empty() && overlaps_untouched(patch, emb)) {
       emb.problem = "the parameterization overlaps itself around the rim (a saddle vertex nearby)";
@@ -368,7 +379,8 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   if (!patch.is_disk || !emb.problem.empty()) return reject(last_problem);
 
   // The surface under the rim must face the placement, and must not hold a component yet.
-  for (int32_t f : emb.replaced_faces) {
+  // (The other faces the strip replaces were chosen to pass both tests.)
+  for (int32_t f : emb.touched_faces) {
     const FaceIndex face = patch.faces[f];
     const int32_t g = mesh.group()[face];
     if (g != kNone && is_component_class(mesh.groups()[g].semantic)) {

@@ -31,6 +31,7 @@ int run_cli(int argc, char** argv) {
   add_run_command(app, exit_code);
   add_merge_command(app, exit_code);
   add_fuse_command(app, exit_code);
+  add_compare_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

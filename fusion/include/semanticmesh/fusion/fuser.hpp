@@ -29,6 +29,20 @@ struct FuseOptions {
   // Step 7 may give the strip at most this many more faces than it replaces, as a share
   // of the component's faces: with 0.4, gamma stays at or below 1.4 (plus the cut itself).
   double strip_face_budget = 0.4;
+  // Ablations of the method, for `semanticmesh compare` (the paper's section 4.4). The
+  // defaults are the method; the others are what its comparison says the peers do.
+  enum class Parameterization {
+    GeodesicVectors,  // method step 4 (eqs. 2-5)
+    PlanarProjection  // the patch projected on the seed's tangent plane (figure 7h)
+  };
+  Parameterization parameterization = Parameterization::GeodesicVectors;
+  enum class Embedding {
+    KeepOriginalEdges,  // method step 5: a CDT of the faces the rim touches, their edges kept
+    // The whole patch re-triangulated by constrained Delaunay from its vertices, the rim
+    // and its outline only: original interior edges are lost (the commercial tool, Fusion360)
+    Retriangulate
+  };
+  Embedding embedding = Embedding::KeepOriginalEdges;
 };
 
 struct ComponentResult {
