@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 
 #include "polygon_triangulation.hpp"
 #include "semanticmesh/core/text.hpp"
@@ -35,6 +36,8 @@ HeaderCounts check_ply_header(std::istream& in, const std::string& name, Diagnos
   int64_t line_no = 0;
   bool format_seen = false, ended = false;
   std::string element;
+  int64_t vertex_line = 0;    // the vertex element's line
+  std::set<std::string> xyz;  // which of its x, y, z properties the header declares
   while (line_no < 10000 && std::getline(in, line)) {
     ++line_no;
     const std::string_view l = trim(line);
@@ -68,11 +71,15 @@ HeaderCounts check_ply_header(std::istream& in, const std::string& name, Diagnos
       }
       n = static_cast<int64_t>(d);
       element = std::string(tok[1]);
-      if (element == "vertex" || element == "vertices") counts.vertices = n;
+      if (element == "vertex" || element == "vertices") {
+        counts.vertices = n;
+        vertex_line = line_no;
+      }
       if (element == "face" || element == "faces") counts.faces = n;
     } else if (tok[0] == "property") {
       if ((element == "vertex" || element == "vertices") && tok.size() >= 3) {
         const std::string_view p = tok.back();
+        if (p == "x" || p == "y" || p == "z") xyz.insert(std::string(p));
         if (p == "s" || p == "t" || p == "u" || p == "v" || p == "texture_u" || p == "texture_v" ||
             p == "red" || p == "nx")
           diags.warning(
@@ -91,6 +98,16 @@ HeaderCounts check_ply_header(std::istream& in, const std::string& name, Diagnos
     if (!ended)
       diags.error(name, line_no, "PLY header never ends (no 'end_header' line): truncated?");
     if (counts.vertices < 0) diags.error(name, line_no, "PLY header declares no vertex element");
+    // A position without z would be read from the wrong numbers (or as 0): not a guess we make.
+    if (counts.vertices >= 0 && xyz.size() != 3) {
+      std::string missing;
+      for (const char* c : {"x", "y", "z"}) {
+        if (!xyz.count(c)) missing += missing.empty() ? c : std::string(", ") + c;
+      }
+      diags.error(name, vertex_line,
+                  "the vertex element has no property " + missing +
+                      " (a position needs x, y and z): fix the header or re-export the mesh");
+    }
   }
   return counts;
 }
