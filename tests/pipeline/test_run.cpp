@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "gltf_validator.hpp"
+#include "run_outputs.hpp"
 #include "semanticmesh/io/footprints.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "semanticmesh/tiling/geodesy.hpp"
@@ -29,9 +30,12 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using testing::csv_without_timings;
+using testing::expect_same_text;
 using testing::read_text;
 using testing::run_semanticmesh;
 using testing::TempDir;
+using testing::without_timings;
 
 // One synthetic district for every test here (made once: synth takes a second or two).
 const fs::path& district() {
@@ -56,37 +60,6 @@ std::vector<std::string> run_args(const fs::path& d, const fs::path& out) {
           (d / "placements.geojson").string(),
           "--out",
           out.string()};
-}
-
-json without_timings(json j) {
-  if (j.is_object()) {
-    j.erase("seconds");
-    for (auto& [k, v] : j.items())
-      v = without_timings(v);
-  } else if (j.is_array()) {
-    for (auto& v : j)
-      v = without_timings(v);
-  }
-  return j;
-}
-
-std::string csv_without_timings(const fs::path& csv) {
-  std::string out, line;
-  std::ifstream in(csv);
-  while (std::getline(in, line))
-    out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
-}
-
-// Equal texts, or a failure that shows where they part (not both whole texts).
-void expect_same_text(const std::string& a, const std::string& b, const std::string& what) {
-  if (a == b) return;
-  size_t i = 0;
-  while (i < a.size() && i < b.size() && a[i] == b[i])
-    ++i;
-  const size_t from = i > 200 ? i - 200 : 0;
-  ADD_FAILURE() << what << " differs at byte " << i << ":\n  " << a.substr(from, 300) << "\nvs\n  "
-                << b.substr(from, 300);
 }
 
 // Everything the run writes but its journal: the same files with the same bytes, and the

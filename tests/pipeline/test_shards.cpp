@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "run_outputs.hpp"
 #include "semanticmesh/pipeline/blocks.hpp"
 #include "semanticmesh/tiling/split.hpp"
 #include "test_support.hpp"
@@ -22,9 +23,12 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using pipeline::BlockPartition;
 using pipeline::Selection;
+using testing::csv_without_timings;
+using testing::expect_same_text;
 using testing::read_text;
 using testing::run_semanticmesh;
 using testing::TempDir;
+using testing::without_timings;
 
 // ---------------------------------------------------------------------------------------
 // The partition, on a 6 x 4 grid of 50 m tiles with buildings across tile borders, a big
@@ -189,38 +193,6 @@ std::vector<std::string> run_args(const fs::path& out, std::vector<std::string> 
                                 out.string()};
   a.insert(a.end(), more.begin(), more.end());
   return a;
-}
-
-json without_timings(json j) {
-  if (j.is_object()) {
-    j.erase("seconds");
-    for (auto& [k, v] : j.items())
-      v = without_timings(v);
-  } else if (j.is_array()) {
-    for (auto& v : j)
-      v = without_timings(v);
-  }
-  return j;
-}
-
-std::string csv_without_timings(const fs::path& csv) {
-  std::string out, line;
-  std::ifstream in(csv);
-  while (std::getline(in, line)) {
-    out += line.substr(0, line.rfind(','));
-    out += "\n";
-  }
-  return out;
-}
-
-void expect_same_text(const std::string& a, const std::string& b, const std::string& what) {
-  if (a == b) return;
-  size_t i = 0;
-  while (i < a.size() && i < b.size() && a[i] == b[i])
-    ++i;
-  const size_t from = i > 200 ? i - 200 : 0;
-  ADD_FAILURE() << what << " differs at byte " << i << ":\n  " << a.substr(from, 300) << "\nvs\n  "
-                << b.substr(from, 300);
 }
 
 // Every file a one-process run writes, with the same bytes (report and CSV without their
