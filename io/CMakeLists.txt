@@ -1,5 +1,5 @@
 # io: file formats, nothing else. CGAL is compiled only in ply_off.cpp (its readers),
-# GDAL only in footprints.cpp, stb only in stb_impl.cpp and jpeg.cpp, nlohmann-json only
+# GDAL only in footprints.cpp and crs_known.cpp, stb only in stb_impl.cpp and jpeg.cpp, nlohmann-json only
 # in the JSON formats' .cpp files, tinygltf in the glb*.cpp files (its implementation in
 # tinygltf_impl.cpp).
 semanticmesh_module(io
@@ -12,6 +12,7 @@ semanticmesh_module(io
   src/mtl.cpp
   src/ply_off.cpp
   src/mesh_file.cpp
+  src/crs_known.cpp
   src/tileset_metadata.cpp
   src/tileset.cpp
   src/json_file.cpp

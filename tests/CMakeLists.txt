@@ -52,7 +52,8 @@ add_dependencies(test_run semanticmesh)
 target_include_directories(test_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)  # gltf_validator.hpp
 target_compile_definitions(test_run PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # The broken-input corpus tests/bad_inputs/ through the command line.
-semanticmesh_test(test_bad_inputs SOURCES pipeline/test_bad_inputs.cpp LIBS semanticmesh::core)
+semanticmesh_test(test_bad_inputs SOURCES pipeline/test_bad_inputs.cpp pipeline/test_bad_run_inputs.cpp
+  LIBS semanticmesh::io nlohmann_json::nlohmann_json)
 add_dependencies(test_bad_inputs semanticmesh)
 target_compile_definitions(test_bad_inputs PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # test_shards: the block partition, `run --shard` + `merge`, and `run --mpi` under mpirun

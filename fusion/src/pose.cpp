@@ -1,6 +1,7 @@
 #include "semanticmesh/fusion/pose.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "semanticmesh/core/vec_math.hpp"
@@ -14,6 +15,13 @@ Vec3 unit(const Vec3& a) {
   const double n = norm(a);
   return {a[0] / n, a[1] / n, a[2] / n};
 }
+// Three significant digits: sizes read as a person writes them (1.45, 40, 0.02).
+std::string short_number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+
 bool finite(const Vec3& v) {
   return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
 }
@@ -40,13 +48,18 @@ Result<ComponentPose> pose_from_placement(const Placement& pl, const ComponentSp
   pose.kx = pl.width / spec.width;
   pose.ky = pl.height / spec.height;
   pose.kz = pl.depth ? *pl.depth / spec.depth : 1.0;
-  for (double k : {pose.kx, pose.ky, pose.kz}) {
-    if (!(k >= limits.min_scale && k <= limits.max_scale)) {
-      return make_error<ComponentPose>("", 0,
-                                       "absurd size: " + std::to_string(pl.width) + " x " +
-                                           std::to_string(pl.height) + " m for a " + spec.name +
-                                           " of " + std::to_string(spec.width) + " x " +
-                                           std::to_string(spec.height) + " m");
+  const char* axes[3] = {"width", "height", "depth"};
+  const double scales[3] = {pose.kx, pose.ky, pose.kz};
+  for (int a = 0; a < 3; ++a) {
+    if (!(scales[a] >= limits.min_scale && scales[a] <= limits.max_scale)) {
+      const double placed[3] = {pl.width, pl.height, pl.depth.value_or(spec.depth)};
+      const double library[3] = {spec.width, spec.height, spec.depth};
+      std::string m = "absurd size: ";
+      m += axes[a];
+      m += " " + short_number(placed[a]) + " m for a " + spec.name + " of " +
+           short_number(library[a]) + " m (a placement may be " + short_number(limits.min_scale) +
+           " to " + short_number(limits.max_scale) + " times the library's size)";
+      return make_error<ComponentPose>("", 0, std::move(m));
     }
   }
   Result<ComponentPose> r;

@@ -157,7 +157,11 @@ Result<std::vector<Component>> read_component_library(const fs::path& dir) {
     }
     if (problem.empty()) {
       Result<MeshSoup> mesh = read_obj(mesh_path);
-      diags.append(mesh.diagnostics);
+      // The mesh's errors only cost this component: warnings, like its skip below.
+      for (Diagnostic d : mesh.diagnostics) {
+        d.severity = Severity::Warning;
+        diags.add(std::move(d));
+      }
       if (!mesh) {
         problem = "mesh '" + c.spec.mesh_file + "' cannot be read (see the errors above)";
       } else if (std::string why = mesh_problem(*mesh); !why.empty()) {
@@ -167,10 +171,14 @@ Result<std::vector<Component>> read_component_library(const fs::path& dir) {
       }
     }
     if (!problem.empty()) {
-      diags.error(file, 0, label + " " + problem);
+      diags.warning(file, 0, label + " " + problem + "; left out");
       continue;
     }
     out.push_back(std::move(c));
+  }
+  if (out.empty() && !components.empty()) {
+    diags.error(file, 0, "no component of the library is usable (see the warnings above)");
+    return {std::nullopt, std::move(diags)};
   }
   return make_result(std::move(out), std::move(diags));
 }

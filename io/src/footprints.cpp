@@ -15,6 +15,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "gdal_errors.hpp"
 #include "semanticmesh/core/text.hpp"
 
 namespace semanticmesh::io {
@@ -26,41 +27,6 @@ void register_gdal() {
   static std::once_flag once;
   std::call_once(once, [] { GDALAllRegister(); });
 }
-
-// GDAL reports problems through a callback that prints to stderr by default. While one
-// of these lives (per thread, as GDAL's handler stack is; the innermost one gets them),
-// failures are collected to go into our diagnostics instead. Warnings are kept apart:
-// most (e.g. about a ".part" extension) are dropped because every condition we care
-// about is checked here, but GEOS says why a geometry is invalid through one.
-class GdalErrors {
- public:
-  GdalErrors() {
-    CPLPushErrorHandlerEx(&GdalErrors::collect, this);
-    CPLErrorReset();
-  }
-  ~GdalErrors() { CPLPopErrorHandler(); }
-  GdalErrors(const GdalErrors&) = delete;
-  GdalErrors& operator=(const GdalErrors&) = delete;
-
-  bool any() const { return !messages_.empty(); }
-  // GDAL's last failure, or `fallback` when it said nothing.
-  std::string last(std::string fallback) const {
-    return messages_.empty() ? fallback : messages_.back();
-  }
-  // GDAL's last warning, or `fallback` when it gave none.
-  std::string last_warning(std::string fallback) const {
-    return warnings_.empty() ? fallback : warnings_.back();
-  }
-
- private:
-  static void CPL_STDCALL collect(CPLErr severity, CPLErrorNum, const char* message) {
-    auto* self = static_cast<GdalErrors*>(CPLGetErrorHandlerUserData());
-    if (severity >= CE_Failure) self->messages_.emplace_back(message ? message : "");
-    if (severity == CE_Warning) self->warnings_.emplace_back(message ? message : "");
-  }
-  std::vector<std::string> messages_;
-  std::vector<std::string> warnings_;
-};
 
 // Sets a GDAL configuration option for this thread only, restoring it afterwards.
 class ThreadConfigOption {
@@ -220,7 +186,7 @@ struct Repair {
 // method; then Buffer(0), which keeps only one lobe of a bow-tie but is all older GDALs
 // have.
 std::optional<Repair> repair_if_invalid(const OGRGeometry& g) {
-  GdalErrors geos;  // GEOS's messages go into the warning, not to stderr
+  detail::GdalErrors geos;  // GEOS's messages go into the warning, not to stderr
   if (g.IsValid()) return std::nullopt;
   Repair r;
   r.reason = geos.last_warning("GEOS gave no reason");
@@ -295,7 +261,7 @@ Result<FootprintSet> read_footprints(const fs::path& path, const FootprintReadOp
     return make_error<FootprintSet>(
         file, 0, "not found (expected building footprints: GeoPackage, GeoJSON, Shapefile, ...)");
   }
-  GdalErrors errors;
+  detail::GdalErrors errors;
   GDALDatasetUniquePtr ds(GDALDataset::Open(file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
   if (!ds) {
     std::string m = "cannot open as GIS vector data (GeoPackage, GeoJSON, Shapefile, ...): ";
@@ -318,10 +284,16 @@ Result<FootprintSet> read_footprints(const fs::path& path, const FootprintReadOp
   for (int i = 0; i < defn->GetFieldCount(); ++i)
     field_names.emplace_back(defn->GetFieldDefn(i)->GetNameRef());
   const int id_index = defn->GetFieldIndex(options.id_field.c_str());
+  // An empty layer (GeoJSON's has no fields at all) is an empty set, not a missing field.
+  if (layer->GetFeatureCount(TRUE) == 0) {
+    FootprintSet empty;
+    if (const OGRSpatialReference* srs = layer->GetSpatialRef()) empty.crs = crs_of(*srs);
+    return make_result(std::move(empty), {});
+  }
   if (id_index < 0) {
     std::string m = "layer '" + layer_name + "' has no field '" + options.id_field + "' (fields: ";
     m += join(field_names);
-    m += "); name the id field with FootprintReadOptions::id_field";
+    m += "); name the id field (semanticmesh: --id-field)";
     return make_error<FootprintSet>(file, 0, std::move(m));
   }
   const OGRFieldType id_type = defn->GetFieldDefn(id_index)->GetType();
@@ -397,6 +369,7 @@ Result<FootprintSet> read_footprints(const fs::path& path, const FootprintReadOp
       m += f.id.empty() ? "with FID " + std::to_string(feature->GetFID()) : f.id;
       m += ": skipped: " + problem;
       diags.warning(file, 0, std::move(m));
+      set.skipped.push_back({f.id, problem});
       continue;
     }
     if (!repaired.empty()) diags.warning(file, 0, "footprint " + f.id + ": " + repaired);
@@ -428,7 +401,7 @@ Diagnostics write_footprints(const fs::path& gpkg, const FootprintSet& set,
     }
     multi = multi || f.polygons.size() > 1;
   }
-  GdalErrors errors;
+  detail::GdalErrors errors;
   OGRSpatialReference srs;
   if (set.crs) {
     OGRErr err = OGRERR_NONE;

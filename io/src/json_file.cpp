@@ -46,14 +46,76 @@ Result<nlohmann::json> parse_json(std::string_view text, const std::string& file
   }
 }
 
+namespace {
+
+// The strings quote_non_finite_literals writes: a raw NUL cannot be in JSON text, so no
+// file holds them unless it escapes one on purpose.
+constexpr std::string_view kNonFinite[] = {"NaN", "Infinity", "-Infinity"};
+constexpr char kMarker = '\0';
+
+bool is_word_char(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+         c == '.' || c == '+';
+}
+
+}  // namespace
+
+int64_t quote_non_finite_literals(std::string_view text, std::string& out) {
+  if (text.find("NaN") == std::string_view::npos && text.find("Infinity") == std::string_view::npos)
+    return 0;
+  std::string changed;
+  int64_t first_line = 0;
+  bool in_string = false;
+  size_t copied = 0;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+      continue;
+    }
+    if (i > 0 && is_word_char(text[i - 1])) continue;
+    for (std::string_view word : kNonFinite) {
+      const size_t end = i + word.size();
+      if (text.substr(i, word.size()) != word || (end < text.size() && is_word_char(text[end])))
+        continue;
+      if (first_line == 0) first_line = line_at(text, i);
+      changed.append(text.substr(copied, i - copied));
+      changed += "\"\\u0000";
+      changed += word;
+      changed += '"';
+      copied = end;
+      i = end - 1;
+      break;
+    }
+  }
+  if (first_line == 0) return 0;
+  changed.append(text.substr(copied));
+  out = std::move(changed);
+  return first_line;
+}
+
 std::string describe(const nlohmann::json& value) {
   switch (value.type()) {
     case nlohmann::json::value_t::null:
       return "null";
     case nlohmann::json::value_t::boolean:
       return "a boolean";
-    case nlohmann::json::value_t::string:
+    case nlohmann::json::value_t::string: {
+      const std::string& s = value.get_ref<const std::string&>();
+      if (!s.empty() && s[0] == kMarker) {
+        for (std::string_view word : kNonFinite) {
+          if (std::string_view(s).substr(1) == word) return std::string(word) + " (not finite)";
+        }
+      }
       return "a string";
+    }
     case nlohmann::json::value_t::object:
       return "an object";
     case nlohmann::json::value_t::array: {

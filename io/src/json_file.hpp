@@ -20,6 +20,12 @@ Result<nlohmann::json> read_json_file(const std::filesystem::path& path);
 Result<nlohmann::json> parse_json(std::string_view text, const std::string& file,
                                   const nlohmann::json::parser_callback_t& callback = nullptr);
 
+// NaN, Infinity and -Infinity outside strings (not JSON, but Python's json writes them)
+// become strings parse_json keeps and describe() names, so a reader can say which value
+// is not finite instead of failing the whole file. Returns the line of the first one and
+// `out` the changed text, or 0 (and `out` untouched) when there is none.
+int64_t quote_non_finite_literals(std::string_view text, std::string& out);
+
 // What a value is, for messages: "null", "a string", "an array of 2 values", ...
 std::string describe(const nlohmann::json& value);
 

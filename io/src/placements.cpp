@@ -3,6 +3,7 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "crs_known.hpp"
 #include "file_bytes.hpp"
 #include "json_file.hpp"
 #include "semanticmesh/core/text.hpp"
@@ -67,6 +68,10 @@ std::optional<Crs> parse_crs_member(const json& root, std::string& problem) {
     problem = "crs name '" + name.substr(0, 80) + "' is not understood: ";
     problem += parsed.diagnostics.items().at(0).message;
     problem += " (or urn:ogc:def:crs:EPSG::<code>)";
+    return std::nullopt;
+  }
+  if (std::string why = detail::unknown_crs_problem(*parsed); !why.empty()) {
+    problem = "crs: " + why;
     return std::nullopt;
   }
   return *parsed;
@@ -208,9 +213,12 @@ ordered_json feature_json(const Placement& p) {
 }  // namespace
 
 Result<PlacementSet> read_placements(const fs::path& path) {
-  const std::string file = path.string();
   Result<std::string> text = detail::read_file_bytes(path);
   if (!text) return {std::nullopt, std::move(text.diagnostics)};
+  return parse_placements(*text, path.string());
+}
+
+Result<PlacementSet> parse_placements(std::string_view text, const std::string& file) {
   // Features are turned into placements as the parser completes each one, and dropped
   // from the tree: a district's file is tens of MB, its JSON tree ten times that.
   PlacementSet set;
@@ -232,16 +240,25 @@ Result<PlacementSet> read_placements(const fs::path& path) {
           "duplicate id (features[" + std::to_string(it->second) + "] has it too and is kept)";
     }
     // Name the placement by id where it has a usable one, else by its place in the file.
-    std::string label = "features[" + std::to_string(i) + "]";
+    UnreadPlacement unread;
+    unread.feature = i;
+    unread.reason = problem;
     if (f.is_object() && f.contains("properties") && f["properties"].is_object()) {
-      const json id = f["properties"].value("id", json());
-      if (id.is_string() && !id.get<std::string>().empty()) label = id.get<std::string>();
+      const json& props = f["properties"];
+      auto string_of = [&](const char* key) {
+        const json v = props.value(key, json());
+        return v.is_string() ? v.get<std::string>() : std::string();
+      };
+      unread.id = string_of("id");
+      unread.building = string_of("building");
+      unread.component = string_of("component");
     }
     std::string m = "placement ";
-    m += label;
+    m += unread.id.empty() ? "features[" + std::to_string(i) + "]" : unread.id;
     m += ": skipped: ";
     m += problem;
     diags.warning(file, 0, std::move(m));
+    set.unread.push_back(std::move(unread));
   };
   const json::parser_callback_t consume = [&](int depth, json::parse_event_t event, json& parsed) {
     if (event == json::parse_event_t::key && depth == 1) top_key = parsed.get<std::string>();
@@ -253,7 +270,17 @@ Result<PlacementSet> read_placements(const fs::path& path) {
     }
     return true;
   };
-  Result<json> doc = detail::parse_json(*text, file, consume);
+  // Python's json module writes NaN and Infinity, which JSON has not: such a number makes
+  // its placement unusable (skipped below, with the reason), not the whole file.
+  std::string quoted;
+  const int64_t non_json_line = detail::quote_non_finite_literals(text, quoted);
+  if (non_json_line > 0) {
+    diags.warning(file, non_json_line,
+                  "NaN or Infinity is not JSON (Python's json writes it for non-finite "
+                  "floats); read as a non-finite number, which leaves its placement out");
+    text = quoted;
+  }
+  Result<json> doc = detail::parse_json(text, file, consume);
   if (!doc) return {std::nullopt, std::move(doc.diagnostics)};
   const json& root = *doc;
   if (!root.is_object() || root.value("type", json()) != "FeatureCollection") {

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "crs_known.hpp"
 #include "file_bytes.hpp"
 #include "semanticmesh/core/text.hpp"
 
@@ -113,6 +114,9 @@ std::string escape_xml(std::string_view text) {
 
 class XmlScanner {
  public:
+  // metadata.xml is three elements deep; a document far deeper is something else.
+  static constexpr size_t kMaxDepth = 100;
+
   XmlScanner(std::string_view text, const std::string& file) : text_(text), file_(file) {}
 
   // The top-level elements, or nullopt with the reason in diagnostics().
@@ -143,9 +147,10 @@ class XmlScanner {
       } else if (at.starts_with("</")) {
         const std::string_view name = name_at(lt + 2);
         const size_t gt = text_.find('>', lt);
-        const int64_t line = line_at(lt);
+        // Lines are counted from the start, so only when one is reported: per end tag, a
+        // file of many elements would take quadratic time (tests/fuzz found it).
         if (gt == std::string_view::npos)
-          return fail(line, "end tag </" + std::string(name) + "> is not closed by '>'");
+          return fail(line_at(lt), "end tag </" + std::string(name) + "> is not closed by '>'");
         if (open.empty() || open.back().name != name) {
           std::string m = "end tag </" + std::string(name) + "> ";
           if (open.empty()) {
@@ -155,7 +160,7 @@ class XmlScanner {
             m += open.back().name;
             m += "> opened at line " + std::to_string(line_at(open.back().offset));
           }
-          return fail(line, m + "; the file is malformed");
+          return fail(line_at(lt), m + "; the file is malformed");
         }
         Element done = std::move(open.back());
         open.pop_back();
@@ -174,6 +179,14 @@ class XmlScanner {
         p = gt + 1;
         if (text_[gt - 1] == '/') {
           (open.empty() ? roots : open.back().children).push_back(std::move(e));
+        } else if (open.size() == kMaxDepth) {
+          // The tree is freed recursively: a depth without bound would overflow the stack.
+          std::string m = "elements nested more than ";
+          m += std::to_string(kMaxDepth);
+          m += " deep (at <";
+          m += e.name.substr(0, 32);
+          m += ">): not a tile set metadata file";
+          return fail(line_at(lt), std::move(m));
         } else {
           open.push_back(std::move(e));
         }
@@ -241,21 +254,34 @@ class XmlScanner {
   Diagnostics diags_;
 };
 
-// The first child called `name`; a later one is warned about and ignored.
+// The first child called `name`; later ones are ignored, with one warning (at the second)
+// however many there are.
 const Element* child(const Element& parent, std::string_view name, std::string_view text,
                      const std::string& file, Diagnostics& diags) {
   const Element* found = nullptr;
+  const Element* second = nullptr;
+  size_t more = 0;
   for (const Element& c : parent.children) {
     if (c.name != name) continue;
     if (!found) {
       found = &c;
-      continue;
+    } else if (!second) {
+      second = &c;
+    } else {
+      ++more;
     }
+  }
+  if (second) {
     std::string m = "second <";
     m += name;
     m += "> ignored (the one at line " + std::to_string(detail::line_at(text, found->offset));
     m += " is used)";
-    diags.warning(file, detail::line_at(text, c.offset), std::move(m));
+    if (more > 0) {
+      m += "; ";
+      m += std::to_string(more);
+      m += " more after it ignored too";
+    }
+    diags.warning(file, detail::line_at(text, second->offset), std::move(m));
   }
   return found;
 }
@@ -272,7 +298,10 @@ Result<LocalFrame> read_tileset_metadata(const fs::path& metadata_xml) {
   }
   Result<std::string> bytes = detail::read_file_bytes(metadata_xml);
   if (!bytes) return {std::nullopt, std::move(bytes.diagnostics)};
-  std::string_view text = *bytes;
+  return parse_tileset_metadata(*bytes, file);
+}
+
+Result<LocalFrame> parse_tileset_metadata(std::string_view text, const std::string& file) {
   // A BOM is no line break, so dropping it keeps line numbers right.
   if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
 
@@ -313,6 +342,10 @@ Result<LocalFrame> read_tileset_metadata(const fs::path& metadata_xml) {
   if (!crs) {
     for (const Diagnostic& d : crs.diagnostics)
       diags.error(file, detail::line_at(text, srs->offset), d.message);
+    return {std::nullopt, std::move(diags)};
+  }
+  if (std::string why = detail::unknown_crs_problem(*crs); !why.empty()) {
+    diags.error(file, detail::line_at(text, srs->offset), "<SRS>: " + why);
     return {std::nullopt, std::move(diags)};
   }
   frame.crs = std::move(*crs);

@@ -196,6 +196,10 @@ int merge_checked(const std::vector<Shard>& shards, const fs::path& out, bool qu
       summary.others.push_back(c);
     for (const auto& t : m["failed_tiles"])
       summary.failed_tiles.push_back(t.get<std::string>());
+    for (const auto& b : m.value("buildings_not_written", ordered_json::array()))
+      summary.unwritten_buildings.push_back(b.get<std::string>());
+    for (const auto& t : m.value("tiles_not_written", ordered_json::array()))
+      summary.unwritten_tiles.push_back(t.get<std::string>());
     for (const auto& b : m["lost_buildings"])
       lost.emplace_back(b["footprint"].get<int64_t>(), b["id"].get<std::string>());
     summary.threads = std::max(summary.threads, m.value("threads", 0));
@@ -208,6 +212,11 @@ int merge_checked(const std::vector<Shard>& shards, const fs::path& out, bool qu
   std::sort(lost.begin(), lost.end());
   for (const auto& [f, id] : lost)
     summary.lost_buildings.push_back(id);
+  std::sort(summary.unwritten_buildings.begin(), summary.unwritten_buildings.end());
+  std::sort(summary.unwritten_tiles.begin(), summary.unwritten_tiles.end());
+  // Every shard read the same inputs and found the same problems in them.
+  for (const auto& w : first.value("input_warnings", ordered_json::array()))
+    summary.input_warnings.push_back(w.get<std::string>());
   summary.tiles_total = first.value("tiles_total", size_t{0});
   summary.seconds = {{"wall", since(start)},
                      {"load", load},
@@ -277,6 +286,9 @@ bool write_shard_manifest(const fs::path& out, const Part& part, const DistrictI
       {"failed_tiles", end.failed_tiles},
       {"lost_buildings", end.lost_buildings},
       {"placements_without_building", end.others},
+      {"buildings_not_written", end.unwritten_buildings},
+      {"tiles_not_written", end.unwritten_tiles},
+      {"input_warnings", in.input_warnings},
       {"threads", end.threads},
       {"seconds", end.seconds}};
   const fs::path path = out / kShardManifest, tmp = path.string() + ".part";

@@ -40,6 +40,7 @@ struct PartEnd {
   std::vector<std::string> failed_tiles;       // its own, in visit order
   nlohmann::ordered_json lost_buildings;       // [{"id", "footprint": index}]
   std::vector<nlohmann::ordered_json> others;  // placements no building took
+  std::vector<std::string> unwritten_buildings, unwritten_tiles;
   int threads = 0;
   nlohmann::ordered_json seconds;
 };

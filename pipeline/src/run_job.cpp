@@ -50,6 +50,16 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+// A building's or a remainder's files (stem.obj, .mtl, .glb and their .part files), after
+// one of them could not be written.
+void remove_outputs(const fs::path& stem) {
+  std::error_code ec;
+  for (const char* ext : {".obj", ".mtl", ".glb"}) {
+    fs::remove(stem.string() + ext, ec);
+    fs::remove(stem.string() + ext + ".part", ec);
+  }
+}
+
 struct TileMsg {
   size_t seq = 0, tile = 0;
   bool skip = false;  // resumed: nothing of it is needed any more
@@ -95,6 +105,9 @@ struct Job {
   std::vector<size_t> failed_reads;       // every tile it could not read (own or extra)
   std::set<std::string> copied;           // textures already in OUT/textures
   bool write_failed = false;
+  // Fused but not written: id -> the building's record with "write_error" (the first).
+  std::map<std::string, ordered_json> unwritten;
+  std::vector<std::string> unwritten_tiles;  // remainders not written
   Diagnostics diagnostics;
 
   Job(const RunOptions& options, const DistrictInputs& inputs, const Selection& s)
@@ -291,8 +304,14 @@ bool open_journal(Job& job, const ordered_json& inputs, const ordered_json& shar
 
 // Reads footprints, placements and the library, and assigns placements to footprints.
 bool prepare_inputs(DistrictInputs& job, const RunOptions& o, bool warnings) {
+  auto note = [&](const Diagnostics& d) {
+    say(d, warnings);
+    for (const Diagnostic& item : d) {
+      if (item.severity == Severity::Warning) job.input_warnings.push_back(format(item));
+    }
+  };
   Result<TilesetInput> input = open_tileset_input(o.tiles);
-  say(input.diagnostics, warnings);
+  note(input.diagnostics);
   if (!input) return false;
   job.input = std::move(*input);
   const LocalFrame& frame = job.input.layout.frame;
@@ -301,27 +320,56 @@ bool prepare_inputs(DistrictInputs& job, const RunOptions& o, bool warnings) {
   fo.id_field = o.id_field;
   fo.layer = o.layer;
   Result<FootprintSet> read = io::read_footprints(o.footprints, fo);
-  say(read.diagnostics, warnings);
+  note(read.diagnostics);
   if (!read) return false;
+  if (read->footprints.empty()) {
+    std::cerr << o.footprints << ": error: no usable building footprint ("
+              << (read->skipped.empty() ? "the layer is empty"
+                                        : "every feature was skipped: see the warnings above")
+              << "); nothing to split the tiles by\n";
+    return false;
+  }
   Result<FootprintSet> local = tiling::footprints_in_frame(*read, frame);
-  say(local.diagnostics, warnings);
+  note(local.diagnostics);
   if (!local) return false;
   job.footprints = std::move(local->footprints);
   for (size_t f = 0; f < job.footprints.size(); ++f)
     job.footprint_of_id.emplace(job.footprints[f].id, static_cast<int32_t>(f));
+  for (const SkippedFootprint& s : read->skipped) {
+    if (!s.id.empty()) job.skipped_footprints.emplace(s.id, s.reason);
+  }
 
   Result<PlacementSet> placements = io::read_placements(o.placements);
-  say(placements.diagnostics, warnings);
+  note(placements.diagnostics);
   if (!placements) return false;
-  job.placements = std::move(placements->placements);
+  // The readable placements and placeholders for the unread ones, in file order.
+  const size_t total = placements->placements.size() + placements->unread.size();
+  job.placements.reserve(total);
+  size_t next_read = 0, next_unread = 0;
+  for (size_t i = 0; i < total; ++i) {
+    const std::vector<UnreadPlacement>& unread = placements->unread;
+    if (next_unread < unread.size() && unread[next_unread].feature == i) {
+      const UnreadPlacement& u = unread[next_unread++];
+      Placement p;
+      p.id = u.id.empty() ? "features[" + std::to_string(i) + "]" : u.id;
+      p.building = u.building;
+      p.component = u.component;
+      job.placements.push_back(std::move(p));
+      job.unread_placements.emplace(i, u.reason);
+    } else {
+      job.placements.push_back(std::move(placements->placements[next_read++]));
+    }
+  }
   if (placements->crs && !(*placements->crs == frame.crs)) {
     Result<tiling::CrsTransform> t = tiling::CrsTransform::create(*placements->crs, frame.crs);
-    say(t.diagnostics, warnings);
+    note(t.diagnostics);
     if (!t) return false;
-    for (Placement& p : job.placements) {
+    for (size_t i = 0; i < job.placements.size(); ++i) {
+      if (job.unread_placements.count(i)) continue;
+      Placement& p = job.placements[i];
       Result<Vec3> c = t->apply(p.centre);
       if (!c) {
-        say(c.diagnostics, warnings);
+        note(c.diagnostics);
         return false;
       }
       p.centre = *c;
@@ -331,7 +379,7 @@ bool prepare_inputs(DistrictInputs& job, const RunOptions& o, bool warnings) {
     job.library = synth::default_component_library();
   } else {
     Result<std::vector<Component>> library = io::read_component_library(o.library);
-    say(library.diagnostics, warnings);
+    note(library.diagnostics);
     if (!library) return false;
     job.library = std::move(*library);
   }
@@ -339,6 +387,7 @@ bool prepare_inputs(DistrictInputs& job, const RunOptions& o, bool warnings) {
   job.placements_of.resize(job.footprints.size());
   const tiling::FootprintIndex index(job.footprints);
   for (size_t i = 0; i < job.placements.size(); ++i) {
+    if (job.unread_placements.count(i)) continue;  // reported with the unassigned ones
     const Placement& p = job.placements[i];
     int32_t f = kNone;
     if (!p.building.empty()) {
@@ -398,8 +447,15 @@ void print_summary(const std::string& what, bool complete, const run_report::Tot
   std::cout << what << (complete ? " complete: " : " INCOMPLETE: ") << totals.fused << " of "
             << totals.placements << " placements fused (" << totals.rejected << " rejected, "
             << totals.failed << " failed) on " << totals.buildings << " buildings; "
-            << unreadable_tiles << " tiles unreadable; report in " << (out / "report.json").string()
-            << "\n";
+            << unreadable_tiles << " tiles unreadable; ";
+  if (totals.unwritten_buildings + totals.unwritten_tiles > 0) {
+    std::cout << totals.unwritten_buildings << " buildings and " << totals.unwritten_tiles
+              << " tiles not written (see the errors above; --resume writes them); ";
+  }
+  if (totals.written)
+    std::cout << "report in " << (out / "report.json").string() << "\n";
+  else
+    std::cout << "report.json and components.csv could not be written\n";
 }
 
 int run_district_job(const RunOptions& o) {
@@ -473,7 +529,8 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
     }
   }
   size_t buildings_total = 0,
-         placements_total = selection.own_unassigned ? in.unassigned.size() : 0;
+         placements_total =
+             selection.own_unassigned ? in.unassigned.size() + in.unread_placements.size() : 0;
   for (size_t f = 0; f < in.footprints.size(); ++f) {
     if (!selection.own_footprint[f]) continue;
     buildings_total += !job.done_buildings.count(in.footprints[f].id);
@@ -562,7 +619,16 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
       job.say(w);
       d.record["seconds"]["write"] = since(t0);
       d.mesh = MeshSoup();  // written: nothing more to hold
-      return !w.has_errors();
+      if (!w.has_errors()) return true;
+      // Not half a building: what of it was written goes (a resume writes it whole).
+      remove_outputs(job.out("buildings/" + file_stem(id)));
+      for (const Diagnostic& e : w) {
+        if (e.severity == Severity::Error) {
+          d.record["write_error"] = format(e);
+          break;
+        }
+      }
+      return false;
     };
     flow::function_node<BuildingDone, flow::continue_msg> write(
         g, flow::serial, [&](BuildingDone d) {
@@ -572,6 +638,7 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
           } else {
             std::lock_guard<std::mutex> lock(job.mutex);
             job.write_failed = true;
+            job.unwritten.emplace(d.record["id"].get<std::string>(), d.record);
           }
           if (progress) progress->building_done(d.components);
           if (--d.token->pending == 0) limiter.decrementer().try_put(flow::continue_msg());
@@ -618,7 +685,14 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
           }
           job.say(w);
           rec["seconds"] = {{"load", t.seconds}, {"split", since(t0)}};
-          if (!w.has_errors()) job.record({{"type", "tile"}, {"record", rec}});
+          if (!w.has_errors()) {
+            job.record({{"type", "tile"}, {"record", rec}});
+          } else {
+            remove_outputs(job.out("remainder/" + file_stem(name)));
+            std::lock_guard<std::mutex> lock(job.mutex);
+            job.write_failed = true;
+            job.unwritten_tiles.push_back(name);
+          }
         }
       }
       load_seconds += t.seconds;
@@ -679,9 +753,29 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
   if (selection.own_unassigned) {
     for (size_t i : in.unassigned) {
       const Placement& p = in.placements[i];
+      std::string why = "on no footprint";
+      if (!p.building.empty()) {
+        const auto skipped = in.skipped_footprints.find(p.building);
+        why = skipped == in.skipped_footprints.end()
+                  ? "no footprint has the id " + p.building
+                  : "footprint " + p.building + " was left out of " + o.footprints + ": " +
+                        skipped->second;
+      }
+      others.push_back(not_tried(p, i, p.building, "rejected", why));
+    }
+    for (const auto& [i, why] : in.unread_placements) {
+      const Placement& p = in.placements[i];
+      others.push_back(
+          not_tried(p, i, p.building, "rejected", "unreadable in " + o.placements + ": " + why));
+    }
+  }
+  // Buildings fused but not written (a full disk, say): their placements failed.
+  for (const auto& [id, record] : job.unwritten) {
+    for (const auto& c : record["components"]) {
+      const size_t i = c["index"].get<size_t>();
       others.push_back(not_tried(
-          p, i, p.building, "rejected",
-          p.building.empty() ? "on no footprint" : "no footprint has the id " + p.building));
+          in.placements[i], i, id, "failed",
+          "building " + id + " was not written: " + record["write_error"].get<std::string>()));
     }
   }
   // tileset.json over every GLB the journal knows (this run's and the ones it resumed).
@@ -696,6 +790,11 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
     summary.others = std::move(others);
   summary.failed_tiles = job.failed_tiles;
   summary.lost_buildings = lost_buildings;
+  for (const auto& [id, record] : job.unwritten)
+    summary.unwritten_buildings.push_back(id);
+  summary.unwritten_tiles = job.unwritten_tiles;
+  std::sort(summary.unwritten_tiles.begin(), summary.unwritten_tiles.end());
+  summary.input_warnings = in.input_warnings;
   summary.tiles_total = selection.own_tiles;
   summary.threads = threads;
   summary.seconds = {{"wall", since(start)},
@@ -708,8 +807,14 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
                         lost_buildings.empty();
   if (part) {
     // The manifest last: what merge needs of this part, and the sign that it finished.
-    PartEnd end{complete,          job.failed_tiles, std::move(lost_footprints),
-                std::move(others), threads,          summary.seconds};
+    PartEnd end{complete,
+                job.failed_tiles,
+                std::move(lost_footprints),
+                std::move(others),
+                summary.unwritten_buildings,
+                summary.unwritten_tiles,
+                threads,
+                summary.seconds};
     if (!write_shard_manifest(fs::path(o.out), *part, in, order, inputs, end))
       return kExitInputError;
   }

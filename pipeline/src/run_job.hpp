@@ -29,6 +29,12 @@ struct DistrictInputs {
   std::vector<size_t> unassigned;                  // placements on no footprint
   std::map<std::string, int32_t> footprint_of_id;
   std::vector<Component> library;
+  // What the readers left out, so the report accounts for it: placements by index (a
+  // placeholder holding what was legible sits at that index of `placements`, so indices
+  // are the file's feature indices), footprints by id, and every warning, as printed.
+  std::map<size_t, std::string> unread_placements;
+  std::map<std::string, std::string> skipped_footprints;
+  std::vector<std::string> input_warnings;
 };
 
 // Reads the tile set (each tile's extent), the footprints, the placements and the library,

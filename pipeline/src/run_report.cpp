@@ -153,9 +153,12 @@ Totals write(const std::filesystem::path& out, const Summary& s) {
       {"incomplete_buildings", n.t.incomplete_buildings + s.lost_buildings.size()},
       {"tiles", s.tiles_total},
       {"tiles_unreadable", s.failed_tiles.size()},
-      {"buildings_lost_with_their_tiles", s.lost_buildings}};
+      {"buildings_lost_with_their_tiles", s.lost_buildings},
+      {"buildings_not_written", s.unwritten_buildings},
+      {"tiles_not_written", s.unwritten_tiles}};
   head["seconds"] = seconds;
   head["failed_tiles"] = s.failed_tiles;
+  head["input_warnings"] = s.input_warnings;
   std::vector<ordered_json> others = s.others;
   std::sort(others.begin(), others.end(), [](const ordered_json& a, const ordered_json& b) {
     return a["index"].get<size_t>() < b["index"].get<size_t>();
@@ -190,6 +193,8 @@ Totals write(const std::filesystem::path& out, const Summary& s) {
   const bool b = csv.commit();
   n.t.written = a && b;
   n.t.incomplete_buildings += s.lost_buildings.size();
+  n.t.unwritten_buildings = s.unwritten_buildings.size();
+  n.t.unwritten_tiles = s.unwritten_tiles.size();
   return n.t;
 }
 

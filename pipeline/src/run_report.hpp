@@ -22,6 +22,8 @@ struct Summary {
   std::vector<nlohmann::ordered_json> others;  // placements no building took
   std::vector<std::string> failed_tiles;
   std::vector<std::string> lost_buildings;  // only on unreadable tiles: nothing of them read
+  std::vector<std::string> unwritten_buildings, unwritten_tiles;  // sorted
+  std::vector<std::string> input_warnings;  // what the readers skipped or repaired, as said
   size_t tiles_total = 0;
   int threads = 0;
   nlohmann::ordered_json seconds;  // per stage and wall
@@ -29,7 +31,7 @@ struct Summary {
 
 struct Totals {
   size_t placements = 0, fused = 0, rejected = 0, failed = 0;
-  size_t buildings = 0, incomplete_buildings = 0;
+  size_t buildings = 0, incomplete_buildings = 0, unwritten_buildings = 0, unwritten_tiles = 0;
   bool written = false;  // both files are in place
 };
 

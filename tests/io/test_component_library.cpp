@@ -95,7 +95,8 @@ TEST(ComponentLibrary, RoundTrip) {
   }
 }
 
-TEST(ComponentLibrary, EveryManifestProblemIsReported) {
+// A broken component costs only itself: the rest of the library is read.
+TEST(ComponentLibrary, EveryManifestProblemIsReportedAndOnlyBrokenComponentsAreLeftOut) {
   TempDir dir;
   ASSERT_TRUE(write_obj(testing::grid_soup(1, 1), dir / "ok.obj").empty());
   ASSERT_TRUE(write_obj(testing::tetrahedron_soup(), dir / "tetra.obj").empty());
@@ -114,28 +115,44 @@ TEST(ComponentLibrary, EveryManifestProblemIsReported) {
   {"name": "h", "semantic": "Door", "size": [1, 1, 1], "mesh": "../ok.obj"}
  ]})");
   const Result<std::vector<Component>> r = read_component_library(dir.path());
-  ASSERT_FALSE(r.ok());
-  for (const Diagnostic& d : r.diagnostics)
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(r->size(), 1u);
+  EXPECT_EQ(r->front().spec.name, "a");
+  EXPECT_EQ(r->front().spec.semantic, SemanticClass::Window);
+  for (const Diagnostic& d : r.diagnostics) {
     EXPECT_EQ(d.file, (dir / "manifest.json").string());
+    EXPECT_EQ(d.severity, Severity::Warning);
+  }
   EXPECT_EQ(
       messages(r.diagnostics),
       (std::vector<std::string>{
           "component 'b' has unknown semantic class 'Windo' (expected WallSurface, RoofSurface, "
-          "GroundSurface, Window, Door, BuildingInstallation, Unclassified)",
-          "component 'c' height must be a positive number of metres",
+          "GroundSurface, Window, Door, BuildingInstallation, Unclassified); left out",
+          "component 'c' height must be a positive number of metres; left out",
           "component 'd' mesh 'missing.obj' not found (looked for " +
-              (dir / "missing.obj").string() + ")",
-          "component 'a' is there twice (names are unique)",
+              (dir / "missing.obj").string() + "); left out",
+          "component 'a' is there twice (names are unique); left out",
           "component 'e' mesh 'tetra.obj' must have exactly one boundary loop (the rim that meets "
-          "the facade), it has 0",
+          "the facade), it has 0; left out",
           "component 'f' mesh 'fin.obj' must have exactly one boundary loop (the rim that meets "
           "the facade), it has 2; must be manifold, it has 1 non-manifold edge and 2 "
-          "non-manifold vertices",
+          "non-manifold vertices; left out",
           "component 'g' size [width, height, depth]: expected an array of 3 numbers, got an "
-          "array of 2 values",
-          "component components[8] has no \"name\" string",
-          "component 'h' mesh '../ok.obj' must stay inside the folder (no '..')",
+          "array of 2 values; left out",
+          "component components[8] has no \"name\" string; left out",
+          "component 'h' mesh '../ok.obj' must stay inside the folder (no '..'); left out",
       }));
+}
+
+TEST(ComponentLibrary, NoUsableComponentIsAnError) {
+  TempDir dir;
+  ASSERT_TRUE(write_obj(testing::tetrahedron_soup(), dir / "tetra.obj").empty());
+  write_text(dir / "manifest.json", R"({"format": "semanticmesh-components", "version": 1,
+ "components": [{"name": "e", "semantic": "Door", "size": [1, 1, 0.1], "mesh": "tetra.obj"}]})");
+  const Result<std::vector<Component>> r = read_component_library(dir.path());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(messages(r.diagnostics).back(),
+            "no component of the library is usable (see the warnings above)");
 }
 
 TEST(ComponentLibrary, FileLevelErrors) {

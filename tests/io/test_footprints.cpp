@@ -279,7 +279,7 @@ TEST(Footprints, MissingIdFieldListsTheFields) {
   EXPECT_EQ(r.diagnostics.items().at(0).file, (dir / "p.geojson").string());
   EXPECT_EQ(messages(r.diagnostics),
             std::vector<std::string>{"layer 'p' has no field 'id' (fields: name, height); name "
-                                     "the id field with FootprintReadOptions::id_field"});
+                                     "the id field (semanticmesh: --id-field)"});
 
   FootprintReadOptions real_id;
   real_id.id_field = "height";

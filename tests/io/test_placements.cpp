@@ -123,7 +123,9 @@ TEST(Placements, CrsForms) {
   ASSERT_TRUE(write_placements(dir / "enu.geojson", enu).empty());
   EXPECT_EQ(read_placements(dir / "enu.geojson")->crs, enu.crs);
   PlacementSet wkt;
-  wkt.crs = *parse_crs("PROJCS[\"x\",GEOGCS[\"WGS 84\"]]");
+  wkt.crs = *parse_crs(
+      "GEOGCS[\"x\",DATUM[\"WGS_1984\",SPHEROID[\"WGS 84\",6378137,298.257223563]],"
+      "PRIMEM[\"Greenwich\",0],UNIT[\"degree\",0.0174532925199433]]");
   ASSERT_TRUE(write_placements(dir / "wkt.geojson", wkt).empty());
   EXPECT_EQ(read_placements(dir / "wkt.geojson")->crs, wkt.crs);
 }
@@ -250,6 +252,52 @@ TEST(Placements, BadFeaturesAreSkippedWithWarnings) {
     EXPECT_EQ(d.severity, Severity::Warning);
     EXPECT_EQ(d.file, (dir / "p.geojson").string());
   }
+  // Every skipped feature is kept for the report: its index, what was legible, the reason.
+  ASSERT_EQ(r->unread.size(), 11u);
+  EXPECT_EQ(r->unread[0].feature, 1u);
+  EXPECT_EQ(r->unread[0].id, "flat");
+  EXPECT_EQ(r->unread[0].component, "window");
+  EXPECT_EQ(r->unread[1].feature, 2u);
+  EXPECT_EQ(r->unread[1].id, "");
+  EXPECT_EQ(r->unread[1].reason, "no id (a string)");
+  EXPECT_EQ(r->unread[10].feature, 11u);
+  EXPECT_EQ(r->unread[10].id, "");
+}
+
+// Python's json writes NaN and Infinity: each costs its own placement, not the file; the
+// same words inside strings are left alone.
+TEST(Placements, NanAndInfinityTokensSkipOnlyTheirPlacement) {
+  TempDir dir;
+  const std::string rest = "\"up\": [0, 0, 1], \"width\": 1, \"height\": 2";
+  auto feature = [&](const std::string& id, const std::string& centre, const std::string& normal) {
+    return "{\"type\": \"Feature\", \"geometry\": {\"type\": \"Point\", \"coordinates\": " +
+           centre + "}, \"properties\": {\"id\": \"" + id +
+           "\", \"component\": \"NaN Infinity\", \"normal\": " + normal + ", " + rest + "}}";
+  };
+  write_text(dir / "p.geojson", "{\"type\": \"FeatureCollection\", \"features\": [\n" +
+                                    feature("ok", "[1, 2, 3]", "[0, -1, 0]") + ",\n" +
+                                    feature("nan", "[1, 2, 3]", "[NaN, -1, 0]") + ",\n" +
+                                    feature("inf", "[1, -Infinity, 3]", "[0, -1, 0]") + ",\n" +
+                                    feature("NaN", "[1, 2, 3]", "[0,-1,Infinity]") + "\n]}\n");
+  const Result<PlacementSet> r = read_placements(dir / "p.geojson");
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(r->placements.size(), 1u);
+  EXPECT_EQ(r->placements[0].component, "NaN Infinity");
+  EXPECT_EQ(messages(r.diagnostics),
+            (std::vector<std::string>{
+                "NaN or Infinity is not JSON (Python's json writes it for non-finite floats); "
+                "read as a non-finite number, which leaves its placement out",
+                "placement nan: skipped: normal: expected 3 numbers, element 0 is NaN (not "
+                "finite)",
+                "placement inf: skipped: coordinates: expected 3 numbers, element 1 is "
+                "-Infinity (not finite)",
+                "placement NaN: skipped: normal: expected 3 numbers, element 2 is Infinity (not "
+                "finite)",
+            }));
+  EXPECT_EQ(r.diagnostics.items().front().line, 3);
+  ASSERT_EQ(r->unread.size(), 3u);
+  EXPECT_EQ(r->unread[2].id, "NaN");
+  EXPECT_EQ(r->unread[2].feature, 3u);
 }
 
 TEST(Placements, WriteRefusesWhatReadWouldSkip) {

@@ -45,17 +45,37 @@ TEST(TilesetMetadata, WktIsEscapedOnWriteAndUnescapedOnRead) {
   TempDir dir;
   LocalFrame frame;
   frame.crs.kind = Crs::Kind::Wkt;
-  frame.crs.wkt = "PROJCS[\"Local <a> & 'b'\",GEOGCS[\"WGS 84\"],UNIT[\"metre\",1]]";
+  // A WKT PROJ takes (read checks that it knows the CRS), its name full of XML's specials.
+  frame.crs.wkt =
+      "PROJCS[\"Local <a> & 'b'\",GEOGCS[\"WGS 84\",DATUM[\"WGS_1984\",SPHEROID[\"WGS 84\","
+      "6378137,298.257223563]],PRIMEM[\"Greenwich\",0],UNIT[\"degree\",0.0174532925199433]],"
+      "PROJECTION[\"Transverse_Mercator\"],PARAMETER[\"latitude_of_origin\",0],"
+      "PARAMETER[\"central_meridian\",117],PARAMETER[\"scale_factor\",0.9996],"
+      "PARAMETER[\"false_easting\",500000],PARAMETER[\"false_northing\",0],UNIT[\"metre\",1]]";
   frame.origin = {1, 2, 3};
   ASSERT_TRUE(write_tileset_metadata(dir / "metadata.xml", frame).empty());
   const std::string text = read_text(dir / "metadata.xml");
   EXPECT_NE(text.find("<SRS>PROJCS[&quot;Local &lt;a&gt; &amp; &apos;b&apos;&quot;,GEOGCS[&quot;"
-                      "WGS 84&quot;],UNIT[&quot;metre&quot;,1]]</SRS>"),
+                      "WGS 84&quot;,DATUM[&quot;WGS_1984&quot;"),
             std::string::npos)
       << text;
   const Result<LocalFrame> back = read_tileset_metadata(dir / "metadata.xml");
-  ASSERT_TRUE(back.ok());
+  ASSERT_TRUE(back.ok()) << back.diagnostics.items().front().message;
   EXPECT_EQ(*back, frame);
+}
+
+TEST(TilesetMetadata, AnSrsProjDoesNotKnowIsAnErrorOnItsLine) {
+  TempDir dir;
+  write_text(dir / "metadata.xml",
+             "<?xml version=\"1.0\"?>\n<ModelMetadata version=\"1\">\n\t<SRS>EPSG:999999</SRS>\n"
+             "</ModelMetadata>\n");
+  const Result<LocalFrame> r = read_tileset_metadata(dir / "metadata.xml");
+  ASSERT_FALSE(r.ok());
+  ASSERT_EQ(r.diagnostics.items().size(), 1u);
+  EXPECT_EQ(r.diagnostics.items()[0].line, 3);
+  EXPECT_TRUE(r.diagnostics.items()[0].message.starts_with(
+      "<SRS>: PROJ does not know the CRS 'EPSG:999999' ("))
+      << r.diagnostics.items()[0].message;
 }
 
 TEST(TilesetMetadata, EnuRoundTrip) {

@@ -7,7 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
+
+#include "test_support.hpp"
 
 namespace semanticmesh::testing {
 
@@ -44,6 +47,35 @@ inline void expect_same_text(const std::string& a, const std::string& b, const s
   const size_t from = i > 200 ? i - 200 : 0;
   ADD_FAILURE() << what << " differs at byte " << i << ":\n  " << a.substr(from, 300) << "\nvs\n  "
                 << b.substr(from, 300);
+}
+
+// Everything the run writes but its journal: the same files with the same bytes, and the
+// same report and CSV once their timings are left out.
+inline void expect_same_outputs(const std::filesystem::path& a, const std::filesystem::path& b) {
+  // Every file but the journal and the two reports (compared below without timings).
+  auto files = [](const std::filesystem::path& root) {
+    std::set<std::string> names;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(root)) {
+      const std::string rel = std::filesystem::relative(e.path(), root).generic_string();
+      if (e.is_regular_file() && rel != "journal.jsonl" && rel != "report.json" &&
+          rel != "components.csv")
+        names.insert(rel);
+    }
+    return names;
+  };
+  const std::set<std::string> names_a = files(a), names_b = files(b);
+  EXPECT_EQ(names_a, names_b);
+  EXPECT_TRUE(names_a.count("metadata.xml"));
+  for (const std::string& n : names_a) {
+    if (names_b.count(n)) {
+      EXPECT_EQ(read_text(a / n), read_text(b / n)) << n;
+    }
+  }
+  expect_same_text(without_timings(nlohmann::json::parse(read_text(a / "report.json"))).dump(1),
+                   without_timings(nlohmann::json::parse(read_text(b / "report.json"))).dump(1),
+                   "report.json");
+  expect_same_text(csv_without_timings(a / "components.csv"),
+                   csv_without_timings(b / "components.csv"), "components.csv");
 }
 
 }  // namespace semanticmesh::testing

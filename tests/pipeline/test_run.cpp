@@ -31,6 +31,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::csv_without_timings;
+using testing::expect_same_outputs;
 using testing::expect_same_text;
 using testing::read_text;
 using testing::run_semanticmesh;
@@ -60,35 +61,6 @@ std::vector<std::string> run_args(const fs::path& d, const fs::path& out) {
           (d / "placements.geojson").string(),
           "--out",
           out.string()};
-}
-
-// Everything the run writes but its journal: the same files with the same bytes, and the
-// same report and CSV once their timings are left out.
-void expect_same_outputs(const fs::path& a, const fs::path& b) {
-  // Every file but the journal and the two reports (compared below without timings).
-  auto files = [](const fs::path& root) {
-    std::set<std::string> names;
-    for (const auto& e : fs::recursive_directory_iterator(root)) {
-      const std::string rel = fs::relative(e.path(), root).generic_string();
-      if (e.is_regular_file() && rel != "journal.jsonl" && rel != "report.json" &&
-          rel != "components.csv")
-        names.insert(rel);
-    }
-    return names;
-  };
-  const std::set<std::string> names_a = files(a), names_b = files(b);
-  EXPECT_EQ(names_a, names_b);
-  EXPECT_TRUE(names_a.count("metadata.xml"));
-  for (const std::string& n : names_a) {
-    if (names_b.count(n)) {
-      EXPECT_EQ(read_text(a / n), read_text(b / n)) << n;
-    }
-  }
-  expect_same_text(without_timings(json::parse(read_text(a / "report.json"))).dump(1),
-                   without_timings(json::parse(read_text(b / "report.json"))).dump(1),
-                   "report.json");
-  expect_same_text(csv_without_timings(a / "components.csv"),
-                   csv_without_timings(b / "components.csv"), "components.csv");
 }
 
 // The uninterrupted two-thread run every other test compares with.

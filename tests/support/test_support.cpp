@@ -101,7 +101,6 @@ fs::path shared_data_dir() {
   return fs::is_directory(p, ec) ? p : fs::path();
 }
 
-namespace {
 std::string shell_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
@@ -112,17 +111,26 @@ std::string shell_quote(const std::string& s) {
   }
   return out + "'";
 }
-}  // namespace
 
-CommandResult run_semanticmesh(const std::vector<std::string>& args) {
-  TempDir dir;
+std::string semanticmesh_command(const std::vector<std::string>& args) {
   std::string cmd = shell_quote(SEMANTICMESH_BINARY);
   // Appended piece by piece: GCC 12 warns falsely (-Wrestrict, PR 105329) on "literal" + string.
   for (const auto& a : args) {
     cmd += ' ';
     cmd += shell_quote(a);
   }
-  cmd += " >";
+  return cmd;
+}
+
+CommandResult run_semanticmesh(const std::vector<std::string>& args) {
+  return run_shell(semanticmesh_command(args));
+}
+
+CommandResult run_shell(const std::string& script) {
+  TempDir dir;
+  std::string cmd = "{ ";
+  cmd += script;
+  cmd += "\n} >";
   cmd += shell_quote((dir / "out").string());
   cmd += " 2>";
   cmd += shell_quote((dir / "err").string());

@@ -49,5 +49,11 @@ struct CommandResult {
 };
 // Runs build/bin/semanticmesh with the arguments (each quoted for the shell).
 CommandResult run_semanticmesh(const std::vector<std::string>& args);
+// The same as a shell command line, for scripts given to run_shell.
+std::string semanticmesh_command(const std::vector<std::string>& args);
+// Runs a shell script (sh), its stdout and stderr captured, stdin /dev/null.
+CommandResult run_shell(const std::string& script);
+// 's', with any ' in it escaped: one word for the shell.
+std::string shell_quote(const std::string& s);
 
 }  // namespace semanticmesh::testing

@@ -28,9 +28,17 @@ struct Footprint {
   std::string facade_kind;  // "planar", "curved", "noisy" (synthetic data), or empty
 };
 
+// A feature of a footprint file that could not be used, kept so that a report can say
+// why a building is missing.
+struct SkippedFootprint {
+  std::string id;      // empty when the feature has none
+  std::string reason;  // why it was left out
+};
+
 struct FootprintSet {
   std::optional<Crs> crs;
   std::vector<Footprint> footprints;
+  std::vector<SkippedFootprint> skipped;  // in file order
 };
 
 double signed_area(const Ring& ring);  // positive when counter-clockwise

@@ -29,9 +29,19 @@ struct Placement {
   bool operator==(const Placement&) const = default;
 };
 
+// A feature of a placement file that could not be used, kept so that a report can
+// account for every feature of the file.
+struct UnreadPlacement {
+  size_t feature = 0;               // its index among the file's features
+  std::string id;                   // as written, when it is a non-empty string
+  std::string building, component;  // as written, where they are strings
+  std::string reason;               // why it was left out
+};
+
 struct PlacementSet {
   std::optional<Crs> crs;  // the CRS the centres are in
   std::vector<Placement> placements;
+  std::vector<UnreadPlacement> unread;  // features left out, in file order
 };
 
 }  // namespace semanticmesh

@@ -30,11 +30,13 @@
 
 namespace semanticmesh::io {
 
-// Errors name the manifest and the component: no manifest, JSON syntax (with its line),
-// wrong format or version, unknown semantic class, non-positive size, duplicate name,
-// missing mesh file, a mesh with other than one boundary loop or non-manifold; the
-// meshes' own read errors name the OBJ and line. Every problem is reported, not only the
-// first; any error gives no value (a library with a broken component is not usable).
+// Errors, no value: no manifest, JSON syntax (with its line), wrong format or version, no
+// components array, or not one usable component. A component with a problem - unknown
+// semantic class, non-positive size, duplicate name, missing mesh file, a mesh that
+// cannot be read (its own messages name the OBJ and line, as warnings) or has other than
+// one boundary loop or is non-manifold - is left out with a warning naming the manifest
+// and the component: placements that name it are then rejected as unknown components,
+// and the rest of a job goes on. Every problem is reported, not only the first.
 Result<std::vector<Component>> read_component_library(const std::filesystem::path& dir);
 
 // Creates `dir` if needed, writes the OBJs (io::write_obj, with .mtl where they have

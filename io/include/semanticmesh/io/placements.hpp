@@ -30,6 +30,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "semanticmesh/core/diagnostics.hpp"
 #include "semanticmesh/core/placement.hpp"
@@ -41,8 +42,12 @@ namespace semanticmesh::io {
 // A bad feature (missing or wrong-typed property, non-finite number, 2D coordinates,
 // zero-length normal or up, unknown expect, duplicate id) does not fail the file: it is
 // left out with a warning "placement <id>: skipped: <why>" (or "placement features[<i>]:
-// ..." when it has no id), so one bad detection does not lose a whole façade.
+// ..." when it has no id) and listed in PlacementSet::unread, so one bad detection does
+// not lose a whole façade and a report can still account for it. NaN and Infinity (not
+// JSON, but Python writes them) count as non-finite numbers, with one warning.
 Result<PlacementSet> read_placements(const std::filesystem::path& path);
+// The same for the file's text already in memory; `display_name` names it in diagnostics.
+Result<PlacementSet> parse_placements(std::string_view text, const std::string& display_name);
 
 // The file's text. Strings that are not valid UTF-8 get U+FFFD for the bad bytes.
 std::string format_placements(const PlacementSet& set);

@@ -15,6 +15,8 @@
 // Thread safety: free functions over their arguments; safe to call concurrently.
 
 #include <filesystem>
+#include <string>
+#include <string_view>
 
 #include "semanticmesh/core/diagnostics.hpp"
 #include "semanticmesh/core/frame.hpp"
@@ -22,8 +24,11 @@
 namespace semanticmesh::io {
 
 // Errors (file and line): missing file, no <ModelMetadata>, an element or comment that is
-// never closed, no <SRS>, an SRS parse_crs rejects, an SRSOrigin without three numbers.
+// never closed, no <SRS>, an SRS parse_crs rejects or PROJ does not know, an SRSOrigin
+// without three numbers.
 Result<LocalFrame> read_tileset_metadata(const std::filesystem::path& metadata_xml);
+// The same for the file's text already in memory; `display_name` names it in diagnostics.
+Result<LocalFrame> parse_tileset_metadata(std::string_view text, const std::string& display_name);
 
 // All or nothing: written to "<path>.part" and renamed when complete.
 Diagnostics write_tileset_metadata(const std::filesystem::path& metadata_xml,
