@@ -12,6 +12,27 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(SEMANTICMESH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SEMANTICMESH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer on everything of ours (modules, tests, the
+# program); `scripts/test --sanitize` builds this into build-sanitize/. Any UB is fatal.
+option(SEMANTICMESH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(SEMANTICMESH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# libFuzzer targets for io's parsers (tests/fuzz; scripts/fuzz builds them into
+# build-fuzz/): clang only; core and io instrumented, nothing else of the tree built.
+option(SEMANTICMESH_FUZZ "Build only core, io and the libFuzzer targets (clang)" OFF)
+if(SEMANTICMESH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SEMANTICMESH_FUZZ needs clang (libFuzzer): configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++, or run scripts/fuzz")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -54,6 +75,10 @@ message(STATUS "run --mpi: ${SEMANTICMESH_WITH_MPI}")
 
 add_subdirectory(core)
 add_subdirectory(io)
+if(SEMANTICMESH_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()  # the fuzz build is core, io and the fuzz targets only
+endif()
 add_subdirectory(tiling)
 add_subdirectory(fusion)
 add_subdirectory(baselines)

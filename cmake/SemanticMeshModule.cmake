@@ -2,7 +2,9 @@
 # public headers in NAME/include/semanticmesh/NAME and its sources in NAME/src.
 # Our own code builds warning-free with -Wall -Wextra (-Werror is left to developers:
 # a new compiler's new warning must not break a user's build).
-set(SEMANTICMESH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor)
+# -Wshadow=local is GCC's (clang has no locals-only form; the fuzz build uses clang).
+set(SEMANTICMESH_WARNINGS -Wall -Wextra -Wpedantic $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>
+    -Wnon-virtual-dtor)
 
 function(semanticmesh_target_defaults target)
   target_compile_options(${target} PRIVATE ${SEMANTICMESH_WARNINGS})

@@ -1,13 +1,21 @@
 include(GoogleTest)
 set(SEMANTICMESH_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data")
 
+# Per-test timeout (s). Under the sanitizers (SEMANTICMESH_SANITIZE) the CGAL-heavy tests
+# run up to 40x slower (a Hausdorff distance's AABB-tree queries: 9 s become 330 s).
+set(SEMANTICMESH_TEST_TIMEOUT 300)
+if(SEMANTICMESH_SANITIZE)
+  set(SEMANTICMESH_TEST_TIMEOUT 1800)
+endif()
+
 # semanticmesh_test(NAME SOURCES... LIBS ...): one GoogleTest program per module.
 function(semanticmesh_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} test_support GTest::gtest_main)
   semanticmesh_target_defaults(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT})
 endfunction()
 
 add_library(test_support STATIC support/test_support.cpp)
@@ -31,6 +39,8 @@ semanticmesh_test(test_io
 target_link_libraries(test_io PRIVATE nlohmann_json::nlohmann_json)
 # test_glb runs scripts/validate_gltf.mjs with the validator scripts/setup puts in tools/.
 target_compile_definitions(test_io PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# fuzz.<target>: the fuzz targets' seeds and found cases replayed (tests/fuzz, scripts/fuzz).
+add_subdirectory(fuzz)
 semanticmesh_test(test_tiling
   SOURCES tiling/test_geodesy.cpp tiling/test_footprint_index.cpp tiling/test_split.cpp
           tiling/test_tile_tree.cpp
@@ -68,9 +78,9 @@ if(SEMANTICMESH_WITH_MPI)
   target_compile_definitions(test_shards PRIVATE SEMANTICMESH_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
 gtest_discover_tests(test_shards TEST_FILTER "-Mpi.*" DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT 300)
+                     PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT})
 gtest_discover_tests(test_shards TEST_FILTER "Mpi.*" DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT 300 LABELS mpi)
+                     PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT} LABELS mpi)
 semanticmesh_test(test_synth SOURCES synth/test_district.cpp synth/test_facade_block.cpp LIBS semanticmesh::synth semanticmesh::io)
 semanticmesh_test(test_fuser SOURCES fusion/test_fuser.cpp fusion/test_fuse_district.cpp
   LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)

@@ -278,17 +278,26 @@ class ObjParser {
 
   void load_library(std::string_view names) {
     if (names.empty()) return warn_once("mtllib", "mtllib without a file name");
-    // One file whose name has spaces, or several files separated by spaces.
+    // One file whose name has spaces, or several files separated by spaces. exists() with
+    // an error code: a name the file system refuses (too long) must not throw.
+    std::error_code ec;
     std::vector<std::string_view> files{names};
-    if (!fs::exists(base_dir_ / fs::path(std::string(names)))) files = split(names, " \t");
+    if (!fs::exists(base_dir_ / fs::path(std::string(names)), ec)) files = split(names, " \t");
     for (std::string_view f : files) {
       soup_.material_libraries.emplace_back(f);
       if (!options_.load_materials) continue;
       const fs::path path = base_dir_ / fs::path(std::string(f));
-      if (!fs::exists(path)) {
-        diags_.warning(name_, line_,
-                       "material library '" + std::string(f) + "' not found (looked in " +
-                           base_dir_.string() + "); its materials will have no texture");
+      if (!fs::exists(path, ec)) {
+        std::string m = "material library '";
+        m += f;
+        m += "' not found (looked in ";
+        m += base_dir_.string();
+        if (ec) {
+          m += ": ";
+          m += ec.message();
+        }
+        m += "); its materials will have no texture";
+        diags_.warning(name_, line_, std::move(m));
         continue;
       }
       const size_t before = soup_.materials.size();

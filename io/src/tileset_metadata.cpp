@@ -148,7 +148,7 @@ class XmlScanner {
         const std::string_view name = name_at(lt + 2);
         const size_t gt = text_.find('>', lt);
         // Lines are counted from the start, so only when one is reported: per end tag, a
-        // file of many elements would take quadratic time (tests/fuzz found it).
+        // file of many elements would take quadratic time.
         if (gt == std::string_view::npos)
           return fail(line_at(lt), "end tag </" + std::string(name) + "> is not closed by '>'");
         if (open.empty() || open.back().name != name) {

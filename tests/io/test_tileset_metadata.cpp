@@ -117,6 +117,28 @@ TEST(TilesetMetadata, TolerantReading) {
             "second <SRS> ignored (the one at line 1 is used)");
 }
 
+// Bounded on purpose: the tree is freed recursively (a depth without bound overflows the
+// stack), and a line is counted from the start (one warning for all repeats, not each).
+TEST(TilesetMetadata, DeepNestingIsAnErrorAndRepeatsOneWarning) {
+  TempDir dir;
+  std::string deep = "<ModelMetadata>\n";
+  for (int i = 0; i < 200; ++i)
+    deep += "<a>";
+  const Diagnostic d = only_error(read_text_as_metadata(dir, deep));
+  EXPECT_EQ(d.line, 2);
+  EXPECT_EQ(d.message, "elements nested more than 100 deep (at <a>): not a tile set metadata file");
+
+  std::string repeated = "<ModelMetadata>\n";
+  for (int i = 0; i < 5; ++i)
+    repeated += "<SRS>EPSG:4326</SRS>\n";
+  const Result<LocalFrame> r = read_text_as_metadata(dir, repeated + "</ModelMetadata>\n");
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(r.diagnostics.items().size(), 1u);
+  EXPECT_EQ(r.diagnostics.items()[0].line, 3);
+  EXPECT_EQ(r.diagnostics.items()[0].message,
+            "second <SRS> ignored (the one at line 2 is used); 3 more after it ignored too");
+}
+
 TEST(TilesetMetadata, MissingFile) {
   TempDir dir;
   const Diagnostic d = only_error(read_tileset_metadata(dir / "missing.xml"));

@@ -1,0 +1,2 @@
+<Other><SRS>UTM50</SRS></Other>
+<ModelMetadata><SRS>UTM50</SRS></Mismatch>

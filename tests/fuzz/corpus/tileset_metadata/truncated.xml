@@ -1,0 +1,3 @@
+<ModelMetadata>
+  <SRS>EPSG:32650</SRS>
+  <SRSOrigin>1,2</SRSOrigin>
