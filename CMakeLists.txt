@@ -15,9 +15,11 @@ option(SEMANTICMESH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 # AddressSanitizer + UndefinedBehaviorSanitizer on everything of ours (modules, tests, the
 # program); `scripts/test --sanitize` builds this into build-sanitize/. Any UB is fatal.
 option(SEMANTICMESH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# -Wno-maybe-uninitialized: the instrumentation changes what GCC inlines, and GCC 12 then
+# warns falsely inside CGAL (Epic_converter's default Segment_2); the normal build keeps it.
 if(SEMANTICMESH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
+                      -fno-sanitize-recover=undefined -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

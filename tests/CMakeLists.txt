@@ -79,8 +79,14 @@ if(SEMANTICMESH_WITH_MPI)
 endif()
 gtest_discover_tests(test_shards TEST_FILTER "-Mpi.*" DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT})
+# Under the sanitizers the ranks record full malloc stacks (slower), so that
+# tests/sanitize/lsan.supp can tell Open MPI's own leaks by its library frames.
+set(mpi_env "")
+if(SEMANTICMESH_SANITIZE)
+  set(mpi_env ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::fast_unwind_on_malloc=0")
+endif()
 gtest_discover_tests(test_shards TEST_FILTER "Mpi.*" DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT} LABELS mpi)
+                     PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT} LABELS mpi ${mpi_env})
 semanticmesh_test(test_synth SOURCES synth/test_district.cpp synth/test_facade_block.cpp LIBS semanticmesh::synth semanticmesh::io)
 semanticmesh_test(test_fuser SOURCES fusion/test_fuser.cpp fusion/test_fuse_district.cpp
   LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
