@@ -146,7 +146,9 @@ std::string format_mtl(const std::vector<Material>& materials, const fs::path& o
       if (!m.texture_path.empty()) {
         std::error_code ec;
         const fs::path absolute = fs::absolute(m.texture_path, ec);
-        const fs::path rel = ec ? fs::path() : fs::relative(absolute, fs::absolute(out_dir), ec);
+        // An empty out_dir (a file named without a folder) is the current directory.
+        const fs::path dir = fs::absolute(out_dir.empty() ? fs::path(".") : out_dir, ec);
+        const fs::path rel = ec ? fs::path() : fs::relative(absolute, dir, ec);
         if (!ec && !rel.empty()) file = rel.generic_string();
       }
       out += "map_Kd ";

@@ -38,6 +38,22 @@ TEST(Mtl, ReadsColourTextureWithOptionsAndKeepsTheRest) {
   EXPECT_EQ(back, m);
 }
 
+// An OBJ written as a bare file name ("out.obj") has an empty parent path: the texture is
+// relative to the current directory (this used to throw from fs::absolute).
+TEST(Mtl, EmptyOutDirIsTheCurrentDirectory) {
+  TempDir dir;
+  write_text(dir / "t.jpg", "x");
+  Material m;
+  m.name = "brick";
+  m.texture = "elsewhere/t.jpg";
+  m.texture_path = dir / "t.jpg";
+  const auto cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir.path());
+  const std::string text = format_mtl({m}, std::filesystem::path());
+  std::filesystem::current_path(cwd);
+  EXPECT_EQ(text, "# written by SemanticMesh\n\nnewmtl brick\nmap_Kd t.jpg\n");
+}
+
 TEST(Mtl, ShortOptionsAndWindowsPaths) {
   TempDir dir;
   std::filesystem::create_directories(dir / "maps");
