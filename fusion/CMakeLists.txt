@@ -11,6 +11,7 @@ semanticmesh_module(fusion
   src/plane2d.cpp
   src/embed.cpp
   src/refine_strip.cpp
+  src/photo_texture.cpp
   src/fuser.cpp
   src/fuse_building.cpp
   src/hausdorff.cpp

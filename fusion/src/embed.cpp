@@ -397,6 +397,7 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     const auto id = static_cast<int32_t>(e.positions.size());
     strip_id[v] = id;
     e.positions.push_back(pos);
+    e.plane.push_back(p);
     e.original.push_back(v->info().id);
     if (param >= 0) {
       on_rim.push_back({param, id});

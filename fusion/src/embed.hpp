@@ -16,6 +16,7 @@ namespace semanticmesh::fusion::detail {
 
 struct Embedding {
   std::vector<Vec3> positions;                // vertices of the new strip
+  std::vector<Vec2> plane;                    // the same vertices in the parameter plane u
   std::vector<int32_t> original;              // patch-local vertex id, or kNone for new vertices
   std::vector<Tri> strip;                     // kept triangles, oriented as the patch
   std::vector<int32_t> strip_face;            // patch-local face each kept triangle lies in

@@ -15,6 +15,7 @@
 
 #include "embed.hpp"
 #include "patch.hpp"
+#include "photo_texture.hpp"
 #include "semanticmesh/core/geometry.hpp"
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/core/topology.hpp"
@@ -53,9 +54,46 @@ Point3 to_point(const Vec3& v) {
 
 struct LibraryEntry {
   Component component;
-  std::vector<int32_t> rim;  // the boundary loop, in its order
-  int32_t material = kNone;  // in the building mesh's material table
+  std::vector<int32_t> rim;            // the boundary loop, in its order
+  int32_t material = kNone;            // its class colour, in the building mesh's material table
+  std::vector<int32_t> own_materials;  // the component's materials there (once added)
+  std::vector<Vec2> rim_uv;            // its texture coordinate at each rim vertex
 };
+
+// The library texture coordinate at each rim vertex (from the first face corner there),
+// for rim points that moved along the rim or were inserted on it.
+std::vector<Vec2> rim_texcoords(const MeshSoup& c, const std::vector<int32_t>& rim) {
+  std::vector<Vec2> uv(rim.size(), Mesh::no_uv());
+  std::unordered_map<int32_t, size_t> at;
+  for (size_t k = 0; k < rim.size(); ++k)
+    at.emplace(rim[k], k);
+  for (size_t f = 0; f < c.triangle_texcoords.size() && f < c.triangles.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const auto it = at.find(c.triangles[f][k]);
+      const int32_t t = c.triangle_texcoords[f][k];
+      if (it != at.end() && t != kNone && !Mesh::has_uv(uv[it->second]))
+        uv[it->second] = c.texcoords[t];
+    }
+  }
+  return uv;
+}
+
+// What one face of a fused component looks like: its material and corner uv.
+struct FaceLook {
+  int32_t material = kNone;
+  std::array<Vec2, 3> uv{Mesh::no_uv(), Mesh::no_uv(), Mesh::no_uv()};
+};
+
+// Sets the texture coordinates of face f's corners: corner k (at vertex v[k]) gets uv[k].
+void set_corner_uv(Mesh& mesh, FaceIndex f, const std::array<VertexIndex, 3>& v,
+                   const std::array<Vec2, 3>& uv) {
+  const SurfaceMesh& sm = mesh.surface();
+  for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
+    for (int k = 0; k < 3; ++k) {
+      if (sm.target(h) == v[k]) mesh.uv()[h] = uv[k];
+    }
+  }
+}
 
 bool is_component_class(SemanticClass c) {
   return c == SemanticClass::Window || c == SemanticClass::Door ||
@@ -90,6 +128,7 @@ struct Fuser::Impl {
       LibraryEntry e;
       const auto loops = border_loops(c.mesh);
       if (loops.size() == 1) e.rim = loops[0];
+      e.rim_uv = rim_texcoords(c.mesh, e.rim);
       e.component = std::move(c);
       library.emplace(e.component.spec.name, std::move(e));
     }
@@ -135,6 +174,64 @@ struct Fuser::Impl {
     }
     mats.push_back(m);
     return e.material = static_cast<int32_t>(mats.size() - 1);
+  }
+
+  // The component's own materials, added to the mesh's table once, as
+  // "component_<name>_<material>" (so they cannot clash with the façade's).
+  const std::vector<int32_t>& own_materials(LibraryEntry& e) {
+    const auto& theirs = e.component.mesh.materials;
+    if (e.own_materials.size() == theirs.size()) return e.own_materials;
+    auto& mats = mesh.materials();
+    for (const Material& m : theirs) {
+      Material copy = m;
+      copy.name = "component_" + e.component.spec.name + "_" + m.name;
+      const auto found = std::find_if(mats.begin(), mats.end(),
+                                      [&](const Material& x) { return x.name == copy.name; });
+      if (found != mats.end()) {
+        e.own_materials.push_back(static_cast<int32_t>(found - mats.begin()));
+        continue;
+      }
+      mats.push_back(std::move(copy));
+      e.own_materials.push_back(static_cast<int32_t>(mats.size() - 1));
+    }
+    return e.own_materials;
+  }
+
+  // Library look of component face `source` (a face of the library mesh); `corners` are
+  // its vertices after the rim split. `rim_place`: the rim points that moved along the
+  // rim or were inserted on it, at their place there (k + t: edge k, fraction t).
+  FaceLook library_look(LibraryEntry& e, int32_t source, const Tri& corners,
+                        const std::map<int32_t, double>& rim_place) {
+    const MeshSoup& c = e.component.mesh;
+    FaceLook look;
+    if (source >= static_cast<int32_t>(c.face_material.size()) ||
+        c.face_material[source] == kNone) {
+      look.material = component_material(e);
+      return look;
+    }
+    look.material = own_materials(e)[c.face_material[source]];
+    if (source >= static_cast<int32_t>(c.triangle_texcoords.size())) return look;
+    const Tri& t = c.triangles[source];
+    const Tri& tc = c.triangle_texcoords[source];
+    const auto uv_of = [&](int32_t v) {
+      for (int k = 0; k < 3; ++k) {
+        if (t[k] == v) return tc[k] == kNone ? Mesh::no_uv() : c.texcoords[tc[k]];
+      }
+      return Mesh::no_uv();
+    };
+    const size_t n = e.rim_uv.size();
+    for (int k = 0; k < 3; ++k) {
+      const auto moved = rim_place.find(corners[k]);
+      if (moved == rim_place.end()) {
+        look.uv[k] = uv_of(corners[k]);
+        continue;
+      }
+      const auto j = static_cast<size_t>(std::floor(moved->second));
+      const double f = moved->second - static_cast<double>(j);
+      const Vec2 &ua = e.rim_uv[j % n], &ub = e.rim_uv[(j + 1) % n];
+      look.uv[k] = {ua[0] + f * (ub[0] - ua[0]), ua[1] + f * (ub[1] - ua[1])};
+    }
+    return look;
   }
 
   std::unordered_map<std::string, int32_t> group_index;  // name -> index in mesh.groups()
@@ -322,6 +419,7 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   detail::Patch patch;
   detail::Embedding emb;
   std::vector<Vec2> u;
+  Vec3 plane_origin{0, 0, 0}, plane_x{1, 0, 0}, plane_y{0, 1, 0};  // the seed frame of u
   std::string last_problem;
   // Radii to try: the planned one, smaller ones (a patch reaching a saddle vertex, such as
   // an inner corner under the roof, cannot be flattened without overlap), then larger.
@@ -342,6 +440,9 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
         normalized(sub(pose.right, {n1[0] * dot(pose.right, n1), n1[1] * dot(pose.right, n1),
                                     n1[2] * dot(pose.right, n1)}));
     const Vec3 y = cross(n1, x);
+    plane_origin = p1;
+    plane_x = x;
+    plane_y = y;
     if (options.parameterization == FuseOptions::Parameterization::PlanarProjection) {
       // The ablation: the patch projected on the same plane the rim is projected on.
       u.clear();
@@ -399,6 +500,7 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   const size_t n_rim = entry.rim.size();
   std::vector<int32_t> rim_ids(emb.rim.size());  // component vertex of each embedded rim vertex
   std::map<std::pair<int32_t, int32_t>, std::vector<int32_t>> inserted;  // rim edge -> new vertices
+  std::map<int32_t, double> rim_place;  // rim points moved or inserted -> their place on ∂Q
   // Each embedded rim point is either a vertex of ∂q (which may have slid along its side,
   // and then takes its rest position there too, so a flat wall keeps the component rigid)
   // or a new point between two of them.
@@ -422,15 +524,20 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
       last_k = static_cast<size_t>(vertex_of_entry[i]);
       rim_ids[i] = entry.rim[last_k];
       comp.positions[entry.rim[last_k]] = along(emb.rim_vertex_place[last_k]);
+      if (emb.rim_vertex_place[last_k] != static_cast<double>(last_k))
+        rim_place[rim_ids[i]] = emb.rim_vertex_place[last_k];
       continue;
     }
     comp.positions.push_back(along(emb.rim_param[i]));
     rim_ids[i] = static_cast<int32_t>(comp.positions.size() - 1);
     inserted[{entry.rim[last_k], entry.rim[(last_k + 1) % n_rim]}].push_back(rim_ids[i]);
+    rim_place[rim_ids[i]] = emb.rim_param[i];
   }
   // Fan-split the one component face on each rim edge that received new vertices.
   std::vector<Tri> comp_faces;
+  std::vector<int32_t> comp_face_source;  // the library face each one comes from
   for (const Tri& t : comp.triangles) {
+    const auto source = static_cast<int32_t>(&t - comp.triangles.data());
     bool split = false;
     for (int i = 0; i < 3 && !split; ++i) {
       const int32_t a = t[i], b = t[(i + 1) % 3], c = t[(i + 2) % 3];
@@ -441,11 +548,16 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
       for (auto rit = found->second.rbegin(); rit != found->second.rend(); ++rit)
         chain.push_back(*rit);
       chain.push_back(b);
-      for (size_t j = 0; j + 1 < chain.size(); ++j)
+      for (size_t j = 0; j + 1 < chain.size(); ++j) {
         comp_faces.push_back({chain[j], chain[j + 1], c});
+        comp_face_source.push_back(source);
+      }
       split = true;
     }
-    if (!split) comp_faces.push_back(t);
+    if (!split) {
+      comp_faces.push_back(t);
+      comp_face_source.push_back(source);
+    }
   }
 
   // Step 6: deformation, rim pinned to the embedded rim.
@@ -482,6 +594,44 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
         (deformed.diagnostics.empty() ? std::string("?") : deformed.diagnostics.items()[0].message);
     return r;
   }
+
+  // The component's texture: the photo under it, or the library's (see photo_texture.hpp).
+  std::vector<FaceLook> looks(comp_faces.size());
+  const bool want_photo =
+      pl.texture.empty() ? options.texture == FuseOptions::Texture::Photo : pl.texture == "photo";
+  bool photo = false;
+  if (want_photo) {
+    // Each vertex at its projection on the seed's tangent plane, as ∂Q was drawn in u;
+    // the rim's vertices where the embedding put them, so they match the strip exactly.
+    std::vector<Vec2> vertex_u(comp.positions.size());
+    for (size_t i = 0; i < comp.positions.size(); ++i) {
+      const Vec3 d = sub(comp.positions[i], plane_origin);
+      vertex_u[i] = {dot(d, plane_x), dot(d, plane_y)};
+    }
+    for (size_t i = 0; i < emb.rim.size(); ++i)
+      vertex_u[rim_ids[i]] = emb.plane[emb.rim[i]];
+    std::vector<int32_t> textured_material(patch.faces.size(), kNone);
+    for (size_t f = 0; f < patch.faces.size(); ++f) {
+      const int32_t m = mesh.material()[patch.faces[f]];
+      if (m != kNone &&
+          (!mesh.materials()[m].texture.empty() || !mesh.materials()[m].texture_path.empty()))
+        textured_material[f] = m;
+    }
+    const detail::PhotoTexture pt = detail::photo_texture(
+        {&patch.geometry.triangles, &u, &patch.face_uv, &textured_material}, vertex_u, comp_faces);
+    if (pt.problem.empty()) {
+      photo = true;
+      for (size_t j = 0; j < comp_faces.size(); ++j)
+        looks[j] = {pt.material[j], pt.uv[j]};
+    } else {
+      r.texture_reason = pt.problem;
+    }
+  }
+  if (!photo) {
+    for (size_t j = 0; j < comp_faces.size(); ++j)
+      looks[j] = library_look(entry, comp_face_source[j], comp_faces[j], rim_place);
+  }
+  r.texture = photo ? "photo" : "library";
 
   // Step 8: stitch, S_i = (S_{i-1} \ U_i) ∪ V_i, undone if the mesh refuses a face.
   struct Removed {
@@ -549,14 +699,10 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
                 emb.replaced_faces.begin()];
     mesh.material()[f] = rec.material;
     mesh.group()[f] = rec.group;
-    for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
-      for (int k = 0; k < 3; ++k) {
-        if (sm.target(h) == strip_vertex[t[k]]) mesh.uv()[h] = emb.strip_uv[s][k];
-      }
-    }
+    set_corner_uv(mesh, f, {strip_vertex[t[0]], strip_vertex[t[1]], strip_vertex[t[2]]},
+                  emb.strip_uv[s]);
   }
   const int32_t group = group_for(spec.semantic, instance);
-  const int32_t material = component_material(entry);
   std::vector<VertexIndex> comp_vertex(comp.positions.size(), SurfaceMesh::null_vertex());
   for (size_t i = 0; i < emb.rim.size(); ++i)
     comp_vertex[rim_ids[i]] = strip_handle(emb.rim[i]);
@@ -565,12 +711,14 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
     comp_vertex[i] = sm.add_vertex(to_point(deformed->positions[i]));
     new_vertices.push_back(comp_vertex[i]);
   }
-  for (const Tri& t : comp_faces) {
-    if (!ok) break;
-    const FaceIndex f = add(comp_vertex[t[0]], comp_vertex[t[1]], comp_vertex[t[2]]);
+  for (size_t j = 0; j < comp_faces.size() && ok; ++j) {
+    const Tri& t = comp_faces[j];
+    const std::array<VertexIndex, 3> v{comp_vertex[t[0]], comp_vertex[t[1]], comp_vertex[t[2]]};
+    const FaceIndex f = add(v[0], v[1], v[2]);
     if (f == SurfaceMesh::null_face()) break;
     mesh.group()[f] = group;
-    mesh.material()[f] = material;
+    mesh.material()[f] = looks[j].material;
+    set_corner_uv(mesh, f, v, looks[j].uv);
   }
   // Validation: no new border edges inside the edit (the rim must be closed on both sides).
   if (ok) {
@@ -641,13 +789,11 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
       remember_added(f);
       mesh.material()[f] = rec.material;
       mesh.group()[f] = rec.group;
-      for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
-        for (int j = 0; j < 3; ++j) {
-          if (sm.target(h) == v[j]) mesh.uv()[h] = rec.uv[j];
-        }
-      }
+      set_corner_uv(mesh, f, v, rec.uv);
     }
     r.status = ComponentResult::Status::Failed;
+    r.texture.clear();
+    r.texture_reason.clear();
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return r;
   }

@@ -38,6 +38,8 @@ std::string problem_of(const Placement& p) {
   if (!std::isfinite(p.width)) return "width is not finite";
   if (!std::isfinite(p.height)) return "height is not finite";
   if (p.depth && !std::isfinite(*p.depth)) return "depth is not finite";
+  if (!p.texture.empty() && p.texture != "photo" && p.texture != "library")
+    return "texture is '" + p.texture + "', expected \"photo\" or \"library\"";
   if (!p.expect.empty() && p.expect != "fuse" && p.expect != "reject")
     return "expect is '" + p.expect + "', expected \"fuse\" or \"reject\"";
   return {};
@@ -172,6 +174,7 @@ std::optional<Placement> parse_feature(const json& f, std::string& problem) {
                   get_number(*props, "width", true, width, problem) &&
                   get_number(*props, "height", true, height, problem) &&
                   get_number(*props, "depth", false, p.depth, problem) &&
+                  get_string(*props, "texture", false, p.texture, problem) &&
                   get_string(*props, "expect", false, p.expect, problem) &&
                   get_string(*props, "reason", false, p.reason, problem);
   if (!ok) return std::nullopt;
@@ -199,6 +202,7 @@ ordered_json feature_json(const Placement& p) {
   props["width"] = p.width;
   props["height"] = p.height;
   if (p.depth) props["depth"] = *p.depth;
+  if (!p.texture.empty()) props["texture"] = p.texture;
   if (!p.expect.empty()) props["expect"] = p.expect;
   if (!p.reason.empty()) props["reason"] = p.reason;
   ordered_json f = ordered_json::object();

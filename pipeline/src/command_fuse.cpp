@@ -21,6 +21,7 @@
 #include "semanticmesh/fusion/quality.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "semanticmesh/pipeline/cli.hpp"
+#include "texture_option.hpp"
 
 namespace semanticmesh::pipeline {
 namespace {
@@ -30,6 +31,7 @@ namespace fs = std::filesystem;
 struct FuseArgs {
   BuildingInputArgs input;
   std::string out, report;
+  fusion::FuseOptions::Texture texture = fusion::FuseOptions::Texture::Photo;
 };
 
 int run_fuse(const FuseArgs& args) {
@@ -42,6 +44,7 @@ int run_fuse(const FuseArgs& args) {
   const size_t input_faces = in.input_faces;
   fusion::BuildingFuseOptions bo;
   bo.fuse.frames = in.frames;
+  bo.fuse.texture = args.texture;
   bo.building = a.building;
   bo.max_distance = a.max_distance;
   const fusion::BuildingFuseResult fused_building =
@@ -118,7 +121,8 @@ int run_fuse(const FuseArgs& args) {
                       {"library", in.library_dir},
                       {"building", a.building},
                       {"origin", {in.origin[0], in.origin[1], in.origin[2]}},
-                      {"frames", a.frames}};
+                      {"frames", a.frames},
+                      {"component_texture", texture_name(args.texture)}};
   report["input_mesh"] = {
       {"faces", input_faces}, {"border_loops", in.input_loops}, {"repair", in.repair.summary()}};
   report["output_mesh"] = {{"file", out_path},
@@ -168,6 +172,7 @@ void add_fuse_command(CLI::App& app, int& exit_code) {
       "Fuse every placement of one building into its mesh (the SemanticMesh method), one after "
       "another, and write the fused mesh with semantic groups and a report.");
   add_building_input_options(*cmd, a->input);
+  add_component_texture_option(*cmd, a->texture);
   cmd->add_option("--out", a->out, "the fused mesh (.obj, or .glb with feature metadata)")
       ->required();
   cmd->add_option("--report", a->report, "write the report (JSON) here");

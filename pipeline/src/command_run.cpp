@@ -7,6 +7,7 @@
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/pipeline/cli.hpp"
 #include "semanticmesh/pipeline/district_job.hpp"
+#include "texture_option.hpp"
 
 namespace semanticmesh::pipeline {
 namespace {
@@ -106,6 +107,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--frames", a->frames, "deformation frames: auto, surface or component")
       ->capture_default_str();
+  add_component_texture_option(*cmd, o.fuse.texture);
   cmd->add_option("--id-field", o.id_field, "the footprints' id field")->capture_default_str();
   cmd->add_option("--layer", o.layer, "the footprints' layer (default: the first)");
   cmd->add_option("--srs", o.tiles.srs, "a single mesh's CRS: EPSG:n, ENU:lat,lon or WKT");

@@ -18,10 +18,12 @@ inline nlohmann::ordered_json component_fields(const fusion::ComponentResult& r,
                               {"reason", r.reason},
                               {"group", r.group},
                               {"frames", r.frames},
+                              {"texture", r.texture},
                               {"rim_noise", r.rim_noise},
                               {"faces_removed", r.faces_removed},
                               {"faces_added", r.faces_added},
                               {"alpha", fused ? r.quality : 0.0}};
+  if (!r.texture_reason.empty()) j["texture_reason"] = r.texture_reason;
   if (!p.expect.empty()) j["expect"] = p.expect;
   return j;
 }

@@ -37,6 +37,7 @@
 #include "semanticmesh/synth/components.hpp"
 #include "semanticmesh/tiling/footprint_index.hpp"
 #include "semanticmesh/tiling/geodesy.hpp"
+#include "texture_option.hpp"
 #include "tileset_input.hpp"
 
 namespace semanticmesh::pipeline {
@@ -426,7 +427,8 @@ ordered_json inputs_json(const RunOptions& o) {
           {"weld_tolerance", o.split.weld_tolerance},
           {"frames", o.fuse.frames == fusion::FuseOptions::Frames::Auto      ? "auto"
                      : o.fuse.frames == fusion::FuseOptions::Frames::Surface ? "surface"
-                                                                             : "component"}};
+                                                                             : "component"},
+          {"component_texture", texture_name(o.fuse.texture)}};
 }
 
 bool write_tileset_from_journal(const fs::path& out) {

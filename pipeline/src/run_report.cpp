@@ -30,9 +30,10 @@ std::string csv_number(const json& v) {
 
 std::string csv_line(const json& c) {
   std::string l = csv_field(c["id"].get<std::string>());
-  for (const char* key : {"building", "component", "status", "reason", "group", "frames"}) {
+  for (const char* key :
+       {"building", "component", "status", "reason", "group", "frames", "texture"}) {
     l += ',';
-    l += csv_field(c[key].get<std::string>());
+    l += csv_field(c.value(key, ""));
   }
   for (const char* key : {"rim_noise", "faces_removed", "faces_added", "alpha"}) {
     l += ',';
@@ -175,7 +176,7 @@ Totals write(const std::filesystem::path& out, const Summary& s) {
   while (!text.empty() && text.back() == '\n')
     text.pop_back();
   report.stream() << text << ",\n \"buildings\": [";
-  csv.stream() << "placement,building,component,status,reason,group,frames,rim_noise,"
+  csv.stream() << "placement,building,component,status,reason,group,frames,texture,rim_noise,"
                   "faces_removed,faces_added,alpha,expect,fuse_seconds\n";
   bool first = true;
   for (const auto& [id, offset] : building_at) {

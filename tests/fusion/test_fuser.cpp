@@ -19,6 +19,8 @@
 namespace semanticmesh::fusion {
 namespace {
 
+using testing::window_at;
+
 // A 12 m x 10 m wall in the plane z = 0 facing +z, 1 m grid, uv = position / size.
 Mesh wall() {
   Result<Mesh> m = build_mesh(testing::grid_soup(12, 10, true, false));
@@ -32,18 +34,6 @@ double nearest(const std::vector<Vec3>& positions, const Vec3& p) {
   for (const Vec3& q : positions)
     best = std::min(best, distance(p, q));
   return best;
-}
-
-Placement window_at(double x, double y, const std::string& id = "w") {
-  Placement p;
-  p.id = id;
-  p.component = "window";
-  p.centre = {x, y, 0};
-  p.normal = {0, 0, 1};
-  p.up = {0, 1, 0};
-  p.width = 1.2;
-  p.height = 1.4;
-  return p;
 }
 
 TEST(Fuser, KeepsTheOriginalSurfaceExactlyOutsideTheRim) {

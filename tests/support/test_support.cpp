@@ -70,6 +70,18 @@ MeshSoup grid_soup(int nx, int ny, bool uv, bool groups) {
   return s;
 }
 
+Placement window_at(double x, double y, const std::string& id) {
+  Placement p;
+  p.id = id;
+  p.component = "window";
+  p.centre = {x, y, 0};
+  p.normal = {0, 0, 1};
+  p.up = {0, 1, 0};
+  p.width = 1.2;
+  p.height = 1.4;
+  return p;
+}
+
 MeshSoup tetrahedron_soup() {
   MeshSoup s;
   s.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};

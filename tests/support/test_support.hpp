@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "semanticmesh/core/mesh_soup.hpp"
+#include "semanticmesh/core/placement.hpp"
 
 namespace semanticmesh::testing {
 
@@ -31,6 +32,10 @@ std::string read_text(const std::filesystem::path& path);
 // (x/nx, y/ny). With `groups`, faces of the left half are "wall" and the right half
 // "window_0001"; every face uses material 0 ("facade", texture facade.jpg) when `uv`.
 MeshSoup grid_soup(int nx, int ny, bool uv = false, bool groups = false);
+
+// A 1.2 m x 1.4 m "window" placement centred at (x, y) on the z = 0 plane, facing +z, up +y
+// (on grid_soup's wall).
+Placement window_at(double x, double y, const std::string& id = "w");
 
 // A closed tetrahedron with outward orientation: 4 vertices, 4 faces.
 MeshSoup tetrahedron_soup();

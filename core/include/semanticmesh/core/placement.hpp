@@ -22,6 +22,9 @@ struct Placement {
   double width = 0;             // metres, along up × normal (to the right seen from outside)
   double height = 0;            // metres, along up
   std::optional<double> depth;  // metres, along normal (library default when absent)
+  // How the fused component is textured: "photo" (from the façade's own texture under it),
+  // "library" (the component's material), or empty: the run's choice.
+  std::string texture;
   // Synthetic data only: what a correct pipeline must do with it, and why.
   std::string expect;  // "fuse", "reject" or empty
   std::string reason;

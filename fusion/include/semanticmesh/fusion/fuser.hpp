@@ -43,6 +43,12 @@ struct FuseOptions {
     Retriangulate
   };
   Embedding embedding = Embedding::KeepOriginalEdges;
+  // How a fused component is textured (a placement's own `texture` wins). Photo: from the
+  // façade's texture under it, where the surface there has one (else as Library).
+  // Library: the component's own materials and texture coordinates, or its class's
+  // colour where it has none.
+  enum class Texture { Photo, Library };
+  Texture texture = Texture::Photo;
 };
 
 struct ComponentResult {
@@ -50,10 +56,12 @@ struct ComponentResult {
   std::string id;
   std::string component;
   Status status = Status::Failed;
-  std::string reason;    // why it was rejected or failed; empty when fused
-  std::string group;     // "window_0007" when fused
-  std::string frames;    // "surface" or "component"
-  double rim_noise = 0;  // metres: RMS off the best quadratic through the rim
+  std::string reason;          // why it was rejected or failed; empty when fused
+  std::string group;           // "window_0007" when fused
+  std::string frames;          // "surface" or "component"
+  std::string texture;         // when fused: "photo" or "library"
+  std::string texture_reason;  // when fused: why "library" where "photo" was asked for
+  double rim_noise = 0;        // metres: RMS off the best quadratic through the rim
   double patch_radius = 0;
   size_t faces_removed = 0, faces_added = 0, component_faces = 0;
   double quality =
