@@ -89,8 +89,9 @@ gtest_discover_tests(test_shards TEST_FILTER "Mpi.*" DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT} LABELS mpi ${mpi_env})
 semanticmesh_test(test_synth SOURCES synth/test_district.cpp synth/test_facade_block.cpp LIBS semanticmesh::synth semanticmesh::io)
 semanticmesh_test(test_fuser SOURCES fusion/test_fuser.cpp fusion/test_fuse_district.cpp
-  fusion/test_photo_texture.cpp
+  fusion/test_photo_texture.cpp fusion/test_sceaux.cpp
   LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
+target_compile_definitions(test_fuser PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # `compare`: the fusion's ablations (re-triangulation, planar projection) and the command.
 semanticmesh_test(test_compare SOURCES fusion/test_fuse_variants.cpp pipeline/test_compare.cpp
   LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
