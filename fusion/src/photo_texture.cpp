@@ -151,11 +151,21 @@ PhotoTexture photo_texture(const SurfaceTexture& surface, const std::vector<Vec2
                            const std::vector<Tri>& faces) {
   PhotoTexture out;
   const auto& tris = *surface.triangles;
+  bool any = false;
+  for (size_t f = 0; f < tris.size() && !any; ++f)
+    any = textured(surface, static_cast<int32_t>(f));
+  if (!any) {  // an untextured mesh pays for nothing more
+    out.problem = "the surface under it has no texture (no texture coordinates or image)";
+    return out;
+  }
   const auto& u = *surface.u;
   const PlaneLocator locator(tris, u);
   const std::vector<int32_t> chart = charts(surface);
   out.uv.reserve(faces.size());
   out.material.reserve(faces.size());
+  // Each vertex is located once: a vertex has about six corners.
+  std::vector<int32_t> holder(vertex_u.size(), kNone - 1);  // kNone - 1: not located yet
+  std::vector<std::array<double, 3>> holder_bary(vertex_u.size());
   for (const Tri& t : faces) {
     Vec2 c{0, 0};
     for (int32_t v : t) {
@@ -165,13 +175,15 @@ PhotoTexture photo_texture(const SurfaceTexture& surface, const std::vector<Vec2
     std::array<double, 3> b{};
     const int32_t home = locator.locate(c, b);
     if (!textured(surface, home)) {
-      out.problem = "the surface under it has no texture (no texture coordinates or image)";
+      out.problem = "the surface under part of it has no texture (no texture coordinates or image)";
       return out;
     }
     std::array<Vec2, 3> uv{};
     for (int k = 0; k < 3; ++k) {
       const Vec2& p = vertex_u[t[k]];
-      int32_t f = locator.locate(p, b);
+      if (holder[t[k]] == kNone - 1) holder[t[k]] = locator.locate(p, holder_bary[t[k]]);
+      int32_t f = holder[t[k]];
+      b = holder_bary[t[k]];
       if (f == kNone || chart[f] != chart[home] || !textured(surface, f)) {
         // Across a seam (or off the patch): the home triangle's mapping, extended.
         if (f != kNone && chart[f] != chart[home]) ++out.seam_corners;
