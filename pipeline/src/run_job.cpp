@@ -35,6 +35,7 @@
 #include "semanticmesh/pipeline/cli.hpp"
 #include "semanticmesh/pipeline/district_job.hpp"
 #include "semanticmesh/synth/components.hpp"
+#include "semanticmesh/tiling/enu_anchor.hpp"
 #include "semanticmesh/tiling/footprint_index.hpp"
 #include "semanticmesh/tiling/geodesy.hpp"
 #include "texture_option.hpp"
@@ -161,6 +162,26 @@ ordered_json component_record(const fusion::ComponentResult& r, const Placement&
   j.update(component_fields(r, p));
   j["seconds"] = {{"fuse", r.seconds}};
   return j;
+}
+
+// Where a placement is on the globe, for the viewer's "fly there": WGS84 longitude and
+// latitude (degrees) and height (metres) of its centre, and its normal in east-north-up
+// there (`facing`). Left out when the frame cannot map the point (a NaN centre, say).
+void add_position(ordered_json& record, const Placement& p, const tiling::FrameToGlobe& globe,
+                  const LocalFrame& frame) {
+  const Vec3 local{p.centre[0] - frame.origin[0], p.centre[1] - frame.origin[1],
+                   p.centre[2] - frame.origin[2]};
+  Result<tiling::EnuAnchor> a = tiling::enu_anchor(globe, local);
+  if (!a) return;
+  Vec3 facing{0, 0, 0};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j)
+      facing[i] += a->rotation[i][j] * p.normal[j];
+  }
+  record["position"] = {{"lon", a->geodetic.lon},
+                        {"lat", a->geodetic.lat},
+                        {"height", a->geodetic.height},
+                        {"facing", {facing[0], facing[1], facing[2]}}};
 }
 
 ordered_json not_tried(const Placement& p, size_t index, const std::string& building,
@@ -611,6 +632,8 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
           if (made) globe.emplace(std::move(*made));
         }
         if (globe) {
+          for (auto& c : d.record["components"])
+            add_position(c, job.in.placements[c["index"].get<size_t>()], *globe, layout.frame);
           Result<ordered_json> glb = write_glb_content(
               *globe, layout.frame, d.mesh, {0, 0, bounds(d.mesh).min[2]}, job.out(""),
               "buildings/" + file_stem(id) + ".glb", id, component_of_group);
@@ -779,6 +802,10 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
           in.placements[i], i, id, "failed",
           "building " + id + " was not written: " + record["write_error"].get<std::string>()));
     }
+  }
+  if (globe_for_remainders) {
+    for (ordered_json& c : others)
+      add_position(c, in.placements[c["index"].get<size_t>()], *globe_for_remainders, layout.frame);
   }
   // tileset.json over every GLB the journal knows (this run's and the ones it resumed).
   const bool tileset_failed = o.tiles3d && !write_tileset_from_journal(fs::path(o.out));

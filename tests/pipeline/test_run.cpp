@@ -20,6 +20,7 @@
 #include "run_outputs.hpp"
 #include "semanticmesh/io/footprints.hpp"
 #include "semanticmesh/io/obj.hpp"
+#include "semanticmesh/io/placements.hpp"
 #include "semanticmesh/tiling/geodesy.hpp"
 #include "test_support.hpp"
 
@@ -192,6 +193,37 @@ TEST(Run, GlbAndTilesetAreValidAndGeoreferenced) {
     EXPECT_LT(std::hypot((*p)[0] - o[0] - cx / (3 * a), (*p)[1] - o[1] - cy / (3 * a)), 1.0)
         << f.id;
   }
+  // Every placement's position (for the viewer's "fly there"): WGS84 back in the CRS is
+  // its centre, and `facing` is its normal turned into east-north-up (a UTM grid's axes
+  // are within a few degrees of east and north here).
+  Result<PlacementSet> placements = io::read_placements(district() / "placements.geojson");
+  ASSERT_TRUE(placements.ok());
+  std::map<std::string, const Placement*> by_id;
+  for (const Placement& p : placements->placements)
+    by_id[p.id] = &p;
+  Result<tiling::CrsTransform> from_wgs84 =
+      tiling::CrsTransform::create(*parse_crs("EPSG:4326"), *fps->crs);
+  ASSERT_TRUE(from_wgs84.ok());
+  size_t positions = 0;
+  for (const json& b : report["buildings"]) {
+    for (const json& c : b["components"]) {
+      ASSERT_TRUE(c.contains("position")) << c["id"];
+      const json& pos = c["position"];
+      const Placement& p = *by_id.at(c["id"].get<std::string>());
+      Result<Vec3> back = from_wgs84->apply(
+          {pos["lon"].get<double>(), pos["lat"].get<double>(), pos["height"].get<double>()});
+      ASSERT_TRUE(back.ok());
+      EXPECT_LT(std::hypot((*back)[0] - p.centre[0], (*back)[1] - p.centre[1]), 0.01) << p.id;
+      EXPECT_NEAR((*back)[2], p.centre[2], 1e-6) << p.id;
+      const Vec3 f{pos["facing"][0].get<double>(), pos["facing"][1].get<double>(),
+                   pos["facing"][2].get<double>()};
+      EXPECT_NEAR(f[0] * f[0] + f[1] * f[1] + f[2] * f[2], 1.0, 1e-9) << p.id;
+      const double cosine = f[0] * p.normal[0] + f[1] * p.normal[1] + f[2] * p.normal[2];
+      EXPECT_GT(cosine, std::cos(3.0 * 3.14159265358979 / 180)) << p.id;
+      ++positions;
+    }
+  }
+  EXPECT_GT(positions, 50u);
 }
 
 TEST(Run, OneThreadAndTwoGiveTheSameBytes) {
