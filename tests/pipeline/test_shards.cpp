@@ -441,7 +441,10 @@ TEST(Shards, AnUnreadableTileGivesTheOneProcessReport) {
     shard += "/3";
     std::string name = "s";
     name += std::to_string(k);
-    run_semanticmesh(args(dir / name, {"--shard", shard, "--block-tiles", "3"}));
+    // 1 where the broken tile is read (incomplete), 0 elsewhere; never a crash or a
+    // sanitizer's report (exit 86 in the --sanitize build).
+    const auto part = run_semanticmesh(args(dir / name, {"--shard", shard, "--block-tiles", "3"}));
+    EXPECT_LE(part.exit_code, 1) << part.err;
     merge.push_back((dir / name).string());
   }
   merge.insert(merge.end(), {"--out", (dir / "merged").string()});
