@@ -1,6 +1,7 @@
 #pragma once
-// Comparing run outputs (test_run, test_shards): reports and CSVs without their timings,
-// and texts that differ shown where they part.
+// District runs in the tests (test_run, test_shards, test_bad_run_inputs): the command
+// line of a run on a synthetic district, and comparing run outputs - reports and CSVs
+// without their timings, texts that differ shown where they part.
 
 #include <gtest/gtest.h>
 
@@ -9,10 +10,28 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "test_support.hpp"
 
 namespace semanticmesh::testing {
+
+// `run` on the district `synth --out d` wrote, into `out`, then `more`.
+inline std::vector<std::string> district_run_args(const std::filesystem::path& d,
+                                                  const std::filesystem::path& out,
+                                                  const std::vector<std::string>& more = {}) {
+  std::vector<std::string> a = {"run",
+                                "--tiles",
+                                (d / "tiles").string(),
+                                "--footprints",
+                                (d / "footprints.gpkg").string(),
+                                "--placements",
+                                (d / "placements.geojson").string(),
+                                "--out",
+                                out.string()};
+  a.insert(a.end(), more.begin(), more.end());
+  return a;
+}
 
 // The JSON with every "seconds" member removed, at any depth.
 inline nlohmann::json without_timings(nlohmann::json j) {

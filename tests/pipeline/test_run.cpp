@@ -53,15 +53,7 @@ const fs::path& district() {
 }
 
 std::vector<std::string> run_args(const fs::path& d, const fs::path& out) {
-  return {"run",
-          "--tiles",
-          (d / "tiles").string(),
-          "--footprints",
-          (d / "footprints.gpkg").string(),
-          "--placements",
-          (d / "placements.geojson").string(),
-          "--out",
-          out.string()};
+  return testing::district_run_args(d, out);
 }
 
 // The uninterrupted two-thread run every other test compares with.

@@ -179,20 +179,8 @@ const fs::path& district() {
 }
 
 std::vector<std::string> run_args(const fs::path& out, std::vector<std::string> more = {}) {
-  const fs::path& d = district();
-  std::vector<std::string> a = {"run",
-                                "--tiles",
-                                (d / "tiles").string(),
-                                "--footprints",
-                                (d / "footprints.gpkg").string(),
-                                "--placements",
-                                (d / "placements.geojson").string(),
-                                "--formats",
-                                "obj,glb,3dtiles",
-                                "--out",
-                                out.string()};
-  a.insert(a.end(), more.begin(), more.end());
-  return a;
+  more.insert(more.begin(), {"--formats", "obj,glb,3dtiles"});
+  return testing::district_run_args(district(), out, more);
 }
 
 // Every file a one-process run writes, with the same bytes (report and CSV without their
