@@ -85,6 +85,9 @@ add_subdirectory(tiling)
 add_subdirectory(fusion)
 add_subdirectory(baselines)
 add_subdirectory(synth)
+# cpp-httplib (`semanticmesh view`'s server): Debian ships it as a library with a .pc file.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_subdirectory(pipeline)
 
 if(SEMANTICMESH_BUILD_TESTS)

@@ -21,11 +21,34 @@ semanticmesh_module(pipeline
   src/blocks.cpp
   src/parts.cpp
   src/command_merge.cpp
+  src/command_view.cpp
+  src/http_files.cpp
 )
 target_link_libraries(semanticmesh_pipeline
   PUBLIC semanticmesh::core semanticmesh::tiling semanticmesh::fusion  # district_job.hpp's options
   PRIVATE semanticmesh::io semanticmesh::synth semanticmesh::baselines
-          CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+          CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb PkgConfig::HTTPLIB)
+
+# `view`: the viewer's page (pipeline/viewer/) compiled into the program; the CesiumJS
+# build it uses is served from the npm package scripts/setup installs (or --cesium).
+file(GLOB viewer_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/*)
+list(SORT viewer_files)
+if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/index.html)
+  message(FATAL_ERROR "pipeline/viewer/index.html is missing: the viewer's page is part of "
+                      "the source tree")
+endif()
+string(REPLACE ";" "|" viewer_list "${viewer_files}")
+set(viewer_cpp ${CMAKE_CURRENT_BINARY_DIR}/viewer_files.cpp)
+add_custom_command(OUTPUT ${viewer_cpp}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${viewer_cpp} -DFILES=${viewer_list}
+          -DNAMESPACE=semanticmesh::pipeline -P ${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  DEPENDS ${viewer_files} ${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  COMMENT "Embedding the viewer's page" VERBATIM)
+target_sources(semanticmesh_pipeline PRIVATE ${viewer_cpp})
+set(SEMANTICMESH_CESIUM_DIR ${CMAKE_SOURCE_DIR}/tools/node_modules/cesium/Build/Cesium
+    CACHE PATH "The CesiumJS build `semanticmesh view` serves (default: scripts/setup's)")
+set_property(SOURCE src/command_view.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             SEMANTICMESH_CESIUM_DIR="${SEMANTICMESH_CESIUM_DIR}")
 
 # `run --mpi` (mpi_driver.cpp), when the top level found MPI (SEMANTICMESH_MPI).
 if(SEMANTICMESH_WITH_MPI)

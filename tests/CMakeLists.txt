@@ -52,7 +52,8 @@ semanticmesh_test(test_split SOURCES tiling/test_split_district.cpp
 semanticmesh_test(test_fusion SOURCES fusion/test_quality.cpp fusion/test_deform.cpp fusion/test_parameterize.cpp fusion/test_hausdorff.cpp LIBS semanticmesh::fusion)
 semanticmesh_test(test_baselines SOURCES baselines/test_baselines.cpp
   LIBS semanticmesh::baselines semanticmesh::synth)
-semanticmesh_test(test_cli SOURCES pipeline/test_cli.cpp LIBS semanticmesh::io nlohmann_json::nlohmann_json)
+semanticmesh_test(test_cli SOURCES pipeline/test_cli.cpp pipeline/test_view.cpp
+  LIBS semanticmesh::io nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
 add_dependencies(test_cli semanticmesh)
 target_include_directories(test_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)  # gltf_validator.hpp
 target_compile_definitions(test_cli PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -139,6 +140,22 @@ if(SEMANTICMESH_NODE)
             --expect-class Window --max-sse 0 --timeout 180)
   set_tests_properties(e2e.cesium_district PROPERTIES
     LABELS e2e FIXTURES_REQUIRED e2e_district TIMEOUT 300 RUN_SERIAL TRUE)
+  # `semanticmesh view` (tests/e2e/check_viewer.mjs): the demo district (20 buildings, 5%
+  # bad placements) run into out/, then moved to elsewhere/run (the page must need nothing
+  # but the folder); the page served by the binary must load it, show a clicked window's
+  # properties, toggle the texture and fly to a rejected placement. Screenshots in e2e/viewer.
+  set(e2e_viewer ${CMAKE_CURRENT_BINARY_DIR}/e2e/viewer_district)
+  add_test(NAME e2e.viewer_run
+    COMMAND ${CMAKE_COMMAND} -E env bash -c
+            "rm -rf '${e2e_viewer}' && '$<TARGET_FILE:semanticmesh>' synth --out '${e2e_viewer}/d' --buildings 20 --bad-placements 0.05 && '$<TARGET_FILE:semanticmesh>' run --tiles '${e2e_viewer}/d/tiles' --footprints '${e2e_viewer}/d/footprints.gpkg' --placements '${e2e_viewer}/d/placements.geojson' --out '${e2e_viewer}/out' --formats obj,glb,3dtiles && mkdir -p '${e2e_viewer}/elsewhere' && mv '${e2e_viewer}/out' '${e2e_viewer}/elsewhere/run'")
+  set_tests_properties(e2e.viewer_run PROPERTIES
+    LABELS e2e FIXTURES_SETUP e2e_viewer TIMEOUT 300)
+  add_test(NAME e2e.viewer
+    COMMAND ${SEMANTICMESH_NODE} ${e2e_dir}/check_viewer.mjs ${e2e_viewer}/elsewhere/run
+            --binary $<TARGET_FILE:semanticmesh> --screenshot-dir ${CMAKE_CURRENT_BINARY_DIR}/e2e/viewer
+            --timeout 180)
+  set_tests_properties(e2e.viewer PROPERTIES
+    LABELS e2e FIXTURES_REQUIRED e2e_viewer TIMEOUT 300 RUN_SERIAL TRUE)
 else()
   message(STATUS "node not found: the end-to-end tests (label e2e) are not registered")
 endif()

@@ -32,6 +32,7 @@ int run_cli(int argc, char** argv) {
   add_merge_command(app, exit_code);
   add_fuse_command(app, exit_code);
   add_compare_command(app, exit_code);
+  add_view_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

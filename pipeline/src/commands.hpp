@@ -16,6 +16,7 @@ void add_split_command(CLI::App& app, int& exit_code);
 void add_run_command(CLI::App& app, int& exit_code);
 void add_merge_command(CLI::App& app, int& exit_code);
 void add_compare_command(CLI::App& app, int& exit_code);
+void add_view_command(CLI::App& app, int& exit_code);
 
 // Writes diagnostics to stderr, one per line, "file:line: error: message".
 void print_diagnostics(const Diagnostics& diagnostics);

@@ -27,8 +27,8 @@
 import fs from "node:fs";
 import http from "node:http";
 import path from "node:path";
-import { createRequire } from "node:module";
 import { fileURLToPath } from "node:url";
+import { findBrowser, launchChromium, openPage } from "./browser.mjs";
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const repo = path.resolve(here, "../..");
@@ -68,18 +68,12 @@ const options = {
 const tilesetFile = path.join(options.dir, options.tileset);
 if (!fs.existsSync(tilesetFile)) usage(`${tilesetFile} does not exist`);
 
-const toolsDir = path.resolve(process.env.SEMANTICMESH_TOOLS_DIR || path.join(repo, "tools"));
+const found = findBrowser(repo);
+if (found.problem) usage(found.problem);
+const { toolsDir, chromiumPath, chromium } = found;
 const cesiumDir = path.join(toolsDir, "node_modules/cesium/Build/Cesium");
-const chromiumPath = process.env.CHROMIUM || "/usr/bin/chromium";
 if (!fs.existsSync(path.join(cesiumDir, "Cesium.js")))
   usage(`no Cesium build at ${cesiumDir} (run scripts/setup)`);
-if (!fs.existsSync(chromiumPath)) usage(`no Chromium at ${chromiumPath} (run scripts/setup)`);
-let chromium;
-try {
-  ({ chromium } = createRequire(path.join(toolsDir, "package.json"))("playwright-core"));
-} catch (e) {
-  usage(`no playwright-core under ${toolsDir} (run scripts/setup): ${e.message}`);
-}
 
 // ---- static server: / viewer.html, /cesium/ the build, /tiles/ the tileset folder ----
 const mime = {
@@ -132,34 +126,9 @@ let exitCode = 1;
 let summary = { ok: false };
 const started = Date.now();
 try {
-  // playwright-core starts Chromium with its own new, empty profile.
-  browser = await chromium.launch({
-    executablePath: chromiumPath,
-    headless: true,
-    args: [
-      "--no-sandbox",                 // root on the test machines
-      "--use-angle=swiftshader",      // WebGL on the CPU: no GPU here
-      "--enable-unsafe-swiftshader",  // newer Chromium wants it for SwiftShader WebGL
-      "--ignore-gpu-blocklist",
-      // the machine's network is closed: no background connections, which it refuses
-      "--disable-background-networking", "--disable-component-update", "--disable-sync",
-      "--disable-quic", "--no-first-run",
-    ],
-    timeout: 60000,
-  });
-  const page = await browser.newPage({ viewport: { width: 640, height: 480 } });
-  page.on("console", (msg) => {
-    const text = msg.text();
-    if (msg.type() === "error") consoleErrors.push(text);
-    else if (msg.type() === "warning") consoleWarnings.push(text);
-  });
-  page.on("pageerror", (e) => pageErrors.push(String(e && e.stack ? e.stack : e)));
-  await page.route("**/*", (route) => {
-    const url = route.request().url();
-    if (url.startsWith(origin + "/") || url.startsWith("data:") || url.startsWith("blob:")) return route.continue();
-    blocked.push(url);
-    return route.abort("blockedbyclient");
-  });
+  browser = await launchChromium(chromium, chromiumPath);
+  const page = await openPage(browser, origin, { width: 640, height: 480 },
+                              { consoleErrors, consoleWarnings, pageErrors, blocked });
   await page.goto(origin + "/", { waitUntil: "load", timeout: 60000 });
   await page.waitForFunction(() => window.pageReady === true && typeof Cesium !== "undefined", null, { timeout: 60000 });
   const check = page.evaluate((o) => window.runCheck(o), {
