@@ -129,8 +129,8 @@ void add_view_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--port", a->port, "the port (0: a free one, printed)")->capture_default_str();
   cmd->add_option("--host", a->host, "the address to listen on")->capture_default_str();
   cmd->add_option("--cesium", a->cesium,
-                  "the CesiumJS build (the npm package's Build/Cesium folder; default: the one "
-                  "scripts/setup installed, or $SEMANTICMESH_CESIUM_DIR)");
+                  "the CesiumJS build (the npm package's Build/Cesium folder; default: "
+                  "$SEMANTICMESH_CESIUM_DIR, else the one scripts/setup installed)");
   cmd->add_option("--viewer-dir", a->viewer_dir,
                   "serve the viewer's page from this folder instead of the copy built into the "
                   "program (for working on pipeline/viewer/)");
