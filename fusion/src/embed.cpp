@@ -225,6 +225,26 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
   }
 
   Cdt cdt;
+  // ∂q into the CDT as a closed constraint, after the patch's part; false when
+  // constraints that crossed each other made a vertex off the rim (only the rim may cross
+  // patch edges: the parameterization overlaps there).
+  auto insert_rim = [&] {
+    std::vector<Cdt::Vertex_handle> rim_handles;
+    for (size_t k = 0; k < rim.size(); ++k) {
+      Cdt::Vertex_handle h = cdt.insert(K::Point_2(rim[k][0], rim[k][1]));
+      h->info().rim = static_cast<int32_t>(k);
+      rim_handles.push_back(h);
+    }
+    for (size_t k = 0; k < rim.size(); ++k)
+      cdt.insert_constraint(rim_handles[k], rim_handles[(k + 1) % rim.size()]);
+    for (Cdt::Finite_vertices_iterator v = cdt.finite_vertices_begin();
+         v != cdt.finite_vertices_end(); ++v) {
+      if (v->info().id == kNone && v->info().rim == kNone &&
+          rim_parameter(rim, to_vec2(v->point())) < 0)
+        return false;
+    }
+    return true;
+  };
   // Builds the CDT of `faces` with the rim inserted; false when patch edges cross (the
   // parameterization overlaps there).
   auto build = [&](const std::vector<int32_t>& faces) {
@@ -242,22 +262,7 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
       for (int i = 0; i < 3; ++i)
         cdt.insert_constraint(handle[tris[f][i]], handle[tris[f][(i + 1) % 3]]);
     }
-    std::vector<Cdt::Vertex_handle> rim_handles;
-    for (size_t k = 0; k < rim.size(); ++k) {
-      Cdt::Vertex_handle h = cdt.insert(K::Point_2(rim[k][0], rim[k][1]));
-      h->info().rim = static_cast<int32_t>(k);
-      rim_handles.push_back(h);
-    }
-    for (size_t k = 0; k < rim.size(); ++k)
-      cdt.insert_constraint(rim_handles[k], rim_handles[(k + 1) % rim.size()]);
-    // Constraints that crossed each other made a vertex; only the rim may cross patch edges.
-    for (Cdt::Finite_vertices_iterator v = cdt.finite_vertices_begin();
-         v != cdt.finite_vertices_end(); ++v) {
-      if (v->info().id == kNone && v->info().rim == kNone &&
-          rim_parameter(rim, to_vec2(v->point())) < 0)
-        return false;
-    }
-    return true;
+    return insert_rim();
   };
   // Retriangulate: the whole patch but its components' faces and the faces folded in u;
   // only the region's outline (shared with the faces that stay) and the rim constrain it.
@@ -278,21 +283,7 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     for (const auto& [vw, count] : uses) {
       if (count == 1) cdt.insert_constraint(handle[vw.first], handle[vw.second]);
     }
-    std::vector<Cdt::Vertex_handle> rim_handles;
-    for (size_t k = 0; k < rim.size(); ++k) {
-      Cdt::Vertex_handle h = cdt.insert(K::Point_2(rim[k][0], rim[k][1]));
-      h->info().rim = static_cast<int32_t>(k);
-      rim_handles.push_back(h);
-    }
-    for (size_t k = 0; k < rim.size(); ++k)
-      cdt.insert_constraint(rim_handles[k], rim_handles[(k + 1) % rim.size()]);
-    for (Cdt::Finite_vertices_iterator v = cdt.finite_vertices_begin();
-         v != cdt.finite_vertices_end(); ++v) {
-      if (v->info().id == kNone && v->info().rim == kNone &&
-          rim_parameter(rim, to_vec2(v->point())) < 0)
-        return false;
-    }
-    return true;
+    return insert_rim();
   };
   if (keep_edges) {
     if (!build(region)) {
@@ -350,19 +341,7 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
                  max_added_faces, in_strip);
   } else {
     // No refinement: the faces the Delaunay triangulation makes are the result.
-    for (Cdt::All_faces_iterator f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
-      bool in = !cdt.is_infinite(f);
-      if (in) {
-        Vec2 c{0, 0};
-        for (int i = 0; i < 3; ++i) {
-          const Vec2 q = to_vec2(f->vertex(i)->point());
-          c[0] += q[0] / 3;
-          c[1] += q[1] / 3;
-        }
-        in = in_strip(c);
-      }
-      f->set_in_domain(in);
-    }
+    mark_strip_faces(cdt, in_strip);
   }
 
   // Strip vertices: every CDT vertex, with its 3D position.
