@@ -48,13 +48,8 @@ TEST(FuseDistrict, FusesValidPlacementsAndRejectsBadOnesOnEveryFacadeKind) {
     const size_t intersections_before = find_self_intersections(*soup).face_pairs.size();
     Result<Mesh> mesh = build_mesh(*soup);
     ASSERT_TRUE(mesh.ok()) << f.id;
-    std::vector<Placement> local;
-    for (Placement p : placements->placements) {
-      if (p.building != f.id) continue;
-      for (int k = 0; k < 3; ++k)
-        p.centre[k] -= soup->frame->origin[k];
-      local.push_back(p);
-    }
+    const std::vector<Placement> local =
+        testing::placements_of(placements->placements, f.id, soup->frame->origin);
     BuildingFuseOptions options;
     options.building = f.id;
     const BuildingFuseResult r = fuse_building(*mesh, local, *library, options);

@@ -273,13 +273,8 @@ TEST(PhotoTexture, FusedComponentsShowTheOriginalTextureOnTheSyntheticDistrict) 
     const Texture texture{*image};
     Result<Mesh> mesh = build_mesh(*soup);
     ASSERT_TRUE(mesh.ok());
-    std::vector<Placement> local;
-    for (Placement p : placements->placements) {
-      if (p.building != fp.id) continue;
-      for (int k = 0; k < 3; ++k)
-        p.centre[k] -= soup->frame->origin[k];
-      local.push_back(p);
-    }
+    const std::vector<Placement> local =
+        testing::placements_of(placements->placements, fp.id, soup->frame->origin);
     BuildingFuseOptions options;
     options.building = fp.id;
     const BuildingFuseResult r = fuse_building(*mesh, local, *library, options);

@@ -82,6 +82,18 @@ Placement window_at(double x, double y, const std::string& id) {
   return p;
 }
 
+std::vector<Placement> placements_of(const std::vector<Placement>& placements,
+                                     const std::string& building, const Vec3& origin) {
+  std::vector<Placement> local;
+  for (Placement p : placements) {
+    if (p.building != building) continue;
+    for (int k = 0; k < 3; ++k)
+      p.centre[k] -= origin[k];
+    local.push_back(std::move(p));
+  }
+  return local;
+}
+
 MeshSoup tetrahedron_soup() {
   MeshSoup s;
   s.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};

@@ -36,6 +36,9 @@ MeshSoup grid_soup(int nx, int ny, bool uv = false, bool groups = false);
 // A 1.2 m x 1.4 m "window" placement centred at (x, y) on the z = 0 plane, facing +z, up +y
 // (on grid_soup's wall).
 Placement window_at(double x, double y, const std::string& id = "w");
+// The placements of `building`, their centres made relative to `origin` (a mesh frame's).
+std::vector<Placement> placements_of(const std::vector<Placement>& placements,
+                                     const std::string& building, const Vec3& origin);
 
 // A closed tetrahedron with outward orientation: 4 vertices, 4 faces.
 MeshSoup tetrahedron_soup();
