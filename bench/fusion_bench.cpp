@@ -332,7 +332,8 @@ void BM_SelectPatch(benchmark::State& state) {
   size_t faces = 0;
   for (auto _ : state) {
     fusion::detail::Patch patch =
-        fusion::detail::select_patch(*in.building->mesh, in.seed_face, in.seed_point, in.radius);
+        fusion::detail::select_patch(*in.building->mesh, in.seed_face, in.seed_point,
+                                     in.seed_point, in.radius);
     faces = patch.faces.size();
     benchmark::DoNotOptimize(patch);
   }
@@ -343,7 +344,8 @@ void BM_Parameterize(benchmark::State& state) {
   const StepInput& in = step_input();
   if (!in.building || !in.building->mesh) return state.SkipWithError("no input");
   fusion::detail::Patch patch =
-      fusion::detail::select_patch(*in.building->mesh, in.seed_face, in.seed_point, in.radius);
+      fusion::detail::select_patch(*in.building->mesh, in.seed_face, in.seed_point,
+                                     in.seed_point, in.radius);
   patch.geometry.x_axis = cross(in.placement.up, in.placement.normal);
   for (auto _ : state) {
     std::vector<Vec2> u = fusion::parameterize_geodesic_vectors(patch.geometry);

@@ -8,6 +8,8 @@ semanticmesh_module(fusion
   src/parameterize.cpp
   src/deform.cpp
   src/patch.cpp
+  src/surface_scale.cpp
+  src/footprint.cpp
   src/plane2d.cpp
   src/embed.cpp
   src/refine_strip.cpp

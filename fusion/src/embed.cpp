@@ -176,6 +176,10 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     }
     const Vec2 centroid{(t[0][0] + t[1][0] + t[2][0]) / 3, (t[0][1] + t[1][1] + t[2][1]) / 3};
     if (!hit && !inside_polygon(rim, centroid)) continue;
+    if (!hit) {  // wholly inside ∂q: the component replaces it, whatever its shape
+      e.inside_faces.push_back(static_cast<int32_t>(f));
+      continue;
+    }
     if (cross(t[0], t[1], t[2]) <= 0) {
       e.problem = "the parameterization folds over under the component (a flipped triangle)";
       return e;
@@ -199,6 +203,8 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     std::vector<bool> in_touched(tris.size(), false);
     for (int32_t f : touched)
       in_touched[f] = true;
+    for (int32_t f : e.inside_faces)
+      in_touched[f] = true;  // removed with the component, never part of the strip
     std::map<std::pair<int32_t, int32_t>, std::vector<int32_t>> faces_of_edge;
     for (size_t f = 0; f < tris.size(); ++f) {
       for (int i = 0; i < 3; ++i) {
@@ -297,6 +303,8 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
   } else {
     std::vector<bool> in_region(tris.size(), false);
     for (int32_t f : touched)
+      in_region[f] = true;
+    for (int32_t f : e.inside_faces)
       in_region[f] = true;
     for (size_t f = 0; f < tris.size(); ++f) {
       if (in_region[f] || (!holds_component.empty() && holds_component[f])) continue;

@@ -22,7 +22,10 @@ struct Embedding {
   std::vector<int32_t> strip_face;            // patch-local face each kept triangle lies in
   std::vector<std::array<Vec2, 3>> strip_uv;  // per corner
   std::vector<int32_t> replaced_faces;        // patch-local faces the strip replaces
-  std::vector<int32_t> touched_faces;         // those of them the rim touches (or lies over)
+  std::vector<int32_t> touched_faces;         // those of them the rim crosses or holds a rim point
+  // Patch-local faces inside ∂q that the rim does not touch: under the component, so
+  // removed as they are (folded, turned any way); they are not in the strip's CDT.
+  std::vector<int32_t> inside_faces;
   std::vector<int32_t> rim;                   // strip vertices along ∂q, in ∂q's order
   std::vector<double> rim_param;              // k + t: on ∂q's edge k at fraction t
   std::vector<int32_t> rim_face;  // patch-local face each rim vertex lies in (for normals)

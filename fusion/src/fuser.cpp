@@ -12,10 +12,13 @@
 #include <optional>
 #include <set>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "embed.hpp"
+#include "footprint.hpp"
 #include "patch.hpp"
 #include "photo_texture.hpp"
+#include "surface_scale.hpp"
 #include "semanticmesh/core/geometry.hpp"
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/core/topology.hpp"
@@ -34,6 +37,9 @@ using Primitive = CGAL::AABB_triangle_primitive<Kernel, TriangleList::const_iter
 using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
 
 constexpr double kPi = 3.141592653589793;
+// Faces turned more than 60 degrees from the wall (ground, roof, the next wall round a
+// corner) are left out of the frames' smoothing; the sharp-edge test sees them all.
+constexpr double kWallCos = 0.5;
 
 Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
@@ -93,6 +99,27 @@ void set_corner_uv(Mesh& mesh, FaceIndex f, const std::array<VertexIndex, 3>& v,
       if (sm.target(h) == v[k]) mesh.uv()[h] = uv[k];
     }
   }
+}
+
+// Where a component meets the wall (step 2 at the component's scale).
+struct Site {
+  detail::Footprint footprint;             // the rim over the wall's plane (a robust fit)
+  std::vector<FaceIndex> under;            // faces under the component: removed unjudged
+  std::unordered_set<uint32_t> under_set;  // the same, by index
+  FaceIndex seed_face;                     // where the patch grows from
+  Vec3 seed_point{0, 0, 0};
+  double ring_rms = 0;  // the ring's spread about its plane
+};
+
+double median_edge_length(const PatchGeometry& g) {
+  std::vector<double> len;
+  for (const Tri& t : g.triangles) {
+    for (int k = 0; k < 3; ++k)
+      len.push_back(norm(sub(g.positions[t[(k + 1) % 3]], g.positions[t[k]])));
+  }
+  if (len.empty()) return 0;
+  std::nth_element(len.begin(), len.begin() + static_cast<long>(len.size() / 2), len.end());
+  return len[len.size() / 2];
 }
 
 bool is_component_class(SemanticClass c) {
@@ -325,6 +352,8 @@ struct Fuser::Impl {
     std::set<uint32_t> replaced;
     for (int32_t f : emb.replaced_faces)
       replaced.insert(patch.faces[f].idx());
+    for (int32_t f : emb.inside_faces)
+      replaced.insert(patch.faces[f].idx());
     for (const Tri& t : emb.strip) {
       for (int k = 0; k < 3; ++k) {
         const int32_t a = emb.original[t[k]], b = emb.original[t[(k + 1) % 3]];
@@ -336,6 +365,166 @@ struct Fuser::Impl {
       }
     }
     return false;
+  }
+
+  // The faces under the component that share an edge with a face that stays: neither
+  // under the component, nor replaced by the strip, nor inside the rim in u.
+  std::vector<FaceIndex> orphaned_under(const Site& site, const detail::Patch& patch,
+                                        const detail::Embedding& emb) const {
+    const SurfaceMesh& sm = mesh.surface();
+    std::unordered_set<uint32_t> going(site.under_set);
+    for (const auto* list : {&emb.replaced_faces, &emb.inside_faces}) {
+      for (int32_t f : *list)
+        going.insert(patch.faces[f].idx());
+    }
+    std::vector<FaceIndex> out;
+    for (FaceIndex f : site.under) {
+      for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
+        const FaceIndex n = sm.face(sm.opposite(h));
+        if (n != SurfaceMesh::null_face() && !going.count(n.idx())) {
+          out.push_back(f);
+          break;
+        }
+      }
+    }
+    return out;
+  }
+
+  // Whether the closed polyline `rim` runs, for more than options.max_crease_share of
+  // its length, where the surface (normals seen at the crease scale) turns more than
+  // max_normal_angle_deg from the wall's normal.
+  bool crosses_crease(const std::vector<Vec3>& rim, const detail::SmoothedNormals& crease,
+                      const Vec3& wall) const {
+    double turned = 0, perimeter = 0;
+    for (size_t i = 0; i < rim.size(); ++i) {
+      const Vec3& a = rim[i];
+      const Vec3& b = rim[(i + 1) % rim.size()];
+      const double len = norm(sub(b, a));
+      const bool ta = angle_deg(crease.at(a), wall) > options.max_normal_angle_deg;
+      const bool tb = angle_deg(crease.at(b), wall) > options.max_normal_angle_deg;
+      perimeter += len;
+      turned += len * (ta && tb ? 1.0 : ta || tb ? 0.5 : 0.0);
+    }
+    return perimeter > 0 && turned > options.max_crease_share * perimeter;
+  }
+
+  // Live faces whose triangle meets `box`: the tree's (removed ones skipped) and the
+  // faces added since it was built.
+  std::vector<FaceIndex> faces_in_box(const CGAL::Bbox_3& box) {
+    const SurfaceMesh& sm = mesh.surface();
+    std::vector<Tree::Primitive_id> hits;
+    tree.all_intersected_primitives(box, std::back_inserter(hits));
+    std::vector<FaceIndex> out;
+    for (const auto& id : hits) {
+      const FaceIndex f = triangle_face[static_cast<size_t>(id - triangles.cbegin())];
+      if (!sm.is_removed(f)) out.push_back(f);
+    }
+    std::set<uint32_t> seen;
+    for (int64_t x = cell_of(box.xmin()); x <= cell_of(box.xmax()); ++x) {
+      for (int64_t y = cell_of(box.ymin()); y <= cell_of(box.ymax()); ++y) {
+        for (int64_t z = cell_of(box.zmin()); z <= cell_of(box.zmax()); ++z) {
+          auto it = added_cells.find(cell_key(x, y, z));
+          if (it == added_cells.end()) continue;
+          for (FaceIndex f : it->second) {
+            if (sm.is_removed(f) || !seen.insert(f.idx()).second) continue;
+            const HalfedgeIndex h = sm.halfedge(f);
+            const CGAL::Bbox_3 fb = sm.point(sm.source(h)).bbox() +
+                                    sm.point(sm.target(h)).bbox() +
+                                    sm.point(sm.target(sm.next(h))).bbox();
+            if (CGAL::do_overlap(fb, box)) out.push_back(f);
+          }
+        }
+      }
+    }
+    std::sort(out.begin(), out.end());  // a fixed order: the same result for any history
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
+  std::array<Vec3, 3> corners_of(FaceIndex f) const {
+    const SurfaceMesh& sm = mesh.surface();
+    const HalfedgeIndex h = sm.halfedge(f);
+    return {to_vec(sm.point(sm.source(h))), to_vec(sm.point(sm.target(h))),
+            to_vec(sm.point(sm.target(sm.next(h))))};
+  }
+
+  // Step 2 at the component's scale: fills `site` or says why the placement has no
+  // place on the wall. `near_face` / `near_point`: the surface nearest the centre.
+  std::string locate(const ComponentPose& pose, const LibraryEntry& entry,
+                     const std::vector<Vec3>& rim3d, double radius, FaceIndex near_face,
+                     const Vec3& near_point, Site& site) {
+    // How far the posed component reaches behind and in front of its rim.
+    double reach_back = 0, reach_front = 0;
+    for (const Vec3& q : entry.component.mesh.positions) {
+      reach_back = std::max(reach_back, -q[2] * pose.kz);
+      reach_front = std::max(reach_front, q[2] * pose.kz);
+    }
+    // First on the placement's own plane: the ring the rim lies in, a band of a quarter
+    // of the component's smaller side either side of the rim.
+    detail::Footprint fp = detail::make_footprint(rim3d, pose.centre, pose.right, pose.centre,
+                                                  pose.normal, reach_back, reach_front);
+    if (!(fp.min_size > 0)) return "the component's rim has no extent on the wall";
+    const double band = 0.25 * fp.min_size;
+    const double reach = radius + std::max(fp.back, fp.front) + band;
+    const CGAL::Bbox_3 box(pose.centre[0] - reach, pose.centre[1] - reach, pose.centre[2] - reach,
+                           pose.centre[0] + reach, pose.centre[1] + reach, pose.centre[2] + reach);
+    const std::vector<FaceIndex> candidates = faces_in_box(box);
+    std::vector<detail::FaceSample> ring;
+    std::vector<FaceIndex> ring_faces;
+    for (FaceIndex f : candidates) {
+      const int32_t g = mesh.group()[f];
+      if (g != kNone && is_component_class(mesh.groups()[g].semantic)) continue;
+      const auto c = corners_of(f);
+      if (f != near_face && !detail::meets_rim(fp, c, band)) continue;
+      detail::FaceSample s = detail::face_sample(c[0], c[1], c[2]);
+      // A huge triangle counts as much as a piece of the band, not as all of its area.
+      s.area = std::min(s.area, 4 * band * band);
+      ring.push_back(s);
+      ring_faces.push_back(f);
+    }
+    const detail::PlaneFit fit = detail::fit_plane_robust(ring, pose.normal);
+    if (!fit.ok) return "off the facade: no surface around the component's rim";
+    if (dot(fit.normal, pose.normal) <= 0) return "the normal points into the building";
+    if (const double a = angle_deg(fit.normal, pose.normal); a > options.max_normal_angle_deg) {
+      return "the placement's normal is " + format_double(a) +
+             " degrees off the wall's under the rim (at most " +
+             format_double(options.max_normal_angle_deg) + ")";
+    }
+    site.ring_rms = fit.rms;
+    site.footprint = detail::make_footprint(rim3d, pose.centre, pose.right, fit.origin,
+                                            fit.normal, reach_back, reach_front);
+    const detail::Footprint& wall = site.footprint;
+    // The faces under the component; the seed: the nearest face of the ring that is not.
+    const double margin = detail::under_margin(wall);
+    double best = std::numeric_limits<double>::infinity();
+    site.seed_face = SurfaceMesh::null_face();
+    for (FaceIndex f : candidates) {
+      const auto c = corners_of(f);
+      if (!detail::under_footprint(wall, c[0], c[1], c[2], margin)) continue;
+      const int32_t g = mesh.group()[f];
+      if (g != kNone && is_component_class(mesh.groups()[g].semantic))
+        return "overlaps " + mesh.groups()[g].name + ", fused before";
+      site.under.push_back(f);
+      site.under_set.insert(f.idx());
+    }
+    for (FaceIndex f : ring_faces) {
+      if (site.under_set.count(f.idx())) continue;
+      const auto c = corners_of(f);
+      const Vec3 p = closest_point_on_triangle(wall.origin, c[0], c[1], c[2]);
+      const double d = distance(p, wall.origin);
+      if (d < best) {
+        best = d;
+        site.seed_face = f;
+        site.seed_point = p;
+      }
+    }
+    if (site.seed_face == SurfaceMesh::null_face()) {
+      if (site.under_set.count(near_face.idx()))
+        return "the surface under the component does not reach beyond its rim";
+      site.seed_face = near_face;
+      site.seed_point = near_point;
+    }
+    return {};
   }
 
   ComponentResult fuse(const Placement& pl, int instance);
@@ -395,73 +584,143 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   if (!posed) return reject(posed.diagnostics.items().front().message);
   const ComponentPose& pose = *posed;
 
-  // Step 2: seed and radius.
-  const auto [seed_face, seed_point] = closest(pose.centre, options.max_seed_distance);
-  if (seed_face == SurfaceMesh::null_face()) {
+  // Step 2: where the component meets the wall, judged at its scale: the rim's
+  // supporting plane (a robust fit over the ring the rim lies in), the faces under the
+  // component (removed whatever they are), and the seed the patch grows from.
+  const auto [near_face, near_point] = closest(pose.centre, options.max_seed_distance);
+  if (near_face == SurfaceMesh::null_face()) {
     return reject("off the facade: no surface within " + format_double(options.max_seed_distance) +
                   " m of the placement's centre");
   }
   SurfaceMesh& sm = mesh.surface();
-  if (const int32_t g = mesh.group()[seed_face];
+  if (const int32_t g = mesh.group()[near_face];
       g != kNone && is_component_class(mesh.groups()[g].semantic)) {
     return reject("overlaps " + mesh.groups()[g].name + ", fused before");
   }
-  const Vec3 seed_normal = detail::face_normal(sm, seed_face);
-  if (dot(seed_normal, pose.normal) <= 0) return reject("the normal points into the building");
   const double half_diagonal = 0.5 * std::hypot(pl.width, pl.height);
   double radius = options.radius_factor * half_diagonal;
   r.patch_radius = radius;
-
-  // Steps 3-5: patch, parameterization, embedding; the patch grows until it holds the rim.
   std::vector<Vec3> rim3d;
   for (int32_t v : entry.rim)
     rim3d.push_back(pose.apply(entry.component.mesh.positions[v]));
+  Site site;
+  if (std::string problem = locate(pose, entry, rim3d, radius, near_face, near_point, site);
+      !problem.empty())
+    return reject(problem);
+  const detail::Footprint& fp = site.footprint;
+
+  // Steps 3-5: patch, parameterization, embedding; the patch grows until it holds the rim.
   detail::Patch patch;
   detail::Embedding emb;
   std::vector<Vec2> u;
+  std::optional<detail::SmoothedNormals> smooth, crease;  // frames; the sharp-edge test
   Vec3 plane_origin{0, 0, 0}, plane_x{1, 0, 0}, plane_y{0, 1, 0};  // the seed frame of u
   std::string last_problem;
   // Radii to try: the planned one, smaller ones (a patch reaching a saddle vertex, such as
   // an inner corner under the roof, cannot be flattened without overlap), then larger.
   const double base_radius = radius;
-  for (double factor : {1.0, 0.8, 0.68, 1.35, 1.8, 2.4}) {
-    radius = base_radius * factor;
-    patch = detail::select_patch(mesh, seed_face, seed_point, radius);
-    if (!patch.is_disk) {
-      last_problem =
-          "the patch is not a disk (" + std::to_string(patch.boundary_loops) + " boundary loops)";
+  const std::array<double, 6> factors{1.0, 0.8, 0.68, 1.35, 1.8, 2.4};
+  int releases = 0;
+  for (size_t attempt = 0; attempt < factors.size(); ++attempt) {
+    radius = base_radius * factors[attempt];
+    patch = detail::select_patch(mesh, site.seed_face, site.seed_point, fp.origin, radius,
+                                 &site.under_set);
+    if (!patch.is_planar) {
+      last_problem = "the patch around the component has a handle (" +
+                     std::to_string(patch.boundary_loops) + " boundary loops)";
       continue;
     }
+    // Frames at the component's scale: every vertex's from the normals smoothed over a
+    // disc of a sixth of the component's smaller side, the seed's the ring's plane.
+    std::vector<detail::FaceSample> samples;
+    for (const Tri& t : patch.geometry.triangles) {
+      const auto& p = patch.geometry.positions;
+      samples.push_back(detail::face_sample(p[t[0]], p[t[1]], p[t[2]]));
+    }
+    // Never below a few of the mesh's own edges: a disc that holds one or two faces is
+    // no smoothing at all, and frames that turn from face to face accumulate a twist in
+    // the transport of eq. 4 (the rim would land centimetres off on a coarse mesh).
+    const double edge = median_edge_length(patch.geometry);
+    smooth.emplace(samples, std::max(options.frame_smoothing_share * fp.min_size, 3 * edge));
+    crease.emplace(samples, std::max(options.crease_smoothing_share * fp.min_size, 3 * edge));
+    // The rim crosses a crease of the wall when a stretch of it runs where the surface,
+    // seen at the crease scale, turns away: the eaves across a window's top, a building
+    // corner across its side. A window's own sill or a short clipped corner is a small
+    // share of the rim; the validation after the stitch answers for what the strip does.
+    if (crosses_crease(rim3d, *crease, fp.normal))
+      return reject("the rim crosses a sharp edge (a roof edge or a building corner)");
+
+    patch.geometry.normals.clear();
+    for (const Vec3& p : patch.geometry.positions)
+      patch.geometry.normals.push_back(smooth->along(p, fp.normal, kWallCos));
+    patch.geometry.seed_normal = fp.normal;
     patch.geometry.x_axis = pose.right;
-    // ∂Q in the seed frame: projected on the seed vertex's tangent plane.
-    const Vec3 p1 = patch.geometry.positions[patch.geometry.seed];
-    const Vec3 n1 = normalized(vertex_normals(patch.geometry)[patch.geometry.seed]);
-    const Vec3 x =
-        normalized(sub(pose.right, {n1[0] * dot(pose.right, n1), n1[1] * dot(pose.right, n1),
-                                    n1[2] * dot(pose.right, n1)}));
-    const Vec3 y = cross(n1, x);
-    plane_origin = p1;
-    plane_x = x;
-    plane_y = y;
+    // The seed: the patch vertex nearest the centre seen along the wall's normal. The
+    // faces under the component are not in the patch (they go, whatever they are, and a
+    // dent's reveals would only distort u), so around a component the patch is a ring
+    // and the seed lies on its inner edge.
+    double nearest = std::numeric_limits<double>::infinity();
+    for (size_t v = 0; v < patch.geometry.positions.size(); ++v) {
+      const Vec3& q = patch.geometry.positions[v];
+      const Vec2 at = fp.project(q);
+      const double d = std::hypot(at[0], at[1]) + std::abs(fp.depth(q));
+      if (d < nearest) {
+        nearest = d;
+        patch.geometry.seed = static_cast<int32_t>(v);
+      }
+    }
+    plane_origin = patch.geometry.positions[patch.geometry.seed];
+    plane_x = fp.x;
+    plane_y = fp.y;
     if (options.parameterization == FuseOptions::Parameterization::PlanarProjection) {
-      // The ablation: the patch projected on the same plane the rim is projected on.
+      // The ablation: the patch projected on the rim's supporting plane.
       u.clear();
       for (const Vec3& q : patch.geometry.positions)
-        u.push_back({dot(sub(q, p1), x), dot(sub(q, p1), y)});
+        u.push_back({dot(sub(q, plane_origin), plane_x), dot(sub(q, plane_origin), plane_y)});
     } else {
-      u = parameterize_geodesic_vectors(patch.geometry);
+      ParameterizeOptions po;
+      po.max_stretch = 1.1;  // the frames are smoothed (see the option)
+      u = parameterize_geodesic_vectors(patch.geometry, po);
     }
+    // ∂q: the rim in the seed frame F_1 (the wall's plane), about the centre's place in
+    // u. The centre lies over the faces under the component, which are not in u: its
+    // place is where the patch vertices inside the rim put it, each by its own offset
+    // from the centre along the wall, averaged (on a curved wall the arc-against-chord
+    // errors of the two sides cancel, so the component wraps round the wall about its
+    // centre as u unrolls the surface; on a noisy wall one vertex's error is averaged).
+    Vec2 centre_u{0, 0};
+    size_t inside = 0;
+    for (size_t v = 0; v < u.size(); ++v) {
+      const Vec3& q = patch.geometry.positions[v];
+      if (!std::isfinite(u[v][0]) || !std::isfinite(u[v][1]) || fp.signed_distance(q) >= 0)
+        continue;
+      const Vec2 along = fp.project(q);
+      centre_u = {centre_u[0] + u[v][0] - along[0], centre_u[1] + u[v][1] - along[1]};
+      ++inside;
+    }
+    if (inside == 0) {
+      const Vec2 along = fp.project(plane_origin);
+      centre_u = {-along[0], -along[1]};
+    } else {
+      centre_u = {centre_u[0] / static_cast<double>(inside),
+                  centre_u[1] / static_cast<double>(inside)};
+    }
+    // The frame u is drawn in, as a plane through the wall (for the photo texture).
+    plane_origin = sub(fp.origin, add(scale(fp.x, centre_u[0]), scale(fp.y, centre_u[1])));
     std::vector<Vec2> rim2d;
-    for (const Vec3& q : rim3d)
-      rim2d.push_back({dot(sub(q, p1), x), dot(sub(q, p1), y)});
+    for (const Vec3& q : rim3d) {
+      const Vec2 along = fp.project(q);
+      rim2d.push_back({centre_u[0] + along[0], centre_u[1] + along[1]});
+    }
     // Step 7 may re-triangulate a face next to the rim unless it holds a component or
-    // turns away from the façade (a roof across the eaves, the next wall round a corner).
+    // turns away from the wall at the component's scale (a roof across the eaves, the
+    // next wall round a corner).
     std::vector<bool> remeshable(patch.faces.size()), holds_component(patch.faces.size());
     for (size_t f = 0; f < patch.faces.size(); ++f) {
       const int32_t g = mesh.group()[patch.faces[f]];
       holds_component[f] = g != kNone && is_component_class(mesh.groups()[g].semantic);
-      remeshable[f] = !holds_component[f] && angle_deg(detail::face_normal(sm, patch.faces[f]),
-                                                       pose.normal) <= options.max_normal_angle_deg;
+      remeshable[f] = !holds_component[f] && angle_deg(crease->at(samples[f].centroid),
+                                                       fp.normal) <= options.max_normal_angle_deg;
     }
     const auto budget = static_cast<size_t>(
         options.strip_face_budget * static_cast<double>(entry.component.mesh.triangles.size()));
@@ -474,24 +733,35 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
     if (emb.problem.empty() && overlaps_untouched(patch, emb)) {
       emb.problem = "the parameterization overlaps itself around the rim (a saddle vertex nearby)";
     }
+    // A face under the component whose neighbour across an edge stays (the rim, drawn in
+    // u, passed inside that neighbour) is released into the patch and the step redone:
+    // its removal would open a border the component does not close.
+    if (emb.problem.empty() && releases < 3) {
+      const std::vector<FaceIndex> orphans = orphaned_under(site, patch, emb);
+      if (!orphans.empty()) {
+        for (FaceIndex f : orphans) {
+          site.under_set.erase(f.idx());
+          site.under.erase(std::find(site.under.begin(), site.under.end(), f));
+        }
+        ++releases;
+        --attempt;  // the same radius again
+        continue;
+      }
+    }
     if (emb.problem.empty()) break;
     last_problem = emb.problem;
   }
-  if (!patch.is_disk || !emb.problem.empty()) return reject(last_problem);
+  if (!patch.is_planar || !emb.problem.empty() || !smooth) return reject(last_problem);
 
-  // The surface under the rim must face the placement, and must not hold a component yet.
-  // (The other faces the strip replaces were chosen to pass both tests.)
-  for (int32_t f : emb.touched_faces) {
-    const FaceIndex face = patch.faces[f];
-    const int32_t g = mesh.group()[face];
-    if (g != kNone && is_component_class(mesh.groups()[g].semantic)) {
-      return reject("overlaps " + mesh.groups()[g].name + ", fused before");
-    }
-    if (angle_deg(detail::face_normal(sm, face), pose.normal) > options.max_normal_angle_deg) {
-      return reject("the rim crosses a sharp edge (a roof edge or a building corner)");
+  // Nothing removed may hold a component yet; the surface the rim meets must be the
+  // wall's at the component's scale, not turn round a roof edge or a building corner.
+  for (const auto* faces : {&emb.touched_faces, &emb.inside_faces}) {
+    for (int32_t f : *faces) {
+      const int32_t g = mesh.group()[patch.faces[f]];
+      if (g != kNone && is_component_class(mesh.groups()[g].semantic))
+        return reject("overlaps " + mesh.groups()[g].name + ", fused before");
     }
   }
-
   // Step 5 (end): split the component's rim edges where ∂q met patch edges, so the two
   // rims match vertex to vertex.
   MeshSoup comp = entry.component.mesh;
@@ -561,10 +831,10 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   }
 
   // Step 6: deformation, rim pinned to the embedded rim.
+  // The rim's frames follow the wall at the component's scale (smoothed normals).
   std::vector<Vec3> rim_normals;
-  for (int32_t f : emb.rim_face) {
-    rim_normals.push_back(f == kNone ? pose.normal : detail::face_normal(sm, patch.faces[f]));
-  }
+  for (int32_t v : emb.rim)
+    rim_normals.push_back(smooth->along(emb.positions[v], fp.normal, kWallCos));
   // Rim noise: how far the embedded rim strays from the smooth (quadratic) surface that
   // fits it best. Curvature fits; photogrammetric noise and bumps do not.
   std::vector<Vec3> rim_points;
@@ -574,7 +844,8 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   const FuseOptions::Frames frames = forced_frames.value_or(options.frames);
   const bool component_frames =
       frames == FuseOptions::Frames::Component ||
-      (frames == FuseOptions::Frames::Auto && r.rim_noise > options.rim_noise_threshold);
+      (frames == FuseOptions::Frames::Auto &&
+       r.rim_noise > options.rim_noise_share * fp.min_size);
   r.frames = component_frames ? "component" : "surface";
   DeformInput in;
   in.rest = comp.positions;
@@ -642,8 +913,29 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   };
   std::vector<Removed> removed;
   std::map<uint32_t, Point3> touched_vertices;  // Euler::remove_face drops isolated ones
-  for (int32_t f : emb.replaced_faces) {
-    const FaceIndex face = patch.faces[f];
+  // What goes: the strip's faces first (the strip's triangles name them by position in
+  // this list), then the faces inside the rim and those under the component.
+  std::vector<FaceIndex> going;
+  for (int32_t f : emb.replaced_faces)
+    going.push_back(patch.faces[f]);
+  for (int32_t f : emb.inside_faces)
+    going.push_back(patch.faces[f]);
+  for (FaceIndex f : site.under) {
+    if (std::find(going.begin(), going.end(), f) == going.end()) going.push_back(f);
+  }
+  // The border as it was around the edit, so a new border edge anywhere shows (the
+  // faces under the component must be enclosed by the rim, or their removal opens one).
+  std::set<std::pair<Point3, Point3>> border_before;
+  for (FaceIndex face : going) {
+    for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(face), sm)) {
+      for (HalfedgeIndex g : CGAL::halfedges_around_target(h, sm)) {
+        for (HalfedgeIndex b : {g, sm.opposite(g)}) {
+          if (sm.is_border(b)) border_before.insert({sm.point(sm.source(b)), sm.point(sm.target(b))});
+        }
+      }
+    }
+  }
+  for (FaceIndex face : going) {
     Removed rec{};
     int k = 0;
     for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(face), sm)) {
@@ -720,23 +1012,25 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
     mesh.material()[f] = looks[j].material;
     set_corner_uv(mesh, f, v, looks[j].uv);
   }
-  // Validation: no new border edges inside the edit (the rim must be closed on both sides).
+  // Validation: no new border edge anywhere around the edit (the rim must be closed on
+  // both sides, and what was under the component enclosed by the rim). Compared by
+  // position: a border vertex whose faces were all replaced was dropped by the removal
+  // and added again, under a new index.
   if (ok) {
-    for (FaceIndex f : new_faces) {
-      for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
-        if (!sm.is_border(sm.opposite(h))) continue;
-        // A border edge is allowed only where the old patch had one (the mesh's own border).
-        // Compared by position: a border vertex whose faces were all replaced was
-        // dropped by the removal and added again, under a new index.
-        bool was_border = false;
-        const VertexIndex a = sm.source(h), b = sm.target(h);
-        for (const Removed& rec : removed) {
-          for (int k = 0; k < 3; ++k) {
-            if (rec.p[k] == sm.point(a) && rec.p[(k + 1) % 3] == sm.point(b)) was_border = true;
+    std::vector<VertexIndex> around;
+    for (const auto& [vi, p] : touched_vertices) {
+      if (!sm.is_removed(VertexIndex(vi))) around.push_back(VertexIndex(vi));
+    }
+    around.insert(around.end(), new_vertices.begin(), new_vertices.end());
+    for (size_t i = 0; i < around.size() && ok; ++i) {
+      const VertexIndex v = around[i];
+      if (sm.is_removed(v) || sm.halfedge(v) == SurfaceMesh::null_halfedge()) continue;
+      for (HalfedgeIndex g : CGAL::halfedges_around_target(sm.halfedge(v), sm)) {
+        for (HalfedgeIndex b : {g, sm.opposite(g)}) {
+          if (sm.is_border(b) &&
+              !border_before.count({sm.point(sm.source(b)), sm.point(sm.target(b))})) {
+            ok = false;
           }
-        }
-        if (!was_border) {
-          ok = false;
         }
       }
     }

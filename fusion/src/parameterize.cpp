@@ -188,7 +188,8 @@ std::vector<Vec2> parameterize_geodesic_vectors(const PatchGeometry& patch,
   if (patch.seed < 0 || static_cast<size_t>(patch.seed) >= n) return u;
 
   const Adjacency g = build_adjacency(patch);
-  const std::vector<Vec3> normals = vertex_normals(patch);
+  const std::vector<Vec3> normals =
+      patch.normals.size() == n ? patch.normals : vertex_normals(patch);
   const auto& p = patch.positions;
   const bool multi = options.paths == ParameterizeOptions::Paths::MultiPath;
 
@@ -213,7 +214,8 @@ std::vector<Vec2> parameterize_geodesic_vectors(const PatchGeometry& patch,
       const Vec3 proj = reject(e, fi.n);
       const double plen = norm(proj);
       // An edge along the normal has no tangent direction: it contributes nothing.
-      const Vec3 v3 = plen > 0 ? scale(proj, norm(e) / plen) : Vec3{0, 0, 0};
+      const double stretch = plen > 0 ? std::min(norm(e) / plen, options.max_stretch) : 0.0;
+      const Vec3 v3 = scale(proj, stretch);
       const double vx = dot(v3, fi.t), vy = dot(v3, fi.b);
       const double c = std::cos(theta[i]), s = std::sin(theta[i]);
       const Vec2 cand{u[i][0] + c * vx - s * vy, u[i][1] + s * vx + c * vy};
@@ -267,7 +269,7 @@ std::vector<Vec2> parameterize_geodesic_vectors(const PatchGeometry& patch,
     heap.pop();
     if (done[k] || d > dist[k]) continue;
     if (k == s) {
-      const Vec3 ns = seed_normal(patch, normals);
+      const Vec3 ns = is_zero(patch.seed_normal) ? seed_normal(patch, normals) : patch.seed_normal;
       frame[k] = seed_frame(patch, ns);
       u[k] = {0.0, 0.0};
       theta[k] = 0.0;

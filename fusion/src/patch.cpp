@@ -45,7 +45,9 @@ double quadric_residual(const std::vector<Vec3>& points, const Vec3& origin, con
   return std::sqrt((a * coef - h).squaredNorm() / static_cast<double>(points.size()));
 }
 
-Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point, double radius) {
+Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point,
+                   const Vec3& centre, double radius,
+                   const std::unordered_set<uint32_t>* excluded) {
   const SurfaceMesh& sm = mesh.surface();
   Patch patch;
   // Faces whose closest point to the seed is within the radius, grown across edges from
@@ -56,7 +58,7 @@ Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point
     const HalfedgeIndex h = sm.halfedge(f);
     const Vec3 a = to_vec(sm.point(sm.source(h))), b = to_vec(sm.point(sm.target(h))),
                c = to_vec(sm.point(sm.target(sm.next(h))));
-    return distance(seed_point, closest_point_on_triangle(seed_point, a, b, c));
+    return distance(centre, closest_point_on_triangle(centre, a, b, c));
   };
   std::set<uint32_t> faces{seed_face.idx()};
   std::vector<FaceIndex> stack{seed_face};
@@ -66,6 +68,7 @@ Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point
     for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
       const FaceIndex n = sm.face(sm.opposite(h));
       if (n == SurfaceMesh::null_face() || faces.count(n.idx())) continue;
+      if (excluded && excluded->count(n.idx())) continue;
       if (face_distance(n) > radius) continue;
       faces.insert(n.idx());
       stack.push_back(n);
@@ -94,33 +97,46 @@ Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point
     patch.geometry.triangles.push_back(t);
     patch.face_uv.push_back(uv);
   }
-  // Boundary loops: halfedges of patch faces whose opposite face is not in the patch.
-  size_t border_halfedges = 0;
-  std::unordered_map<uint32_t, uint32_t> next_on_border;
+  // Boundary loops: halfedges of patch faces whose opposite face is not in the patch,
+  // each followed to the next by turning round its target through patch faces. Where the
+  // faces under a component left out touch the rest at a single vertex, a loop passes
+  // that vertex twice: the topology is counted as if the vertex were split there.
+  auto in_patch = [&](HalfedgeIndex h) {
+    const FaceIndex f = sm.face(h);
+    return f != SurfaceMesh::null_face() && faces.count(f.idx());
+  };
+  auto is_patch_border = [&](HalfedgeIndex h) { return in_patch(h) && !in_patch(sm.opposite(h)); };
+  std::vector<HalfedgeIndex> border;
+  std::unordered_map<uint32_t, int> border_out;  // vertex -> border halfedges leaving it
   for (uint32_t fi : faces) {
     for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(FaceIndex(fi)), sm)) {
-      const FaceIndex o = sm.face(sm.opposite(h));
-      if (o == SurfaceMesh::null_face() || !faces.count(o.idx())) {
-        ++border_halfedges;
-        next_on_border[sm.target(h).idx()] = sm.source(h).idx();
-      }
+      if (!is_patch_border(h)) continue;
+      border.push_back(h);
+      border_out[sm.source(h).idx()]++;
     }
   }
-  std::set<uint32_t> seen;
-  for (const auto& [start, unused] : next_on_border) {
-    if (seen.count(start)) continue;
+  auto next_border = [&](HalfedgeIndex h) {
+    HalfedgeIndex g = sm.next(h);
+    for (size_t guard = 0; !is_patch_border(g) && guard < 10000; ++guard)
+      g = sm.next(sm.opposite(g));
+    return g;
+  };
+  std::set<uint32_t> walked;
+  for (HalfedgeIndex start : border) {
+    if (walked.count(start.idx())) continue;
     ++patch.boundary_loops;
-    uint32_t v = start;
-    for (size_t guard = 0; guard <= border_halfedges && seen.insert(v).second; ++guard) {
-      auto it = next_on_border.find(v);
-      if (it == next_on_border.end()) break;
-      v = it->second;
-    }
+    HalfedgeIndex h = start;
+    for (size_t guard = 0; guard <= border.size() && walked.insert(h.idx()).second; ++guard)
+      h = next_border(h);
   }
+  long split_vertices = 0;
+  for (const auto& [v, count] : border_out)
+    split_vertices += count - 1;
   const auto V = static_cast<long>(patch.vertices.size()), E = static_cast<long>(edges.size()),
              F = static_cast<long>(patch.faces.size());
-  patch.is_disk =
-      V - E + F == 1 && patch.boundary_loops == 1 && next_on_border.size() == border_halfedges;
+  const long chi = V + split_vertices - E + F;
+  patch.is_disk = chi == 1 && patch.boundary_loops == 1;
+  patch.is_planar = chi == 2 - patch.boundary_loops;
   // The seed vertex: the seed face's corner nearest to the seed point.
   double nearest = 1e300;
   for (VertexIndex v : CGAL::vertices_around_face(sm.halfedge(seed_face), sm)) {

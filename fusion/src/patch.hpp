@@ -3,6 +3,7 @@
 // local copy (internal to fusion). Cost: the patch's size times a log.
 
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "semanticmesh/core/mesh.hpp"
@@ -18,11 +19,18 @@ struct Patch {
   std::vector<std::array<Vec2, 3>> face_uv;     // per local face corner (NaN: none)
   int boundary_loops = 0;
   bool is_disk = false;
+  // A disk with holes (V - E + F = 2 - loops, no handles): what the parameterization
+  // needs. The faces under a component are left out of the patch, so around a component
+  // the patch is a ring; the mesh's own holes nearby add loops.
+  bool is_planar = false;
 };
 
-// The faces within `radius` of `seed_point` (on `seed_face`), connected to the seed face
-// across edges; a disk when V - E + F = 1 with one boundary loop.
-Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point, double radius);
+// The faces within `radius` of `centre`, connected across edges to `seed_face` (which
+// holds `seed_point`, the parameterization's seed), leaving out the faces in `excluded`
+// (mesh face indices; may be null).
+Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point,
+                   const Vec3& centre, double radius,
+                   const std::unordered_set<uint32_t>* excluded = nullptr);
 
 Vec3 face_normal(const SurfaceMesh& sm, FaceIndex f);
 

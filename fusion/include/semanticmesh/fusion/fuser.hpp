@@ -20,11 +20,24 @@ struct FuseOptions {
   enum class Frames { Auto, Surface, Component };
   Frames frames = Frames::Auto;  // deformation frames; Auto chooses from the rim's noise
   double radius_factor = 1.5;    // patch radius = factor x the rim's half-diagonal
-  // Auto: rim noise (metres) above which the component's own frame is used.
-  double rim_noise_threshold = 0.004;
+  // Auto: rim noise above which the component's own frame is used, as a share of the
+  // component's smaller side (0.0035: 4.2 mm on the 1.2 m library window).
+  double rim_noise_share = 0.0035;
+  // The scales the surface is seen at, as shares of the component's smaller side: its
+  // normals smoothed over a disc of this radius. Frames (parameterization, deformation):
+  // a sixth. The sharp-edge test where the rim meets the surface: a third, so a crease
+  // of the wall (a roof edge, a corner) shows and one noisy triangle, or a window's own
+  // sill and reveal a few centimetres deep, do not.
+  double frame_smoothing_share = 1.0 / 6;
+  double crease_smoothing_share = 1.0 / 3;
   // Metres from the placement centre to the surface (noisy façades bulge up to 0.5).
   double max_seed_distance = 1.0;
-  double max_normal_angle_deg = 35;          // placement normal vs the surface normal under the rim
+  // The wall under the rim (its robust plane, and its normals at the component's scale
+  // where the rim meets it) vs the placement's normal.
+  double max_normal_angle_deg = 35;
+  // The share of the rim's length that may run where the surface turns more than that
+  // (at the crease scale below) before the rim counts as crossing a crease.
+  double max_crease_share = 0.2;
   double min_scale = 0.25, max_scale = 4.0;  // placement size / library size
   // Step 7 may give the strip at most this many more faces than it replaces, as a share
   // of the component's faces: with 0.4, gamma stays at or below 1.4 (plus the cut itself).

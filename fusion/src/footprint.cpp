@@ -1,0 +1,92 @@
+#include "footprint.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "plane2d.hpp"
+#include "semanticmesh/core/vec_math.hpp"
+
+namespace semanticmesh::fusion::detail {
+
+Vec2 Footprint::project(const Vec3& p) const {
+  const Vec3 d = sub(p, origin);
+  return {dot(d, x), dot(d, y)};
+}
+
+double Footprint::depth(const Vec3& p) const {
+  return dot(sub(p, origin), normal);
+}
+
+double Footprint::signed_distance(const Vec3& p) const {
+  const Vec2 q = project(p);
+  double d = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < rim.size(); ++k)
+    d = std::min(d, segment_distance(q, rim[k], rim[(k + 1) % rim.size()]));
+  return inside_polygon(rim, q) ? -d : d;
+}
+
+Footprint make_footprint(const std::vector<Vec3>& rim3d, const Vec3& centre, const Vec3& right,
+                         const Vec3& plane_origin, const Vec3& plane_normal, double extent_back,
+                         double extent_front) {
+  Footprint fp;
+  fp.normal = plane_normal;
+  fp.origin = sub(centre, scale(plane_normal, dot(sub(centre, plane_origin), plane_normal)));
+  Vec3 x = sub(right, scale(plane_normal, dot(right, plane_normal)));
+  fp.x = norm(x) > 1e-12 ? normalized(x) : Vec3{1, 0, 0};
+  fp.y = semanticmesh::cross(fp.normal, fp.x);
+  double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
+  for (const Vec3& p : rim3d) {
+    fp.rim.push_back(fp.project(p));
+    lo_x = std::min(lo_x, fp.rim.back()[0]);
+    hi_x = std::max(hi_x, fp.rim.back()[0]);
+    lo_y = std::min(lo_y, fp.rim.back()[1]);
+    hi_y = std::max(hi_y, fp.rim.back()[1]);
+  }
+  fp.min_size = std::max(0.0, std::min(hi_x - lo_x, hi_y - lo_y));
+  // Half the component's smaller side either way, or its own reach and a margin if it
+  // reaches farther: a recess deeper than that is a room behind a window, not a dent.
+  const double half = 0.5 * fp.min_size;
+  fp.back = std::max(half, extent_back + 0.25 * fp.min_size);
+  fp.front = std::max(half, extent_front + 0.25 * fp.min_size);
+  return fp;
+}
+
+double under_margin(const Footprint& fp) {
+  return fp.min_size / 30;
+}
+
+bool under_footprint(const Footprint& fp, const Vec3& a, const Vec3& b, const Vec3& c,
+                     double margin) {
+  for (const Vec3* p : {&a, &b, &c}) {
+    const double d = fp.depth(*p);
+    if (d < -fp.back || d > fp.front) return false;
+    if (fp.signed_distance(*p) > -margin) return false;
+  }
+  return true;
+}
+
+bool meets_rim(const Footprint& fp, const std::array<Vec3, 3>& corners, double band) {
+  bool in = false, out = false;
+  std::array<Vec2, 3> t{};
+  for (int k = 0; k < 3; ++k) {
+    const double d = fp.depth(corners[k]);
+    if (d < -fp.back || d > fp.front) return false;
+    const double s = fp.signed_distance(corners[k]);
+    if (std::abs(s) <= band) return true;
+    (s < 0 ? in : out) = true;
+    t[k] = fp.project(corners[k]);
+  }
+  if (in && out) return true;
+  // All corners far outside: the rim may still pass through a large triangle.
+  for (size_t k = 0; k < fp.rim.size(); ++k) {
+    const Vec2 &p = fp.rim[k], &q = fp.rim[(k + 1) % fp.rim.size()];
+    for (int i = 0; i < 3; ++i) {
+      if (segments_cross(p, q, t[i], t[(i + 1) % 3])) return true;
+    }
+  }
+  const auto b = barycentric(fp.rim[0], t[0], t[1], t[2]);
+  return b[0] >= 0 && b[1] >= 0 && b[2] >= 0;
+}
+
+}  // namespace semanticmesh::fusion::detail

@@ -1,0 +1,49 @@
+#pragma once
+// Which faces lie under a component (internal to fusion; CGAL-free). The component
+// replaces what lies under it, whatever it is: a recess, a bulge, spikes, holes, floating
+// fragments. docs/under_the_component.md gives the definition and its reasons; in short:
+// a face is under the component when it lies inside the rim's prism - every corner
+// projected along the wall's normal falls inside the rim, shrunk by a margin - and within
+// the component's depth envelope in front of and behind the wall. Such faces are removed
+// without being judged; only the ring the rim lies in (the strip) must be usable.
+
+#include <vector>
+
+#include "semanticmesh/core/vec.hpp"
+
+namespace semanticmesh::fusion::detail {
+
+struct Footprint {
+  Vec3 origin{0, 0, 0};  // on the wall plane, under the placement's centre
+  Vec3 x{1, 0, 0}, y{0, 1, 0}, normal{0, 0, 1};  // x along the component's width
+  std::vector<Vec2> rim;  // the posed rim projected on the plane, in (x, y)
+  double min_size = 0;    // the rim's smaller side
+  double back = 0, front = 0;  // the depth envelope, metres behind / in front of the plane
+
+  Vec2 project(const Vec3& p) const;
+  double depth(const Vec3& p) const;  // signed, along `normal`
+  // Distance in the plane from p's projection to the rim, negative inside it.
+  double signed_distance(const Vec3& p) const;
+};
+
+// The footprint of the posed rim `rim3d` over the plane (origin, normal): `right` is the
+// component's width direction; `centre` its centre; `extent_back` / `extent_front` how
+// far the posed component reaches behind / in front of its rim.
+Footprint make_footprint(const std::vector<Vec3>& rim3d, const Vec3& centre, const Vec3& right,
+                         const Vec3& plane_origin, const Vec3& plane_normal, double extent_back,
+                         double extent_front);
+
+// Whether triangle abc, projected, comes within `band` of the rim: a corner that near,
+// corners on both sides, or the rim passing through it; and lies within the envelope.
+bool meets_rim(const Footprint& fp, const std::array<Vec3, 3>& corners, double band);
+
+// Whether triangle abc lies under the component: all corners inside the rim by at least
+// `margin` and within the envelope.
+bool under_footprint(const Footprint& fp, const Vec3& a, const Vec3& b, const Vec3& c,
+                     double margin);
+
+// The margin of under_footprint: faces that close to the rim stay in the strip, where the
+// parameterization decides (a thirtieth of the component's smaller side).
+double under_margin(const Footprint& fp);
+
+}  // namespace semanticmesh::fusion::detail

@@ -1,0 +1,152 @@
+#include "surface_scale.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "semanticmesh/core/vec_math.hpp"
+
+namespace semanticmesh::fusion::detail {
+namespace {
+
+int64_t cell(double v, double size) {
+  return static_cast<int64_t>(std::floor(v / size));
+}
+
+}  // namespace
+
+FaceSample face_sample(const Vec3& a, const Vec3& b, const Vec3& c) {
+  FaceSample s;
+  for (int k = 0; k < 3; ++k)
+    s.centroid[k] = (a[k] + b[k] + c[k]) / 3;
+  const Vec3 n = cross(sub(b, a), sub(c, a));
+  const double len = norm(n);
+  s.area = 0.5 * len;
+  if (len > 0) s.normal = scale(n, 1.0 / len);
+  return s;
+}
+
+SmoothedNormals::SmoothedNormals(std::vector<FaceSample> faces, double rho)
+    : faces_(std::move(faces)), rho_(rho > 0 ? rho : 1e-9) {
+  for (size_t f = 0; f < faces_.size(); ++f) {
+    const Vec3& c = faces_[f].centroid;
+    cells_[key(cell(c[0], rho_), cell(c[1], rho_), cell(c[2], rho_))].push_back(
+        static_cast<int32_t>(f));
+  }
+}
+
+uint64_t SmoothedNormals::key(int64_t x, int64_t y, int64_t z) const {
+  const auto pack = [](int64_t v) {
+    return static_cast<uint64_t>(v + (int64_t{1} << 20)) & 0x1FFFFFull;
+  };
+  return pack(x) | pack(y) << 21 | pack(z) << 42;
+}
+
+Vec3 SmoothedNormals::at(const Vec3& p) const {
+  return along(p, {0, 0, 0}, -2);
+}
+
+Vec3 SmoothedNormals::along(const Vec3& p, const Vec3& wall, double min_cos) const {
+  Vec3 sum{0, 0, 0};
+  double nearest = std::numeric_limits<double>::infinity();
+  Vec3 nearest_normal{0, 0, 0};
+  const int64_t cx = cell(p[0], rho_), cy = cell(p[1], rho_), cz = cell(p[2], rho_);
+  for (int64_t x = cx - 1; x <= cx + 1; ++x) {
+    for (int64_t y = cy - 1; y <= cy + 1; ++y) {
+      for (int64_t z = cz - 1; z <= cz + 1; ++z) {
+        const auto it = cells_.find(key(x, y, z));
+        if (it == cells_.end()) continue;
+        for (int32_t f : it->second) {
+          const FaceSample& s = faces_[f];
+          const double d = norm(sub(s.centroid, p));
+          if (d < nearest) {
+            nearest = d;
+            nearest_normal = s.normal;
+          }
+          if (d <= rho_ && dot(s.normal, wall) >= min_cos) sum = add(sum, scale(s.normal, s.area));
+        }
+      }
+    }
+  }
+  const double len = norm(sum);
+  return len > 0 ? scale(sum, 1.0 / len) : nearest_normal;
+}
+
+PlaneFit fit_plane_robust(const std::vector<FaceSample>& samples, const Vec3& normal_hint) {
+  PlaneFit fit;
+  double total_area = 0;
+  Vec3 mean_normal{0, 0, 0};
+  for (const FaceSample& s : samples) {
+    total_area += s.area;
+    mean_normal = add(mean_normal, scale(s.normal, s.area));
+  }
+  if (samples.empty() || !(total_area > 0)) return fit;
+  std::vector<double> weight(samples.size(), 1.0);
+  Vec3 normal = normal_hint;
+  Vec3 origin{0, 0, 0};
+  // Least squares, then four rounds of the biweight: enough for the fit to settle on the
+  // wall when a third of the ring's area is a recess's reveal or a spike.
+  for (int round = 0; round < 5; ++round) {
+    double wsum = 0;
+    Vec3 c{0, 0, 0};
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const double w = weight[i] * samples[i].area;
+      wsum += w;
+      c = add(c, scale(samples[i].centroid, w));
+    }
+    if (!(wsum > 0)) break;
+    c = scale(c, 1.0 / wsum);
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const double w = weight[i] * samples[i].area;
+      const Vec3 d = sub(samples[i].centroid, c);
+      const Eigen::Vector3d e(d[0], d[1], d[2]);
+      cov += w * e * e.transpose();
+      // A triangle is not a point: its own spread in its plane keeps a ring of a few
+      // large faces (or faces all on one line) from giving an arbitrary normal.
+      const Eigen::Vector3d n(samples[i].normal[0], samples[i].normal[1], samples[i].normal[2]);
+      cov += w * samples[i].area / 6.0 * (Eigen::Matrix3d::Identity() - n * n.transpose());
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    const Eigen::Vector3d n = eig.eigenvectors().col(0);
+    normal = {n(0), n(1), n(2)};
+    origin = c;
+    // The scale: weighted median of the absolute distances (1.4826 MAD for a Gaussian).
+    std::vector<std::pair<double, double>> dist;  // (|d|, area)
+    for (size_t i = 0; i < samples.size(); ++i)
+      dist.push_back({std::abs(dot(sub(samples[i].centroid, c), normal)), samples[i].area});
+    std::sort(dist.begin(), dist.end());
+    double acc = 0, median = dist.back().first;
+    for (const auto& [d, a] : dist) {
+      acc += a;
+      if (acc >= 0.5 * total_area) {
+        median = d;
+        break;
+      }
+    }
+    const double cutoff = 4.685 * std::max(1.4826 * median, 1e-9);
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const double r = std::abs(dot(sub(samples[i].centroid, c), normal)) / cutoff;
+      weight[i] = r < 1 ? (1 - r * r) * (1 - r * r) : 0;
+    }
+  }
+  if (dot(normal, mean_normal) < 0 || (norm(mean_normal) == 0 && dot(normal, normal_hint) < 0))
+    normal = scale(normal, -1);
+  double wsum = 0, sq = 0, inlier = 0;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const double d = dot(sub(samples[i].centroid, origin), normal);
+    const double w = weight[i] * samples[i].area;
+    wsum += w;
+    sq += w * d * d;
+    if (weight[i] > 0) inlier += samples[i].area;
+  }
+  fit.ok = wsum > 0;
+  fit.origin = origin;
+  fit.normal = normal;
+  fit.rms = wsum > 0 ? std::sqrt(sq / wsum) : 0;
+  fit.inlier_area_share = inlier / total_area;
+  return fit;
+}
+
+}  // namespace semanticmesh::fusion::detail
