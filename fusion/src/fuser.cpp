@@ -41,13 +41,6 @@ constexpr double kPi = 3.141592653589793;
 // corner) are left out of the frames' smoothing; the sharp-edge test sees them all.
 constexpr double kWallCos = 0.5;
 
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-Vec3 normalized(const Vec3& a) {
-  const double n = norm(a);
-  return {a[0] / n, a[1] / n, a[2] / n};
-}
 double angle_deg(const Vec3& a, const Vec3& b) {
   return std::acos(std::clamp(dot(a, b) / (norm(a) * norm(b)), -1.0, 1.0)) * 180 / kPi;
 }
@@ -100,6 +93,27 @@ void set_corner_uv(Mesh& mesh, FaceIndex f, const std::array<VertexIndex, 3>& v,
     }
   }
 }
+
+// A face taken out by a fusion, as it was, so the edit can be undone.
+struct Removed {
+  std::array<VertexIndex, 3> v;
+  std::array<Point3, 3> p;
+  std::array<Vec2, 3> uv;
+  int32_t material, group;
+};
+
+// One component's edit of the mesh while it is under way: what went, what came.
+struct Edit {
+  std::vector<Removed> removed;
+  std::vector<FaceIndex> new_faces;
+  std::vector<VertexIndex> new_vertices;
+  void clear() {
+    removed.clear();
+    new_faces.clear();
+    new_vertices.clear();
+  }
+  bool empty() const { return removed.empty() && new_faces.empty() && new_vertices.empty(); }
+};
 
 // Where a component meets the wall (step 2 at the component's scale).
 struct Site {
@@ -390,6 +404,94 @@ struct Fuser::Impl {
     return out;
   }
 
+  Edit edit;  // the component's edit while it is under way (undone on any failure)
+
+  // Tells options.on_step (tests inject failures there) which step begins.
+  void step(const char* name) const {
+    if (options.on_step) options.on_step(name);
+  }
+
+  // Undoes `edit`: the component leaves the mesh as it was (with new element indices).
+  // Returns how many removed faces the mesh refused to take back (0 unless it is broken:
+  // the caller reports them, never leaves a silent hole).
+  size_t roll_back(Edit& e) {
+    SurfaceMesh& sm = mesh.surface();
+    for (FaceIndex f : e.new_faces) {
+      if (!sm.is_removed(f)) CGAL::Euler::remove_face(sm.halfedge(f), sm);
+    }
+    for (VertexIndex v : e.new_vertices) {
+      if (!sm.is_removed(v)) sm.remove_vertex(v);
+    }
+    // A vertex the removal left isolated was dropped: it comes back at its place.
+    std::map<uint32_t, VertexIndex> back;
+    size_t lost = 0;
+    for (const Removed& rec : e.removed) {
+      std::array<VertexIndex, 3> v = rec.v;
+      for (int k = 0; k < 3; ++k) {
+        if (!sm.is_removed(v[k])) continue;
+        auto [it, fresh] = back.try_emplace(v[k].idx(), SurfaceMesh::null_vertex());
+        if (fresh) it->second = sm.add_vertex(rec.p[k]);
+        v[k] = it->second;
+      }
+      const FaceIndex f = sm.add_face(v[0], v[1], v[2]);
+      if (f == SurfaceMesh::null_face()) {
+        ++lost;
+        continue;
+      }
+      remember_added(f);
+      mesh.material()[f] = rec.material;
+      mesh.group()[f] = rec.group;
+      set_corner_uv(mesh, f, v, rec.uv);
+    }
+    e.clear();
+    return lost;
+  }
+
+  static std::string lost_faces_note(size_t lost) {
+    return "; internal error: the rollback could not restore " + std::to_string(lost) +
+           " faces (the surface has a hole there)";
+  }
+
+  // Mean shape quality of the new patch V_i (strip and component): q of eq. 8.
+  double patch_quality(const std::vector<FaceIndex>& faces) const {
+    const SurfaceMesh& sm = mesh.surface();
+    double q = 0;
+    for (FaceIndex f : faces) {
+      const HalfedgeIndex h = sm.halfedge(f);
+      q += triangle_quality(to_vec(sm.point(sm.source(h))), to_vec(sm.point(sm.target(h))),
+                            to_vec(sm.point(sm.target(sm.next(h)))));
+    }
+    return faces.empty() ? 0 : q / static_cast<double>(faces.size());
+  }
+
+  // fuse, with any exception inside it (a CGAL precondition, std::bad_alloc) caught
+  // where it happens: the edit is undone and the placement reported failed.
+  ComponentResult fuse_contained(const Placement& pl, int instance) {
+    const auto start = std::chrono::steady_clock::now();
+    std::string what;
+    try {
+      edit.clear();
+      return fuse(pl, instance);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+      what = "an unknown exception";
+    }
+    ComponentResult r;
+    r.id = pl.id;
+    r.component = pl.component;
+    r.status = ComponentResult::Status::Failed;
+    r.reason = "internal error while fusing: " + what + "; the component was rolled back";
+    try {
+      if (const size_t lost = roll_back(edit); lost > 0) r.reason += lost_faces_note(lost);
+    } catch (const std::exception& e) {
+      r.reason += std::string("; internal error: the rollback failed too: ") + e.what();
+      edit.clear();
+    }
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+  }
+
   // Whether the closed polyline `rim` runs, for more than options.max_crease_share of
   // its length, where the surface (normals seen at the crease scale) turns more than
   // max_normal_angle_deg from the wall's normal.
@@ -535,7 +637,7 @@ Fuser::Fuser(Mesh& mesh, std::vector<Component> library, FuseOptions options)
 Fuser::~Fuser() = default;
 
 ComponentResult Fuser::fuse(const Placement& placement, int instance) {
-  ComponentResult r = impl_->fuse(placement, instance);
+  ComponentResult r = impl_->fuse_contained(placement, instance);
   // With Auto frames, a patch that intersects the surface around it is tried once more
   // with the other frames: on a bulging façade the rigid component frame often clears
   // the bulge where the surface frames bend the component into it (and vice versa).
@@ -544,7 +646,7 @@ ComponentResult Fuser::fuse(const Placement& placement, int instance) {
       r.reason.find("intersects") != std::string::npos) {
     impl_->forced_frames =
         r.frames == "surface" ? FuseOptions::Frames::Component : FuseOptions::Frames::Surface;
-    ComponentResult second = impl_->fuse(placement, instance);
+    ComponentResult second = impl_->fuse_contained(placement, instance);
     impl_->forced_frames.reset();
     if (second.status == ComponentResult::Status::Fused) {
       second.seconds += r.seconds;
@@ -573,6 +675,7 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   };
 
   // Step 1: the pose.
+  step("pose");
   auto it = library.find(pl.component);
   if (it == library.end())
     return reject("unknown component '" + pl.component + "' (not in the library)");
@@ -585,6 +688,7 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   const ComponentPose& pose = *posed;
 
   // Step 2: where the component meets the wall, judged at its scale: the rim's
+  step("locate");
   // supporting plane (a robust fit over the ring the rim lies in), the faces under the
   // component (removed whatever they are), and the seed the patch grows from.
   const auto [near_face, near_point] = closest(pose.centre, options.max_seed_distance);
@@ -610,6 +714,7 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   const detail::Footprint& fp = site.footprint;
 
   // Steps 3-5: patch, parameterization, embedding; the patch grows until it holds the rim.
+  step("patch");
   detail::Patch patch;
   detail::Embedding emb;
   std::vector<Vec2> u;
@@ -762,6 +867,7 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
         return reject("overlaps " + mesh.groups()[g].name + ", fused before");
     }
   }
+  step("split rim");
   // Step 5 (end): split the component's rim edges where ∂q met patch edges, so the two
   // rims match vertex to vertex.
   MeshSoup comp = entry.component.mesh;
@@ -831,6 +937,7 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   }
 
   // Step 6: deformation, rim pinned to the embedded rim.
+  step("deform");
   // The rim's frames follow the wall at the component's scale (smoothed normals).
   std::vector<Vec3> rim_normals;
   for (int32_t v : emb.rim)
@@ -905,13 +1012,8 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   r.texture = photo ? "photo" : "library";
 
   // Step 8: stitch, S_i = (S_{i-1} \ U_i) ∪ V_i, undone if the mesh refuses a face.
-  struct Removed {
-    std::array<VertexIndex, 3> v;
-    std::array<Point3, 3> p;
-    std::array<Vec2, 3> uv;
-    int32_t material, group;
-  };
-  std::vector<Removed> removed;
+  step("stitch");
+  std::vector<Removed>& removed = edit.removed;
   std::map<uint32_t, Point3> touched_vertices;  // Euler::remove_face drops isolated ones
   // What goes: the strip's faces first (the strip's triangles name them by position in
   // this list), then the faces inside the rim and those under the component.
@@ -957,7 +1059,7 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
       removed_points.push_back(p);
     }
   }
-  std::vector<VertexIndex> new_vertices;
+  std::vector<VertexIndex>& new_vertices = edit.new_vertices;
   std::vector<VertexIndex> strip_vertex(emb.positions.size(), SurfaceMesh::null_vertex());
   for (size_t i = 0; i < emb.positions.size(); ++i) {
     if (emb.original[i] != kNone) {
@@ -972,7 +1074,7 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
     }
     return strip_vertex[i];
   };
-  std::vector<FaceIndex> new_faces;
+  std::vector<FaceIndex>& new_faces = edit.new_faces;
   bool ok = true;
   auto add = [&](VertexIndex a, VertexIndex b, VertexIndex c) {
     const FaceIndex f = sm.add_face(a, b, c);
@@ -1012,6 +1114,7 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
     mesh.material()[f] = looks[j].material;
     set_corner_uv(mesh, f, v, looks[j].uv);
   }
+  step("validate");
   // Validation: no new border edge anywhere around the edit (the rim must be closed on
   // both sides, and what was under the component enclosed by the rim). Compared by
   // position: a border vertex whose faces were all replaced was dropped by the removal
@@ -1064,27 +1167,7 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
     r.reason = "validation: the mesh refused a face (non-manifold result)";
   }
   if (!ok) {
-    // Roll back: this component leaves the mesh as it was (with new element indices).
-    for (FaceIndex f : new_faces)
-      CGAL::Euler::remove_face(sm.halfedge(f), sm);
-    for (VertexIndex v : new_vertices) {
-      if (!sm.is_removed(v)) sm.remove_vertex(v);
-    }
-    std::map<uint32_t, VertexIndex> back;
-    for (size_t i = 0; i < removed_vertices.size(); ++i)
-      back[removed_vertices[i].idx()] = sm.add_vertex(removed_points[i]);
-    for (const Removed& rec : removed) {
-      std::array<VertexIndex, 3> v = rec.v;
-      for (VertexIndex& x : v) {
-        if (auto b = back.find(x.idx()); b != back.end()) x = b->second;
-      }
-      const FaceIndex f = sm.add_face(v[0], v[1], v[2]);
-      if (f == SurfaceMesh::null_face()) continue;
-      remember_added(f);
-      mesh.material()[f] = rec.material;
-      mesh.group()[f] = rec.group;
-      set_corner_uv(mesh, f, v, rec.uv);
-    }
+    if (const size_t lost = roll_back(edit); lost > 0) r.reason += lost_faces_note(lost);
     r.status = ComponentResult::Status::Failed;
     r.texture.clear();
     r.texture_reason.clear();
@@ -1093,20 +1176,13 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   }
   for (FaceIndex f : new_faces)
     remember_added(f);
-  r.status = ComponentResult::Status::Fused;
-  r.group = group_name(spec.semantic, instance);
   r.faces_removed = removed.size();
   r.faces_added = new_faces.size();
+  r.quality = patch_quality(new_faces);
+  edit.clear();  // committed
+  r.status = ComponentResult::Status::Fused;
+  r.group = group_name(spec.semantic, instance);
   r.component_faces = comp_faces.size();
-  // α of eq. 8 for this component: k(Q) = 1 (fused intact), q = mean shape quality of the
-  // new patch V_i (strip and component).
-  double q = 0;
-  for (FaceIndex f : new_faces) {
-    const HalfedgeIndex h = sm.halfedge(f);
-    q += triangle_quality(to_vec(sm.point(sm.source(h))), to_vec(sm.point(sm.target(h))),
-                          to_vec(sm.point(sm.target(sm.next(h)))));
-  }
-  r.quality = new_faces.empty() ? 0 : q / static_cast<double>(new_faces.size());
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

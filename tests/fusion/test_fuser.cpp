@@ -6,6 +6,10 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <new>
+#include <set>
+#include <stdexcept>
+#include <string>
 
 #include "semanticmesh/core/geometry.hpp"
 #include "semanticmesh/core/mesh.hpp"
@@ -285,6 +289,68 @@ TEST(FuseBuilding, FusesEveryWindowOfTheFacadeBlockAndKeepsItClosed) {
   EXPECT_EQ(t.border_edges, 0u);
   EXPECT_EQ(t.non_manifold_edges, 0u);
   EXPECT_EQ(t.inconsistent_edges, 0u);
+}
+
+}  // namespace
+}  // namespace semanticmesh::fusion
+
+namespace semanticmesh::fusion {
+namespace {
+
+// The surface as a set of triangles (corner positions and texture coordinates, each
+// triangle from its smallest corner on), so two meshes compare whatever their indices.
+std::multiset<std::array<double, 15>> surface_of(const Mesh& mesh) {
+  const MeshSoup s = to_soup(mesh);
+  std::multiset<std::array<double, 15>> out;
+  for (size_t f = 0; f < s.triangles.size(); ++f) {
+    int first = 0;
+    for (int k = 1; k < 3; ++k) {
+      if (s.positions[s.triangles[f][k]] < s.positions[s.triangles[f][first]]) first = k;
+    }
+    std::array<double, 15> t{};
+    for (int k = 0; k < 3; ++k) {
+      const int c = (first + k) % 3;
+      const Vec3& p = s.positions[s.triangles[f][c]];
+      const Vec2 uv = s.texcoords[s.triangle_texcoords[f][c]];
+      t[5 * k] = p[0], t[5 * k + 1] = p[1], t[5 * k + 2] = p[2];
+      t[5 * k + 3] = uv[0], t[5 * k + 4] = uv[1];
+    }
+    out.insert(t);
+  }
+  return out;
+}
+
+// An exception inside any step of one component's fusion (a CGAL precondition, an
+// allocation that fails) rolls the component back and reports it failed; the next
+// placement fuses as if nothing had happened. Thrown in "stitch" and "validate", the
+// faces are already out of the mesh: this is the rollback itself, tested directly.
+TEST(Fuser, AnExceptionInAnyStepRollsTheComponentBackAndTheBuildingGoesOn) {
+  for (const char* failing : {"pose", "locate", "patch", "split rim", "deform", "stitch",
+                              "validate"}) {
+    SCOPED_TRACE(failing);
+    Mesh mesh = wall();
+    const auto before = surface_of(mesh);
+    FuseOptions o;
+    bool armed = true;
+    o.on_step = [&](const char* step) {
+      if (armed && std::string(step) == failing) {
+        if (std::string(step) == "validate") throw std::bad_alloc();
+        throw std::runtime_error(std::string("injected in ") + step);
+      }
+    };
+    Fuser fuser(mesh, synth::default_component_library(), o);
+    const ComponentResult r = fuser.fuse(window_at(6.3, 5.2, "a"), 1);
+    EXPECT_EQ(r.status, ComponentResult::Status::Failed);
+    EXPECT_NE(r.reason.find("internal error while fusing"), std::string::npos) << r.reason;
+    EXPECT_NE(r.reason.find("rolled back"), std::string::npos) << r.reason;
+    EXPECT_EQ(r.reason.find("could not restore"), std::string::npos) << r.reason;
+    EXPECT_EQ(surface_of(mesh), before);  // the very same surface, uv included
+    const TopologyReport t = analyze_topology(to_soup(mesh));
+    EXPECT_EQ(t.border_loops, 1u);
+    EXPECT_EQ(t.non_manifold_edges + t.non_manifold_vertices + t.isolated_vertices, 0u);
+    armed = false;
+    EXPECT_EQ(fuser.fuse(window_at(6.3, 5.2, "b"), 2).status, ComponentResult::Status::Fused);
+  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 // over the faces); every step after the seed search is local to the patch.
 // Thread safety: one Fuser per building mesh; different buildings fuse concurrently.
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -62,6 +63,11 @@ struct FuseOptions {
   // colour where it has none.
   enum class Texture { Photo, Library };
   Texture texture = Texture::Photo;
+  // Called as each step of a component's fusion begins ("pose", "locate", "patch",
+  // "split rim", "deform", "stitch", "validate"): a debugging aid, and how the tests
+  // make a step throw. Whatever it throws is contained like any failure inside the
+  // fusion: the component is rolled back and reported failed.
+  std::function<void(const char* step)> on_step;
 };
 
 struct ComponentResult {
