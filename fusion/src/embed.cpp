@@ -46,10 +46,23 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
   const double hair = 0.2 * mean_edge(rim_in);
   std::vector<Vec2> moved = rim_in;
   std::vector<bool> on_rim_already(patch.positions.size(), false);
+  // The patch's vertices and faces in u, bucketed: every search below is local.
+  const double cell = std::max(mean_edge(rim_in), 1e-9);
+  Grid2 vertex_grid(cell), face_grid(cell);
+  for (size_t v = 0; v < u.size(); ++v)
+    vertex_grid.insert(static_cast<int32_t>(v), u[v], u[v]);
+  for (size_t f = 0; f < tris.size(); ++f) {
+    const auto [lo, hi] = bounds({u[tris[f][0]], u[tris[f][1]], u[tris[f][2]]});
+    face_grid.insert(static_cast<int32_t>(f), lo, hi);
+  }
+  auto around = [](const Vec2& p, double r) {
+    return std::pair<Vec2, Vec2>{Vec2{p[0] - r, p[1] - r}, Vec2{p[0] + r, p[1] + r}};
+  };
   for (size_t k = 0; k < n; ++k) {
     int32_t best = kNone;
     double best_d = hair;
-    for (size_t v = 0; v < u.size(); ++v) {
+    const auto [lo, hi] = around(rim_in[k], hair);
+    for (const int32_t v : vertex_grid.query(lo, hi)) {
       if (on_rim_already[v] || !std::isfinite(u[v][0])) continue;
       const double d = std::hypot(u[v][0] - rim_in[k][0], u[v][1] - rim_in[k][1]);
       if (d < best_d) {
@@ -76,13 +89,18 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     if (len == 0 || std::abs(ax * (q[1] - prev[1]) - ay * (q[0] - prev[0])) > 1e-9 * len * len)
       continue;
     bool snapped = false;
-    for (size_t v = 0; v < u.size() && !snapped; ++v)
-      snapped = u[v] == q;
+    {
+      const auto [lo, hi] = around(q, 0);
+      for (const int32_t v : vertex_grid.query(lo, hi))
+        snapped = snapped || u[v] == q;
+    }
     if (snapped) continue;
     const Vec2 dir{ax / len, ay / len};
     const double original_here = (q[0] - prev[0]) * dir[0] + (q[1] - prev[1]) * dir[1];
     double here = original_here;
-    for (const Tri& t : tris) {
+    const auto [near_lo, near_hi] = around(q, hair);
+    for (const int32_t f : face_grid.query(near_lo, near_hi)) {
+      const Tri& t = tris[f];
       for (int i = 0; i < 3; ++i) {
         const Vec2 &a = u[t[i]], &b = u[t[(i + 1) % 3]];
         if (!std::isfinite(a[0]) || !std::isfinite(b[0])) continue;
@@ -110,9 +128,16 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
                          : static_cast<double>(k) - 1 + (len_prev + shift) / len_prev;
   }
   std::vector<std::vector<std::pair<double, int32_t>>> inserts(n);
+  std::vector<std::vector<int32_t>> near_edges(u.size());  // rim edges within a hair
+  for (size_t k = 0; k < n; ++k) {
+    const auto [lo, hi] = bounds({moved[k], moved[(k + 1) % n]});
+    for (const int32_t v :
+         vertex_grid.query({lo[0] - hair, lo[1] - hair}, {hi[0] + hair, hi[1] + hair}))
+      near_edges[v].push_back(static_cast<int32_t>(k));
+  }
   for (size_t v = 0; v < u.size(); ++v) {
     if (on_rim_already[v] || !std::isfinite(u[v][0])) continue;
-    for (size_t k = 0; k < n; ++k) {
+    for (const int32_t k : near_edges[v]) {
       const Vec2 &a = moved[k], &b = moved[(k + 1) % n];
       const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
       if (l2 == 0) continue;
@@ -155,19 +180,32 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
   // Which faces the rim touches: crossed by a rim edge, holding a rim vertex, or inside.
   std::vector<int32_t> touched;
   std::vector<bool> rim_vertex_placed(rim.size(), false);
+  Grid2 rim_edges(cell), rim_points(cell);
+  Vec2 rim_lo{1e300, 1e300}, rim_hi{-1e300, -1e300};
+  for (size_t k = 0; k < rim.size(); ++k) {
+    const auto [lo, hi] = bounds({rim[k], rim[(k + 1) % rim.size()]});
+    rim_edges.insert(static_cast<int32_t>(k), lo, hi);
+    rim_points.insert(static_cast<int32_t>(k), rim[k], rim[k]);
+    rim_lo = {std::min(rim_lo[0], lo[0]), std::min(rim_lo[1], lo[1])};
+    rim_hi = {std::max(rim_hi[0], hi[0]), std::max(rim_hi[1], hi[1])};
+  }
   for (size_t f = 0; f < tris.size(); ++f) {
     const auto t = tri2d(static_cast<int32_t>(f));
     bool finite = true;
     for (const Vec2& p : t)
       finite = finite && std::isfinite(p[0]) && std::isfinite(p[1]);
     if (!finite) continue;
+    const auto [lo, hi] = bounds({t[0], t[1], t[2]});
+    if (hi[0] < rim_lo[0] || hi[1] < rim_lo[1] || lo[0] > rim_hi[0] || lo[1] > rim_hi[1])
+      continue;  // nowhere near the rim
     bool hit = false;
-    for (size_t k = 0; k < rim.size() && !hit; ++k) {
+    for (const int32_t k : rim_edges.query(lo, hi)) {
       const Vec2 &p = rim[k], &q = rim[(k + 1) % rim.size()];
       for (int i = 0; i < 3 && !hit; ++i)
         hit = segments_cross(p, q, t[i], t[(i + 1) % 3]);
+      if (hit) break;
     }
-    for (size_t k = 0; k < rim.size(); ++k) {
+    for (const int32_t k : rim_points.query(lo, hi)) {
       const auto b = barycentric(rim[k], t[0], t[1], t[2]);
       if (b[0] >= -kEps && b[1] >= -kEps && b[2] >= -kEps) {
         hit = true;
@@ -323,10 +361,19 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
   }
 
   // The region face holding a 2D point best (largest smallest barycentric coordinate).
+  Grid2 region_grid(cell);  // by position in `region`, so ties keep region's order
+  for (size_t i = 0; i < region.size(); ++i) {
+    const auto t = tri2d(region[i]);
+    const auto [lo, hi] = bounds({t[0], t[1], t[2]});
+    region_grid.insert(static_cast<int32_t>(i), lo, hi);
+  }
   auto holder = [&](const Vec2& p, std::array<double, 3>& bary) -> int32_t {
     int32_t best = kNone;
     double best_min = -1e-7;
-    for (int32_t f : region) {
+    // Within a hair of the point: a face holding it within the tolerance below.
+    for (const int32_t i :
+         region_grid.query({p[0] - 1e-6, p[1] - 1e-6}, {p[0] + 1e-6, p[1] + 1e-6})) {
+      const int32_t f = region[i];
       const auto t = tri2d(f);
       const auto b = barycentric(p, t[0], t[1], t[2]);
       const double m = std::min({b[0], b[1], b[2]});
@@ -348,8 +395,31 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     refine_strip(cdt, rim, region_outline(tris, u, region), 0.5 * mean_edge(rim), region.size(),
                  max_added_faces, in_strip);
   } else {
-    // No refinement: the faces the Delaunay triangulation makes are the result.
-    mark_strip_faces(cdt, in_strip);
+    // No refinement: the faces the Delaunay triangulation makes are the result. A face
+    // of the free triangulation may span several original faces, so its centroid alone
+    // does not say it lies in the region (where the region's vertices are cocircular, a
+    // Delaunay tie can put one across a notch of the outline): its edges' midpoints must
+    // lie in region faces too.
+    for (Cdt::Finite_faces_iterator f = cdt.finite_faces_begin(); f != cdt.finite_faces_end();
+         ++f) {
+      std::array<Vec2, 3> p{};
+      for (int i = 0; i < 3; ++i)
+        p[i] = to_vec2(f->vertex(i)->point());
+      // A sliver of rounding-error area between nearly collinear outline points lies
+      // outside the region (where the outline bends in by a rounding error).
+      double longest = 0;
+      for (int i = 0; i < 3; ++i)
+        longest =
+            std::max(longest, std::hypot(p[(i + 1) % 3][0] - p[i][0], p[(i + 1) % 3][1] - p[i][1]));
+      bool in = std::abs(cross(p[0], p[1], p[2])) > 1e-12 * longest * longest &&
+                in_strip({(p[0][0] + p[1][0] + p[2][0]) / 3, (p[0][1] + p[1][1] + p[2][1]) / 3});
+      for (int i = 0; i < 3 && in; ++i) {
+        const Vec2 mid{(p[i][0] + p[(i + 1) % 3][0]) / 2, (p[i][1] + p[(i + 1) % 3][1]) / 2};
+        std::array<double, 3> b{};
+        in = holder(mid, b) != kNone;
+      }
+      f->set_in_domain(in);
+    }
   }
 
   // Strip vertices: every CDT vertex, with its 3D position.

@@ -18,8 +18,11 @@ double Footprint::depth(const Vec3& p) const {
   return dot(sub(p, origin), normal);
 }
 
-double Footprint::signed_distance(const Vec3& p) const {
+double Footprint::signed_distance(const Vec3& p, double exact_within) const {
   const Vec2 q = project(p);
+  const double dx = std::max({lo[0] - exact_within - q[0], 0.0, q[0] - hi[0] - exact_within});
+  const double dy = std::max({lo[1] - exact_within - q[1], 0.0, q[1] - hi[1] - exact_within});
+  if (dx > 0 || dy > 0) return std::hypot(dx, dy) + exact_within;
   double d = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < rim.size(); ++k)
     d = std::min(d, segment_distance(q, rim[k], rim[(k + 1) % rim.size()]));
@@ -44,6 +47,8 @@ Footprint make_footprint(const std::vector<Vec3>& rim3d, const Vec3& centre, con
     hi_y = std::max(hi_y, fp.rim.back()[1]);
   }
   fp.min_size = std::max(0.0, std::min(hi_x - lo_x, hi_y - lo_y));
+  fp.lo = {lo_x, lo_y};
+  fp.hi = {hi_x, hi_y};
   // Half the component's smaller side either way, or its own reach and a margin if it
   // reaches farther: a recess deeper than that is a room behind a window, not a dent.
   const double half = 0.5 * fp.min_size;
@@ -72,13 +77,16 @@ bool meets_rim(const Footprint& fp, const std::array<Vec3, 3>& corners, double b
   for (int k = 0; k < 3; ++k) {
     const double d = fp.depth(corners[k]);
     if (d < -fp.back || d > fp.front) return false;
-    const double s = fp.signed_distance(corners[k]);
+    const double s = fp.signed_distance(corners[k], band);
     if (std::abs(s) <= band) return true;
     (s < 0 ? in : out) = true;
     t[k] = fp.project(corners[k]);
   }
   if (in && out) return true;
-  // All corners far outside: the rim may still pass through a large triangle.
+  // All corners far outside: the rim may still pass through a large triangle, unless the
+  // triangle's box misses the rim's.
+  const auto [lo, hi] = bounds({t[0], t[1], t[2]});
+  if (hi[0] < fp.lo[0] || hi[1] < fp.lo[1] || lo[0] > fp.hi[0] || lo[1] > fp.hi[1]) return false;
   for (size_t k = 0; k < fp.rim.size(); ++k) {
     const Vec2 &p = fp.rim[k], &q = fp.rim[(k + 1) % fp.rim.size()];
     for (int i = 0; i < 3; ++i) {

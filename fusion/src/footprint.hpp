@@ -14,16 +14,21 @@
 namespace semanticmesh::fusion::detail {
 
 struct Footprint {
-  Vec3 origin{0, 0, 0};  // on the wall plane, under the placement's centre
+  Vec3 origin{0, 0, 0};                          // on the wall plane, under the placement's centre
   Vec3 x{1, 0, 0}, y{0, 1, 0}, normal{0, 0, 1};  // x along the component's width
-  std::vector<Vec2> rim;  // the posed rim projected on the plane, in (x, y)
-  double min_size = 0;    // the rim's smaller side
+  std::vector<Vec2> rim;                         // the posed rim projected on the plane, in (x, y)
+  double min_size = 0;                           // the rim's smaller side
   double back = 0, front = 0;  // the depth envelope, metres behind / in front of the plane
 
   Vec2 project(const Vec3& p) const;
   double depth(const Vec3& p) const;  // signed, along `normal`
-  // Distance in the plane from p's projection to the rim, negative inside it.
-  double signed_distance(const Vec3& p) const;
+  Vec2 lo{0, 0}, hi{0, 0};            // the rim's bounding box in (x, y)
+
+  // Distance in the plane from p's projection to the rim, negative inside it. Outside
+  // the rim's box (grown by `exact_within`) it is the distance to that box instead: a
+  // lower bound, which decides every comparison with a smaller threshold just as well
+  // and keeps the cost of a far face at four comparisons.
+  double signed_distance(const Vec3& p, double exact_within = 0) const;
 };
 
 // The footprint of the posed rim `rim3d` over the plane (origin, normal): `right` is the

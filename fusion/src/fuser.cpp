@@ -18,7 +18,6 @@
 #include "footprint.hpp"
 #include "patch.hpp"
 #include "photo_texture.hpp"
-#include "surface_scale.hpp"
 #include "semanticmesh/core/geometry.hpp"
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/core/topology.hpp"
@@ -26,6 +25,7 @@
 #include "semanticmesh/fusion/deform.hpp"
 #include "semanticmesh/fusion/pose.hpp"
 #include "semanticmesh/fusion/quality.hpp"
+#include "surface_scale.hpp"
 
 namespace semanticmesh::fusion {
 namespace {
@@ -374,8 +374,9 @@ struct Fuser::Impl {
         if (a == kNone || b == kNone) continue;
         const HalfedgeIndex h = sm.halfedge(patch.vertices[a], patch.vertices[b]);
         if (h != SurfaceMesh::null_halfedge() && !sm.is_border(h) &&
-            !replaced.count(sm.face(h).idx()))
+            !replaced.count(sm.face(h).idx())) {
           return true;
+        }
       }
     }
     return false;
@@ -530,8 +531,7 @@ struct Fuser::Impl {
           for (FaceIndex f : it->second) {
             if (sm.is_removed(f) || !seen.insert(f.idx()).second) continue;
             const HalfedgeIndex h = sm.halfedge(f);
-            const CGAL::Bbox_3 fb = sm.point(sm.source(h)).bbox() +
-                                    sm.point(sm.target(h)).bbox() +
+            const CGAL::Bbox_3 fb = sm.point(sm.source(h)).bbox() + sm.point(sm.target(h)).bbox() +
                                     sm.point(sm.target(sm.next(h))).bbox();
             if (CGAL::do_overlap(fb, box)) out.push_back(f);
           }
@@ -553,8 +553,8 @@ struct Fuser::Impl {
   // Step 2 at the component's scale: fills `site` or says why the placement has no
   // place on the wall. `near_face` / `near_point`: the surface nearest the centre.
   std::string locate(const ComponentPose& pose, const LibraryEntry& entry,
-                     const std::vector<Vec3>& rim3d, double radius, FaceIndex near_face,
-                     const Vec3& near_point, Site& site) {
+                     const std::vector<Vec3>& rim3d, FaceIndex near_face, const Vec3& near_point,
+                     Site& site) {
     // How far the posed component reaches behind and in front of its rim.
     double reach_back = 0, reach_front = 0;
     for (const Vec3& q : entry.component.mesh.positions) {
@@ -566,10 +566,14 @@ struct Fuser::Impl {
     detail::Footprint fp = detail::make_footprint(rim3d, pose.centre, pose.right, pose.centre,
                                                   pose.normal, reach_back, reach_front);
     if (!(fp.min_size > 0)) return "the component's rim has no extent on the wall";
+    // The faces that can matter: those near the posed rim's box, within the envelope.
     const double band = 0.25 * fp.min_size;
-    const double reach = radius + std::max(fp.back, fp.front) + band;
-    const CGAL::Bbox_3 box(pose.centre[0] - reach, pose.centre[1] - reach, pose.centre[2] - reach,
-                           pose.centre[0] + reach, pose.centre[1] + reach, pose.centre[2] + reach);
+    const double reach = band + std::max(fp.back, fp.front);
+    CGAL::Bbox_3 box;
+    for (const Vec3& q : rim3d)
+      box += to_point(q).bbox();
+    box = CGAL::Bbox_3(box.xmin() - reach, box.ymin() - reach, box.zmin() - reach,
+                       box.xmax() + reach, box.ymax() + reach, box.zmax() + reach);
     const std::vector<FaceIndex> candidates = faces_in_box(box);
     std::vector<detail::FaceSample> ring;
     std::vector<FaceIndex> ring_faces;
@@ -593,8 +597,8 @@ struct Fuser::Impl {
              format_double(options.max_normal_angle_deg) + ")";
     }
     site.ring_rms = fit.rms;
-    site.footprint = detail::make_footprint(rim3d, pose.centre, pose.right, fit.origin,
-                                            fit.normal, reach_back, reach_front);
+    site.footprint = detail::make_footprint(rim3d, pose.centre, pose.right, fit.origin, fit.normal,
+                                            reach_back, reach_front);
     const detail::Footprint& wall = site.footprint;
     // The faces under the component; the seed: the nearest face of the ring that is not.
     const double margin = detail::under_margin(wall);
@@ -708,7 +712,7 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   for (int32_t v : entry.rim)
     rim3d.push_back(pose.apply(entry.component.mesh.positions[v]));
   Site site;
-  if (std::string problem = locate(pose, entry, rim3d, radius, near_face, near_point, site);
+  if (std::string problem = locate(pose, entry, rim3d, near_face, near_point, site);
       !problem.empty())
     return reject(problem);
   const detail::Footprint& fp = site.footprint;
@@ -718,7 +722,7 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   detail::Patch patch;
   detail::Embedding emb;
   std::vector<Vec2> u;
-  std::optional<detail::SmoothedNormals> smooth, crease;  // frames; the sharp-edge test
+  std::optional<detail::SmoothedNormals> smooth, crease;           // frames; the sharp-edge test
   Vec3 plane_origin{0, 0, 0}, plane_x{1, 0, 0}, plane_y{0, 1, 0};  // the seed frame of u
   std::string last_problem;
   // Radii to try: the planned one, smaller ones (a patch reaching a saddle vertex, such as
@@ -746,8 +750,10 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
     // no smoothing at all, and frames that turn from face to face accumulate a twist in
     // the transport of eq. 4 (the rim would land centimetres off on a coarse mesh).
     const double edge = median_edge_length(patch.geometry);
-    smooth.emplace(samples, std::max(options.frame_smoothing_share * fp.min_size, 3 * edge));
-    crease.emplace(samples, std::max(options.crease_smoothing_share * fp.min_size, 3 * edge));
+    smooth.emplace(samples, std::max(options.frame_smoothing_share * fp.min_size, 3 * edge),
+                   fp.normal, kWallCos);
+    crease.emplace(samples, std::max(options.crease_smoothing_share * fp.min_size, 3 * edge),
+                   fp.normal, kWallCos);
     // The rim crosses a crease of the wall when a stretch of it runs where the surface,
     // seen at the crease scale, turns away: the eaves across a window's top, a building
     // corner across its side. A window's own sill or a short clipped corner is a small
@@ -757,7 +763,7 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
 
     patch.geometry.normals.clear();
     for (const Vec3& p : patch.geometry.positions)
-      patch.geometry.normals.push_back(smooth->along(p, fp.normal, kWallCos));
+      patch.geometry.normals.push_back(smooth->along(p));
     patch.geometry.seed_normal = fp.normal;
     patch.geometry.x_axis = pose.right;
     // The seed: the patch vertex nearest the centre seen along the wall's normal. The
@@ -820,12 +826,19 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
     // Step 7 may re-triangulate a face next to the rim unless it holds a component or
     // turns away from the wall at the component's scale (a roof across the eaves, the
     // next wall round a corner).
+    // Only faces near the rim can be the strip's neighbours: the others are not asked.
     std::vector<bool> remeshable(patch.faces.size()), holds_component(patch.faces.size());
     for (size_t f = 0; f < patch.faces.size(); ++f) {
       const int32_t g = mesh.group()[patch.faces[f]];
       holds_component[f] = g != kNone && is_component_class(mesh.groups()[g].semantic);
-      remeshable[f] = !holds_component[f] && angle_deg(crease->at(samples[f].centroid),
-                                                       fp.normal) <= options.max_normal_angle_deg;
+      const Tri& t = patch.geometry.triangles[f];
+      const auto& p = patch.geometry.positions;
+      const double size = std::max(
+          {norm(sub(p[t[1]], p[t[0]])), norm(sub(p[t[2]], p[t[1]])), norm(sub(p[t[0]], p[t[2]]))});
+      const double near = 0.25 * fp.min_size + 2 * size;
+      remeshable[f] =
+          !holds_component[f] && std::abs(fp.signed_distance(samples[f].centroid, near)) <= near &&
+          angle_deg(crease->at(samples[f].centroid), fp.normal) <= options.max_normal_angle_deg;
     }
     const auto budget = static_cast<size_t>(
         options.strip_face_budget * static_cast<double>(entry.component.mesh.triangles.size()));
@@ -941,7 +954,7 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   // The rim's frames follow the wall at the component's scale (smoothed normals).
   std::vector<Vec3> rim_normals;
   for (int32_t v : emb.rim)
-    rim_normals.push_back(smooth->along(emb.positions[v], fp.normal, kWallCos));
+    rim_normals.push_back(smooth->along(emb.positions[v]));
   // Rim noise: how far the embedded rim strays from the smooth (quadratic) surface that
   // fits it best. Curvature fits; photogrammetric noise and bumps do not.
   std::vector<Vec3> rim_points;
@@ -951,8 +964,7 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   const FuseOptions::Frames frames = forced_frames.value_or(options.frames);
   const bool component_frames =
       frames == FuseOptions::Frames::Component ||
-      (frames == FuseOptions::Frames::Auto &&
-       r.rim_noise > options.rim_noise_share * fp.min_size);
+      (frames == FuseOptions::Frames::Auto && r.rim_noise > options.rim_noise_share * fp.min_size);
   r.frames = component_frames ? "component" : "surface";
   DeformInput in;
   in.rest = comp.positions;
@@ -1032,7 +1044,8 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
     for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(face), sm)) {
       for (HalfedgeIndex g : CGAL::halfedges_around_target(h, sm)) {
         for (HalfedgeIndex b : {g, sm.opposite(g)}) {
-          if (sm.is_border(b)) border_before.insert({sm.point(sm.source(b)), sm.point(sm.target(b))});
+          if (sm.is_border(b))
+            border_before.insert({sm.point(sm.source(b)), sm.point(sm.target(b))});
         }
       }
     }

@@ -59,4 +59,59 @@ double mean_edge(const std::vector<Vec2>& polygon) {
   return perimeter / static_cast<double>(std::max<size_t>(polygon.size(), 1));
 }
 
+Grid2::Grid2(double cell) : cell_(cell > 0 && std::isfinite(cell) ? cell : 1.0) {}
+
+int64_t Grid2::at(double v) const {
+  // Clamped: a far-off or infinite coordinate still lands in a cell.
+  return static_cast<int64_t>(std::clamp(std::floor(v / cell_), -1e6, 1e6));
+}
+
+uint64_t Grid2::key(int64_t x, int64_t y) {
+  return static_cast<uint64_t>(x + (int64_t{1} << 31)) << 32 |
+         static_cast<uint64_t>(y + (int64_t{1} << 31)) & 0xFFFFFFFFull;
+}
+
+void Grid2::insert(int32_t id, const Vec2& lo, const Vec2& hi) {
+  if (!std::isfinite(lo[0]) || !std::isfinite(lo[1]) || !std::isfinite(hi[0]) ||
+      !std::isfinite(hi[1]))
+    return;
+  const int64_t x1 = at(hi[0]), y1 = at(hi[1]);
+  // A box spanning very many cells is rare (a huge face): cap the work, it still lands
+  // in every cell it covers up to the cap in each direction.
+  for (int64_t x = at(lo[0]); x <= x1 && x - at(lo[0]) < 4096; ++x) {
+    for (int64_t y = at(lo[1]); y <= y1 && y - at(lo[1]) < 4096; ++y)
+      cells_[key(x, y)].push_back(id);
+  }
+}
+
+std::vector<int32_t> Grid2::query(const Vec2& lo, const Vec2& hi) const {
+  std::vector<int32_t> out;
+  const int64_t x0 = at(lo[0]), y0 = at(lo[1]), x1 = at(hi[0]), y1 = at(hi[1]);
+  if (static_cast<double>(x1 - x0 + 1) * static_cast<double>(y1 - y0 + 1) >
+      static_cast<double>(cells_.size())) {
+    // A box larger than the grid's content: every item may meet it.
+    for (const auto& [k, ids] : cells_)
+      out.insert(out.end(), ids.begin(), ids.end());
+  } else {
+    for (int64_t x = x0; x <= x1; ++x) {
+      for (int64_t y = y0; y <= y1; ++y) {
+        const auto it = cells_.find(key(x, y));
+        if (it != cells_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
+      }
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+std::pair<Vec2, Vec2> bounds(std::initializer_list<Vec2> points) {
+  Vec2 lo{1e300, 1e300}, hi{-1e300, -1e300};
+  for (const Vec2& p : points) {
+    lo = {std::min(lo[0], p[0]), std::min(lo[1], p[1])};
+    hi = {std::max(hi[0], p[0]), std::max(hi[1], p[1])};
+  }
+  return {lo, hi};
+}
+
 }  // namespace semanticmesh::fusion::detail

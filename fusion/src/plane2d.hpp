@@ -3,6 +3,10 @@
 // barycentric coordinates, crossings and places along a closed polyline (the rim).
 
 #include <array>
+#include <cstdint>
+#include <initializer_list>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "semanticmesh/core/vec.hpp"
@@ -23,5 +27,25 @@ double rim_parameter(const std::vector<Vec2>& rim, const Vec2& p);
 double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b);
 // Mean edge length of a closed polygon.
 double mean_edge(const std::vector<Vec2>& polygon);
+
+// Items (ids) bucketed by their bounding box in a uniform grid of the plane, so a query
+// costs the items near it, not all of them: on a dense façade a patch holds 10^3-10^4
+// faces and a linear scan per rim point or per CDT vertex would dominate the fusion.
+class Grid2 {
+ public:
+  explicit Grid2(double cell);
+  void insert(int32_t id, const Vec2& lo, const Vec2& hi);
+  // The ids whose box may meet [lo, hi], ascending, each once.
+  std::vector<int32_t> query(const Vec2& lo, const Vec2& hi) const;
+
+ private:
+  double cell_;
+  std::unordered_map<uint64_t, std::vector<int32_t>> cells_;
+  int64_t at(double v) const;
+  static uint64_t key(int64_t x, int64_t y);
+};
+
+// The bounding box of points.
+std::pair<Vec2, Vec2> bounds(std::initializer_list<Vec2> points);
 
 }  // namespace semanticmesh::fusion::detail

@@ -27,50 +27,60 @@ FaceSample face_sample(const Vec3& a, const Vec3& b, const Vec3& c) {
   return s;
 }
 
-SmoothedNormals::SmoothedNormals(std::vector<FaceSample> faces, double rho)
-    : faces_(std::move(faces)), rho_(rho > 0 ? rho : 1e-9) {
-  for (size_t f = 0; f < faces_.size(); ++f) {
-    const Vec3& c = faces_[f].centroid;
-    cells_[key(cell(c[0], rho_), cell(c[1], rho_), cell(c[2], rho_))].push_back(
-        static_cast<int32_t>(f));
-  }
-}
-
-uint64_t SmoothedNormals::key(int64_t x, int64_t y, int64_t z) const {
+uint64_t cell_key(int64_t x, int64_t y, int64_t z) {
   const auto pack = [](int64_t v) {
     return static_cast<uint64_t>(v + (int64_t{1} << 20)) & 0x1FFFFFull;
   };
   return pack(x) | pack(y) << 21 | pack(z) << 42;
 }
 
-Vec3 SmoothedNormals::at(const Vec3& p) const {
-  return along(p, {0, 0, 0}, -2);
+SmoothedNormals::SmoothedNormals(const std::vector<FaceSample>& faces, double rho, const Vec3& wall,
+                                 double min_cos)
+    : rho_(rho > 0 ? rho : 1e-9), cell_(0.5 * rho_) {
+  for (const FaceSample& f : faces) {
+    const Vec3& c = f.centroid;
+    Cell& into = cells_[cell_key(cell(c[0], cell_), cell(c[1], cell_), cell(c[2], cell_))];
+    into.all = add(into.all, scale(f.normal, f.area));
+    if (dot(f.normal, wall) >= min_cos) into.wall = add(into.wall, scale(f.normal, f.area));
+    if (f.area > into.largest_area) {
+      into.largest_area = f.area;
+      into.largest = f.normal;
+    }
+  }
 }
 
-Vec3 SmoothedNormals::along(const Vec3& p, const Vec3& wall, double min_cos) const {
-  Vec3 sum{0, 0, 0};
+Vec3 SmoothedNormals::sum(const Vec3& p, bool wall_only) const {
+  Vec3 total{0, 0, 0};
   double nearest = std::numeric_limits<double>::infinity();
-  Vec3 nearest_normal{0, 0, 0};
-  const int64_t cx = cell(p[0], rho_), cy = cell(p[1], rho_), cz = cell(p[2], rho_);
-  for (int64_t x = cx - 1; x <= cx + 1; ++x) {
-    for (int64_t y = cy - 1; y <= cy + 1; ++y) {
-      for (int64_t z = cz - 1; z <= cz + 1; ++z) {
-        const auto it = cells_.find(key(x, y, z));
+  Vec3 fallback{0, 0, 0};
+  const int64_t cx = cell(p[0], cell_), cy = cell(p[1], cell_), cz = cell(p[2], cell_);
+  for (int64_t x = cx - 2; x <= cx + 2; ++x) {
+    for (int64_t y = cy - 2; y <= cy + 2; ++y) {
+      for (int64_t z = cz - 2; z <= cz + 2; ++z) {
+        const auto it = cells_.find(cell_key(x, y, z));
         if (it == cells_.end()) continue;
-        for (int32_t f : it->second) {
-          const FaceSample& s = faces_[f];
-          const double d = norm(sub(s.centroid, p));
-          if (d < nearest) {
-            nearest = d;
-            nearest_normal = s.normal;
-          }
-          if (d <= rho_ && dot(s.normal, wall) >= min_cos) sum = add(sum, scale(s.normal, s.area));
+        const Vec3 centre{(static_cast<double>(x) + 0.5) * cell_,
+                          (static_cast<double>(y) + 0.5) * cell_,
+                          (static_cast<double>(z) + 0.5) * cell_};
+        const double d = norm(sub(centre, p));
+        if (d < nearest) {
+          nearest = d;
+          fallback = it->second.largest;
         }
+        if (d <= rho_) total = add(total, wall_only ? it->second.wall : it->second.all);
       }
     }
   }
-  const double len = norm(sum);
-  return len > 0 ? scale(sum, 1.0 / len) : nearest_normal;
+  const double len = norm(total);
+  return len > 0 ? scale(total, 1.0 / len) : fallback;
+}
+
+Vec3 SmoothedNormals::at(const Vec3& p) const {
+  return sum(p, false);
+}
+
+Vec3 SmoothedNormals::along(const Vec3& p) const {
+  return sum(p, true);
 }
 
 PlaneFit fit_plane_robust(const std::vector<FaceSample>& samples, const Vec3& normal_hint) {

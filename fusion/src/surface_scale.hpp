@@ -24,25 +24,31 @@ struct FaceSample {
 FaceSample face_sample(const Vec3& a, const Vec3& b, const Vec3& c);
 
 // Normals smoothed at radius rho: at a point, the area-weighted mean normal of the faces
-// whose centroid lies within rho of it. A crease of the wall (roof edge, building corner)
-// still shows within about a fifth of rho of it; a single noisy triangle does not.
-// Faces are bucketed in a grid of rho-sized cells, so a query costs the faces near it.
+// near it - those in the cells of a grid of rho/2 whose centre lies within rho of it,
+// so a disc of about rho. A crease of the wall (roof edge, building corner) still shows
+// within about a fifth of rho of it; a single noisy triangle does not. Each cell keeps
+// its faces' sums, so a query costs about a hundred cells whatever the mesh's density.
+// `along` sums only the faces facing within acos(min_cos) of `wall`: the frames the
+// parameterization and the deformation follow are the wall's, not the ground's or the
+// next wall's where the rim passes near an edge.
 class SmoothedNormals {
  public:
-  SmoothedNormals(std::vector<FaceSample> faces, double rho);
-  // Unit; when no face is within rho (or they cancel out), the nearest face's normal.
+  SmoothedNormals(const std::vector<FaceSample>& faces, double rho, const Vec3& wall,
+                  double min_cos);
+  // Unit; when no face is near (or they cancel out), the nearest cell's largest face's.
   Vec3 at(const Vec3& p) const;
-  // The same over the faces facing within acos(min_cos) of `wall` only: the frames the
-  // parameterization and the deformation follow are the wall's, not the ground's or the
-  // next wall's where the rim passes near an edge.
-  Vec3 along(const Vec3& p, const Vec3& wall, double min_cos) const;
+  Vec3 along(const Vec3& p) const;
   double rho() const { return rho_; }
 
  private:
-  std::vector<FaceSample> faces_;
-  double rho_;
-  std::unordered_map<uint64_t, std::vector<int32_t>> cells_;
-  uint64_t key(int64_t x, int64_t y, int64_t z) const;
+  struct Cell {
+    Vec3 all{0, 0, 0}, wall{0, 0, 0};  // area-weighted normal sums
+    Vec3 largest{0, 0, 0};             // the normal of its largest face
+    double largest_area = -1;
+  };
+  double rho_, cell_;
+  std::unordered_map<uint64_t, Cell> cells_;
+  Vec3 sum(const Vec3& p, bool wall_only) const;
 };
 
 // A plane through face samples, robust to the outliers photogrammetry brings (spikes,
@@ -51,10 +57,10 @@ class SmoothedNormals {
 // Tukey's biweight on the distance to the plane (scale from the weighted median absolute
 // distance). The normal is oriented like the samples' area-weighted mean normal.
 struct PlaneFit {
-  bool ok = false;   // false: no samples, or no area
+  bool ok = false;       // false: no samples, or no area
   Vec3 origin{0, 0, 0};  // the weighted centroid
   Vec3 normal{0, 0, 1};
-  double rms = 0;      // weighted RMS distance of the inliers
+  double rms = 0;                // weighted RMS distance of the inliers
   double inlier_area_share = 0;  // area with a non-zero final weight / all area
 };
 PlaneFit fit_plane_robust(const std::vector<FaceSample>& samples, const Vec3& normal_hint);

@@ -325,8 +325,8 @@ std::multiset<std::array<double, 15>> surface_of(const Mesh& mesh) {
 // placement fuses as if nothing had happened. Thrown in "stitch" and "validate", the
 // faces are already out of the mesh: this is the rollback itself, tested directly.
 TEST(Fuser, AnExceptionInAnyStepRollsTheComponentBackAndTheBuildingGoesOn) {
-  for (const char* failing : {"pose", "locate", "patch", "split rim", "deform", "stitch",
-                              "validate"}) {
+  for (const char* failing :
+       {"pose", "locate", "patch", "split rim", "deform", "stitch", "validate"}) {
     SCOPED_TRACE(failing);
     Mesh mesh = wall();
     const auto before = surface_of(mesh);

@@ -89,7 +89,8 @@ SceauxRun fuse_sceaux(const fs::path& mesh_file, const std::string& building) {
   for (size_t i = 0; i < r.components.size(); ++i) {
     const ComponentResult& c = r.components[i];
     const Placement& p = windows[r.placement[i]];
-    std::string line = p.id + ": " + status_name(c.status);
+    std::string line = p.id + ": " + status_name(c.status) + " in " +
+                       std::to_string(static_cast<int>(c.seconds * 1000 + 0.5)) + " ms";
     if (!c.reason.empty()) line += " (" + c.reason + ")";
     if (c.status == ComponentResult::Status::Rejected) ++run.rejected;
     if (c.status == ComponentResult::Status::Failed) ++run.failed;
@@ -195,8 +196,8 @@ TEST(RealData, WindowsReplaceTheRecessesOfTheCoarseSceauxMesh) {
 }
 
 // The recesses tests/data/detect_sceaux_recesses.py finds on the coarse mesh. Measured:
-// 6 of 9; the coarse mesh blurs its recesses (the detector's rectangles are loose there)
-// and d08 is the door, which reaches the terrace.
+// 6 of 9; the coarse mesh blurs its recesses (the detector's rectangles are loose there:
+// d05, d09 cross its creases) and d08 is the door, which reaches the terrace.
 TEST(RealData, WindowsReplaceTheDetectedRecessesOfTheCoarseSceauxMesh) {
   expect_windows_replace_recesses("scene_mesh.ply", "sceaux-detected", 9, 6);
 }
