@@ -30,8 +30,7 @@ double Footprint::signed_distance(const Vec3& p, double exact_within) const {
 }
 
 Footprint make_footprint(const std::vector<Vec3>& rim3d, const Vec3& centre, const Vec3& right,
-                         const Vec3& plane_origin, const Vec3& plane_normal, double extent_back,
-                         double extent_front) {
+                         const Vec3& plane_origin, const Vec3& plane_normal, double extent_back) {
   Footprint fp;
   fp.normal = plane_normal;
   fp.origin = sub(centre, scale(plane_normal, dot(sub(centre, plane_origin), plane_normal)));
@@ -49,11 +48,14 @@ Footprint make_footprint(const std::vector<Vec3>& rim3d, const Vec3& centre, con
   fp.min_size = std::max(0.0, std::min(hi_x - lo_x, hi_y - lo_y));
   fp.lo = {lo_x, lo_y};
   fp.hi = {hi_x, hi_y};
-  // Half the component's smaller side either way, or its own reach and a margin if it
-  // reaches farther: a recess deeper than that is a room behind a window, not a dent.
+  // Behind the wall: half the component's smaller side, or its own reach and a margin if
+  // it reaches farther (a recess deeper than that is a room behind a window, not a
+  // dent). In front: half its smaller side, whatever the component's reach - a bulge or a
+  // spike is that close; a wall across a courtyard that a balcony's slab would reach is
+  // no part of the façade under it, and the collision check answers for it.
   const double half = 0.5 * fp.min_size;
   fp.back = std::max(half, extent_back + 0.25 * fp.min_size);
-  fp.front = std::max(half, extent_front + 0.25 * fp.min_size);
+  fp.front = half;
   return fp;
 }
 

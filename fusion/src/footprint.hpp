@@ -32,11 +32,11 @@ struct Footprint {
 };
 
 // The footprint of the posed rim `rim3d` over the plane (origin, normal): `right` is the
-// component's width direction; `centre` its centre; `extent_back` / `extent_front` how
-// far the posed component reaches behind / in front of its rim.
+// component's width direction; `centre` its centre; `extent_back` how far the posed
+// component reaches behind its rim (its reach in front does not widen the envelope: see
+// footprint.cpp).
 Footprint make_footprint(const std::vector<Vec3>& rim3d, const Vec3& centre, const Vec3& right,
-                         const Vec3& plane_origin, const Vec3& plane_normal, double extent_back,
-                         double extent_front);
+                         const Vec3& plane_origin, const Vec3& plane_normal, double extent_back);
 
 // Whether triangle abc, projected, comes within `band` of the rim: a corner that near,
 // corners on both sides, or the rim passing through it; and lies within the envelope.

@@ -4,6 +4,7 @@
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/intersections.h>
 
 #include <chrono>
 #include <cmath>
@@ -493,6 +494,41 @@ struct Fuser::Impl {
     return r;
   }
 
+  // What part of the building one of `fresh` faces cuts through, among the faces that
+  // share no vertex with it (the ones that do were checked with exact predicates around
+  // the patch): "window_0012 (fused before)", "the surface", or empty when none.
+  // Candidates come from the search tree (original faces) and the grid of added ones.
+  std::string collision(const std::vector<FaceIndex>& fresh) {
+    const SurfaceMesh& sm = mesh.surface();
+    const std::unordered_set<uint32_t> mine = [&] {
+      std::unordered_set<uint32_t> s;
+      for (FaceIndex f : fresh)
+        s.insert(f.idx());
+      return s;
+    }();
+    for (FaceIndex f : fresh) {
+      const HalfedgeIndex h = sm.halfedge(f);
+      const std::array<VertexIndex, 3> v{sm.source(h), sm.target(h), sm.target(sm.next(h))};
+      const Kernel::Triangle_3 tri(sm.point(v[0]), sm.point(v[1]), sm.point(v[2]));
+      if (tri.is_degenerate()) continue;
+      for (FaceIndex g : faces_in_box(tri.bbox())) {
+        if (mine.count(g.idx())) continue;
+        bool shares = false;
+        for (VertexIndex w : CGAL::vertices_around_face(sm.halfedge(g), sm))
+          shares = shares || w == v[0] || w == v[1] || w == v[2];
+        if (shares) continue;
+        const auto c = corners_of(g);
+        const Kernel::Triangle_3 other(to_point(c[0]), to_point(c[1]), to_point(c[2]));
+        if (other.is_degenerate() || !CGAL::do_intersect(tri, other)) continue;
+        const int32_t grp = mesh.group()[g];
+        if (grp != kNone && is_component_class(mesh.groups()[grp].semantic))
+          return mesh.groups()[grp].name + " (fused before)";
+        return "the surface";
+      }
+    }
+    return {};
+  }
+
   // Whether the closed polyline `rim` runs, for more than options.max_crease_share of
   // its length, where the surface (normals seen at the crease scale) turns more than
   // max_normal_angle_deg from the wall's normal.
@@ -555,16 +591,15 @@ struct Fuser::Impl {
   std::string locate(const ComponentPose& pose, const LibraryEntry& entry,
                      const std::vector<Vec3>& rim3d, FaceIndex near_face, const Vec3& near_point,
                      Site& site) {
-    // How far the posed component reaches behind and in front of its rim.
-    double reach_back = 0, reach_front = 0;
+    // How far the posed component reaches behind its rim.
+    double reach_back = 0;
     for (const Vec3& q : entry.component.mesh.positions) {
       reach_back = std::max(reach_back, -q[2] * pose.kz);
-      reach_front = std::max(reach_front, q[2] * pose.kz);
     }
     // First on the placement's own plane: the ring the rim lies in, a band of a quarter
     // of the component's smaller side either side of the rim.
     detail::Footprint fp = detail::make_footprint(rim3d, pose.centre, pose.right, pose.centre,
-                                                  pose.normal, reach_back, reach_front);
+                                                  pose.normal, reach_back);
     if (!(fp.min_size > 0)) return "the component's rim has no extent on the wall";
     // The faces that can matter: those near the posed rim's box, within the envelope.
     const double band = 0.25 * fp.min_size;
@@ -597,8 +632,8 @@ struct Fuser::Impl {
              format_double(options.max_normal_angle_deg) + ")";
     }
     site.ring_rms = fit.rms;
-    site.footprint = detail::make_footprint(rim3d, pose.centre, pose.right, fit.origin, fit.normal,
-                                            reach_back, reach_front);
+    site.footprint =
+        detail::make_footprint(rim3d, pose.centre, pose.right, fit.origin, fit.normal, reach_back);
     const detail::Footprint& wall = site.footprint;
     // The faces under the component; the seed: the nearest face of the ring that is not.
     const double margin = detail::under_margin(wall);
@@ -1178,6 +1213,15 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
     }
   } else if (r.reason.empty()) {
     r.reason = "validation: the mesh refused a face (non-manifold result)";
+  }
+  if (ok) {
+    // Nothing collides: the new faces against the whole building, not only the faces
+    // around them (a balcony's slab reaching the wall across a courtyard, two components
+    // at a building's corner, a door sill through the terrain).
+    if (std::string hit = collision(new_faces); !hit.empty()) {
+      ok = false;
+      r.reason = "validation: the component cuts " + hit;
+    }
   }
   if (!ok) {
     if (const size_t lost = roll_back(edit); lost > 0) r.reason += lost_faces_note(lost);

@@ -311,7 +311,8 @@ std::multiset<std::array<double, 15>> surface_of(const Mesh& mesh) {
     for (int k = 0; k < 3; ++k) {
       const int c = (first + k) % 3;
       const Vec3& p = s.positions[s.triangles[f][c]];
-      const Vec2 uv = s.texcoords[s.triangle_texcoords[f][c]];
+      const int32_t tc = f < s.triangle_texcoords.size() ? s.triangle_texcoords[f][c] : kNone;
+      const Vec2 uv = tc == kNone ? Vec2{-1, -1} : s.texcoords[tc];
       t[5 * k] = p[0], t[5 * k + 1] = p[1], t[5 * k + 2] = p[2];
       t[5 * k + 3] = uv[0], t[5 * k + 4] = uv[1];
     }
@@ -350,6 +351,45 @@ TEST(Fuser, AnExceptionInAnyStepRollsTheComponentBackAndTheBuildingGoesOn) {
     EXPECT_EQ(t.non_manifold_edges + t.non_manifold_vertices + t.isolated_vertices, 0u);
     armed = false;
     EXPECT_EQ(fuser.fuse(window_at(6.3, 5.2, "b"), 2).status, ComponentResult::Status::Fused);
+  }
+}
+
+// Nothing collides, whatever part of the building it would meet: a balcony whose slab
+// reaches the wall across a narrow courtyard is refused, though that wall is no face of
+// its patch; the same balcony with room in front of it fuses.
+TEST(Fuser, AComponentThatWouldCutAnotherPartOfTheBuildingIsRolledBack) {
+  for (const double gap : {0.8, 3.0}) {
+    SCOPED_TRACE(gap);
+    // The wall of grid_soup (z = 0, facing +z) and, across the courtyard, a second wall
+    // at z = gap facing it (-z).
+    MeshSoup soup = testing::grid_soup(12, 10, true, false);
+    const auto n = static_cast<int32_t>(soup.positions.size());
+    const size_t faces = soup.triangles.size();
+    for (int32_t i = 0; i < n; ++i) {
+      Vec3 p = soup.positions[i];
+      p[2] = gap;
+      soup.positions.push_back(p);
+    }
+    for (size_t f = 0; f < faces; ++f) {
+      const Tri t = soup.triangles[f];
+      soup.add_triangle({t[0] + n, t[2] + n, t[1] + n}, soup.face_material[f]);
+    }
+    Result<Mesh> mesh = build_mesh(soup);
+    ASSERT_TRUE(mesh.ok());
+    const auto before = surface_of(*mesh);
+    Placement balcony = window_at(6, 4, "balcony");
+    balcony.component = "balcony";
+    balcony.width = 2.4;
+    balcony.height = 1.2;
+    Fuser fuser(*mesh, synth::default_component_library());
+    const ComponentResult r = fuser.fuse(balcony, 1);
+    if (gap < 1.2) {  // the slab reaches 1.2 m out
+      EXPECT_EQ(r.status, ComponentResult::Status::Failed);
+      EXPECT_EQ(r.reason, "validation: the component cuts the surface");
+      EXPECT_EQ(surface_of(*mesh), before);
+    } else {
+      EXPECT_EQ(r.status, ComponentResult::Status::Fused) << r.reason;
+    }
   }
 }
 
