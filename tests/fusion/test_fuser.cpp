@@ -7,11 +7,13 @@
 #include <cstdio>
 #include <map>
 #include <new>
+#include <random>
 #include <set>
 #include <stdexcept>
 #include <string>
 
 #include "semanticmesh/core/geometry.hpp"
+#include "semanticmesh/core/geometry_checks.hpp"
 #include "semanticmesh/core/mesh.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/fusion/fuse_building.hpp"
@@ -391,6 +393,69 @@ TEST(Fuser, AComponentThatWouldCutAnotherPartOfTheBuildingIsRolledBack) {
       EXPECT_EQ(r.status, ComponentResult::Status::Fused) << r.reason;
     }
   }
+}
+
+// A thousand placements of every kind at random on a closed, noisy building: sizes from
+// 1 cm to 30 m (log-uniform), any normal, any up, centres on, near and off the surface,
+// overlapping at will. Every one is reported with a status (and a reason unless fused);
+// the building stays closed and manifold and gains no self-intersection.
+TEST(FuseBuilding, AThousandRandomPlacementsLeaveTheBuildingClosedAndUncut) {
+  synth::FacadeBlockOptions o;
+  o.faces = 10000;
+  const synth::FacadeBlock block = synth::make_facade_block(o);
+  Result<Mesh> mesh = build_mesh(block.mesh);
+  ASSERT_TRUE(mesh.ok());
+  ASSERT_TRUE(find_self_intersections(block.mesh).face_pairs.empty());
+  std::mt19937_64 rng(20);
+  std::uniform_real_distribution<double> unit(0, 1);
+  const auto unit_vector = [&] {
+    const double z = 2 * unit(rng) - 1, a = 2 * 3.141592653589793 * unit(rng);
+    const double r = std::sqrt(1 - z * z);
+    return Vec3{r * std::cos(a), r * std::sin(a), z};
+  };
+  const char* names[] = {"window", "door", "balcony"};
+  std::vector<Placement> placements;
+  for (int i = 0; i < 1000; ++i) {
+    // Start from a window of the grid (on the wall), then disturb everything.
+    Placement p = block.placements[static_cast<size_t>(i) % block.placements.size()];
+    p.id = "r" + std::to_string(i);
+    p.building = "block";
+    p.component = names[i % 3];
+    // Half of them of any size; the other half of sizes the library takes (0.4-3 m), so
+    // many fuse and overlap one another.
+    const auto size = [&] {
+      return i % 2 == 0 ? std::exp(std::log(0.01) + unit(rng) * (std::log(30.0) - std::log(0.01)))
+                        : 0.4 + 2.6 * unit(rng);
+    };
+    p.width = size();
+    p.height = size();
+    for (int k = 0; k < 3; ++k)
+      p.centre[k] += (unit(rng) - 0.5) * (i % 4 == 0 ? 8.0 : 1.0);
+    if (i % 3 == 0) p.normal = unit_vector();
+    if (i % 5 == 0) p.up = unit_vector();
+    placements.push_back(p);
+  }
+  BuildingFuseOptions options;
+  options.building = "block";  // every placement is this building's, however far off
+  const BuildingFuseResult r =
+      fuse_building(*mesh, placements, synth::default_component_library(), options);
+  ASSERT_EQ(r.components.size(), placements.size());
+  std::map<std::string, size_t> status, reasons;
+  for (const ComponentResult& c : r.components) {
+    ++status[status_name(c.status)];
+    ++reasons[c.reason.substr(0, c.reason.find_first_of(":(0123456789"))];
+    if (c.status != ComponentResult::Status::Fused) EXPECT_FALSE(c.reason.empty()) << c.id;
+  }
+  std::printf("1000 random placements: %zu fused, %zu rejected, %zu failed\n", status["fused"],
+              status["rejected"], status["failed"]);
+  for (const auto& [why, count] : reasons)
+    std::printf("  %4zu %s\n", count, why.empty() ? "(fused)" : why.c_str());
+  EXPECT_GT(status["fused"], 0u);
+  const MeshSoup out = to_soup(*mesh);
+  const TopologyReport t = analyze_topology(out);
+  EXPECT_EQ(t.border_edges, 0u);
+  EXPECT_EQ(t.non_manifold_edges + t.non_manifold_vertices + t.inconsistent_edges, 0u);
+  EXPECT_EQ(find_self_intersections(out).face_pairs.size(), 0u);
 }
 
 }  // namespace
