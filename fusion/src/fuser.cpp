@@ -259,7 +259,13 @@ struct Fuser::Impl {
       for (int k = 0; k < 3; ++k) {
         if (t[k] == v) return tc[k] == kNone ? Mesh::no_uv() : c.texcoords[tc[k]];
       }
-      return Mesh::no_uv();
+      // Not a corner of its library face: the vertex the rim split added at its centroid.
+      Vec2 mean{0, 0};
+      for (int k = 0; k < 3; ++k) {
+        if (tc[k] == kNone) return Mesh::no_uv();
+        mean = {mean[0] + c.texcoords[tc[k]][0] / 3, mean[1] + c.texcoords[tc[k]][1] / 3};
+      }
+      return mean;
     };
     const size_t n = e.rim_uv.size();
     for (int k = 0; k < 3; ++k) {
@@ -957,29 +963,50 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
     inserted[{entry.rim[last_k], entry.rim[(last_k + 1) % n_rim]}].push_back(rim_ids[i]);
     rim_place[rim_ids[i]] = emb.rim_param[i];
   }
-  // Fan-split the one component face on each rim edge that received new vertices.
+  // Split the component faces on the rim edges that received new vertices. A face with
+  // one such edge is fanned from its opposite corner; a face with two or three (a coarse
+  // door, a panel whose rim is its four corners) is fanned from a new vertex at its
+  // centroid, which the deformation then moves like any interior vertex.
   std::vector<Tri> comp_faces;
   std::vector<int32_t> comp_face_source;  // the library face each one comes from
   for (const Tri& t : comp.triangles) {
     const auto source = static_cast<int32_t>(&t - comp.triangles.data());
-    bool split = false;
-    for (int i = 0; i < 3 && !split; ++i) {
-      const int32_t a = t[i], b = t[(i + 1) % 3], c = t[(i + 2) % 3];
-      // The face runs b -> a where the rim runs a -> b (the rim runs against its faces).
-      auto found = inserted.find({b, a});
+    // The face's outline in its own order, with the points inserted on its rim edges
+    // (the rim runs against its faces: the face's edge a -> b is the rim's b -> a).
+    std::vector<int32_t> outline;
+    std::array<bool, 3> split{};
+    for (int i = 0; i < 3; ++i) {
+      const int32_t a = t[i], b = t[(i + 1) % 3];
+      outline.push_back(a);
+      const auto found = inserted.find({b, a});
       if (found == inserted.end()) continue;
-      std::vector<int32_t> chain{a};
-      for (auto rit = found->second.rbegin(); rit != found->second.rend(); ++rit)
-        chain.push_back(*rit);
-      chain.push_back(b);
-      for (size_t j = 0; j + 1 < chain.size(); ++j) {
-        comp_faces.push_back({chain[j], chain[j + 1], c});
-        comp_face_source.push_back(source);
-      }
-      split = true;
+      split[i] = true;
+      outline.insert(outline.end(), found->second.rbegin(), found->second.rend());
     }
-    if (!split) {
+    const int splits = split[0] + split[1] + split[2];
+    if (splits == 0) {
       comp_faces.push_back(t);
+      comp_face_source.push_back(source);
+      continue;
+    }
+    int32_t hub;
+    size_t from = 0;  // the outline position the fan starts at
+    if (splits == 1) {
+      const int i = split[0] ? 0 : split[1] ? 1 : 2;
+      hub = t[(i + 2) % 3];  // the corner opposite the split edge
+      from = static_cast<size_t>(std::find(outline.begin(), outline.end(), hub) - outline.begin());
+    } else {
+      Vec3 centroid{0, 0, 0};
+      for (int32_t v : t)
+        centroid = add(centroid, scale(comp.positions[v], 1.0 / 3));
+      comp.positions.push_back(centroid);
+      hub = static_cast<int32_t>(comp.positions.size() - 1);
+    }
+    const size_t m = outline.size();
+    for (size_t j = 0; j < m; ++j) {
+      const int32_t p = outline[(from + j) % m], q = outline[(from + j + 1) % m];
+      if (p == hub || q == hub) continue;
+      comp_faces.push_back({p, q, hub});
       comp_face_source.push_back(source);
     }
   }

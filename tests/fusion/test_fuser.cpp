@@ -17,6 +17,7 @@
 #include "semanticmesh/core/mesh.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/fusion/fuse_building.hpp"
+#include "semanticmesh/fusion/hausdorff.hpp"
 #include "semanticmesh/fusion/quality.hpp"
 #include "semanticmesh/synth/components.hpp"
 #include "semanticmesh/synth/facade_block.hpp"
@@ -456,6 +457,43 @@ TEST(FuseBuilding, AThousandRandomPlacementsLeaveTheBuildingClosedAndUncut) {
   EXPECT_EQ(t.border_edges, 0u);
   EXPECT_EQ(t.non_manifold_edges + t.non_manifold_vertices + t.inconsistent_edges, 0u);
   EXPECT_EQ(find_self_intersections(out).face_pairs.size(), 0u);
+}
+
+// Any library rim: a panel whose rim is its four corners, two triangles with two rim
+// edges each, and a door of a single fan (every face on the rim). The rim's split puts
+// new vertices on several edges of one face; the component still closes the hole.
+TEST(Fuser, ComponentsWhoseFacesHaveSeveralRimEdgesFuseClosed) {
+  Component panel;
+  panel.spec = {"panel", SemanticClass::Window, 1.2, 1.4, 0, "panel.obj"};
+  panel.mesh.positions = {{-0.6, -0.7, 0}, {0.6, -0.7, 0}, {0.6, 0.7, 0}, {-0.6, 0.7, 0}};
+  panel.mesh.add_triangle({0, 1, 2});
+  panel.mesh.add_triangle({0, 2, 3});
+  Component fan;
+  fan.spec = {"fan", SemanticClass::Door, 1.2, 1.4, 0.1, "fan.obj"};
+  fan.mesh.positions = {
+      {-0.6, -0.7, 0}, {0.6, -0.7, 0}, {0.6, 0.7, 0}, {-0.6, 0.7, 0}, {0, 0, -0.1}};
+  for (int32_t k = 0; k < 4; ++k)
+    fan.mesh.add_triangle({k, (k + 1) % 4, 4});
+  for (const Component& c : {panel, fan}) {
+    SCOPED_TRACE(c.spec.name);
+    Mesh mesh = wall();
+    Fuser fuser(mesh, {c});
+    Placement p = window_at(6.3, 5.2);
+    p.component = c.spec.name;
+    const ComponentResult r = fuser.fuse(p, 1);
+    ASSERT_EQ(r.status, ComponentResult::Status::Fused) << r.reason;
+    const MeshSoup out = to_soup(mesh);
+    const TopologyReport t = analyze_topology(out);
+    EXPECT_EQ(t.border_loops, 1u);  // the wall's own outline only
+    EXPECT_EQ(t.border_edges, 44u);
+    EXPECT_EQ(t.non_manifold_edges + t.non_manifold_vertices + t.inconsistent_edges, 0u);
+    const MeshSoup group = extract_group(out, r.group);
+    const TopologyReport g = analyze_topology(group);
+    EXPECT_EQ(g.components, 1u);
+    EXPECT_EQ(g.border_loops, 1u);
+    // More faces than the library's: its rim was split where the wall's edges cross it.
+    EXPECT_GT(group.face_count(), c.mesh.face_count());
+  }
 }
 
 }  // namespace
