@@ -1266,6 +1266,14 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   edit.clear();  // committed
   r.status = ComponentResult::Status::Fused;
   r.group = group_name(spec.semantic, instance);
+  // k(Q): the deformed component against its posed library shape (the rim's split points
+  // at their places on the posed rim).
+  for (size_t i = 0; i < comp.positions.size(); ++i) {
+    const Vec3 at = comp_vertex[i] == SurfaceMesh::null_vertex() ? deformed->positions[i]
+                                                                 : to_vec(sm.point(comp_vertex[i]));
+    r.shape_deviation = std::max(r.shape_deviation, norm(sub(at, comp.positions[i])));
+  }
+  r.intact = r.shape_deviation <= options.intact_share * fp.min_size;
   r.component_faces = comp_faces.size();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;

@@ -87,7 +87,7 @@ int run_fuse(const FuseArgs& args) {
   for (size_t i = 0; i < results.size(); ++i) {
     const auto& r = results[i];
     fused += r.status == fusion::ComponentResult::Status::Fused;
-    if (r.status == fusion::ComponentResult::Status::Fused) alpha_sum += r.quality;
+    if (r.status == fusion::ComponentResult::Status::Fused && r.intact) alpha_sum += r.quality;
     rejected += r.status == fusion::ComponentResult::Status::Rejected;
     failed += r.status == fusion::ComponentResult::Status::Failed;
     if (used[i]->expect == "fuse") {

@@ -325,8 +325,9 @@ MethodRun run_method(const MethodSpec& spec, const BuildingInput& in, const Sele
     run.setup_seconds = seconds_since(start);
     for (size_t k = 0; k < sel.placements.size(); ++k) {
       const fusion::ComponentResult r = fuser.fuse(in.local[sel.placements[k]], sel.instances[k]);
-      run.components.push_back(
-          {fusion::status_name(r.status), r.reason, r.group, r.frames, r.seconds});
+      run.components.push_back({fusion::status_name(r.status), r.reason, r.group, r.frames,
+                                r.seconds,
+                                r.status != fusion::ComponentResult::Status::Fused || r.intact});
     }
     run.out = to_soup(mesh);
     fusion::group_surfaces_by_normal(run.out);
@@ -424,7 +425,8 @@ MethodMetrics measure(const MethodRun& run, const BuildingInput& in, const Selec
                          static_cast<long>(group.face_count());
       c.intact = c.group_faces > 0 && c.group_faces >= library_faces[p.component] &&
                  t.components == 1 && t.border_loops == 1 && t.non_manifold_edges == 0 &&
-                 t.non_manifold_vertices == 0 && t.inconsistent_edges == 0 && euler == 1;
+                 t.non_manifold_vertices == 0 && t.inconsistent_edges == 0 && euler == 1 &&
+                 o.shape_kept;
       if (in.reference && c.group_faces > 0) {
         const MeshSoup ref = fusion::extract_group(*in.reference, o.group);
         if (!ref.triangles.empty()) {

@@ -52,6 +52,7 @@ struct ComponentOutcome {
   std::string group;   // when fused
   std::string frames;  // our variants only
   double seconds = 0;
+  bool shape_kept = true;  // our variants: the shape within FuseOptions::intact_share
 };
 
 struct MethodRun {

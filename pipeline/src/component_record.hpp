@@ -22,7 +22,9 @@ inline nlohmann::ordered_json component_fields(const fusion::ComponentResult& r,
                               {"rim_noise", r.rim_noise},
                               {"faces_removed", r.faces_removed},
                               {"faces_added", r.faces_added},
-                              {"alpha", fused ? r.quality : 0.0}};
+                              {"intact", fused && r.intact},
+                              {"shape_deviation", r.shape_deviation},
+                              {"alpha", fused && r.intact ? r.quality : 0.0}};
   if (!r.texture_reason.empty()) j["texture_reason"] = r.texture_reason;
   if (!p.expect.empty()) j["expect"] = p.expect;
   return j;

@@ -496,5 +496,24 @@ TEST(Fuser, ComponentsWhoseFacesHaveSeveralRimEdgesFuseClosed) {
   }
 }
 
+// k(Q) means intact: a window placed 3 cm in front of the wall has its rim pulled onto
+// the wall, so its shape leaves the posed library shape by 3 cm - within a quarter of
+// its size (intact), but not within 1 cm (fused, yet damaged: alpha counts it as 0).
+TEST(Fuser, AComponentPulledOutOfShapeCountsAsDamaged) {
+  for (const double share : {0.25, 0.01}) {
+    SCOPED_TRACE(share);
+    Mesh mesh = wall();
+    FuseOptions o;
+    o.intact_share = share;
+    Fuser fuser(mesh, synth::default_component_library(), o);
+    Placement p = window_at(6.3, 5.2);
+    p.centre[2] = 0.03;
+    const ComponentResult r = fuser.fuse(p, 1);
+    ASSERT_EQ(r.status, ComponentResult::Status::Fused) << r.reason;
+    EXPECT_NEAR(r.shape_deviation, 0.03, 0.002);
+    EXPECT_EQ(r.intact, share > 0.1);
+  }
+}
+
 }  // namespace
 }  // namespace semanticmesh::fusion

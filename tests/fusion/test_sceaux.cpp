@@ -103,9 +103,11 @@ SceauxRun fuse_sceaux(const fs::path& mesh_file, const std::string& building) {
     const TopologyReport t = analyze_topology(group);
     const auto euler = static_cast<long>(group.positions.size()) - static_cast<long>(t.edges) +
                        static_cast<long>(group.face_count());
-    const bool intact = group.face_count() >= library_faces[p.component] && t.components == 1 &&
-                        t.border_loops == 1 && euler == 1 &&
-                        t.non_manifold_edges + t.non_manifold_vertices + t.inconsistent_edges == 0;
+    const bool intact =
+        group.face_count() >= library_faces[p.component] && t.components == 1 &&
+        t.border_loops == 1 && euler == 1 &&
+        t.non_manifold_edges + t.non_manifold_vertices + t.inconsistent_edges == 0 &&
+        c.intact;  // and k(Q): the shape within tolerance of the library's
     (intact ? run.intact : run.damaged)++;
     // The recess is gone: no face of the original surface is left inside the rim (shrunk
     // by a tenth) within the window's depth, seen along its normal.
@@ -127,7 +129,8 @@ SceauxRun fuse_sceaux(const fs::path& mesh_file, const std::string& building) {
     run.under_left += left;
     line += intact ? ", intact" : ", DAMAGED";
     if (left) line += ", " + std::to_string(left) + " original faces left inside its rim";
-    line += ", " + c.frames + " frames";
+    line += ", " + c.frames + " frames, shape within " +
+            std::to_string(static_cast<int>(c.shape_deviation * 1000 + 0.5)) + " mm";
     run.lines.push_back(line);
   }
   std::printf("%s on %s: %zu of %zu intact, %zu damaged, %zu rejected, %zu failed\n",

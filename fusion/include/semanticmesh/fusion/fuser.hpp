@@ -43,6 +43,11 @@ struct FuseOptions {
   // Step 7 may give the strip at most this many more faces than it replaces, as a share
   // of the component's faces: with 0.4, gamma stays at or below 1.4 (plus the cut itself).
   double strip_face_budget = 0.4;
+  // k(Q) of eq. 8: a fused component is intact when no vertex of it left its place in
+  // the posed library shape by more than this share of the component's smaller side
+  // (the deformation included: the rim follows the wall's noise and curvature; a window
+  // pulled by a quarter of its size is no longer the library's window).
+  double intact_share = 0.25;
   // Ablations of the method, for `semanticmesh compare` (the paper's section 4.4). The
   // defaults are the method; the others are what its comparison says the peers do.
   enum class Parameterization {
@@ -83,8 +88,12 @@ struct ComponentResult {
   double rim_noise = 0;        // metres: RMS off the best quadratic through the rim
   double patch_radius = 0;
   size_t faces_removed = 0, faces_added = 0, component_faces = 0;
-  double quality =
-      0;  // mean triangle quality of the new patch; α = k(Q) x quality (0 unless fused)
+  double quality = 0;  // mean triangle quality of the new patch V_i
+  // Metres: the largest distance of a component vertex from its place in the posed
+  // library shape, after the deformation; `intact` (k(Q)) when fused and within
+  // FuseOptions::intact_share of the smaller side. α = k(Q) x quality.
+  double shape_deviation = 0;
+  bool intact = false;
   double seconds = 0;
 };
 
