@@ -24,4 +24,6 @@ target_link_libraries(bench_fusion PRIVATE
   semanticmesh::fusion semanticmesh::baselines semanticmesh::synth semanticmesh::io
   benchmark::benchmark)
 target_include_directories(bench_fusion PRIVATE ${CMAKE_SOURCE_DIR}/fusion/src)
+# BM_FuseSceauxDense reads ../shared/data (skipped without it) and tests/data's placements.
+target_compile_definitions(bench_fusion PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 semanticmesh_target_defaults(bench_fusion)

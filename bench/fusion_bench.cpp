@@ -8,6 +8,9 @@
 //   scripts/bench-report's figure; the counters give its table 3.
 // - BM_SelectPatch, BM_Parameterize, BM_Deform/<frames> - method steps 3, 4 and 6 alone,
 //   so that a regression can be placed.
+// - BM_FuseSceauxDense - the windows at the 18 recesses detected on the dense real
+//   Sceaux mesh (../shared/data/sceaux/scene_mesh_refine.ply, 175k faces; skipped
+//   without it), each iteration one window: the dense-mesh figure of issue 20.
 // - BM_PeerBoolean/faces:N, BM_PeerVoxel/faces:N/voxel_mm:M - the peers (baselines/) on
 //   the same buildings and the same windows, the same counters as BM_FusePerComponent.
 //
@@ -39,6 +42,7 @@
 #include "semanticmesh/fusion/parameterize.hpp"
 #include "semanticmesh/fusion/pose.hpp"
 #include "semanticmesh/io/footprints.hpp"
+#include "semanticmesh/io/mesh_file.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "semanticmesh/io/placements.hpp"
 #include "semanticmesh/synth/components.hpp"
@@ -226,6 +230,60 @@ void BM_FusePerComponent(benchmark::State& state, size_t faces) {
   state.counters["setup_ms"] = setup_ms;  // the Fuser's search tree, once per building
 }
 
+// The dense Sceaux mesh and its detected window placements, read once; empty without
+// ../shared/data.
+struct Sceaux {
+  std::unique_ptr<Mesh> mesh;
+  std::vector<Placement> windows;
+};
+const Sceaux& sceaux_dense() {
+  static const Sceaux s = [] {
+    Sceaux out;
+    const fs::path source(SEMANTICMESH_SOURCE_DIR);
+    const fs::path file = source.parent_path() / "shared/data/sceaux/scene_mesh_refine.ply";
+    if (!fs::exists(file)) return out;
+    Result<MeshSoup> soup = io::read_mesh(file);
+    Result<PlacementSet> set = io::read_placements(source / "tests/data/sceaux_placements.geojson");
+    if (!soup.ok() || !set.ok()) return out;
+    Result<Mesh> mesh = build_mesh(*soup);
+    if (!mesh.ok()) return out;
+    out.mesh = std::make_unique<Mesh>(std::move(*mesh));
+    for (const Placement& p : set->placements) {
+      if (p.building == "sceaux-refine-detected") out.windows.push_back(p);
+    }
+    return out;
+  }();
+  return s;
+}
+
+void BM_FuseSceauxDense(benchmark::State& state) {
+  const Sceaux& s = sceaux_dense();
+  if (!s.mesh || s.windows.empty()) return state.SkipWithError("../shared/data/sceaux is absent");
+  fusion::FuseOptions o;
+  o.min_scale = 0.15;  // the Sceaux unit is about a quarter of a metre
+  std::vector<double> ms;
+  size_t fused = 0, next = 0;
+  std::unique_ptr<Mesh> mesh;
+  std::unique_ptr<fusion::Fuser> fuser;
+  for (auto _ : state) {
+    if (next % s.windows.size() == 0) {  // a fresh copy of the mesh for each pass
+      state.PauseTiming();
+      fuser.reset();
+      mesh = std::make_unique<Mesh>(*s.mesh);
+      fuser = std::make_unique<fusion::Fuser>(*mesh, synth::default_component_library(), o);
+      state.ResumeTiming();
+    }
+    const Placement& p = s.windows[next % s.windows.size()];
+    const auto start = Clock::now();
+    const fusion::ComponentResult r = fuser->fuse(p, static_cast<int>(next % s.windows.size()) + 1);
+    ms.push_back(ms_since(start));
+    fused += r.status == fusion::ComponentResult::Status::Fused;
+    ++next;
+  }
+  per_component_counters(state, ms);
+  state.counters["fused"] = static_cast<double>(fused);
+}
+
 struct Series {
   std::string name, label, kind;
   size_t components = 0, fused = 0, vertices_before = 0, vertices_after = 0;
@@ -331,9 +389,8 @@ void BM_SelectPatch(benchmark::State& state) {
   if (!in.building || !in.building->mesh) return state.SkipWithError("no input");
   size_t faces = 0;
   for (auto _ : state) {
-    fusion::detail::Patch patch =
-        fusion::detail::select_patch(*in.building->mesh, in.seed_face, in.seed_point,
-                                     in.seed_point, in.radius);
+    fusion::detail::Patch patch = fusion::detail::select_patch(
+        *in.building->mesh, in.seed_face, in.seed_point, in.seed_point, in.radius);
     faces = patch.faces.size();
     benchmark::DoNotOptimize(patch);
   }
@@ -343,9 +400,8 @@ void BM_SelectPatch(benchmark::State& state) {
 void BM_Parameterize(benchmark::State& state) {
   const StepInput& in = step_input();
   if (!in.building || !in.building->mesh) return state.SkipWithError("no input");
-  fusion::detail::Patch patch =
-      fusion::detail::select_patch(*in.building->mesh, in.seed_face, in.seed_point,
-                                     in.seed_point, in.radius);
+  fusion::detail::Patch patch = fusion::detail::select_patch(
+      *in.building->mesh, in.seed_face, in.seed_point, in.seed_point, in.radius);
   patch.geometry.x_axis = cross(in.placement.up, in.placement.normal);
   for (auto _ : state) {
     std::vector<Vec2> u = fusion::parameterize_geodesic_vectors(patch.geometry);
@@ -451,6 +507,10 @@ void register_all() {
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
   }
+  benchmark::RegisterBenchmark("BM_FuseSceauxDense", BM_FuseSceauxDense)
+      ->Iterations(18)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
   benchmark::RegisterBenchmark("BM_SelectPatch", BM_SelectPatch)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("BM_Parameterize", BM_Parameterize)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("BM_Deform/component_frames", BM_Deform, false)
