@@ -67,8 +67,8 @@ int64_t Grid2::at(double v) const {
 }
 
 uint64_t Grid2::key(int64_t x, int64_t y) {
-  return static_cast<uint64_t>(x + (int64_t{1} << 31)) << 32 |
-         static_cast<uint64_t>(y + (int64_t{1} << 31)) & 0xFFFFFFFFull;
+  return (static_cast<uint64_t>(x + (int64_t{1} << 31)) << 32) |
+         (static_cast<uint64_t>(y + (int64_t{1} << 31)) & 0xFFFFFFFFull);
 }
 
 void Grid2::insert(int32_t id, const Vec2& lo, const Vec2& hi) {
