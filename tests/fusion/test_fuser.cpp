@@ -445,7 +445,9 @@ TEST(FuseBuilding, AThousandRandomPlacementsLeaveTheBuildingClosedAndUncut) {
   for (const ComponentResult& c : r.components) {
     ++status[status_name(c.status)];
     ++reasons[c.reason.substr(0, c.reason.find_first_of(":(0123456789"))];
-    if (c.status != ComponentResult::Status::Fused) EXPECT_FALSE(c.reason.empty()) << c.id;
+    if (c.status != ComponentResult::Status::Fused) {
+      EXPECT_FALSE(c.reason.empty()) << c.id;
+    }
   }
   std::printf("1000 random placements: %zu fused, %zu rejected, %zu failed\n", status["fused"],
               status["rejected"], status["failed"]);
