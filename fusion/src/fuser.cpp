@@ -389,6 +389,34 @@ struct Fuser::Impl {
     return false;
   }
 
+  // The faces under the component near a rim edge that no strip triangle runs along
+  // (within the edge's length of it, in space).
+  std::vector<FaceIndex> under_near_bare_rim(const Site& site, const detail::Embedding& emb) const {
+    std::set<std::pair<int32_t, int32_t>> edges;
+    for (const Tri& t : emb.strip) {
+      for (int k = 0; k < 3; ++k)
+        edges.insert(std::minmax(t[k], t[(k + 1) % 3]));
+    }
+    std::vector<FaceIndex> out;
+    for (size_t i = 0; i < emb.rim.size(); ++i) {
+      const int32_t a = emb.rim[i], b = emb.rim[(i + 1) % emb.rim.size()];
+      if (edges.count(std::minmax(a, b))) continue;
+      const Vec3 &pa = emb.positions[a], &pb = emb.positions[b];
+      const double reach = std::max(norm(sub(pb, pa)), detail::under_margin(site.footprint));
+      for (FaceIndex f : site.under) {
+        const auto c = corners_of(f);
+        const Vec3 m = scale(add(add(c[0], c[1]), c[2]), 1.0 / 3);
+        const Vec3 ab = sub(pb, pa);
+        const double len2 = dot(ab, ab);
+        const double t = len2 > 0 ? std::clamp(dot(sub(m, pa), ab) / len2, 0.0, 1.0) : 0.0;
+        if (norm(sub(m, add(pa, scale(ab, t)))) <= reach &&
+            std::find(out.begin(), out.end(), f) == out.end())
+          out.push_back(f);
+      }
+    }
+    return out;
+  }
+
   // The faces under the component that share an edge with a face that stays: neither
   // under the component, nor replaced by the strip, nor inside the rim in u.
   std::vector<FaceIndex> orphaned_under(const Site& site, const detail::Patch& patch,
@@ -896,7 +924,13 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
     // u, passed inside that neighbour) is released into the patch and the step redone:
     // its removal would open a border the component does not close.
     if (emb.problem.empty() && releases < 3) {
-      const std::vector<FaceIndex> orphans = orphaned_under(site, patch, emb);
+      std::vector<FaceIndex> orphans = orphaned_under(site, patch, emb);
+      // Likewise where a rim edge has no strip face along it: the rim, drawn in u, passed
+      // over the hole the faces under the component left (u is distorted there by more
+      // than the margin); the faces under it near that edge come back into the patch.
+      for (FaceIndex f : under_near_bare_rim(site, emb)) {
+        if (std::find(orphans.begin(), orphans.end(), f) == orphans.end()) orphans.push_back(f);
+      }
       if (!orphans.empty()) {
         for (FaceIndex f : orphans) {
           site.under_set.erase(f.idx());
