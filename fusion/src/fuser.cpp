@@ -123,7 +123,6 @@ struct Site {
   std::unordered_set<uint32_t> under_set;  // the same, by index
   FaceIndex seed_face;                     // where the patch grows from
   Vec3 seed_point{0, 0, 0};
-  double ring_rms = 0;  // the ring's spread about its plane
 };
 
 double median_edge_length(const PatchGeometry& g) {
@@ -302,12 +301,7 @@ struct Fuser::Impl {
   static constexpr double kCell = 2.0;
   std::unordered_map<uint64_t, std::vector<FaceIndex>> added_cells;
 
-  static uint64_t cell_key(int64_t x, int64_t y, int64_t z) {
-    const auto pack = [](int64_t v) {
-      return static_cast<uint64_t>(v + (int64_t{1} << 20)) & 0x1FFFFFull;
-    };
-    return pack(x) | pack(y) << 21 | pack(z) << 42;
-  }
+  static uint64_t cell_key(int64_t x, int64_t y, int64_t z) { return detail::cell_key(x, y, z); }
   static int64_t cell_of(double v) { return static_cast<int64_t>(std::floor(v / kCell)); }
 
   void remember_added(FaceIndex f) {
@@ -328,6 +322,25 @@ struct Fuser::Impl {
     }
   }
 
+  // Calls `visit` once for each live face added since the tree was built whose cells meet
+  // `box`, in the order they were added to their first cell.
+  template <class Visit>
+  void for_each_added(const CGAL::Bbox_3& box, Visit&& visit) const {
+    const SurfaceMesh& sm = mesh.surface();
+    std::set<uint32_t> seen;
+    for (int64_t x = cell_of(box.xmin()); x <= cell_of(box.xmax()); ++x) {
+      for (int64_t y = cell_of(box.ymin()); y <= cell_of(box.ymax()); ++y) {
+        for (int64_t z = cell_of(box.zmin()); z <= cell_of(box.zmax()); ++z) {
+          const auto it = added_cells.find(cell_key(x, y, z));
+          if (it == added_cells.end()) continue;
+          for (FaceIndex f : it->second) {
+            if (!sm.is_removed(f) && seen.insert(f.idx()).second) visit(f);
+          }
+        }
+      }
+    }
+  }
+
   // Closest live surface point to c within `reach` (the tree's faces, and the faces
   // added since); a null face when there is none.
   std::pair<FaceIndex, Vec3> closest(const Vec3& c, double reach) {
@@ -341,28 +354,20 @@ struct Fuser::Impl {
       best_face = face;
       best_d = norm(sub(best, c));
     }
-    std::set<uint32_t> seen;
-    for (int64_t x = cell_of(c[0] - best_d); x <= cell_of(c[0] + best_d); ++x) {
-      for (int64_t y = cell_of(c[1] - best_d); y <= cell_of(c[1] + best_d); ++y) {
-        for (int64_t z = cell_of(c[2] - best_d); z <= cell_of(c[2] + best_d); ++z) {
-          auto it = added_cells.find(cell_key(x, y, z));
-          if (it == added_cells.end()) continue;
-          for (FaceIndex f : it->second) {
-            if (sm.is_removed(f) || !seen.insert(f.idx()).second) continue;
-            const HalfedgeIndex h = sm.halfedge(f);
-            const Vec3 p = closest_point_on_triangle(c, to_vec(sm.point(sm.source(h))),
-                                                     to_vec(sm.point(sm.target(h))),
-                                                     to_vec(sm.point(sm.target(sm.next(h)))));
-            const double d = distance(p, c);
-            if (d <= best_d) {
-              best_d = d;
-              best_face = f;
-              best = p;
-            }
+    for_each_added(
+        {c[0] - best_d, c[1] - best_d, c[2] - best_d, c[0] + best_d, c[1] + best_d, c[2] + best_d},
+        [&](FaceIndex f) {
+          const HalfedgeIndex h = sm.halfedge(f);
+          const Vec3 p = closest_point_on_triangle(c, to_vec(sm.point(sm.source(h))),
+                                                   to_vec(sm.point(sm.target(h))),
+                                                   to_vec(sm.point(sm.target(sm.next(h)))));
+          const double d = distance(p, c);
+          if (d <= best_d) {
+            best_d = d;
+            best_face = f;
+            best = p;
           }
-        }
-      }
-    }
+        });
     return {best_face, best};
   }
 
@@ -592,22 +597,12 @@ struct Fuser::Impl {
       const FaceIndex f = triangle_face[static_cast<size_t>(id - triangles.cbegin())];
       if (!sm.is_removed(f)) out.push_back(f);
     }
-    std::set<uint32_t> seen;
-    for (int64_t x = cell_of(box.xmin()); x <= cell_of(box.xmax()); ++x) {
-      for (int64_t y = cell_of(box.ymin()); y <= cell_of(box.ymax()); ++y) {
-        for (int64_t z = cell_of(box.zmin()); z <= cell_of(box.zmax()); ++z) {
-          auto it = added_cells.find(cell_key(x, y, z));
-          if (it == added_cells.end()) continue;
-          for (FaceIndex f : it->second) {
-            if (sm.is_removed(f) || !seen.insert(f.idx()).second) continue;
-            const HalfedgeIndex h = sm.halfedge(f);
-            const CGAL::Bbox_3 fb = sm.point(sm.source(h)).bbox() + sm.point(sm.target(h)).bbox() +
-                                    sm.point(sm.target(sm.next(h))).bbox();
-            if (CGAL::do_overlap(fb, box)) out.push_back(f);
-          }
-        }
-      }
-    }
+    for_each_added(box, [&](FaceIndex f) {
+      const HalfedgeIndex h = sm.halfedge(f);
+      const CGAL::Bbox_3 fb = sm.point(sm.source(h)).bbox() + sm.point(sm.target(h)).bbox() +
+                              sm.point(sm.target(sm.next(h))).bbox();
+      if (CGAL::do_overlap(fb, box)) out.push_back(f);
+    });
     std::sort(out.begin(), out.end());  // a fixed order: the same result for any history
     out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;
@@ -665,7 +660,6 @@ struct Fuser::Impl {
              " degrees off the wall's under the rim (at most " +
              format_double(options.max_normal_angle_deg) + ")";
     }
-    site.ring_rms = fit.rms;
     site.footprint =
         detail::make_footprint(rim3d, pose.centre, pose.right, fit.origin, fit.normal, reach_back);
     const detail::Footprint& wall = site.footprint;

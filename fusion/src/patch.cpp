@@ -135,7 +135,6 @@ Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point
   const auto V = static_cast<long>(patch.vertices.size()), E = static_cast<long>(edges.size()),
              F = static_cast<long>(patch.faces.size());
   const long chi = V + split_vertices - E + F;
-  patch.is_disk = chi == 1 && patch.boundary_loops == 1;
   patch.is_planar = chi == 2 - patch.boundary_loops;
   // The seed vertex: the seed face's corner nearest to the seed point.
   double nearest = 1e300;

@@ -18,7 +18,6 @@ struct Patch {
   PatchGeometry geometry;                       // positions and triangles in local ids
   std::vector<std::array<Vec2, 3>> face_uv;     // per local face corner (NaN: none)
   int boundary_loops = 0;
-  bool is_disk = false;
   // A disk with holes (V - E + F = 2 - loops, no handles): what the parameterization
   // needs. The faces under a component are left out of the patch, so around a component
   // the patch is a ring; the mesh's own holes nearby add loops.

@@ -23,6 +23,10 @@ struct FaceSample {
 
 FaceSample face_sample(const Vec3& a, const Vec3& b, const Vec3& c);
 
+// A key for the cell (x, y, z) of a uniform 3D grid (21 bits a coordinate, about +-10^6
+// cells): the smoothed normals' cells and the Fuser's grid of added faces.
+uint64_t cell_key(int64_t x, int64_t y, int64_t z);
+
 // Normals smoothed at radius rho: at a point, the area-weighted mean normal of the faces
 // near it - those in the cells of a grid of rho/2 whose centre lies within rho of it,
 // so a disc of about rho. A crease of the wall (roof edge, building corner) still shows

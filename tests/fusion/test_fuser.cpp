@@ -276,11 +276,16 @@ TEST(FuseBuilding, NumbersInstancesPerClassAndGroupsSurfaces) {
   EXPECT_GT(faces["window_0002"], 100u);
 }
 
-// The benchmarks' input: every window of the closed box fuses, and the box stays closed.
-TEST(FuseBuilding, FusesEveryWindowOfTheFacadeBlockAndKeepsItClosed) {
+// The benchmarks' closed box building, of about 10k faces, with its grid of windows.
+synth::FacadeBlock small_facade_block() {
   synth::FacadeBlockOptions o;
   o.faces = 10000;
-  const synth::FacadeBlock block = synth::make_facade_block(o);
+  return synth::make_facade_block(o);
+}
+
+// The benchmarks' input: every window of the closed box fuses, and the box stays closed.
+TEST(FuseBuilding, FusesEveryWindowOfTheFacadeBlockAndKeepsItClosed) {
+  const synth::FacadeBlock block = small_facade_block();
   Result<Mesh> mesh = build_mesh(block.mesh);
   ASSERT_TRUE(mesh.ok());
   const BuildingFuseResult r =
@@ -401,9 +406,7 @@ TEST(Fuser, AComponentThatWouldCutAnotherPartOfTheBuildingIsRolledBack) {
 // overlapping at will. Every one is reported with a status (and a reason unless fused);
 // the building stays closed and manifold and gains no self-intersection.
 TEST(FuseBuilding, AThousandRandomPlacementsLeaveTheBuildingClosedAndUncut) {
-  synth::FacadeBlockOptions o;
-  o.faces = 10000;
-  const synth::FacadeBlock block = synth::make_facade_block(o);
+  const synth::FacadeBlock block = small_facade_block();
   Result<Mesh> mesh = build_mesh(block.mesh);
   ASSERT_TRUE(mesh.ok());
   ASSERT_TRUE(find_self_intersections(block.mesh).face_pairs.empty());

@@ -207,8 +207,8 @@ TEST(RealData, WindowsReplaceTheDetectedRecessesOfTheCoarseSceauxMesh) {
 
 // The dense mesh (175k faces, what current photogrammetry delivers), at the 18 recesses
 // the detector finds on it. Measured: 15 of 18 (issue 20 asks for 90%, 17). Left: rd11,
-// whose rim reaches the left wing's side wall; rd13, a new border edge the validation
-// refuses; rd14, the door, whose sill lies on the terrace's edge.
+// whose rim reaches the left wing's side wall; rd13, whose patch the validation finds
+// cutting the surface around it; rd14, the door, whose sill lies on the terrace's edge.
 TEST(RealData, WindowsReplaceTheDetectedRecessesOfTheDenseSceauxMesh) {
   expect_windows_replace_recesses("scene_mesh_refine.ply", "sceaux-refine-detected", 18, 15);
 }
