@@ -12,6 +12,7 @@ semanticmesh_module(fusion
   src/footprint.cpp
   src/plane2d.cpp
   src/embed.cpp
+  src/split_rim.cpp
   src/refine_strip.cpp
   src/photo_texture.cpp
   src/fuser.cpp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 
 #include "plane2d.hpp"
@@ -29,56 +30,90 @@ std::vector<Segment> region_outline(const std::vector<Tri>& tris, const std::vec
   return outline;
 }
 
-}  // namespace
+// The patch's vertices and faces in u, bucketed: every search below is local.
+struct PatchInU {
+  const PatchGeometry& patch;
+  const std::vector<Vec2>& u;
+  double cell;
+  Grid2 vertices, faces;
 
-Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
-                    const std::vector<std::array<Vec2, 3>>& face_uv,
-                    const std::vector<Vec2>& rim_in, const std::vector<bool>& remeshable,
-                    size_t max_added_faces, EmbedMode mode,
-                    const std::vector<bool>& holds_component) {
-  Embedding e;
-  const auto& tris = patch.triangles;
-  // Step 7, the collapsing half, done before cutting so the slivers are never made: a rim
-  // vertex a hair from a patch vertex moves onto it, and a patch vertex a hair from a rim
-  // edge is threaded onto the rim. A hair is 0.2 of the rim's mean edge. The rim moves
-  // by less than that; the original surface not at all.
-  const size_t n = rim_in.size();
-  const double hair = 0.2 * mean_edge(rim_in);
-  std::vector<Vec2> moved = rim_in;
-  std::vector<bool> on_rim_already(patch.positions.size(), false);
-  // The patch's vertices and faces in u, bucketed: every search below is local.
-  const double cell = std::max(mean_edge(rim_in), 1e-9);
-  Grid2 vertex_grid(cell), face_grid(cell);
-  for (size_t v = 0; v < u.size(); ++v)
-    vertex_grid.insert(static_cast<int32_t>(v), u[v], u[v]);
-  for (size_t f = 0; f < tris.size(); ++f) {
-    const auto [lo, hi] = bounds({u[tris[f][0]], u[tris[f][1]], u[tris[f][2]]});
-    face_grid.insert(static_cast<int32_t>(f), lo, hi);
+  PatchInU(const PatchGeometry& p, const std::vector<Vec2>& uv, double cell_size)
+      : patch(p), u(uv), cell(cell_size), vertices(cell_size), faces(cell_size) {
+    for (size_t v = 0; v < u.size(); ++v)
+      vertices.insert(static_cast<int32_t>(v), u[v], u[v]);
+    for (size_t f = 0; f < patch.triangles.size(); ++f) {
+      const auto t = tri(static_cast<int32_t>(f));
+      const auto [lo, hi] = bounds({t[0], t[1], t[2]});
+      faces.insert(static_cast<int32_t>(f), lo, hi);
+    }
   }
-  auto around = [](const Vec2& p, double r) {
-    return std::pair<Vec2, Vec2>{Vec2{p[0] - r, p[1] - r}, Vec2{p[0] + r, p[1] + r}};
-  };
-  for (size_t k = 0; k < n; ++k) {
+  std::array<Vec2, 3> tri(int32_t f) const {
+    const Tri& t = patch.triangles[f];
+    return {u[t[0]], u[t[1]], u[t[2]]};
+  }
+  bool finite(int32_t f) const {
+    for (const Vec2& p : tri(f)) {
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1])) return false;
+    }
+    return true;
+  }
+};
+
+std::pair<Vec2, Vec2> around(const Vec2& p, double r) {
+  return {Vec2{p[0] - r, p[1] - r}, Vec2{p[0] + r, p[1] + r}};
+}
+
+// ∂q as it will be cut: the given rim after step 7's collapsing half, with patch
+// vertices threaded onto it.
+struct CutRim {
+  size_t n = 0;                      // vertices of ∂q as given
+  std::vector<double> vertex_place;  // where on ∂q (k + t) given vertex k went
+  std::vector<Vec2> points;          // the cut rim
+  std::vector<double> point_place;   // each point's place on ∂q (k + t)
+
+  // A place on the cut rim (edge j at fraction t) as a place on ∂q.
+  double original_place(double cut) const {
+    const auto j = static_cast<size_t>(std::floor(cut));
+    const double t = cut - static_cast<double>(j);
+    const double from = point_place[j % points.size()];
+    const double to = j + 1 < points.size() ? point_place[j + 1] : static_cast<double>(n);
+    return from + t * (to - from);
+  }
+};
+
+// Step 7, the collapsing half, done before cutting so the slivers are never made: a rim
+// vertex a hair from a patch vertex moves onto it. `on_rim` marks the patch vertices used.
+std::vector<Vec2> snap_rim_vertices(const PatchInU& in, const std::vector<Vec2>& rim, double hair,
+                                    std::vector<bool>& on_rim) {
+  std::vector<Vec2> moved = rim;
+  for (size_t k = 0; k < rim.size(); ++k) {
     int32_t best = kNone;
     double best_d = hair;
-    const auto [lo, hi] = around(rim_in[k], hair);
-    for (const int32_t v : vertex_grid.query(lo, hi)) {
-      if (on_rim_already[v] || !std::isfinite(u[v][0])) continue;
-      const double d = std::hypot(u[v][0] - rim_in[k][0], u[v][1] - rim_in[k][1]);
+    const auto [lo, hi] = around(rim[k], hair);
+    for (const int32_t v : in.vertices.query(lo, hi)) {
+      if (on_rim[v] || !std::isfinite(in.u[v][0])) continue;
+      const double d = std::hypot(in.u[v][0] - rim[k][0], in.u[v][1] - rim[k][1]);
       if (d < best_d) {
         best_d = d;
         best = static_cast<int32_t>(v);
       }
     }
     if (best != kNone) {
-      moved[k] = u[best];
-      on_rim_already[best] = true;
+      moved[k] = in.u[best];
+      on_rim[best] = true;
     }
   }
-  // A rim vertex between two collinear rim edges may slide along them: where a patch
-  // edge crosses the rim a hair from it, it steps away, so no tiny rim edge is cut. The
-  // rim's shape does not change; corners and vertex 0 stay. `place[k]` says where on the
-  // original rim (k + t) vertex k went; the component's rest shape follows it.
+  return moved;
+}
+
+// A rim vertex between two collinear rim edges may slide along them: where a patch edge
+// crosses the rim a hair from it, it steps away, so no tiny rim edge is cut. The rim's
+// shape does not change; corners and vertex 0 stay. Returns where on the original rim
+// (k + t) each vertex k went; the component's rest shape follows it.
+std::vector<double> slide_rim_vertices(const PatchInU& in, const std::vector<Vec2>& rim_in,
+                                       double hair, std::vector<Vec2>& moved) {
+  const size_t n = rim_in.size();
+  const auto& u = in.u;
   std::vector<double> place(n);
   for (size_t k = 0; k < n; ++k)
     place[k] = static_cast<double>(k);
@@ -91,7 +126,7 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     bool snapped = false;
     {
       const auto [lo, hi] = around(q, 0);
-      for (const int32_t v : vertex_grid.query(lo, hi))
+      for (const int32_t v : in.vertices.query(lo, hi))
         snapped = snapped || u[v] == q;
     }
     if (snapped) continue;
@@ -99,8 +134,8 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     const double original_here = (q[0] - prev[0]) * dir[0] + (q[1] - prev[1]) * dir[1];
     double here = original_here;
     const auto [near_lo, near_hi] = around(q, hair);
-    for (const int32_t f : face_grid.query(near_lo, near_hi)) {
-      const Tri& t = tris[f];
+    for (const int32_t f : in.faces.query(near_lo, near_hi)) {
+      const Tri& t = in.patch.triangles[f];
       for (int i = 0; i < 3; ++i) {
         const Vec2 &a = u[t[i]], &b = u[t[(i + 1) % 3]];
         if (!std::isfinite(a[0]) || !std::isfinite(b[0])) continue;
@@ -127,16 +162,25 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     place[k] = shift > 0 ? static_cast<double>(k) + shift / len_next
                          : static_cast<double>(k) - 1 + (len_prev + shift) / len_prev;
   }
+  return place;
+}
+
+// Step 7's collapsing half, the other way: a patch vertex a hair from a rim edge (away
+// from its ends) is threaded onto the rim. Returns the rim as cut.
+CutRim thread_onto_rim(const PatchInU& in, const std::vector<Vec2>& moved,
+                       std::vector<double> place, double hair, std::vector<bool>& on_rim) {
+  const size_t n = moved.size();
+  const auto& u = in.u;
   std::vector<std::vector<std::pair<double, int32_t>>> inserts(n);
   std::vector<std::vector<int32_t>> near_edges(u.size());  // rim edges within a hair
   for (size_t k = 0; k < n; ++k) {
     const auto [lo, hi] = bounds({moved[k], moved[(k + 1) % n]});
     for (const int32_t v :
-         vertex_grid.query({lo[0] - hair, lo[1] - hair}, {hi[0] + hair, hi[1] + hair}))
+         in.vertices.query({lo[0] - hair, lo[1] - hair}, {hi[0] + hair, hi[1] + hair}))
       near_edges[v].push_back(static_cast<int32_t>(k));
   }
   for (size_t v = 0; v < u.size(); ++v) {
-    if (on_rim_already[v] || !std::isfinite(u[v][0])) continue;
+    if (on_rim[v] || !std::isfinite(u[v][0])) continue;
     for (const int32_t k : near_edges[v]) {
       const Vec2 &a = moved[k], &b = moved[(k + 1) % n];
       const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
@@ -145,42 +189,36 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
       if (t < 0.15 || t > 0.85) continue;
       if (std::hypot(u[v][0] - a[0] - t * dx, u[v][1] - a[1] - t * dy) < hair) {
         inserts[k].push_back({t, static_cast<int32_t>(v)});
-        on_rim_already[v] = true;
+        on_rim[v] = true;
         break;
       }
     }
   }
-  // The rim as cut: its points, and each point's place on the original rim (k + t).
-  std::vector<Vec2> rim;
-  std::vector<double> rim_place;
+  CutRim cut;
+  cut.n = n;
   for (size_t k = 0; k < n; ++k) {
-    rim.push_back(moved[k]);
-    rim_place.push_back(place[k]);
+    cut.points.push_back(moved[k]);
+    cut.point_place.push_back(place[k]);
     std::sort(inserts[k].begin(), inserts[k].end());
     // Between the places of the edge's ends, which may have slid: k + t could fall
     // behind a vertex that slid back onto edge k, and the rim's order would swap there.
     const double next_place = k + 1 < n ? place[k + 1] : static_cast<double>(n);
     for (const auto& [t, v] : inserts[k]) {
-      rim.push_back(u[v]);
-      rim_place.push_back(place[k] + t * (next_place - place[k]));
+      cut.points.push_back(u[v]);
+      cut.point_place.push_back(place[k] + t * (next_place - place[k]));
     }
   }
-  // A place on the cut rim (edge j at fraction t) as a place on the original rim.
-  auto original_place = [&](double cut) {
-    const auto j = static_cast<size_t>(std::floor(cut));
-    const double t = cut - static_cast<double>(j);
-    const double from = rim_place[j % rim.size()];
-    const double to = j + 1 < rim.size() ? rim_place[j + 1] : static_cast<double>(n);
-    return from + t * (to - from);
-  };
-  auto tri2d = [&](int32_t f) {
-    return std::array<Vec2, 3>{u[tris[f][0]], u[tris[f][1]], u[tris[f][2]]};
-  };
+  cut.vertex_place = std::move(place);
+  return cut;
+}
 
-  // Which faces the rim touches: crossed by a rim edge, holding a rim vertex, or inside.
+// Which faces the rim touches (crossed by a rim edge, holding a rim vertex), and which
+// lie wholly inside it (into e.inside_faces). Sets e.problem when the rim leaves the
+// patch or the parameterization folds where the rim is.
+std::vector<int32_t> touched_faces(const PatchInU& in, const std::vector<Vec2>& rim, Embedding& e) {
   std::vector<int32_t> touched;
   std::vector<bool> rim_vertex_placed(rim.size(), false);
-  Grid2 rim_edges(cell), rim_points(cell);
+  Grid2 rim_edges(in.cell), rim_points(in.cell);
   Vec2 rim_lo{1e300, 1e300}, rim_hi{-1e300, -1e300};
   for (size_t k = 0; k < rim.size(); ++k) {
     const auto [lo, hi] = bounds({rim[k], rim[(k + 1) % rim.size()]});
@@ -189,12 +227,9 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     rim_lo = {std::min(rim_lo[0], lo[0]), std::min(rim_lo[1], lo[1])};
     rim_hi = {std::max(rim_hi[0], hi[0]), std::max(rim_hi[1], hi[1])};
   }
-  for (size_t f = 0; f < tris.size(); ++f) {
-    const auto t = tri2d(static_cast<int32_t>(f));
-    bool finite = true;
-    for (const Vec2& p : t)
-      finite = finite && std::isfinite(p[0]) && std::isfinite(p[1]);
-    if (!finite) continue;
+  for (size_t f = 0; f < in.patch.triangles.size(); ++f) {
+    if (!in.finite(static_cast<int32_t>(f))) continue;
+    const auto t = in.tri(static_cast<int32_t>(f));
     const auto [lo, hi] = bounds({t[0], t[1], t[2]});
     if (hi[0] < rim_lo[0] || hi[1] < rim_lo[1] || lo[0] > rim_hi[0] || lo[1] > rim_hi[1])
       continue;  // nowhere near the rim
@@ -220,161 +255,148 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     }
     if (cross(t[0], t[1], t[2]) <= 0) {
       e.problem = "the parameterization folds over under the component (a flipped triangle)";
-      return e;
+      return {};
     }
     touched.push_back(static_cast<int32_t>(f));
   }
   if (std::find(rim_vertex_placed.begin(), rim_vertex_placed.end(), false) !=
-      rim_vertex_placed.end()) {
+      rim_vertex_placed.end())
     e.problem = "the component's rim leaves the patch";
-    return e;
-  }
+  return touched;
+}
 
-  e.touched_faces = touched;
-  const bool keep_edges = mode == EmbedMode::KeepOriginalEdges;
-  // Step 7 remeshes the touched faces together with their neighbours across an edge, so
-  // the long edges of big photogrammetric triangles next to the rim can be split; the
-  // neighbours' far edges stay. Neighbours that hold a component, turn away (roof, corner)
-  // or fold over in u stay as they are.
+// Step 7 remeshes the touched faces together with their neighbours across an edge, so
+// the long edges of big photogrammetric triangles next to the rim can be split; the
+// neighbours' far edges stay. Neighbours that hold a component, turn away (roof, corner)
+// or fold over in u stay as they are.
+std::vector<int32_t> grow_region(const PatchInU& in, const std::vector<int32_t>& touched,
+                                 const std::vector<int32_t>& inside,
+                                 const std::vector<bool>& remeshable) {
+  const auto& tris = in.patch.triangles;
   std::vector<int32_t> region = touched;
-  if (keep_edges) {
-    std::vector<bool> in_touched(tris.size(), false);
-    for (int32_t f : touched)
-      in_touched[f] = true;
-    for (int32_t f : e.inside_faces)
-      in_touched[f] = true;  // removed with the component, never part of the strip
-    std::map<std::pair<int32_t, int32_t>, std::vector<int32_t>> faces_of_edge;
-    for (size_t f = 0; f < tris.size(); ++f) {
-      for (int i = 0; i < 3; ++i) {
-        const int32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
-        faces_of_edge[{std::min(a, b), std::max(a, b)}].push_back(static_cast<int32_t>(f));
-      }
+  std::vector<bool> in_touched(tris.size(), false);
+  for (int32_t f : touched)
+    in_touched[f] = true;
+  for (int32_t f : inside)
+    in_touched[f] = true;  // removed with the component, never part of the strip
+  std::map<std::pair<int32_t, int32_t>, std::vector<int32_t>> faces_of_edge;
+  for (size_t f = 0; f < tris.size(); ++f) {
+    for (int i = 0; i < 3; ++i) {
+      const int32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
+      faces_of_edge[{std::min(a, b), std::max(a, b)}].push_back(static_cast<int32_t>(f));
     }
-    std::vector<bool> added(tris.size(), false);
-    for (int32_t f : touched) {
-      for (int i = 0; i < 3; ++i) {
-        const int32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
-        for (int32_t g : faces_of_edge[{std::min(a, b), std::max(a, b)}]) {
-          if (in_touched[g] || added[g] || !remeshable[g]) continue;
-          const auto t = tri2d(g);
-          bool finite = true;
-          for (const Vec2& p : t)
-            finite = finite && std::isfinite(p[0]) && std::isfinite(p[1]);
-          if (!finite || cross(t[0], t[1], t[2]) <= 0) continue;
-          added[g] = true;
-          region.push_back(g);
-        }
+  }
+  std::vector<bool> added(tris.size(), false);
+  for (int32_t f : touched) {
+    for (int i = 0; i < 3; ++i) {
+      const int32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
+      for (int32_t g : faces_of_edge[{std::min(a, b), std::max(a, b)}]) {
+        if (in_touched[g] || added[g] || !remeshable[g]) continue;
+        const auto t = in.tri(g);
+        if (!in.finite(g) || cross(t[0], t[1], t[2]) <= 0) continue;
+        added[g] = true;
+        region.push_back(g);
       }
     }
   }
+  return region;
+}
 
-  Cdt cdt;
-  // ∂q into the CDT as a closed constraint, after the patch's part; false when
-  // constraints that crossed each other made a vertex off the rim (only the rim may cross
-  // patch edges: the parameterization overlaps there).
-  auto insert_rim = [&] {
-    std::vector<Cdt::Vertex_handle> rim_handles;
-    for (size_t k = 0; k < rim.size(); ++k) {
-      Cdt::Vertex_handle h = cdt.insert(K::Point_2(rim[k][0], rim[k][1]));
-      h->info().rim = static_cast<int32_t>(k);
-      rim_handles.push_back(h);
+// Retriangulate: the whole patch but its components' faces and the faces folded in u.
+std::vector<int32_t> whole_region(const PatchInU& in, const std::vector<int32_t>& touched,
+                                  const std::vector<int32_t>& inside,
+                                  const std::vector<bool>& holds_component) {
+  const size_t faces = in.patch.triangles.size();
+  std::vector<int32_t> region = touched;
+  std::vector<bool> in_region(faces, false);
+  for (int32_t f : touched)
+    in_region[f] = true;
+  for (int32_t f : inside)
+    in_region[f] = true;
+  for (size_t f = 0; f < faces; ++f) {
+    const auto fi = static_cast<int32_t>(f);
+    if (in_region[f] || (!holds_component.empty() && holds_component[f])) continue;
+    const auto t = in.tri(fi);
+    if (!in.finite(fi) || cross(t[0], t[1], t[2]) <= 0) continue;
+    in_region[f] = true;
+    region.push_back(fi);
+  }
+  return region;
+}
+
+// ∂q into the CDT as a closed constraint, after the patch's part; false when constraints
+// that crossed each other made a vertex off the rim (only the rim may cross patch edges:
+// the parameterization overlaps there).
+bool insert_rim(Cdt& cdt, const std::vector<Vec2>& rim) {
+  std::vector<Cdt::Vertex_handle> rim_handles;
+  for (size_t k = 0; k < rim.size(); ++k) {
+    Cdt::Vertex_handle h = cdt.insert(K::Point_2(rim[k][0], rim[k][1]));
+    h->info().rim = static_cast<int32_t>(k);
+    rim_handles.push_back(h);
+  }
+  for (size_t k = 0; k < rim.size(); ++k)
+    cdt.insert_constraint(rim_handles[k], rim_handles[(k + 1) % rim.size()]);
+  for (Cdt::Finite_vertices_iterator v = cdt.finite_vertices_begin();
+       v != cdt.finite_vertices_end(); ++v) {
+    if (v->info().id == kNone && v->info().rim == kNone &&
+        rim_parameter(rim, to_vec2(v->point())) < 0)
+      return false;
+  }
+  return true;
+}
+
+// The CDT of `faces` with the rim inserted. Keeping edges, every edge of the faces is a
+// constraint; re-triangulating, only the region's outline (shared with the faces that
+// stay) is. False when patch edges cross (the parameterization overlaps there).
+bool build_cdt(Cdt& cdt, const PatchInU& in, const std::vector<int32_t>& faces,
+               const std::vector<Vec2>& rim, bool keep_edges) {
+  const auto& tris = in.patch.triangles;
+  cdt.clear();
+  std::map<int32_t, Cdt::Vertex_handle> handle;
+  std::map<std::pair<int32_t, int32_t>, int> uses;
+  for (int32_t f : faces) {
+    for (int i = 0; i < 3; ++i) {
+      const int32_t v = tris[f][i], w = tris[f][(i + 1) % 3];
+      uses[{std::min(v, w), std::max(v, w)}]++;
+      if (handle.count(v)) continue;
+      Cdt::Vertex_handle h = cdt.insert(K::Point_2(in.u[v][0], in.u[v][1]));
+      h->info().id = v;
+      handle[v] = h;
     }
-    for (size_t k = 0; k < rim.size(); ++k)
-      cdt.insert_constraint(rim_handles[k], rim_handles[(k + 1) % rim.size()]);
-    for (Cdt::Finite_vertices_iterator v = cdt.finite_vertices_begin();
-         v != cdt.finite_vertices_end(); ++v) {
-      if (v->info().id == kNone && v->info().rim == kNone &&
-          rim_parameter(rim, to_vec2(v->point())) < 0)
-        return false;
-    }
-    return true;
-  };
-  // Builds the CDT of `faces` with the rim inserted; false when patch edges cross (the
-  // parameterization overlaps there).
-  auto build = [&](const std::vector<int32_t>& faces) {
-    cdt.clear();
-    std::map<int32_t, Cdt::Vertex_handle> handle;
-    for (int32_t f : faces) {
-      for (int32_t v : tris[f]) {
-        if (handle.count(v)) continue;
-        Cdt::Vertex_handle h = cdt.insert(K::Point_2(u[v][0], u[v][1]));
-        h->info().id = v;
-        handle[v] = h;
-      }
-    }
+  }
+  if (keep_edges) {
     for (int32_t f : faces) {
       for (int i = 0; i < 3; ++i)
         cdt.insert_constraint(handle[tris[f][i]], handle[tris[f][(i + 1) % 3]]);
     }
-    return insert_rim();
-  };
-  // Retriangulate: the whole patch but its components' faces and the faces folded in u;
-  // only the region's outline (shared with the faces that stay) and the rim constrain it.
-  auto build_free = [&](const std::vector<int32_t>& faces) {
-    cdt.clear();
-    std::map<int32_t, Cdt::Vertex_handle> handle;
-    std::map<std::pair<int32_t, int32_t>, int> uses;
-    for (int32_t f : faces) {
-      for (int i = 0; i < 3; ++i) {
-        const int32_t v = tris[f][i], w = tris[f][(i + 1) % 3];
-        uses[{std::min(v, w), std::max(v, w)}]++;
-        if (handle.count(v)) continue;
-        Cdt::Vertex_handle h = cdt.insert(K::Point_2(u[v][0], u[v][1]));
-        h->info().id = v;
-        handle[v] = h;
-      }
-    }
+  } else {
     for (const auto& [vw, count] : uses) {
       if (count == 1) cdt.insert_constraint(handle[vw.first], handle[vw.second]);
     }
-    return insert_rim();
-  };
-  if (keep_edges) {
-    if (!build(region)) {
-      region = touched;  // a neighbour overlaps in u: remesh the touched faces alone
-      if (!build(region)) {
-        e.problem =
-            "patch edges cross each other under the component (the parameterization overlaps)";
-        return e;
-      }
-    }
-  } else {
-    std::vector<bool> in_region(tris.size(), false);
-    for (int32_t f : touched)
-      in_region[f] = true;
-    for (int32_t f : e.inside_faces)
-      in_region[f] = true;
-    for (size_t f = 0; f < tris.size(); ++f) {
-      if (in_region[f] || (!holds_component.empty() && holds_component[f])) continue;
-      const auto t = tri2d(static_cast<int32_t>(f));
-      bool finite = true;
-      for (const Vec2& p : t)
-        finite = finite && std::isfinite(p[0]) && std::isfinite(p[1]);
-      if (!finite || cross(t[0], t[1], t[2]) <= 0) continue;
-      in_region[f] = true;
-      region.push_back(static_cast<int32_t>(f));
-    }
-    if (!build_free(region)) {
-      e.problem = "the patch's outline crosses itself in u (the parameterization overlaps)";
-      return e;
-    }
   }
+  return insert_rim(cdt, rim);
+}
 
-  // The region face holding a 2D point best (largest smallest barycentric coordinate).
-  Grid2 region_grid(cell);  // by position in `region`, so ties keep region's order
-  for (size_t i = 0; i < region.size(); ++i) {
-    const auto t = tri2d(region[i]);
-    const auto [lo, hi] = bounds({t[0], t[1], t[2]});
-    region_grid.insert(static_cast<int32_t>(i), lo, hi);
+// The region face holding a 2D point best (largest smallest barycentric coordinate).
+struct RegionLocator {
+  const PatchInU& in;
+  const std::vector<int32_t>& region;
+  Grid2 grid;  // by position in `region`, so ties keep region's order
+
+  RegionLocator(const PatchInU& p, const std::vector<int32_t>& r) : in(p), region(r), grid(p.cell) {
+    for (size_t i = 0; i < region.size(); ++i) {
+      const auto t = in.tri(region[i]);
+      const auto [lo, hi] = bounds({t[0], t[1], t[2]});
+      grid.insert(static_cast<int32_t>(i), lo, hi);
+    }
   }
-  auto holder = [&](const Vec2& p, std::array<double, 3>& bary) -> int32_t {
+  int32_t holder(const Vec2& p, std::array<double, 3>& bary) const {
     int32_t best = kNone;
     double best_min = -1e-7;
     // Within a hair of the point: a face holding it within the tolerance below.
-    for (const int32_t i :
-         region_grid.query({p[0] - 1e-6, p[1] - 1e-6}, {p[0] + 1e-6, p[1] + 1e-6})) {
+    for (const int32_t i : grid.query({p[0] - 1e-6, p[1] - 1e-6}, {p[0] + 1e-6, p[1] + 1e-6})) {
       const int32_t f = region[i];
-      const auto t = tri2d(f);
+      const auto t = in.tri(f);
       const auto b = barycentric(p, t[0], t[1], t[2]);
       const double m = std::min({b[0], b[1], b[2]});
       if (m > best_min) {
@@ -384,68 +406,65 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
       }
     }
     return best;
-  };
-
-  auto in_strip = [&](const Vec2& c) {
-    std::array<double, 3> b{};
-    const int32_t face = holder(c, b);
-    return face != kNone && std::min({b[0], b[1], b[2]}) >= 0 && !inside_polygon(rim, c);
-  };
-  if (keep_edges) {
-    refine_strip(cdt, rim, region_outline(tris, u, region), 0.5 * mean_edge(rim), region.size(),
-                 max_added_faces, in_strip);
-  } else {
-    // No refinement: the faces the Delaunay triangulation makes are the result. A face
-    // of the free triangulation may span several original faces, so its centroid alone
-    // does not say it lies in the region (where the region's vertices are cocircular, a
-    // Delaunay tie can put one across a notch of the outline): its edges' midpoints must
-    // lie in region faces too.
-    for (Cdt::Finite_faces_iterator f = cdt.finite_faces_begin(); f != cdt.finite_faces_end();
-         ++f) {
-      std::array<Vec2, 3> p{};
-      for (int i = 0; i < 3; ++i)
-        p[i] = to_vec2(f->vertex(i)->point());
-      // A sliver of rounding-error area between nearly collinear outline points lies
-      // outside the region (where the outline bends in by a rounding error).
-      double longest = 0;
-      for (int i = 0; i < 3; ++i)
-        longest =
-            std::max(longest, std::hypot(p[(i + 1) % 3][0] - p[i][0], p[(i + 1) % 3][1] - p[i][1]));
-      bool in = std::abs(cross(p[0], p[1], p[2])) > 1e-12 * longest * longest &&
-                in_strip({(p[0][0] + p[1][0] + p[2][0]) / 3, (p[0][1] + p[1][1] + p[2][1]) / 3});
-      for (int i = 0; i < 3 && in; ++i) {
-        const Vec2 mid{(p[i][0] + p[(i + 1) % 3][0]) / 2, (p[i][1] + p[(i + 1) % 3][1]) / 2};
-        std::array<double, 3> b{};
-        in = holder(mid, b) != kNone;
-      }
-      f->set_in_domain(in);
-    }
   }
+};
 
-  // Strip vertices: every CDT vertex, with its 3D position.
+// Re-triangulated, no refinement: the faces the Delaunay triangulation makes are the
+// result. A face of the free triangulation may span several original faces, so its
+// centroid alone does not say it lies in the region (where the region's vertices are
+// cocircular, a Delaunay tie can put one across a notch of the outline): its edges'
+// midpoints must lie in region faces too.
+void mark_free_strip(Cdt& cdt, const RegionLocator& where,
+                     const std::function<bool(const Vec2&)>& in_strip) {
+  for (Cdt::Finite_faces_iterator f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    std::array<Vec2, 3> p{};
+    for (int i = 0; i < 3; ++i)
+      p[i] = to_vec2(f->vertex(i)->point());
+    // A sliver of rounding-error area between nearly collinear outline points lies
+    // outside the region (where the outline bends in by a rounding error).
+    double longest = 0;
+    for (int i = 0; i < 3; ++i)
+      longest =
+          std::max(longest, std::hypot(p[(i + 1) % 3][0] - p[i][0], p[(i + 1) % 3][1] - p[i][1]));
+    bool in = std::abs(cross(p[0], p[1], p[2])) > 1e-12 * longest * longest &&
+              in_strip({(p[0][0] + p[1][0] + p[2][0]) / 3, (p[0][1] + p[1][1] + p[2][1]) / 3});
+    for (int i = 0; i < 3 && in; ++i) {
+      const Vec2 mid{(p[i][0] + p[(i + 1) % 3][0]) / 2, (p[i][1] + p[(i + 1) % 3][1]) / 2};
+      std::array<double, 3> b{};
+      in = where.holder(mid, b) != kNone;
+    }
+    f->set_in_domain(in);
+  }
+}
+
+// Strip vertices: every CDT vertex, with its 3D position (barycentric in the face that
+// holds it), and the rim's vertices in ∂q order with the faces they lie in. Points a
+// rounding error apart on the rim are one point: `same_as` maps the dropped one to it.
+std::map<Cdt::Vertex_handle, int32_t> strip_vertices(const Cdt& cdt, const RegionLocator& where,
+                                                     const CutRim& cut, Embedding& e,
+                                                     std::vector<int32_t>& same_as) {
+  const PatchGeometry& patch = where.in.patch;
   std::map<Cdt::Vertex_handle, int32_t> strip_id;
   std::vector<std::pair<double, int32_t>> on_rim;
+  std::vector<int32_t> on_rim_face;
   for (Cdt::Finite_vertices_iterator v = cdt.finite_vertices_begin();
        v != cdt.finite_vertices_end(); ++v) {
     const Vec2 p = to_vec2(v->point());
-    const double cut = v->info().rim >= 0  ? static_cast<double>(v->info().rim)
-                       : v->info().steiner ? -1.0
-                                           : rim_parameter(rim, p);
-    const double param = cut < 0 ? -1.0 : original_place(cut);
+    const double at = v->info().rim >= 0  ? static_cast<double>(v->info().rim)
+                      : v->info().steiner ? -1.0
+                                          : rim_parameter(cut.points, p);
+    const double param = at < 0 ? -1.0 : cut.original_place(at);
     Vec3 pos;
-    int32_t face = kNone;
+    std::array<double, 3> b{};
+    const int32_t face = where.holder(p, b);
     if (v->info().id >= 0) {
       pos = patch.positions[v->info().id];
-      std::array<double, 3> b{};
-      face = holder(p, b);
     } else {
-      std::array<double, 3> b{};
-      face = holder(p, b);
       if (face == kNone) {
         e.problem = "a rim point falls outside the patch";
-        return e;
+        return {};
       }
-      const Tri& t = tris[face];
+      const Tri& t = patch.triangles[face];
       for (int k = 0; k < 3; ++k) {
         pos[k] = b[0] * patch.positions[t[0]][k] + b[1] * patch.positions[t[1]][k] +
                  b[2] * patch.positions[t[2]][k];
@@ -458,22 +477,20 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     e.original.push_back(v->info().id);
     if (param >= 0) {
       on_rim.push_back({param, id});
-      e.rim_face.push_back(face);  // reordered below
+      on_rim_face.push_back(face);
     }
   }
-  // Rim vertices in ∂q order (rim_face follows its vertex).
   std::vector<std::pair<double, std::pair<int32_t, int32_t>>> order;
   for (size_t i = 0; i < on_rim.size(); ++i)
-    order.push_back({on_rim[i].first, {on_rim[i].second, e.rim_face[i]}});
+    order.push_back({on_rim[i].first, {on_rim[i].second, on_rim_face[i]}});
   std::sort(order.begin(), order.end());
-  // Points a rounding error apart on the rim (a rim vertex sitting on a patch edge, and
-  // that edge's intersection with the rim) are one point: keep the first, preferring an
-  // original vertex, and let the strip use it. Params wrap around: n is param 0 again.
-  const double n_rim = static_cast<double>(n);
-  std::vector<int32_t> same_as(e.positions.size());
+  // Keep the first of points a rounding error apart (a rim vertex sitting on a patch
+  // edge, and that edge's intersection with the rim), preferring an original vertex.
+  // Params wrap around: n is param 0 again.
+  const double n_rim = static_cast<double>(cut.n);
+  same_as.resize(e.positions.size());
   for (size_t i = 0; i < same_as.size(); ++i)
     same_as[i] = static_cast<int32_t>(i);
-  e.rim_face.clear();
   for (const auto& [param, vf] : order) {
     double p = param;
     if (n_rim - p < 1e-9) p = 0;  // the end of the last edge is the first vertex
@@ -501,17 +518,24 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     e.rim_param.pop_back();
     e.rim_face.pop_back();
   }
-
-  e.rim_vertex_place = place;
-  e.rim_vertex_entry.assign(n, kNone);
-  for (size_t k = 0, i = 0; k < n; ++k) {
-    while (i < e.rim_param.size() && e.rim_param[i] < place[k])
+  e.rim_vertex_place = cut.vertex_place;
+  e.rim_vertex_entry.assign(cut.n, kNone);
+  for (size_t k = 0, i = 0; k < cut.n; ++k) {
+    while (i < e.rim_param.size() && e.rim_param[i] < cut.vertex_place[k])
       ++i;
-    if (i < e.rim_param.size() && e.rim_param[i] == place[k])
+    if (i < e.rim_param.size() && e.rim_param[i] == cut.vertex_place[k])
       e.rim_vertex_entry[k] = static_cast<int32_t>(i);
   }
+  return strip_id;
+}
 
-  // Strip triangles: inside a region face and outside ∂q.
+// Strip triangles: inside a region face and outside ∂q, with texture coordinates
+// interpolated in the original face under each corner.
+void strip_triangles(const Cdt& cdt, const RegionLocator& where,
+                     const std::vector<std::array<Vec2, 3>>& face_uv,
+                     const std::map<Cdt::Vertex_handle, int32_t>& strip_id,
+                     const std::vector<int32_t>& same_as, bool keep_edges, Embedding& e) {
+  const auto& tris = where.in.patch.triangles;
   for (Cdt::Finite_faces_iterator f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
     if (!f->is_in_domain()) continue;
     Vec2 c{0, 0};
@@ -521,11 +545,11 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
       c[1] += q[1] / 3;
     }
     std::array<double, 3> b{};
-    const int32_t face = holder(c, b);
+    const int32_t face = where.holder(c, b);
     if (face == kNone) continue;
     Tri t{};
     std::array<Vec2, 3> uv{};
-    const auto orig = tri2d(face);
+    const auto orig = where.in.tri(face);
     for (int i = 0; i < 3; ++i) {
       t[i] = strip_id.at(f->vertex(i));
       const Vec2 p = to_vec2(f->vertex(i)->point());
@@ -537,9 +561,9 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
       if (!keep_edges) {
         const Vec2 q{p[0] + 0.01 * (c[0] - p[0]), p[1] + 0.01 * (c[1] - p[1])};
         std::array<double, 3> bq{};
-        if (const int32_t g = holder(q, bq); g != kNone) {
+        if (const int32_t g = where.holder(q, bq); g != kNone) {
           src = g;
-          corner_tri = tri2d(g);
+          corner_tri = where.in.tri(g);
         }
       }
       const auto w = barycentric(p, corner_tri[0], corner_tri[1], corner_tri[2]);
@@ -561,6 +585,65 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     e.strip_face.push_back(face);
     e.strip_uv.push_back(uv);
   }
+}
+
+}  // namespace
+
+// Step 5 and step 7, in order: the rim's collapse onto nearby patch vertices, the faces
+// it touches, the strip's region, the CDT with the rim cut in, the refinement, and the
+// strip read back out with its 3D positions and texture coordinates.
+Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
+                    const std::vector<std::array<Vec2, 3>>& face_uv,
+                    const std::vector<Vec2>& rim_in, const std::vector<bool>& remeshable,
+                    size_t max_added_faces, EmbedMode mode,
+                    const std::vector<bool>& holds_component) {
+  Embedding e;
+  // A hair is 0.2 of the rim's mean edge. The rim moves by less than that; the original
+  // surface not at all.
+  const double hair = 0.2 * mean_edge(rim_in);
+  const PatchInU in(patch, u, std::max(mean_edge(rim_in), 1e-9));
+  std::vector<bool> on_rim(patch.positions.size(), false);
+  std::vector<Vec2> moved = snap_rim_vertices(in, rim_in, hair, on_rim);
+  std::vector<double> place = slide_rim_vertices(in, rim_in, hair, moved);
+  const CutRim cut = thread_onto_rim(in, moved, std::move(place), hair, on_rim);
+  const std::vector<Vec2>& rim = cut.points;
+
+  const std::vector<int32_t> touched = touched_faces(in, rim, e);
+  if (!e.problem.empty()) return e;
+  e.touched_faces = touched;
+  const bool keep_edges = mode == EmbedMode::KeepOriginalEdges;
+  std::vector<int32_t> region = keep_edges
+                                    ? grow_region(in, touched, e.inside_faces, remeshable)
+                                    : whole_region(in, touched, e.inside_faces, holds_component);
+  Cdt cdt;
+  if (!build_cdt(cdt, in, region, rim, keep_edges)) {
+    if (!keep_edges) {
+      e.problem = "the patch's outline crosses itself in u (the parameterization overlaps)";
+      return e;
+    }
+    region = touched;  // a neighbour overlaps in u: remesh the touched faces alone
+    if (!build_cdt(cdt, in, region, rim, keep_edges)) {
+      e.problem =
+          "patch edges cross each other under the component (the parameterization overlaps)";
+      return e;
+    }
+  }
+  const RegionLocator where(in, region);
+  auto in_strip = [&](const Vec2& c) {
+    std::array<double, 3> b{};
+    const int32_t face = where.holder(c, b);
+    return face != kNone && std::min({b[0], b[1], b[2]}) >= 0 && !inside_polygon(rim, c);
+  };
+  if (keep_edges) {
+    refine_strip(cdt, rim, region_outline(patch.triangles, u, region), 0.5 * mean_edge(rim),
+                 region.size(), max_added_faces, in_strip);
+  } else {
+    mark_free_strip(cdt, where, in_strip);
+  }
+  std::vector<int32_t> same_as;
+  const auto strip_id = strip_vertices(cdt, where, cut, e, same_as);
+  if (!e.problem.empty()) return e;
+  strip_triangles(cdt, where, face_uv, strip_id, same_as, keep_edges, e);
   e.replaced_faces = region;
   return e;
 }

@@ -26,6 +26,7 @@
 #include "semanticmesh/fusion/deform.hpp"
 #include "semanticmesh/fusion/pose.hpp"
 #include "semanticmesh/fusion/quality.hpp"
+#include "split_rim.hpp"
 #include "surface_scale.hpp"
 
 namespace semanticmesh::fusion {
@@ -123,6 +124,32 @@ struct Site {
   std::unordered_set<uint32_t> under_set;  // the same, by index
   FaceIndex seed_face;                     // where the patch grows from
   Vec3 seed_point{0, 0, 0};
+};
+
+// Step 1's result: the library entry and the component posed in the mesh frame.
+struct Posed {
+  LibraryEntry* entry = nullptr;
+  ComponentPose pose;
+  std::vector<Vec3> rim3d;  // the posed rim ∂Q
+};
+
+// Steps 3-5's result: the patch, the surface seen at the component's scale, u, and the
+// rim embedded in it.
+struct Fit {
+  double radius = 0;
+  detail::Patch patch;
+  std::vector<detail::FaceSample> samples;                // per patch face
+  std::optional<detail::SmoothedNormals> smooth, crease;  // frames; the sharp-edge test
+  std::vector<Vec2> u;
+  Vec3 plane_origin{0, 0, 0}, plane_x{1, 0, 0}, plane_y{0, 1, 0};  // the frame ∂q is drawn in
+  detail::Embedding emb;
+};
+
+// What step 8 knew of the mesh before it changed it, for the validation.
+struct Stitched {
+  std::map<uint32_t, Point3> touched_vertices;  // Euler::remove_face drops isolated ones
+  std::set<std::pair<Point3, Point3>> border_before;
+  std::vector<VertexIndex> comp_vertex;  // mesh vertex of each component vertex
 };
 
 double median_edge_length(const PatchGeometry& g) {
@@ -615,11 +642,24 @@ struct Fuser::Impl {
             to_vec(sm.point(sm.target(sm.next(h))))};
   }
 
-  // Step 2 at the component's scale: fills `site` or says why the placement has no
-  // place on the wall. `near_face` / `near_point`: the surface nearest the centre.
-  std::string locate(const ComponentPose& pose, const LibraryEntry& entry,
-                     const std::vector<Vec3>& rim3d, FaceIndex near_face, const Vec3& near_point,
-                     Site& site) {
+  // Step 2 at the component's scale: fills `site` or says why the placement has no place
+  // on the wall: the rim's supporting plane (a robust fit over the ring the rim lies
+  // in), the faces under the component (removed whatever they are), and the seed the
+  // patch grows from.
+  std::string locate(const Posed& posed, Site& site) {
+    const ComponentPose& pose = posed.pose;
+    const LibraryEntry& entry = *posed.entry;
+    const std::vector<Vec3>& rim3d = posed.rim3d;
+    // The surface nearest the centre.
+    const auto [near_face, near_point] = closest(pose.centre, options.max_seed_distance);
+    if (near_face == SurfaceMesh::null_face()) {
+      return "off the facade: no surface within " + format_double(options.max_seed_distance) +
+             " m of the placement's centre";
+    }
+    if (const int32_t g = mesh.group()[near_face];
+        g != kNone && is_component_class(mesh.groups()[g].semantic)) {
+      return "overlaps " + mesh.groups()[g].name + ", fused before";
+    }
     // How far the posed component reaches behind its rim.
     double reach_back = 0;
     for (const Vec3& q : entry.component.mesh.positions) {
@@ -696,7 +736,27 @@ struct Fuser::Impl {
     return {};
   }
 
+  // The steps of fuse, in order (defined below it).
   ComponentResult fuse(const Placement& pl, int instance);
+  std::string pose_component(const Placement& pl, Posed& posed);
+  std::string fit_patch(const Posed& posed, Site& site, double base_radius, Fit& fit);
+  void see_at_component_scale(const Posed& posed, const Site& site, Fit& fit) const;
+  void parameterize(const Posed& posed, const Site& site, Fit& fit) const;
+  std::vector<Vec2> draw_rim(const Posed& posed, const Site& site, Fit& fit) const;
+  void embed(const Posed& posed, const Site& site, const std::vector<Vec2>& rim2d, Fit& fit) const;
+  bool release_orphans(Site& site, const Fit& fit) const;
+  std::string deform(const Posed& posed, const Site& site, const Fit& fit,
+                     const detail::SplitComponent& split, std::vector<Vec3>& out,
+                     ComponentResult& r) const;
+  std::vector<FaceLook> dress(const Placement& pl, LibraryEntry& entry, const Fit& fit,
+                              const detail::SplitComponent& split, ComponentResult& r);
+  std::string stitch(const Posed& posed, const Site& site, const Fit& fit,
+                     const detail::SplitComponent& split, const std::vector<Vec3>& deformed,
+                     const std::vector<FaceLook>& looks, int instance, Stitched& out);
+  std::string validate(const Stitched& stitched);
+  void commit(const Posed& posed, const Site& site, const detail::SplitComponent& split,
+              const std::vector<Vec3>& deformed, const Stitched& stitched, int instance,
+              ComponentResult& r);
 };
 
 Fuser::Fuser(Mesh& mesh, std::vector<Component> library, FuseOptions options)
@@ -729,367 +789,328 @@ double Fuser::distance_to_surface(const Vec3& point, double reach) {
                                           : norm(sub(p, point));
 }
 
+// The method, step by step (method.md, the paper's section 3): each step a function of
+// Fuser::Impl below, in this order. A step that finds no way on returns why.
 ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   const auto start = std::chrono::steady_clock::now();
   ComponentResult r;
   r.id = pl.id;
   r.component = pl.component;
-  auto reject = [&](std::string why) {
-    r.status = ComponentResult::Status::Rejected;
+  const auto finish = [&](ComponentResult::Status status, std::string why) {
+    r.status = status;
     r.reason = std::move(why);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return r;
   };
+  const auto reject = [&](std::string why) {
+    return finish(ComponentResult::Status::Rejected, std::move(why));
+  };
 
-  // Step 1: the pose.
-  step("pose");
-  auto it = library.find(pl.component);
-  if (it == library.end())
-    return reject("unknown component '" + pl.component + "' (not in the library)");
-  LibraryEntry& entry = it->second;
-  if (entry.rim.empty()) return reject("the library component has no single rim loop");
-  const ComponentSpec& spec = entry.component.spec;
-  Result<ComponentPose> posed =
-      pose_from_placement(pl, spec, {options.min_scale, options.max_scale});
-  if (!posed) return reject(posed.diagnostics.items().front().message);
-  const ComponentPose& pose = *posed;
+  step("pose");  // 1: the component posed in the mesh frame
+  Posed posed;
+  if (std::string problem = pose_component(pl, posed); !problem.empty()) return reject(problem);
+  r.patch_radius = options.radius_factor * 0.5 * std::hypot(pl.width, pl.height);
 
-  // Step 2: where the component meets the wall, judged at its scale: the rim's
-  step("locate");
-  // supporting plane (a robust fit over the ring the rim lies in), the faces under the
-  // component (removed whatever they are), and the seed the patch grows from.
-  const auto [near_face, near_point] = closest(pose.centre, options.max_seed_distance);
-  if (near_face == SurfaceMesh::null_face()) {
-    return reject("off the facade: no surface within " + format_double(options.max_seed_distance) +
-                  " m of the placement's centre");
-  }
-  SurfaceMesh& sm = mesh.surface();
-  if (const int32_t g = mesh.group()[near_face];
-      g != kNone && is_component_class(mesh.groups()[g].semantic)) {
-    return reject("overlaps " + mesh.groups()[g].name + ", fused before");
-  }
-  const double half_diagonal = 0.5 * std::hypot(pl.width, pl.height);
-  double radius = options.radius_factor * half_diagonal;
-  r.patch_radius = radius;
-  std::vector<Vec3> rim3d;
-  for (int32_t v : entry.rim)
-    rim3d.push_back(pose.apply(entry.component.mesh.positions[v]));
+  step("locate");  // 2: where it meets the wall, at its scale; what lies under it
   Site site;
-  if (std::string problem = locate(pose, entry, rim3d, near_face, near_point, site);
+  if (std::string problem = locate(posed, site); !problem.empty()) return reject(problem);
+
+  step("patch");  // 3-5: patch, parameterization, the rim embedded in it
+  Fit fit;
+  if (std::string problem = fit_patch(posed, site, r.patch_radius, fit); !problem.empty())
+    return reject(problem);
+  r.patch_radius = fit.radius;
+
+  step("split rim");  // 5 (end): the component's rim split where ∂q met patch edges
+  detail::SplitComponent split;
+  MeshSoup comp = posed.entry->component.mesh;
+  for (Vec3& q : comp.positions)
+    q = posed.pose.apply(q);
+  if (std::string problem = detail::split_component_rim(comp, posed.entry->rim, fit.emb, split);
       !problem.empty())
     return reject(problem);
-  const detail::Footprint& fp = site.footprint;
 
-  // Steps 3-5: patch, parameterization, embedding; the patch grows until it holds the rim.
-  step("patch");
-  detail::Patch patch;
-  detail::Embedding emb;
-  std::vector<Vec2> u;
-  std::optional<detail::SmoothedNormals> smooth, crease;           // frames; the sharp-edge test
-  Vec3 plane_origin{0, 0, 0}, plane_x{1, 0, 0}, plane_y{0, 1, 0};  // the seed frame of u
-  std::string last_problem;
-  // Radii to try: the planned one, smaller ones (a patch reaching a saddle vertex, such as
-  // an inner corner under the roof, cannot be flattened without overlap), then larger.
-  const double base_radius = radius;
+  step("deform");  // 6: the component deformed, its rim pinned to the embedded rim
+  std::vector<Vec3> deformed;
+  if (std::string problem = deform(posed, site, fit, split, deformed, r); !problem.empty())
+    return finish(ComponentResult::Status::Failed, "deformation failed: " + problem);
+  const std::vector<FaceLook> looks = dress(pl, *posed.entry, fit, split, r);
+
+  step("stitch");  // 8: S_i = (S_{i-1} \ U_i) ∪ V_i
+  Stitched stitched;
+  std::string problem = stitch(posed, site, fit, split, deformed, looks, instance, stitched);
+
+  step("validate");  // no new border, no self-intersection, nothing cut
+  if (problem.empty()) problem = validate(stitched);
+  if (!problem.empty()) {
+    if (const size_t lost = roll_back(edit); lost > 0) problem += lost_faces_note(lost);
+    r.texture.clear();
+    r.texture_reason.clear();
+    return finish(ComponentResult::Status::Failed, problem);
+  }
+  commit(posed, site, split, deformed, stitched, instance, r);
+  return finish(ComponentResult::Status::Fused, {});
+}
+
+std::string Fuser::Impl::pose_component(const Placement& pl, Posed& posed) {
+  auto it = library.find(pl.component);
+  if (it == library.end()) return "unknown component '" + pl.component + "' (not in the library)";
+  posed.entry = &it->second;
+  if (posed.entry->rim.empty()) return "the library component has no single rim loop";
+  Result<ComponentPose> pose =
+      pose_from_placement(pl, posed.entry->component.spec, {options.min_scale, options.max_scale});
+  if (!pose) return pose.diagnostics.items().front().message;
+  posed.pose = *pose;
+  for (int32_t v : posed.entry->rim)
+    posed.rim3d.push_back(posed.pose.apply(posed.entry->component.mesh.positions[v]));
+  return {};
+}
+
+// Steps 3-5, at the radii to try: the planned one, smaller ones (a patch reaching a
+// saddle vertex, such as an inner corner under the roof, cannot be flattened without
+// overlap), then larger.
+std::string Fuser::Impl::fit_patch(const Posed& posed, Site& site, double base_radius, Fit& fit) {
   const std::array<double, 6> factors{1.0, 0.8, 0.68, 1.35, 1.8, 2.4};
+  std::string last_problem;
   int releases = 0;
   for (size_t attempt = 0; attempt < factors.size(); ++attempt) {
-    radius = base_radius * factors[attempt];
-    patch = detail::select_patch(mesh, site.seed_face, site.seed_point, fp.origin, radius,
-                                 &site.under_set);
-    if (!patch.is_planar) {
+    fit = Fit{};
+    fit.radius = base_radius * factors[attempt];
+    fit.patch = detail::select_patch(mesh, site.seed_face, site.seed_point, site.footprint.origin,
+                                     fit.radius, &site.under_set);
+    if (!fit.patch.is_planar) {
       last_problem = "the patch around the component has a handle (" +
-                     std::to_string(patch.boundary_loops) + " boundary loops)";
+                     std::to_string(fit.patch.boundary_loops) + " boundary loops)";
       continue;
     }
-    // Frames at the component's scale: every vertex's from the normals smoothed over a
-    // disc of a sixth of the component's smaller side, the seed's the ring's plane.
-    std::vector<detail::FaceSample> samples;
-    for (const Tri& t : patch.geometry.triangles) {
-      const auto& p = patch.geometry.positions;
-      samples.push_back(detail::face_sample(p[t[0]], p[t[1]], p[t[2]]));
-    }
-    // Never below a few of the mesh's own edges: a disc that holds one or two faces is
-    // no smoothing at all, and frames that turn from face to face accumulate a twist in
-    // the transport of eq. 4 (the rim would land centimetres off on a coarse mesh).
-    const double edge = median_edge_length(patch.geometry);
-    smooth.emplace(samples, std::max(options.frame_smoothing_share * fp.min_size, 3 * edge),
-                   fp.normal, kWallCos);
-    crease.emplace(samples, std::max(options.crease_smoothing_share * fp.min_size, 3 * edge),
-                   fp.normal, kWallCos);
+    see_at_component_scale(posed, site, fit);
     // The rim crosses a crease of the wall when a stretch of it runs where the surface,
     // seen at the crease scale, turns away: the eaves across a window's top, a building
     // corner across its side. A window's own sill or a short clipped corner is a small
     // share of the rim; the validation after the stitch answers for what the strip does.
-    if (crosses_crease(rim3d, *crease, fp.normal))
-      return reject("the rim crosses a sharp edge (a roof edge or a building corner)");
-
-    patch.geometry.normals.clear();
-    for (const Vec3& p : patch.geometry.positions)
-      patch.geometry.normals.push_back(smooth->along(p));
-    patch.geometry.seed_normal = fp.normal;
-    patch.geometry.x_axis = pose.right;
-    // The seed: the patch vertex nearest the centre seen along the wall's normal. The
-    // faces under the component are not in the patch (they go, whatever they are, and a
-    // dent's reveals would only distort u), so around a component the patch is a ring
-    // and the seed lies on its inner edge.
-    double nearest = std::numeric_limits<double>::infinity();
-    for (size_t v = 0; v < patch.geometry.positions.size(); ++v) {
-      const Vec3& q = patch.geometry.positions[v];
-      const Vec2 at = fp.project(q);
-      const double d = std::hypot(at[0], at[1]) + std::abs(fp.depth(q));
-      if (d < nearest) {
-        nearest = d;
-        patch.geometry.seed = static_cast<int32_t>(v);
-      }
+    if (crosses_crease(posed.rim3d, *fit.crease, site.footprint.normal))
+      return "the rim crosses a sharp edge (a roof edge or a building corner)";
+    parameterize(posed, site, fit);
+    embed(posed, site, draw_rim(posed, site, fit), fit);
+    // A face under the component whose neighbour across an edge stays is released into
+    // the patch and the step redone at the same radius: its removal would open a border
+    // the component does not close.
+    if (fit.emb.problem.empty() && releases < 3 && release_orphans(site, fit)) {
+      ++releases;
+      --attempt;
+      continue;
     }
-    plane_origin = patch.geometry.positions[patch.geometry.seed];
-    plane_x = fp.x;
-    plane_y = fp.y;
-    if (options.parameterization == FuseOptions::Parameterization::PlanarProjection) {
-      // The ablation: the patch projected on the rim's supporting plane.
-      u.clear();
-      for (const Vec3& q : patch.geometry.positions)
-        u.push_back({dot(sub(q, plane_origin), plane_x), dot(sub(q, plane_origin), plane_y)});
-    } else {
-      ParameterizeOptions po;
-      po.max_stretch = 1.1;  // the frames are smoothed (see the option)
-      u = parameterize_geodesic_vectors(patch.geometry, po);
-    }
-    // ∂q: the rim in the seed frame F_1 (the wall's plane), about the centre's place in
-    // u. The centre lies over the faces under the component, which are not in u: its
-    // place is where the patch vertices inside the rim put it, each by its own offset
-    // from the centre along the wall, averaged (on a curved wall the arc-against-chord
-    // errors of the two sides cancel, so the component wraps round the wall about its
-    // centre as u unrolls the surface; on a noisy wall one vertex's error is averaged).
-    Vec2 centre_u{0, 0};
-    size_t inside = 0;
-    for (size_t v = 0; v < u.size(); ++v) {
-      const Vec3& q = patch.geometry.positions[v];
-      if (!std::isfinite(u[v][0]) || !std::isfinite(u[v][1]) || fp.signed_distance(q) >= 0)
-        continue;
-      const Vec2 along = fp.project(q);
-      centre_u = {centre_u[0] + u[v][0] - along[0], centre_u[1] + u[v][1] - along[1]};
-      ++inside;
-    }
-    if (inside == 0) {
-      const Vec2 along = fp.project(plane_origin);
-      centre_u = {-along[0], -along[1]};
-    } else {
-      centre_u = {centre_u[0] / static_cast<double>(inside),
-                  centre_u[1] / static_cast<double>(inside)};
-    }
-    // The frame u is drawn in, as a plane through the wall (for the photo texture).
-    plane_origin = sub(fp.origin, add(scale(fp.x, centre_u[0]), scale(fp.y, centre_u[1])));
-    std::vector<Vec2> rim2d;
-    for (const Vec3& q : rim3d) {
-      const Vec2 along = fp.project(q);
-      rim2d.push_back({centre_u[0] + along[0], centre_u[1] + along[1]});
-    }
-    // Step 7 may re-triangulate a face next to the rim unless it holds a component or
-    // turns away from the wall at the component's scale (a roof across the eaves, the
-    // next wall round a corner).
-    // Only faces near the rim can be the strip's neighbours: the others are not asked.
-    std::vector<bool> remeshable(patch.faces.size()), holds_component(patch.faces.size());
-    for (size_t f = 0; f < patch.faces.size(); ++f) {
-      const int32_t g = mesh.group()[patch.faces[f]];
-      holds_component[f] = g != kNone && is_component_class(mesh.groups()[g].semantic);
-      const Tri& t = patch.geometry.triangles[f];
-      const auto& p = patch.geometry.positions;
-      const double size = std::max(
-          {norm(sub(p[t[1]], p[t[0]])), norm(sub(p[t[2]], p[t[1]])), norm(sub(p[t[0]], p[t[2]]))});
-      const double near = 0.25 * fp.min_size + 2 * size;
-      remeshable[f] =
-          !holds_component[f] && std::abs(fp.signed_distance(samples[f].centroid, near)) <= near &&
-          angle_deg(crease->at(samples[f].centroid), fp.normal) <= options.max_normal_angle_deg;
-    }
-    const auto budget = static_cast<size_t>(
-        options.strip_face_budget * static_cast<double>(entry.component.mesh.triangles.size()));
-    emb = detail::embed_rim(patch.geometry, u, patch.face_uv, rim2d, remeshable, budget,
-                            options.embedding == FuseOptions::Embedding::Retriangulate
-                                ? detail::EmbedMode::Retriangulate
-                                : detail::EmbedMode::KeepOriginalEdges,
-                            holds_component);
-    r.patch_radius = radius;
-    if (emb.problem.empty() && overlaps_untouched(patch, emb)) {
-      emb.problem = "the parameterization overlaps itself around the rim (a saddle vertex nearby)";
-    }
-    // A face under the component whose neighbour across an edge stays (the rim, drawn in
-    // u, passed inside that neighbour) is released into the patch and the step redone:
-    // its removal would open a border the component does not close.
-    if (emb.problem.empty() && releases < 3) {
-      std::vector<FaceIndex> orphans = orphaned_under(site, patch, emb);
-      // Likewise where a rim edge has no strip face along it: the rim, drawn in u, passed
-      // over the hole the faces under the component left (u is distorted there by more
-      // than the margin); the faces under it near that edge come back into the patch.
-      for (FaceIndex f : under_near_bare_rim(site, emb)) {
-        if (std::find(orphans.begin(), orphans.end(), f) == orphans.end()) orphans.push_back(f);
-      }
-      if (!orphans.empty()) {
-        for (FaceIndex f : orphans) {
-          site.under_set.erase(f.idx());
-          site.under.erase(std::find(site.under.begin(), site.under.end(), f));
-        }
-        ++releases;
-        --attempt;  // the same radius again
-        continue;
-      }
-    }
-    if (emb.problem.empty()) break;
-    last_problem = emb.problem;
+    if (fit.emb.problem.empty()) break;
+    last_problem = fit.emb.problem;
   }
-  if (!patch.is_planar || !emb.problem.empty() || !smooth) return reject(last_problem);
-
-  // Nothing removed may hold a component yet; the surface the rim meets must be the
-  // wall's at the component's scale, not turn round a roof edge or a building corner.
-  for (const auto* faces : {&emb.touched_faces, &emb.inside_faces}) {
+  if (!fit.patch.is_planar || !fit.emb.problem.empty() || !fit.smooth) return last_problem;
+  // Nothing removed may hold a component yet.
+  for (const auto* faces : {&fit.emb.touched_faces, &fit.emb.inside_faces}) {
     for (int32_t f : *faces) {
-      const int32_t g = mesh.group()[patch.faces[f]];
+      const int32_t g = mesh.group()[fit.patch.faces[f]];
       if (g != kNone && is_component_class(mesh.groups()[g].semantic))
-        return reject("overlaps " + mesh.groups()[g].name + ", fused before");
+        return "overlaps " + mesh.groups()[g].name + ", fused before";
     }
   }
-  step("split rim");
-  // Step 5 (end): split the component's rim edges where ∂q met patch edges, so the two
-  // rims match vertex to vertex.
-  MeshSoup comp = entry.component.mesh;
-  for (Vec3& q : comp.positions)
-    q = pose.apply(q);
-  const size_t n_rim = entry.rim.size();
-  std::vector<int32_t> rim_ids(emb.rim.size());  // component vertex of each embedded rim vertex
-  std::map<std::pair<int32_t, int32_t>, std::vector<int32_t>> inserted;  // rim edge -> new vertices
-  std::map<int32_t, double> rim_place;  // rim points moved or inserted -> their place on ∂Q
-  // Each embedded rim point is either a vertex of ∂q (which may have slid along its side,
-  // and then takes its rest position there too, so a flat wall keeps the component rigid)
-  // or a new point between two of them.
-  std::vector<int32_t> vertex_of_entry(emb.rim.size(), kNone);
-  for (size_t k = 0; k < n_rim; ++k) {
-    if (emb.rim_vertex_entry[k] == kNone) return reject("a rim vertex was lost in the embedding");
-    vertex_of_entry[emb.rim_vertex_entry[k]] = static_cast<int32_t>(k);
-  }
-  std::vector<Vec3> posed_rim;
-  for (int32_t v : entry.rim)
-    posed_rim.push_back(comp.positions[v]);
-  auto along = [&](double place) {
-    const auto k = static_cast<size_t>(std::floor(place));
-    const double t = place - static_cast<double>(k);
-    const Vec3 &a = posed_rim[k % n_rim], &b = posed_rim[(k + 1) % n_rim];
-    return Vec3{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])};
-  };
-  size_t last_k = 0;
-  for (size_t i = 0; i < emb.rim.size(); ++i) {
-    if (vertex_of_entry[i] != kNone) {
-      last_k = static_cast<size_t>(vertex_of_entry[i]);
-      rim_ids[i] = entry.rim[last_k];
-      comp.positions[entry.rim[last_k]] = along(emb.rim_vertex_place[last_k]);
-      if (emb.rim_vertex_place[last_k] != static_cast<double>(last_k))
-        rim_place[rim_ids[i]] = emb.rim_vertex_place[last_k];
-      continue;
-    }
-    comp.positions.push_back(along(emb.rim_param[i]));
-    rim_ids[i] = static_cast<int32_t>(comp.positions.size() - 1);
-    inserted[{entry.rim[last_k], entry.rim[(last_k + 1) % n_rim]}].push_back(rim_ids[i]);
-    rim_place[rim_ids[i]] = emb.rim_param[i];
-  }
-  // Split the component faces on the rim edges that received new vertices. A face with
-  // one such edge is fanned from its opposite corner; a face with two or three (a coarse
-  // door, a panel whose rim is its four corners) is fanned from a new vertex at its
-  // centroid, which the deformation then moves like any interior vertex.
-  std::vector<Tri> comp_faces;
-  std::vector<int32_t> comp_face_source;  // the library face each one comes from
-  for (const Tri& t : comp.triangles) {
-    const auto source = static_cast<int32_t>(&t - comp.triangles.data());
-    // The face's outline in its own order, with the points inserted on its rim edges
-    // (the rim runs against its faces: the face's edge a -> b is the rim's b -> a).
-    std::vector<int32_t> outline;
-    std::array<bool, 3> split{};
-    for (int i = 0; i < 3; ++i) {
-      const int32_t a = t[i], b = t[(i + 1) % 3];
-      outline.push_back(a);
-      const auto found = inserted.find({b, a});
-      if (found == inserted.end()) continue;
-      split[i] = true;
-      outline.insert(outline.end(), found->second.rbegin(), found->second.rend());
-    }
-    const int splits = split[0] + split[1] + split[2];
-    if (splits == 0) {
-      comp_faces.push_back(t);
-      comp_face_source.push_back(source);
-      continue;
-    }
-    int32_t hub;
-    size_t from = 0;  // the outline position the fan starts at
-    if (splits == 1) {
-      const int i = split[0] ? 0 : split[1] ? 1 : 2;
-      hub = t[(i + 2) % 3];  // the corner opposite the split edge
-      from = static_cast<size_t>(std::find(outline.begin(), outline.end(), hub) - outline.begin());
-    } else {
-      Vec3 centroid{0, 0, 0};
-      for (int32_t v : t)
-        centroid = add(centroid, scale(comp.positions[v], 1.0 / 3));
-      comp.positions.push_back(centroid);
-      hub = static_cast<int32_t>(comp.positions.size() - 1);
-    }
-    const size_t m = outline.size();
-    for (size_t j = 0; j < m; ++j) {
-      const int32_t p = outline[(from + j) % m], q = outline[(from + j + 1) % m];
-      if (p == hub || q == hub) continue;
-      comp_faces.push_back({p, q, hub});
-      comp_face_source.push_back(source);
-    }
-  }
+  return {};
+}
 
-  // Step 6: deformation, rim pinned to the embedded rim.
-  step("deform");
-  // The rim's frames follow the wall at the component's scale (smoothed normals).
-  std::vector<Vec3> rim_normals;
-  for (int32_t v : emb.rim)
-    rim_normals.push_back(smooth->along(emb.positions[v]));
+// Frames at the component's scale: every vertex's from the normals smoothed over a disc
+// of a sixth of the component's smaller side (the sharp-edge test's over a third), the
+// seed's the ring's plane.
+void Fuser::Impl::see_at_component_scale(const Posed& posed, const Site& site, Fit& fit) const {
+  const detail::Footprint& fp = site.footprint;
+  PatchGeometry& g = fit.patch.geometry;
+  for (const Tri& t : g.triangles)
+    fit.samples.push_back(
+        detail::face_sample(g.positions[t[0]], g.positions[t[1]], g.positions[t[2]]));
+  // Never below a few of the mesh's own edges: a disc that holds one or two faces is no
+  // smoothing at all, and frames that turn from face to face accumulate a twist in the
+  // transport of eq. 4 (the rim would land centimetres off on a coarse mesh).
+  const double edge = median_edge_length(g);
+  fit.smooth.emplace(fit.samples, std::max(options.frame_smoothing_share * fp.min_size, 3 * edge),
+                     fp.normal, kWallCos);
+  fit.crease.emplace(fit.samples, std::max(options.crease_smoothing_share * fp.min_size, 3 * edge),
+                     fp.normal, kWallCos);
+  g.normals.clear();
+  for (const Vec3& p : g.positions)
+    g.normals.push_back(fit.smooth->along(p));
+  g.seed_normal = fp.normal;
+  g.x_axis = posed.pose.right;
+  // The seed: the patch vertex nearest the centre seen along the wall's normal. The faces
+  // under the component are not in the patch (they go, whatever they are, and a dent's
+  // reveals would only distort u), so around a component the patch is a ring and the
+  // seed lies on its inner edge.
+  double nearest = std::numeric_limits<double>::infinity();
+  for (size_t v = 0; v < g.positions.size(); ++v) {
+    const Vec3& q = g.positions[v];
+    const Vec2 at = fp.project(q);
+    const double d = std::hypot(at[0], at[1]) + std::abs(fp.depth(q));
+    if (d < nearest) {
+      nearest = d;
+      g.seed = static_cast<int32_t>(v);
+    }
+  }
+}
+
+// Step 4: u, the patch flattened by geodesic vectors (eqs. 2-5), or the ablation's
+// projection on the rim's supporting plane.
+void Fuser::Impl::parameterize(const Posed&, const Site& site, Fit& fit) const {
+  const PatchGeometry& g = fit.patch.geometry;
+  fit.plane_x = site.footprint.x;
+  fit.plane_y = site.footprint.y;
+  if (options.parameterization == FuseOptions::Parameterization::PlanarProjection) {
+    const Vec3& o = g.positions[g.seed];
+    for (const Vec3& q : g.positions)
+      fit.u.push_back({dot(sub(q, o), fit.plane_x), dot(sub(q, o), fit.plane_y)});
+    return;
+  }
+  ParameterizeOptions po;
+  po.max_stretch = 1.1;  // the frames are smoothed (see the option)
+  fit.u = parameterize_geodesic_vectors(g, po);
+}
+
+// ∂q: the rim in the seed frame F_1 (the wall's plane), about the centre's place in u.
+// The centre lies over the faces under the component, which are not in u: its place is
+// where the patch vertices inside the rim put it, each by its own offset from the centre
+// along the wall, averaged (on a curved wall the arc-against-chord errors of the two
+// sides cancel, so the component wraps round the wall about its centre as u unrolls the
+// surface; on a noisy wall one vertex's error is averaged).
+std::vector<Vec2> Fuser::Impl::draw_rim(const Posed& posed, const Site& site, Fit& fit) const {
+  const detail::Footprint& fp = site.footprint;
+  const PatchGeometry& g = fit.patch.geometry;
+  Vec2 centre_u{0, 0};
+  size_t inside = 0;
+  for (size_t v = 0; v < fit.u.size(); ++v) {
+    const Vec3& q = g.positions[v];
+    if (!std::isfinite(fit.u[v][0]) || !std::isfinite(fit.u[v][1]) || fp.signed_distance(q) >= 0)
+      continue;
+    const Vec2 along = fp.project(q);
+    centre_u = {centre_u[0] + fit.u[v][0] - along[0], centre_u[1] + fit.u[v][1] - along[1]};
+    ++inside;
+  }
+  if (inside == 0) {
+    const Vec2 along = fp.project(g.positions[g.seed]);
+    centre_u = {-along[0], -along[1]};
+  } else {
+    centre_u = {centre_u[0] / static_cast<double>(inside),
+                centre_u[1] / static_cast<double>(inside)};
+  }
+  // The frame u is drawn in, as a plane through the wall (for the photo texture).
+  fit.plane_origin = sub(fp.origin, add(scale(fp.x, centre_u[0]), scale(fp.y, centre_u[1])));
+  std::vector<Vec2> rim2d;
+  for (const Vec3& q : posed.rim3d) {
+    const Vec2 along = fp.project(q);
+    rim2d.push_back({centre_u[0] + along[0], centre_u[1] + along[1]});
+  }
+  return rim2d;
+}
+
+// Step 5: ∂q inserted into the patch (embed.hpp). Step 7 may re-triangulate a face next
+// to the rim unless it holds a component or turns away from the wall at the component's
+// scale (a roof across the eaves, the next wall round a corner); only faces near the rim
+// can be the strip's neighbours, the others are not asked.
+void Fuser::Impl::embed(const Posed& posed, const Site& site, const std::vector<Vec2>& rim2d,
+                        Fit& fit) const {
+  const detail::Footprint& fp = site.footprint;
+  const detail::Patch& patch = fit.patch;
+  std::vector<bool> remeshable(patch.faces.size()), holds_component(patch.faces.size());
+  for (size_t f = 0; f < patch.faces.size(); ++f) {
+    const int32_t g = mesh.group()[patch.faces[f]];
+    holds_component[f] = g != kNone && is_component_class(mesh.groups()[g].semantic);
+    const Tri& t = patch.geometry.triangles[f];
+    const auto& p = patch.geometry.positions;
+    const double size = std::max(
+        {norm(sub(p[t[1]], p[t[0]])), norm(sub(p[t[2]], p[t[1]])), norm(sub(p[t[0]], p[t[2]]))});
+    const double near = 0.25 * fp.min_size + 2 * size;
+    const Vec3& c = fit.samples[f].centroid;
+    remeshable[f] = !holds_component[f] && std::abs(fp.signed_distance(c, near)) <= near &&
+                    angle_deg(fit.crease->at(c), fp.normal) <= options.max_normal_angle_deg;
+  }
+  const auto budget =
+      static_cast<size_t>(options.strip_face_budget *
+                          static_cast<double>(posed.entry->component.mesh.triangles.size()));
+  fit.emb = detail::embed_rim(patch.geometry, fit.u, patch.face_uv, rim2d, remeshable, budget,
+                              options.embedding == FuseOptions::Embedding::Retriangulate
+                                  ? detail::EmbedMode::Retriangulate
+                                  : detail::EmbedMode::KeepOriginalEdges,
+                              holds_component);
+  if (fit.emb.problem.empty() && overlaps_untouched(patch, fit.emb))
+    fit.emb.problem =
+        "the parameterization overlaps itself around the rim (a saddle vertex nearby)";
+}
+
+// Faces under the component whose neighbour across an edge stays (the rim, drawn in u,
+// passed inside that neighbour), and those near a rim edge with no strip face along it
+// (the rim passed over the hole the faces under the component left: u is distorted there
+// by more than the margin), come back into the patch. True when any did.
+bool Fuser::Impl::release_orphans(Site& site, const Fit& fit) const {
+  std::vector<FaceIndex> orphans = orphaned_under(site, fit.patch, fit.emb);
+  for (FaceIndex f : under_near_bare_rim(site, fit.emb)) {
+    if (std::find(orphans.begin(), orphans.end(), f) == orphans.end()) orphans.push_back(f);
+  }
+  for (FaceIndex f : orphans) {
+    site.under_set.erase(f.idx());
+    site.under.erase(std::find(site.under.begin(), site.under.end(), f));
+  }
+  return !orphans.empty();
+}
+
+// Step 6. The rim's frames follow the wall at the component's scale (smoothed normals),
+// or the component's own frame where the rim is noisy (Auto) or when asked.
+std::string Fuser::Impl::deform(const Posed& posed, const Site& site, const Fit& fit,
+                                const detail::SplitComponent& split, std::vector<Vec3>& out,
+                                ComponentResult& r) const {
+  const detail::Embedding& emb = fit.emb;
   // Rim noise: how far the embedded rim strays from the smooth (quadratic) surface that
   // fits it best. Curvature fits; photogrammetric noise and bumps do not.
   std::vector<Vec3> rim_points;
   for (int32_t v : emb.rim)
     rim_points.push_back(emb.positions[v]);
+  const ComponentPose& pose = posed.pose;
   r.rim_noise = detail::quadric_residual(rim_points, pose.centre, pose.right, pose.up, pose.normal);
   const FuseOptions::Frames frames = forced_frames.value_or(options.frames);
-  const bool component_frames =
-      frames == FuseOptions::Frames::Component ||
-      (frames == FuseOptions::Frames::Auto && r.rim_noise > options.rim_noise_share * fp.min_size);
+  const bool component_frames = frames == FuseOptions::Frames::Component ||
+                                (frames == FuseOptions::Frames::Auto &&
+                                 r.rim_noise > options.rim_noise_share * site.footprint.min_size);
   r.frames = component_frames ? "component" : "surface";
   DeformInput in;
-  in.rest = comp.positions;
-  in.triangles = comp_faces;
-  in.rim = rim_ids;
-  for (int32_t v : emb.rim)
-    in.rim_target.push_back(emb.positions[v]);
+  in.rest = split.posed.positions;
+  in.triangles = split.faces;
+  in.rim = split.rim_ids;
+  in.rim_target = rim_points;
   if (!component_frames) {
-    for (const Vec3& n : rim_normals)
-      in.rim_rotation.push_back(minimal_rotation(pose.normal, n));
+    for (int32_t v : emb.rim)
+      in.rim_rotation.push_back(minimal_rotation(pose.normal, fit.smooth->along(emb.positions[v])));
   }
   Result<DeformResult> deformed = deform_component(in);
-  if (!deformed) {
-    r.status = ComponentResult::Status::Failed;
-    r.reason =
-        "deformation failed: " +
-        (deformed.diagnostics.empty() ? std::string("?") : deformed.diagnostics.items()[0].message);
-    return r;
-  }
+  if (!deformed)
+    return deformed.diagnostics.empty() ? std::string("?")
+                                        : deformed.diagnostics.items()[0].message;
+  out = std::move(deformed->positions);
+  return {};
+}
 
-  // The component's texture: the photo under it, or the library's (see photo_texture.hpp).
-  std::vector<FaceLook> looks(comp_faces.size());
+// The component's texture: the photo under it, or the library's (see photo_texture.hpp).
+std::vector<FaceLook> Fuser::Impl::dress(const Placement& pl, LibraryEntry& entry, const Fit& fit,
+                                         const detail::SplitComponent& split, ComponentResult& r) {
+  const std::vector<Tri>& faces = split.faces;
+  std::vector<FaceLook> looks(faces.size());
   const bool want_photo =
       pl.texture.empty() ? options.texture == FuseOptions::Texture::Photo : pl.texture == "photo";
   bool photo = false;
   if (want_photo) {
     // Each vertex at its projection on the seed's tangent plane, as ∂Q was drawn in u;
     // the rim's vertices where the embedding put them, so they match the strip exactly.
-    std::vector<Vec2> vertex_u(comp.positions.size());
-    for (size_t i = 0; i < comp.positions.size(); ++i) {
-      const Vec3 d = sub(comp.positions[i], plane_origin);
-      vertex_u[i] = {dot(d, plane_x), dot(d, plane_y)};
+    const std::vector<Vec3>& positions = split.posed.positions;
+    std::vector<Vec2> vertex_u(positions.size());
+    for (size_t i = 0; i < positions.size(); ++i) {
+      const Vec3 d = sub(positions[i], fit.plane_origin);
+      vertex_u[i] = {dot(d, fit.plane_x), dot(d, fit.plane_y)};
     }
-    for (size_t i = 0; i < emb.rim.size(); ++i)
-      vertex_u[rim_ids[i]] = emb.plane[emb.rim[i]];
+    for (size_t i = 0; i < fit.emb.rim.size(); ++i)
+      vertex_u[split.rim_ids[i]] = fit.emb.plane[fit.emb.rim[i]];
+    const detail::Patch& patch = fit.patch;
     std::vector<int32_t> textured_material(patch.faces.size(), kNone);
     for (size_t f = 0; f < patch.faces.size(); ++f) {
       const int32_t m = mesh.material()[patch.faces[f]];
@@ -1098,27 +1119,34 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
         textured_material[f] = m;
     }
     const detail::PhotoTexture pt = detail::photo_texture(
-        {&patch.geometry.triangles, &u, &patch.face_uv, &textured_material}, vertex_u, comp_faces);
+        {&patch.geometry.triangles, &fit.u, &patch.face_uv, &textured_material}, vertex_u, faces);
     if (pt.problem.empty()) {
       photo = true;
-      for (size_t j = 0; j < comp_faces.size(); ++j)
+      for (size_t j = 0; j < faces.size(); ++j)
         looks[j] = {pt.material[j], pt.uv[j]};
     } else {
       r.texture_reason = pt.problem;
     }
   }
   if (!photo) {
-    for (size_t j = 0; j < comp_faces.size(); ++j)
-      looks[j] = library_look(entry, comp_face_source[j], comp_faces[j], rim_place);
+    for (size_t j = 0; j < faces.size(); ++j)
+      looks[j] = library_look(entry, split.face_source[j], faces[j], split.rim_place);
   }
   r.texture = photo ? "photo" : "library";
+  return looks;
+}
 
-  // Step 8: stitch, S_i = (S_{i-1} \ U_i) ∪ V_i, undone if the mesh refuses a face.
-  step("stitch");
-  std::vector<Removed>& removed = edit.removed;
-  std::map<uint32_t, Point3> touched_vertices;  // Euler::remove_face drops isolated ones
-  // What goes: the strip's faces first (the strip's triangles name them by position in
-  // this list), then the faces inside the rim and those under the component.
+// Step 8: the strip's faces, those inside the rim and those under the component go; the
+// strip and the component come. Every change is recorded in `edit`, so it can be undone.
+std::string Fuser::Impl::stitch(const Posed& posed, const Site& site, const Fit& fit,
+                                const detail::SplitComponent& split,
+                                const std::vector<Vec3>& deformed,
+                                const std::vector<FaceLook>& looks, int instance, Stitched& out) {
+  SurfaceMesh& sm = mesh.surface();
+  const detail::Embedding& emb = fit.emb;
+  const detail::Patch& patch = fit.patch;
+  // The strip's faces first (the strip's triangles name them by position in this list),
+  // then the faces inside the rim and those under the component.
   std::vector<FaceIndex> going;
   for (int32_t f : emb.replaced_faces)
     going.push_back(patch.faces[f]);
@@ -1127,19 +1155,19 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   for (FaceIndex f : site.under) {
     if (std::find(going.begin(), going.end(), f) == going.end()) going.push_back(f);
   }
-  // The border as it was around the edit, so a new border edge anywhere shows (the
-  // faces under the component must be enclosed by the rim, or their removal opens one).
-  std::set<std::pair<Point3, Point3>> border_before;
+  // The border as it was around the edit, so a new border edge anywhere shows (the faces
+  // under the component must be enclosed by the rim, or their removal opens one).
   for (FaceIndex face : going) {
     for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(face), sm)) {
       for (HalfedgeIndex g : CGAL::halfedges_around_target(h, sm)) {
         for (HalfedgeIndex b : {g, sm.opposite(g)}) {
           if (sm.is_border(b))
-            border_before.insert({sm.point(sm.source(b)), sm.point(sm.target(b))});
+            out.border_before.insert({sm.point(sm.source(b)), sm.point(sm.target(b))});
         }
       }
     }
   }
+  std::vector<Removed>& removed = edit.removed;
   for (FaceIndex face : going) {
     Removed rec{};
     int k = 0;
@@ -1147,50 +1175,37 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
       rec.v[k] = sm.target(h);
       rec.p[k] = sm.point(sm.target(h));
       rec.uv[k++] = mesh.uv()[h];
-      touched_vertices.emplace(sm.target(h).idx(), sm.point(sm.target(h)));
+      out.touched_vertices.emplace(sm.target(h).idx(), sm.point(sm.target(h)));
     }
     rec.material = mesh.material()[face];
     rec.group = mesh.group()[face];
     removed.push_back(rec);
     CGAL::Euler::remove_face(sm.halfedge(face), sm);
   }
-  std::vector<VertexIndex> removed_vertices;  // isolated by the removal; kept for undo
-  std::vector<Point3> removed_points;
-  for (const auto& [vi, p] : touched_vertices) {
-    if (sm.is_removed(VertexIndex(vi))) {
-      removed_vertices.push_back(VertexIndex(vi));
-      removed_points.push_back(p);
-    }
-  }
-  std::vector<VertexIndex>& new_vertices = edit.new_vertices;
   std::vector<VertexIndex> strip_vertex(emb.positions.size(), SurfaceMesh::null_vertex());
   for (size_t i = 0; i < emb.positions.size(); ++i) {
     if (emb.original[i] != kNone) {
       const VertexIndex v = patch.vertices[emb.original[i]];
-      if (!sm.is_removed(v)) strip_vertex[i] = v;
+      if (!sm.is_removed(v)) strip_vertex[i] = v;  // Euler::remove_face drops isolated ones
     }
   }
   auto strip_handle = [&](int32_t i) {
     if (strip_vertex[i] == SurfaceMesh::null_vertex()) {
       strip_vertex[i] = sm.add_vertex(to_point(emb.positions[i]));
-      new_vertices.push_back(strip_vertex[i]);
+      edit.new_vertices.push_back(strip_vertex[i]);
     }
     return strip_vertex[i];
   };
-  std::vector<FaceIndex>& new_faces = edit.new_faces;
-  bool ok = true;
   auto add = [&](VertexIndex a, VertexIndex b, VertexIndex c) {
     const FaceIndex f = sm.add_face(a, b, c);
-    if (f == SurfaceMesh::null_face())
-      ok = false;
-    else
-      new_faces.push_back(f);
+    if (f != SurfaceMesh::null_face()) edit.new_faces.push_back(f);
     return f;
   };
-  for (size_t s = 0; s < emb.strip.size() && ok; ++s) {
+  const std::string refused = "validation: the mesh refused a face (non-manifold result)";
+  for (size_t s = 0; s < emb.strip.size(); ++s) {
     const Tri& t = emb.strip[s];
     const FaceIndex f = add(strip_handle(t[0]), strip_handle(t[1]), strip_handle(t[2]));
-    if (f == SurfaceMesh::null_face()) break;
+    if (f == SurfaceMesh::null_face()) return refused;
     const Removed& rec =
         removed[std::find(emb.replaced_faces.begin(), emb.replaced_faces.end(), emb.strip_face[s]) -
                 emb.replaced_faces.begin()];
@@ -1199,112 +1214,100 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
     set_corner_uv(mesh, f, {strip_vertex[t[0]], strip_vertex[t[1]], strip_vertex[t[2]]},
                   emb.strip_uv[s]);
   }
-  const int32_t group = group_for(spec.semantic, instance);
-  std::vector<VertexIndex> comp_vertex(comp.positions.size(), SurfaceMesh::null_vertex());
+  const int32_t group = group_for(posed.entry->component.spec.semantic, instance);
+  out.comp_vertex.assign(split.posed.positions.size(), SurfaceMesh::null_vertex());
   for (size_t i = 0; i < emb.rim.size(); ++i)
-    comp_vertex[rim_ids[i]] = strip_handle(emb.rim[i]);
-  for (size_t i = 0; i < comp.positions.size() && ok; ++i) {
-    if (comp_vertex[i] != SurfaceMesh::null_vertex()) continue;
-    comp_vertex[i] = sm.add_vertex(to_point(deformed->positions[i]));
-    new_vertices.push_back(comp_vertex[i]);
+    out.comp_vertex[split.rim_ids[i]] = strip_handle(emb.rim[i]);
+  for (size_t i = 0; i < split.posed.positions.size(); ++i) {
+    if (out.comp_vertex[i] != SurfaceMesh::null_vertex()) continue;
+    out.comp_vertex[i] = sm.add_vertex(to_point(deformed[i]));
+    edit.new_vertices.push_back(out.comp_vertex[i]);
   }
-  for (size_t j = 0; j < comp_faces.size() && ok; ++j) {
-    const Tri& t = comp_faces[j];
-    const std::array<VertexIndex, 3> v{comp_vertex[t[0]], comp_vertex[t[1]], comp_vertex[t[2]]};
+  for (size_t j = 0; j < split.faces.size(); ++j) {
+    const Tri& t = split.faces[j];
+    const std::array<VertexIndex, 3> v{out.comp_vertex[t[0]], out.comp_vertex[t[1]],
+                                       out.comp_vertex[t[2]]};
     const FaceIndex f = add(v[0], v[1], v[2]);
-    if (f == SurfaceMesh::null_face()) break;
+    if (f == SurfaceMesh::null_face()) return refused;
     mesh.group()[f] = group;
     mesh.material()[f] = looks[j].material;
     set_corner_uv(mesh, f, v, looks[j].uv);
   }
-  step("validate");
-  // Validation: no new border edge anywhere around the edit (the rim must be closed on
-  // both sides, and what was under the component enclosed by the rim). Compared by
-  // position: a border vertex whose faces were all replaced was dropped by the removal
-  // and added again, under a new index.
-  if (ok) {
-    std::vector<VertexIndex> around;
-    for (const auto& [vi, p] : touched_vertices) {
-      if (!sm.is_removed(VertexIndex(vi))) around.push_back(VertexIndex(vi));
-    }
-    around.insert(around.end(), new_vertices.begin(), new_vertices.end());
-    for (size_t i = 0; i < around.size() && ok; ++i) {
-      const VertexIndex v = around[i];
-      if (sm.is_removed(v) || sm.halfedge(v) == SurfaceMesh::null_halfedge()) continue;
-      for (HalfedgeIndex g : CGAL::halfedges_around_target(sm.halfedge(v), sm)) {
-        for (HalfedgeIndex b : {g, sm.opposite(g)}) {
-          if (sm.is_border(b) &&
-              !border_before.count({sm.point(sm.source(b)), sm.point(sm.target(b))})) {
-            ok = false;
-          }
-        }
+  return {};
+}
+
+// The stitched edit must leave no new border edge anywhere around it (the rim closed on
+// both sides, what was under the component enclosed by the rim), no self-intersection
+// of the new faces with each other or their neighbours, and cut nothing of the building.
+std::string Fuser::Impl::validate(const Stitched& stitched) {
+  SurfaceMesh& sm = mesh.surface();
+  const std::vector<FaceIndex>& new_faces = edit.new_faces;
+  // Compared by position: a border vertex whose faces were all replaced was dropped by
+  // the removal and added again, under a new index.
+  std::vector<VertexIndex> around;
+  for (const auto& [vi, p] : stitched.touched_vertices) {
+    if (!sm.is_removed(VertexIndex(vi))) around.push_back(VertexIndex(vi));
+  }
+  around.insert(around.end(), edit.new_vertices.begin(), edit.new_vertices.end());
+  for (const VertexIndex v : around) {
+    if (sm.is_removed(v) || sm.halfedge(v) == SurfaceMesh::null_halfedge()) continue;
+    for (HalfedgeIndex g : CGAL::halfedges_around_target(sm.halfedge(v), sm)) {
+      for (HalfedgeIndex b : {g, sm.opposite(g)}) {
+        if (sm.is_border(b) &&
+            !stitched.border_before.count({sm.point(sm.source(b)), sm.point(sm.target(b))}))
+          return "validation: the fused patch would open a new border edge";
       }
     }
-    if (!ok) r.reason = "validation: the fused patch would open a new border edge";
   }
-  if (ok) {
-    // No new self-intersection: the new faces against each other and their neighbours.
-    std::set<uint32_t> range_set;
-    for (FaceIndex f : new_faces) {
-      range_set.insert(f.idx());
-      for (VertexIndex v : CGAL::vertices_around_face(sm.halfedge(f), sm)) {
-        for (FaceIndex n : CGAL::faces_around_target(sm.halfedge(v), sm)) {
-          if (n != SurfaceMesh::null_face()) range_set.insert(n.idx());
-        }
+  std::set<uint32_t> range_set;
+  for (FaceIndex f : new_faces) {
+    range_set.insert(f.idx());
+    for (VertexIndex v : CGAL::vertices_around_face(sm.halfedge(f), sm)) {
+      for (FaceIndex n : CGAL::faces_around_target(sm.halfedge(v), sm)) {
+        if (n != SurfaceMesh::null_face()) range_set.insert(n.idx());
       }
     }
-    std::vector<FaceIndex> range;
-    for (uint32_t f : range_set)
-      range.push_back(FaceIndex(f));
-    std::vector<std::pair<FaceIndex, FaceIndex>> pairs;
-    CGAL::Polygon_mesh_processing::self_intersections(range, sm, std::back_inserter(pairs));
-    const std::set<FaceIndex> fresh(new_faces.begin(), new_faces.end());
-    for (const auto& [fa, fb] : pairs) {
-      if (fresh.count(fa) || fresh.count(fb)) {
-        ok = false;
-        r.reason = "validation: the fused patch intersects itself or the surface around it";
-        break;
-      }
-    }
-  } else if (r.reason.empty()) {
-    r.reason = "validation: the mesh refused a face (non-manifold result)";
   }
-  if (ok) {
-    // Nothing collides: the new faces against the whole building, not only the faces
-    // around them (a balcony's slab reaching the wall across a courtyard, two components
-    // at a building's corner, a door sill through the terrain).
-    if (std::string hit = collision(new_faces); !hit.empty()) {
-      ok = false;
-      r.reason = "validation: the component cuts " + hit;
-    }
+  std::vector<FaceIndex> range;
+  for (uint32_t f : range_set)
+    range.push_back(FaceIndex(f));
+  std::vector<std::pair<FaceIndex, FaceIndex>> pairs;
+  CGAL::Polygon_mesh_processing::self_intersections(range, sm, std::back_inserter(pairs));
+  const std::set<FaceIndex> fresh(new_faces.begin(), new_faces.end());
+  for (const auto& [fa, fb] : pairs) {
+    if (fresh.count(fa) || fresh.count(fb))
+      return "validation: the fused patch intersects itself or the surface around it";
   }
-  if (!ok) {
-    if (const size_t lost = roll_back(edit); lost > 0) r.reason += lost_faces_note(lost);
-    r.status = ComponentResult::Status::Failed;
-    r.texture.clear();
-    r.texture_reason.clear();
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return r;
-  }
-  for (FaceIndex f : new_faces)
+  // Nothing collides: the new faces against the whole building, not only the faces
+  // around them (a balcony's slab reaching the wall across a courtyard, two components
+  // at a building's corner, a door sill through the terrain).
+  if (std::string hit = collision(new_faces); !hit.empty())
+    return "validation: the component cuts " + hit;
+  return {};
+}
+
+// The edit stays: its faces join the search grid; the result gets its numbers and k(Q),
+// the deformed component against its posed library shape (the rim's split points at
+// their places on the posed rim).
+void Fuser::Impl::commit(const Posed& posed, const Site& site, const detail::SplitComponent& split,
+                         const std::vector<Vec3>& deformed, const Stitched& stitched, int instance,
+                         ComponentResult& r) {
+  const SurfaceMesh& sm = mesh.surface();
+  for (FaceIndex f : edit.new_faces)
     remember_added(f);
-  r.faces_removed = removed.size();
-  r.faces_added = new_faces.size();
-  r.quality = patch_quality(new_faces);
-  edit.clear();  // committed
-  r.status = ComponentResult::Status::Fused;
-  r.group = group_name(spec.semantic, instance);
-  // k(Q): the deformed component against its posed library shape (the rim's split points
-  // at their places on the posed rim).
-  for (size_t i = 0; i < comp.positions.size(); ++i) {
-    const Vec3 at = comp_vertex[i] == SurfaceMesh::null_vertex() ? deformed->positions[i]
-                                                                 : to_vec(sm.point(comp_vertex[i]));
-    r.shape_deviation = std::max(r.shape_deviation, norm(sub(at, comp.positions[i])));
+  r.faces_removed = edit.removed.size();
+  r.faces_added = edit.new_faces.size();
+  r.quality = patch_quality(edit.new_faces);
+  edit.clear();
+  r.group = group_name(posed.entry->component.spec.semantic, instance);
+  const std::vector<Vec3>& rest = split.posed.positions;
+  for (size_t i = 0; i < rest.size(); ++i) {
+    const VertexIndex v = stitched.comp_vertex[i];
+    const Vec3 at = v == SurfaceMesh::null_vertex() ? deformed[i] : to_vec(sm.point(v));
+    r.shape_deviation = std::max(r.shape_deviation, norm(sub(at, rest[i])));
   }
-  r.intact = r.shape_deviation <= options.intact_share * fp.min_size;
-  r.component_faces = comp_faces.size();
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return r;
+  r.intact = r.shape_deviation <= options.intact_share * site.footprint.min_size;
+  r.component_faces = split.faces.size();
 }
 
 }  // namespace semanticmesh::fusion

@@ -1,0 +1,99 @@
+#include "split_rim.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "semanticmesh/core/vec_math.hpp"
+
+namespace semanticmesh::fusion::detail {
+
+std::string split_component_rim(const MeshSoup& posed, const std::vector<int32_t>& rim,
+                                const Embedding& emb, SplitComponent& out) {
+  out = {};
+  out.posed = posed;
+  MeshSoup& comp = out.posed;
+  const size_t n_rim = rim.size();
+  out.rim_ids.assign(emb.rim.size(), kNone);
+  std::map<std::pair<int32_t, int32_t>, std::vector<int32_t>> inserted;  // rim edge -> new vertices
+  // Each embedded rim point is either a vertex of ∂q (which may have slid along its side,
+  // and then takes its rest position there too, so a flat wall keeps the component rigid)
+  // or a new point between two of them.
+  std::vector<int32_t> vertex_of_entry(emb.rim.size(), kNone);
+  for (size_t k = 0; k < n_rim; ++k) {
+    if (k >= emb.rim_vertex_entry.size() || emb.rim_vertex_entry[k] == kNone)
+      return "a rim vertex was lost in the embedding";
+    vertex_of_entry[emb.rim_vertex_entry[k]] = static_cast<int32_t>(k);
+  }
+  std::vector<Vec3> posed_rim;
+  for (int32_t v : rim)
+    posed_rim.push_back(comp.positions[v]);
+  auto along = [&](double place) {
+    const auto k = static_cast<size_t>(std::floor(place));
+    const double t = place - static_cast<double>(k);
+    const Vec3 &a = posed_rim[k % n_rim], &b = posed_rim[(k + 1) % n_rim];
+    return Vec3{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])};
+  };
+  size_t last_k = 0;
+  for (size_t i = 0; i < emb.rim.size(); ++i) {
+    if (vertex_of_entry[i] != kNone) {
+      last_k = static_cast<size_t>(vertex_of_entry[i]);
+      out.rim_ids[i] = rim[last_k];
+      comp.positions[rim[last_k]] = along(emb.rim_vertex_place[last_k]);
+      if (emb.rim_vertex_place[last_k] != static_cast<double>(last_k))
+        out.rim_place[out.rim_ids[i]] = emb.rim_vertex_place[last_k];
+      continue;
+    }
+    comp.positions.push_back(along(emb.rim_param[i]));
+    out.rim_ids[i] = static_cast<int32_t>(comp.positions.size() - 1);
+    inserted[{rim[last_k], rim[(last_k + 1) % n_rim]}].push_back(out.rim_ids[i]);
+    out.rim_place[out.rim_ids[i]] = emb.rim_param[i];
+  }
+  // Split the component faces on the rim edges that received new vertices. A face with
+  // one such edge is fanned from its opposite corner; a face with two or three (a coarse
+  // door, a panel whose rim is its four corners) is fanned from a new vertex at its
+  // centroid, which the deformation then moves like any interior vertex.
+  for (const Tri& t : comp.triangles) {
+    const auto source = static_cast<int32_t>(&t - comp.triangles.data());
+    // The face's outline in its own order, with the points inserted on its rim edges
+    // (the rim runs against its faces: the face's edge a -> b is the rim's b -> a).
+    std::vector<int32_t> outline;
+    std::array<bool, 3> split{};
+    for (int i = 0; i < 3; ++i) {
+      const int32_t a = t[i], b = t[(i + 1) % 3];
+      outline.push_back(a);
+      const auto found = inserted.find({b, a});
+      if (found == inserted.end()) continue;
+      split[i] = true;
+      outline.insert(outline.end(), found->second.rbegin(), found->second.rend());
+    }
+    const int splits = split[0] + split[1] + split[2];
+    if (splits == 0) {
+      out.faces.push_back(t);
+      out.face_source.push_back(source);
+      continue;
+    }
+    int32_t hub;
+    size_t from = 0;  // the outline position the fan starts at
+    if (splits == 1) {
+      const int i = split[0] ? 0 : split[1] ? 1 : 2;
+      hub = t[(i + 2) % 3];  // the corner opposite the split edge
+      from = static_cast<size_t>(std::find(outline.begin(), outline.end(), hub) - outline.begin());
+    } else {
+      Vec3 centroid{0, 0, 0};
+      for (int32_t v : t)
+        centroid = add(centroid, scale(comp.positions[v], 1.0 / 3));
+      comp.positions.push_back(centroid);
+      hub = static_cast<int32_t>(comp.positions.size() - 1);
+    }
+    const size_t m = outline.size();
+    for (size_t j = 0; j < m; ++j) {
+      const int32_t p = outline[(from + j) % m], q = outline[(from + j + 1) % m];
+      if (p == hub || q == hub) continue;
+      out.faces.push_back({p, q, hub});
+      out.face_source.push_back(source);
+    }
+  }
+  return {};
+}
+
+}  // namespace semanticmesh::fusion::detail
