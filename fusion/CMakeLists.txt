@@ -13,6 +13,7 @@ semanticmesh_module(fusion
   src/plane2d.cpp
   src/embed.cpp
   src/split_rim.cpp
+  src/rigid_fit.cpp
   src/refine_strip.cpp
   src/photo_texture.cpp
   src/fuser.cpp

@@ -88,9 +88,9 @@ if(SEMANTICMESH_SANITIZE)
 endif()
 gtest_discover_tests(test_shards TEST_FILTER "Mpi.*" DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT} LABELS mpi ${mpi_env})
-semanticmesh_test(test_synth SOURCES synth/test_district.cpp synth/test_facade_block.cpp LIBS semanticmesh::synth semanticmesh::io)
+semanticmesh_test(test_synth SOURCES synth/test_district.cpp synth/test_facade_block.cpp synth/test_components.cpp LIBS semanticmesh::synth semanticmesh::io)
 semanticmesh_test(test_fuser SOURCES fusion/test_fuser.cpp fusion/test_fuse_district.cpp
-  fusion/test_photo_texture.cpp fusion/test_sceaux.cpp
+  fusion/test_photo_texture.cpp fusion/test_sceaux.cpp fusion/test_cornice.cpp
   LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
 target_compile_definitions(test_fuser PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # `compare`: the fusion's ablations (re-triangulation, planar projection) and the command.

@@ -6,12 +6,14 @@
 #include <map>
 
 #include "plane2d.hpp"
+#include "semanticmesh/core/vec_math.hpp"
 #include "strip_cdt.hpp"
 
 namespace semanticmesh::fusion::detail {
 namespace {
 
 constexpr double kEps = 1e-9;
+constexpr double kPi = 3.141592653589793;
 
 // Edges of `faces` that only one of them has: where the remeshed region meets the rest.
 std::vector<Segment> region_outline(const std::vector<Tri>& tris, const std::vector<Vec2>& u,
@@ -106,18 +108,64 @@ std::vector<Vec2> snap_rim_vertices(const PatchInU& in, const std::vector<Vec2>&
   return moved;
 }
 
+// A corner of a bent rim (its apex over the edge it is made for) a hair from a sharp
+// patch edge - its two faces turned more than 30 degrees from each other - moves onto the
+// nearest one: seated a few millimetres beside the crease, the component's end would
+// fold through the face on the crease's other side.
+void snap_corners_to_creases(const PatchInU& in, const std::vector<bool>& corners, double hair,
+                             std::vector<Vec2>& moved) {
+  const auto& tris = in.patch.triangles;
+  const auto& pos = in.patch.positions;
+  const auto unit_normal = [&](int32_t f) {
+    const Tri& t = tris[f];
+    return semanticmesh::normalized(semanticmesh::cross(semanticmesh::sub(pos[t[1]], pos[t[0]]),
+                                                        semanticmesh::sub(pos[t[2]], pos[t[0]])));
+  };
+  for (size_t k = 0; k < moved.size() && k < corners.size(); ++k) {
+    if (!corners[k]) continue;
+    const Vec2 q = moved[k];
+    const auto [lo, hi] = around(q, hair);
+    std::map<std::pair<int32_t, int32_t>, std::vector<int32_t>> faces_of_edge;
+    for (const int32_t f : in.faces.query(lo, hi)) {
+      if (!in.finite(f)) continue;
+      for (int i = 0; i < 3; ++i)
+        faces_of_edge[std::minmax(tris[f][i], tris[f][(i + 1) % 3])].push_back(f);
+    }
+    double best = hair;
+    Vec2 to = q;
+    for (const auto& [ab, faces] : faces_of_edge) {
+      if (faces.size() != 2 ||
+          semanticmesh::dot(unit_normal(faces[0]), unit_normal(faces[1])) > std::cos(kPi / 6))
+        continue;
+      const Vec2 &a = in.u[ab.first], &b = in.u[ab.second];
+      const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
+      if (l2 == 0) continue;
+      const double t = std::clamp(((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / l2, 0.0, 1.0);
+      const Vec2 p{a[0] + t * dx, a[1] + t * dy};
+      const double d = std::hypot(p[0] - q[0], p[1] - q[1]);
+      if (d < best) {
+        best = d;
+        to = p;
+      }
+    }
+    moved[k] = to;
+  }
+}
+
 // A rim vertex between two collinear rim edges may slide along them: where a patch edge
 // crosses the rim a hair from it, it steps away, so no tiny rim edge is cut. The rim's
 // shape does not change; corners and vertex 0 stay. Returns where on the original rim
 // (k + t) each vertex k went; the component's rest shape follows it.
 std::vector<double> slide_rim_vertices(const PatchInU& in, const std::vector<Vec2>& rim_in,
-                                       double hair, std::vector<Vec2>& moved) {
+                                       double hair, const std::vector<bool>& corners,
+                                       std::vector<Vec2>& moved) {
   const size_t n = rim_in.size();
   const auto& u = in.u;
   std::vector<double> place(n);
   for (size_t k = 0; k < n; ++k)
     place[k] = static_cast<double>(k);
   for (size_t k = 1; k < n; ++k) {
+    if (k < corners.size() && corners[k]) continue;
     const Vec2 &prev = moved[k - 1], &next = moved[(k + 1) % n];
     Vec2& q = moved[k];
     const double ax = next[0] - prev[0], ay = next[1] - prev[1], len = std::hypot(ax, ay);
@@ -521,9 +569,11 @@ std::map<Cdt::Vertex_handle, int32_t> strip_vertices(const Cdt& cdt, const Regio
   e.rim_vertex_place = cut.vertex_place;
   e.rim_vertex_entry.assign(cut.n, kNone);
   for (size_t k = 0, i = 0; k < cut.n; ++k) {
-    while (i < e.rim_param.size() && e.rim_param[i] < cut.vertex_place[k])
+    // Within the merge's tolerance: where a patch edge passes through a rim vertex, the
+    // point kept for both may carry the crossing's rounded place.
+    while (i < e.rim_param.size() && e.rim_param[i] < cut.vertex_place[k] - 1e-9)
       ++i;
-    if (i < e.rim_param.size() && e.rim_param[i] == cut.vertex_place[k])
+    if (i < e.rim_param.size() && std::abs(e.rim_param[i] - cut.vertex_place[k]) < 1e-9)
       e.rim_vertex_entry[k] = static_cast<int32_t>(i);
   }
   return strip_id;
@@ -596,7 +646,7 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
                     const std::vector<std::array<Vec2, 3>>& face_uv,
                     const std::vector<Vec2>& rim_in, const std::vector<bool>& remeshable,
                     size_t max_added_faces, EmbedMode mode,
-                    const std::vector<bool>& holds_component) {
+                    const std::vector<bool>& holds_component, const std::vector<bool>& corners) {
   Embedding e;
   // A hair is 0.2 of the rim's mean edge. The rim moves by less than that; the original
   // surface not at all.
@@ -604,7 +654,8 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
   const PatchInU in(patch, u, std::max(mean_edge(rim_in), 1e-9));
   std::vector<bool> on_rim(patch.positions.size(), false);
   std::vector<Vec2> moved = snap_rim_vertices(in, rim_in, hair, on_rim);
-  std::vector<double> place = slide_rim_vertices(in, rim_in, hair, moved);
+  snap_corners_to_creases(in, corners, hair, moved);
+  std::vector<double> place = slide_rim_vertices(in, rim_in, hair, corners, moved);
   const CutRim cut = thread_onto_rim(in, moved, std::move(place), hair, on_rim);
   const std::vector<Vec2>& rim = cut.points;
 

@@ -26,8 +26,8 @@ struct Embedding {
   // Patch-local faces inside ∂q that the rim does not touch: under the component, so
   // removed as they are (folded, turned any way); they are not in the strip's CDT.
   std::vector<int32_t> inside_faces;
-  std::vector<int32_t> rim;                   // strip vertices along ∂q, in ∂q's order
-  std::vector<double> rim_param;              // k + t: on ∂q's edge k at fraction t
+  std::vector<int32_t> rim;       // strip vertices along ∂q, in ∂q's order
+  std::vector<double> rim_param;  // k + t: on ∂q's edge k at fraction t
   std::vector<int32_t> rim_face;  // patch-local face each rim vertex lies in (for normals)
   // Per vertex k of ∂q as given: where on it (k + t) the vertex ended after sliding away
   // from near-crossings, and which entry of `rim` stands for it (kNone: merged away).
@@ -48,11 +48,14 @@ enum class EmbedMode { KeepOriginalEdges, Retriangulate };
 // face, whether step 7 may re-triangulate it when the rim does not touch it;
 // `max_added_faces`: how many more faces than it replaces the strip may have at most
 // (step 7's refinement stops there, which bounds gamma); `holds_component`: per patch
-// face (Retriangulate only; empty: none does).
+// face (Retriangulate only; empty: none does); `corners`: per rim vertex, whether it is a
+// corner of the component's rim that must not slide along the rim, though its two rim
+// edges are collinear in u (a bent rim's apex over an edge; empty: none is).
 Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
                     const std::vector<std::array<Vec2, 3>>& face_uv, const std::vector<Vec2>& rim,
                     const std::vector<bool>& remeshable, size_t max_added_faces,
                     EmbedMode mode = EmbedMode::KeepOriginalEdges,
-                    const std::vector<bool>& holds_component = {});
+                    const std::vector<bool>& holds_component = {},
+                    const std::vector<bool>& corners = {});
 
 }  // namespace semanticmesh::fusion::detail

@@ -19,6 +19,7 @@
 #include "footprint.hpp"
 #include "patch.hpp"
 #include "photo_texture.hpp"
+#include "rigid_fit.hpp"
 #include "semanticmesh/core/geometry.hpp"
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/core/topology.hpp"
@@ -59,7 +60,23 @@ struct LibraryEntry {
   int32_t material = kNone;            // its class colour, in the building mesh's material table
   std::vector<int32_t> own_materials;  // the component's materials there (once added)
   std::vector<Vec2> rim_uv;            // its texture coordinate at each rim vertex
+  // A rim that does not lie in one plane (a cornice over the eaves): the component is
+  // made for an edge of the building and is fused on both of its faces (see locate).
+  bool bent = false;
+  std::vector<bool> corners;  // bent rims: per rim vertex, whether the rim turns there in 3D
 };
+
+// Whether a rim is bent: it leaves its plane by more than a tenth of its smaller side.
+bool rim_is_bent(const MeshSoup& c, const std::vector<int32_t>& rim) {
+  Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (int32_t v : rim) {
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], c.positions[v][k]);
+      hi[k] = std::max(hi[k], c.positions[v][k]);
+    }
+  }
+  return !rim.empty() && hi[2] - lo[2] > 0.1 * std::min(hi[0] - lo[0], hi[1] - lo[1]);
+}
 
 // The library texture coordinate at each rim vertex (from the first face corner there),
 // for rim points that moved along the rim or were inserted on it.
@@ -163,6 +180,31 @@ double median_edge_length(const PatchGeometry& g) {
   return len[len.size() / 2];
 }
 
+// Barycentric coordinates of p (on the triangle's plane) in triangle abc.
+Vec3 barycentric3(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 v0 = sub(b, a), v1 = sub(c, a), v2 = sub(p, a);
+  const double d00 = dot(v0, v0), d01 = dot(v0, v1), d11 = dot(v1, v1);
+  const double d20 = dot(v2, v0), d21 = dot(v2, v1);
+  const double den = d00 * d11 - d01 * d01;
+  if (!(std::abs(den) > 0)) return {1, 0, 0};  // degenerate: its first corner
+  const double v = (d11 * d20 - d01 * d21) / den, w = (d00 * d21 - d01 * d20) / den;
+  return {1 - v - w, v, w};
+}
+
+// Per rim vertex, whether the rim turns there (by more than a degree).
+std::vector<bool> rim_corners(const MeshSoup& c, const std::vector<int32_t>& rim) {
+  const size_t n = rim.size();
+  std::vector<bool> out(n, false);
+  for (size_t k = 0; k < n; ++k) {
+    const Vec3& p = c.positions[rim[(k + n - 1) % n]];
+    const Vec3& q = c.positions[rim[k]];
+    const Vec3& r = c.positions[rim[(k + 1) % n]];
+    const Vec3 a = sub(q, p), b = sub(r, q);
+    out[k] = norm(a) > 0 && norm(b) > 0 && dot(a, b) < std::cos(kPi / 180) * norm(a) * norm(b);
+  }
+  return out;
+}
+
 bool is_component_class(SemanticClass c) {
   return c == SemanticClass::Window || c == SemanticClass::Door ||
          c == SemanticClass::BuildingInstallation;
@@ -197,6 +239,8 @@ struct Fuser::Impl {
       const auto loops = border_loops(c.mesh);
       if (loops.size() == 1) e.rim = loops[0];
       e.rim_uv = rim_texcoords(c.mesh, e.rim);
+      e.bent = rim_is_bent(c.mesh, e.rim);
+      if (e.bent) e.corners = rim_corners(c.mesh, e.rim);
       e.component = std::move(c);
       library.emplace(e.component.spec.name, std::move(e));
     }
@@ -642,6 +686,39 @@ struct Fuser::Impl {
             to_vec(sm.point(sm.target(sm.next(h))))};
   }
 
+  // The wall under a flat component's rim: a robust plane through the ring the rim lies
+  // in, near the placement's normal; site.footprint is the rim over it.
+  std::string fit_wall(const std::vector<detail::FaceSample>& ring, const ComponentPose& pose,
+                       const std::vector<Vec3>& rim3d, double reach_back, Site& site) const {
+    const detail::PlaneFit fit = detail::fit_plane_robust(ring, pose.normal);
+    if (!fit.ok) return "off the facade: no surface around the component's rim";
+    if (dot(fit.normal, pose.normal) <= 0) return "the normal points into the building";
+    if (const double a = angle_deg(fit.normal, pose.normal); a > options.max_normal_angle_deg) {
+      return "the placement's normal is " + format_double(a) +
+             " degrees off the wall's under the rim (at most " +
+             format_double(options.max_normal_angle_deg) + ")";
+    }
+    site.footprint =
+        detail::make_footprint(rim3d, pose.centre, pose.right, fit.origin, fit.normal, reach_back);
+    return {};
+  }
+
+  // Why a bent rim does not lie on the surface (empty when it does): each of its points
+  // must have the surface within a quarter of the component's smaller side.
+  std::string rim_off_surface(const std::vector<Vec3>& rim3d, const detail::Footprint& fp) {
+    const double tolerance = options.bent_rim_tolerance_share * fp.min_size;
+    double worst = 0;
+    for (const Vec3& q : rim3d) {
+      const auto [face, p] = closest(q, 4 * tolerance);
+      worst = std::max(worst, face == SurfaceMesh::null_face() ? 4 * tolerance : distance(p, q));
+    }
+    if (worst <= tolerance) return {};
+    return "the bent component's rim is " + format_double(worst) + " m off the surface (at most " +
+           format_double(tolerance) +
+           "): it is made for an edge of the building, posed with its normal on the bisector "
+           "of the two faces and its centre on the edge";
+  }
+
   // Step 2 at the component's scale: fills `site` or says why the placement has no place
   // on the wall: the rim's supporting plane (a robust fit over the ring the rim lies
   // in), the faces under the component (removed whatever they are), and the seed the
@@ -692,16 +769,15 @@ struct Fuser::Impl {
       ring.push_back(s);
       ring_faces.push_back(f);
     }
-    const detail::PlaneFit fit = detail::fit_plane_robust(ring, pose.normal);
-    if (!fit.ok) return "off the facade: no surface around the component's rim";
-    if (dot(fit.normal, pose.normal) <= 0) return "the normal points into the building";
-    if (const double a = angle_deg(fit.normal, pose.normal); a > options.max_normal_angle_deg) {
-      return "the placement's normal is " + format_double(a) +
-             " degrees off the wall's under the rim (at most " +
-             format_double(options.max_normal_angle_deg) + ")";
+    if (entry.bent) {
+      // A bent component is made for an edge of the building: its own frame is the one
+      // that fits both faces (no plane does), and its rim must lie on them.
+      if (std::string off = rim_off_surface(rim3d, fp); !off.empty()) return off;
+      site.footprint = fp;
+    } else if (std::string problem = fit_wall(ring, pose, rim3d, reach_back, site);
+               !problem.empty()) {
+      return problem;
     }
-    site.footprint =
-        detail::make_footprint(rim3d, pose.centre, pose.right, fit.origin, fit.normal, reach_back);
     const detail::Footprint& wall = site.footprint;
     // The faces under the component; the seed: the nearest face of the ring that is not.
     const double margin = detail::under_margin(wall);
@@ -739,10 +815,12 @@ struct Fuser::Impl {
   // The steps of fuse, in order (defined below it).
   ComponentResult fuse(const Placement& pl, int instance);
   std::string pose_component(const Placement& pl, Posed& posed);
+  void seat_on_edge(Posed& posed);
   std::string fit_patch(const Posed& posed, Site& site, double base_radius, Fit& fit);
   void see_at_component_scale(const Posed& posed, const Site& site, Fit& fit) const;
   void parameterize(const Posed& posed, const Site& site, Fit& fit) const;
   std::vector<Vec2> draw_rim(const Posed& posed, const Site& site, Fit& fit) const;
+  std::vector<Vec2> rim_through_surface(const Posed& posed, const Fit& fit) const;
   void embed(const Posed& posed, const Site& site, const std::vector<Vec2>& rim2d, Fit& fit) const;
   bool release_orphans(Site& site, const Fit& fit) const;
   std::string deform(const Posed& posed, const Site& site, const Fit& fit,
@@ -809,6 +887,7 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   step("pose");  // 1: the component posed in the mesh frame
   Posed posed;
   if (std::string problem = pose_component(pl, posed); !problem.empty()) return reject(problem);
+  if (posed.entry->bent) seat_on_edge(posed);
   r.patch_radius = options.radius_factor * 0.5 * std::hypot(pl.width, pl.height);
 
   step("locate");  // 2: where it meets the wall, at its scale; what lies under it
@@ -866,6 +945,39 @@ std::string Fuser::Impl::pose_component(const Placement& pl, Posed& posed) {
   return {};
 }
 
+// A bent component is made for an edge of the building, and a detector poses it some
+// centimetres and degrees off: it is seated there, its rim moved rigidly onto the surface
+// (closest points, then the rigid motion that best meets them, a few times: ICP). Its
+// rim then lies on both faces, or locate says how far off it stayed.
+void Fuser::Impl::seat_on_edge(Posed& posed) {
+  const ComponentSpec& spec = posed.entry->component.spec;
+  ComponentPose& pose = posed.pose;
+  const double reach =
+      4 * options.bent_rim_tolerance_share * std::min(spec.width * pose.kx, spec.height * pose.ky);
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    std::vector<Vec3> from, to;
+    for (const Vec3& q : posed.rim3d) {
+      const auto [face, p] = closest(q, reach);
+      if (face == SurfaceMesh::null_face()) continue;
+      from.push_back(q);
+      to.push_back(p);
+    }
+    if (from.size() < 3) return;
+    const detail::RigidMotion m = detail::best_rigid_motion(from, to);
+    double moved = 0;
+    for (Vec3& q : posed.rim3d) {
+      const Vec3 next = m.apply(q);
+      moved = std::max(moved, distance(next, q));
+      q = next;
+    }
+    pose.centre = m.apply(pose.centre);
+    pose.right = m.rotate(pose.right);
+    pose.up = m.rotate(pose.up);
+    pose.normal = m.rotate(pose.normal);
+    if (moved < 1e-4) return;
+  }
+}
+
 // Steps 3-5, at the radii to try: the planned one, smaller ones (a patch reaching a
 // saddle vertex, such as an inner corner under the roof, cannot be flattened without
 // overlap), then larger.
@@ -888,8 +1000,11 @@ std::string Fuser::Impl::fit_patch(const Posed& posed, Site& site, double base_r
     // seen at the crease scale, turns away: the eaves across a window's top, a building
     // corner across its side. A window's own sill or a short clipped corner is a small
     // share of the rim; the validation after the stitch answers for what the strip does.
-    if (crosses_crease(posed.rim3d, *fit.crease, site.footprint.normal))
-      return "the rim crosses a sharp edge (a roof edge or a building corner)";
+    // A bent component is made for such an edge.
+    if (!posed.entry->bent && crosses_crease(posed.rim3d, *fit.crease, site.footprint.normal)) {
+      return "the rim crosses a sharp edge (a roof edge or a building corner): a flat "
+             "component cannot follow it; one bent over the edge (the library's cornice) can";
+    }
     parameterize(posed, site, fit);
     embed(posed, site, draw_rim(posed, site, fit), fit);
     // A face under the component whose neighbour across an edge stays is released into
@@ -935,7 +1050,6 @@ void Fuser::Impl::see_at_component_scale(const Posed& posed, const Site& site, F
   g.normals.clear();
   for (const Vec3& p : g.positions)
     g.normals.push_back(fit.smooth->along(p));
-  g.seed_normal = fp.normal;
   g.x_axis = posed.pose.right;
   // The seed: the patch vertex nearest the centre seen along the wall's normal. The faces
   // under the component are not in the patch (they go, whatever they are, and a dent's
@@ -951,11 +1065,13 @@ void Fuser::Impl::see_at_component_scale(const Posed& posed, const Site& site, F
       g.seed = static_cast<int32_t>(v);
     }
   }
+  // A bent component's frame lies on no face: the seed's is the surface's there.
+  g.seed_normal = posed.entry->bent ? fit.smooth->along(g.positions[g.seed]) : fp.normal;
 }
 
 // Step 4: u, the patch flattened by geodesic vectors (eqs. 2-5), or the ablation's
 // projection on the rim's supporting plane.
-void Fuser::Impl::parameterize(const Posed&, const Site& site, Fit& fit) const {
+void Fuser::Impl::parameterize(const Posed& posed, const Site& site, Fit& fit) const {
   const PatchGeometry& g = fit.patch.geometry;
   fit.plane_x = site.footprint.x;
   fit.plane_y = site.footprint.y;
@@ -966,7 +1082,9 @@ void Fuser::Impl::parameterize(const Posed&, const Site& site, Fit& fit) const {
     return;
   }
   ParameterizeOptions po;
-  po.max_stretch = 1.1;  // the frames are smoothed (see the option)
+  // The frames are smoothed (see the option). Over an edge a bent component spans, the
+  // smoothed frames turn by up to 45 degrees from the faces: lengths are kept there.
+  po.max_stretch = posed.entry->bent ? std::sqrt(2.0) : 1.1;
   fit.u = parameterize_geodesic_vectors(g, po);
 }
 
@@ -977,6 +1095,7 @@ void Fuser::Impl::parameterize(const Posed&, const Site& site, Fit& fit) const {
 // sides cancel, so the component wraps round the wall about its centre as u unrolls the
 // surface; on a noisy wall one vertex's error is averaged).
 std::vector<Vec2> Fuser::Impl::draw_rim(const Posed& posed, const Site& site, Fit& fit) const {
+  if (posed.entry->bent) return rim_through_surface(posed, fit);
   const detail::Footprint& fp = site.footprint;
   const PatchGeometry& g = fit.patch.geometry;
   Vec2 centre_u{0, 0};
@@ -1006,12 +1125,48 @@ std::vector<Vec2> Fuser::Impl::draw_rim(const Posed& posed, const Site& site, Fi
   return rim2d;
 }
 
+// A bent rim lies on two faces, not on one plane: each of its points goes where the
+// patch's face nearest it puts it in u (barycentric there), so both faces unroll as u
+// does. Points the patch has no face near stay NaN, and the embedding says so.
+std::vector<Vec2> Fuser::Impl::rim_through_surface(const Posed& posed, const Fit& fit) const {
+  const PatchGeometry& g = fit.patch.geometry;
+  std::vector<Vec2> rim2d;
+  for (const Vec3& q : posed.rim3d) {
+    double best = std::numeric_limits<double>::infinity();
+    Vec2 at{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+    for (const Tri& t : g.triangles) {
+      const Vec3 &a = g.positions[t[0]], &b = g.positions[t[1]], &c = g.positions[t[2]];
+      if (!std::isfinite(fit.u[t[0]][0]) || !std::isfinite(fit.u[t[1]][0]) ||
+          !std::isfinite(fit.u[t[2]][0]))
+        continue;
+      // Cheap rejection: a corner farther than the best plus the triangle's longest edge.
+      const double reach = std::max({distance(a, b), distance(b, c), distance(c, a)});
+      if (distance(a, q) - reach > best) continue;
+      const Vec3 p = closest_point_on_triangle(q, a, b, c);
+      const double d = distance(p, q);
+      if (d >= best) continue;
+      best = d;
+      const Vec3 w = barycentric3(p, a, b, c);
+      at = {w[0] * fit.u[t[0]][0] + w[1] * fit.u[t[1]][0] + w[2] * fit.u[t[2]][0],
+            w[0] * fit.u[t[0]][1] + w[1] * fit.u[t[1]][1] + w[2] * fit.u[t[2]][1]};
+    }
+    rim2d.push_back(at);
+  }
+  return rim2d;
+}
+
 // Step 5: ∂q inserted into the patch (embed.hpp). Step 7 may re-triangulate a face next
 // to the rim unless it holds a component or turns away from the wall at the component's
 // scale (a roof across the eaves, the next wall round a corner); only faces near the rim
 // can be the strip's neighbours, the others are not asked.
 void Fuser::Impl::embed(const Posed& posed, const Site& site, const std::vector<Vec2>& rim2d,
                         Fit& fit) const {
+  for (const Vec2& q : rim2d) {
+    if (!std::isfinite(q[0]) || !std::isfinite(q[1])) {
+      fit.emb.problem = "the component's rim leaves the patch";
+      return;
+    }
+  }
   const detail::Footprint& fp = site.footprint;
   const detail::Patch& patch = fit.patch;
   std::vector<bool> remeshable(patch.faces.size()), holds_component(patch.faces.size());
@@ -1024,8 +1179,10 @@ void Fuser::Impl::embed(const Posed& posed, const Site& site, const std::vector<
         {norm(sub(p[t[1]], p[t[0]])), norm(sub(p[t[2]], p[t[1]])), norm(sub(p[t[0]], p[t[2]]))});
     const double near = 0.25 * fp.min_size + 2 * size;
     const Vec3& c = fit.samples[f].centroid;
+    // (Over the edge a bent component spans, both faces turn from its frame by design.)
     remeshable[f] = !holds_component[f] && std::abs(fp.signed_distance(c, near)) <= near &&
-                    angle_deg(fit.crease->at(c), fp.normal) <= options.max_normal_angle_deg;
+                    (posed.entry->bent ||
+                     angle_deg(fit.crease->at(c), fp.normal) <= options.max_normal_angle_deg);
   }
   const auto budget =
       static_cast<size_t>(options.strip_face_budget *
@@ -1034,7 +1191,7 @@ void Fuser::Impl::embed(const Posed& posed, const Site& site, const std::vector<
                               options.embedding == FuseOptions::Embedding::Retriangulate
                                   ? detail::EmbedMode::Retriangulate
                                   : detail::EmbedMode::KeepOriginalEdges,
-                              holds_component);
+                              holds_component, posed.entry->corners);
   if (fit.emb.problem.empty() && overlaps_untouched(patch, fit.emb))
     fit.emb.problem =
         "the parameterization overlaps itself around the rim (a saddle vertex nearby)";
@@ -1070,7 +1227,8 @@ std::string Fuser::Impl::deform(const Posed& posed, const Site& site, const Fit&
   const ComponentPose& pose = posed.pose;
   r.rim_noise = detail::quadric_residual(rim_points, pose.centre, pose.right, pose.up, pose.normal);
   const FuseOptions::Frames frames = forced_frames.value_or(options.frames);
-  const bool component_frames = frames == FuseOptions::Frames::Component ||
+  // A bent component's rim frames are its own at rest, not its normal turned: it keeps them.
+  const bool component_frames = posed.entry->bent || frames == FuseOptions::Frames::Component ||
                                 (frames == FuseOptions::Frames::Auto &&
                                  r.rim_noise > options.rim_noise_share * site.footprint.min_size);
   r.frames = component_frames ? "component" : "surface";
@@ -1099,7 +1257,9 @@ std::vector<FaceLook> Fuser::Impl::dress(const Placement& pl, LibraryEntry& entr
   const bool want_photo =
       pl.texture.empty() ? options.texture == FuseOptions::Texture::Photo : pl.texture == "photo";
   bool photo = false;
-  if (want_photo) {
+  if (want_photo && entry.bent) {
+    r.texture_reason = "a bent component lies over an edge, not on one plane of the photo";
+  } else if (want_photo) {
     // Each vertex at its projection on the seed's tangent plane, as ∂Q was drawn in u;
     // the rim's vertices where the embedding put them, so they match the strip exactly.
     const std::vector<Vec3>& positions = split.posed.positions;
@@ -1275,8 +1435,9 @@ std::string Fuser::Impl::validate(const Stitched& stitched) {
   CGAL::Polygon_mesh_processing::self_intersections(range, sm, std::back_inserter(pairs));
   const std::set<FaceIndex> fresh(new_faces.begin(), new_faces.end());
   for (const auto& [fa, fb] : pairs) {
-    if (fresh.count(fa) || fresh.count(fb))
+    if (fresh.count(fa) || fresh.count(fb)) {
       return "validation: the fused patch intersects itself or the surface around it";
+    }
   }
   // Nothing collides: the new faces against the whole building, not only the faces
   // around them (a balcony's slab reaching the wall across a courtyard, two components

@@ -417,14 +417,14 @@ TEST(FuseBuilding, AThousandRandomPlacementsLeaveTheBuildingClosedAndUncut) {
     const double r = std::sqrt(1 - z * z);
     return Vec3{r * std::cos(a), r * std::sin(a), z};
   };
-  const char* names[] = {"window", "door", "balcony"};
+  const char* names[] = {"window", "door", "balcony", "cornice"};
   std::vector<Placement> placements;
   for (int i = 0; i < 1000; ++i) {
     // Start from a window of the grid (on the wall), then disturb everything.
     Placement p = block.placements[static_cast<size_t>(i) % block.placements.size()];
     p.id = "r" + std::to_string(i);
     p.building = "block";
-    p.component = names[i % 3];
+    p.component = names[i % 4];
     // Half of them of any size; the other half of sizes the library takes (0.4-3 m), so
     // many fuse and overlap one another.
     const auto size = [&] {

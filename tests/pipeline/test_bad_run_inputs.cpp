@@ -392,7 +392,10 @@ TEST(BadRunInputs, EveryBadPlacementIsRejectedWithItsReasonAndTheRestIsFused) {
       {"inward", {"rejected", "the normal points into the building"}},
       {"outside", {"rejected", "on no footprint"}},
       {"seam", {"fused", ""}},
-      {"corner", {"rejected", "the rim crosses a sharp edge (a roof edge or a building corner)"}},
+      {"corner",
+       {"rejected",
+        "the rim crosses a sharp edge (a roof edge or a building corner): a flat component "
+        "cannot follow it; one bent over the edge (the library's cornice) can"}},
       {"features[" + std::to_string(bad.features - 1) + "]",
        {"rejected", "unreadable in " + file + ": no id (a string)"}},
   };

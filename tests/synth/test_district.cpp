@@ -126,7 +126,7 @@ TEST(Synth, OurReadersReadEverythingItWrites) {
 
   Result<std::vector<Component>> lib = io::read_component_library(d / "components");
   ASSERT_TRUE(lib.ok());
-  ASSERT_EQ(lib->size(), 3u);
+  ASSERT_EQ(lib->size(), 4u);  // window, door, balcony, cornice
   for (const Component& c : *lib)
     EXPECT_EQ(border_loops(c.mesh).size(), 1u) << c.spec.name;
 

@@ -36,6 +36,11 @@ struct FuseOptions {
   // The wall under the rim (its robust plane, and its normals at the component's scale
   // where the rim meets it) vs the placement's normal.
   double max_normal_angle_deg = 35;
+  // A bent component (its rim leaves its plane: a cornice made for the eaves or a
+  // corner) is fused on both faces of the edge it spans, without the plane fit, the
+  // normal test and the sharp-edge test: instead each point of its posed rim must have
+  // the surface within this share of its smaller side.
+  double bent_rim_tolerance_share = 0.25;
   // The share of the rim's length that may run where the surface turns more than that
   // (at the crease scale below) before the rim counts as crossing a crease.
   double max_crease_share = 0.2;
