@@ -9,6 +9,9 @@ semanticmesh_module(synth
   src/triangulate_domain.cpp
   src/texture_atlas.cpp
   src/building_mesh.cpp
+  src/facade_kind.cpp
+  src/photogrammetric_sizing.cpp
+  src/photogrammetric_wall.cpp
   src/tiles.cpp
   src/district.cpp
   src/facade_block.cpp

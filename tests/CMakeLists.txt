@@ -88,7 +88,7 @@ if(SEMANTICMESH_SANITIZE)
 endif()
 gtest_discover_tests(test_shards TEST_FILTER "Mpi.*" DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT} LABELS mpi ${mpi_env})
-semanticmesh_test(test_synth SOURCES synth/test_district.cpp synth/test_facade_block.cpp LIBS semanticmesh::synth semanticmesh::io)
+semanticmesh_test(test_synth SOURCES synth/test_district.cpp synth/test_facade_block.cpp synth/test_photogrammetric.cpp LIBS semanticmesh::synth semanticmesh::io)
 semanticmesh_test(test_fuser SOURCES fusion/test_fuser.cpp fusion/test_fuse_district.cpp
   fusion/test_photo_texture.cpp fusion/test_sceaux.cpp
   LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)

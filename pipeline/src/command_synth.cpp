@@ -16,6 +16,7 @@ struct SynthArgs {
   std::string crs = "EPSG:32650";
   std::string origin = "512000,3456000";
   std::string footprint_crs;
+  std::string facade_kinds = "planar,curved,noisy";
 };
 
 int run_synth(const SynthArgs& a) {
@@ -39,6 +40,12 @@ int run_synth(const SynthArgs& a) {
     }
     o.footprint_crs = *f;
   }
+  Result<std::vector<synth::FacadeKind>> kinds = synth::parse_facade_kinds(a.facade_kinds);
+  if (!kinds) {
+    print_diagnostics(kinds.diagnostics);
+    return kExitUsageError;
+  }
+  o.facade_kinds = *kinds;
   Result<synth::SynthSummary> r = synth::write_district(a.out, o);
   print_diagnostics(r.diagnostics);
   if (!r) return kExitInputError;
@@ -70,6 +77,10 @@ void add_synth_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--origin", a->origin, "SRSOrigin X,Y in the CRS")->capture_default_str();
   cmd->add_option("--footprint-crs", a->footprint_crs,
                   "write the footprints in this CRS instead (reprojected), e.g. EPSG:4326");
+  cmd->add_option("--facade-kinds", a->facade_kinds,
+                  "the facade kinds buildings may have, comma-separated: planar, curved, noisy, "
+                  "photogrammetric (curved needs arc walls, planar and noisy straight ones)")
+      ->capture_default_str();
   cmd->add_option("--bad-placements", a->options.bad_placements,
                   "add this fraction of deliberately bad placements (expect: reject)")
       ->capture_default_str();

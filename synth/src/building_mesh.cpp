@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "photogrammetric_wall.hpp"
 #include "random.hpp"
 #include "semanticmesh/core/repair.hpp"
 #include "semanticmesh/core/topology.hpp"
@@ -48,6 +49,8 @@ Spacing spacing_for(FacadeKind kind, const WallCurve& wall) {
                                                : Spacing{1.5, 4.0, 1.0, 2.5, 0.01};
     case FacadeKind::Noisy:
       return {0.5, 1.5, 0.5, 1.5, 0.04};
+    case FacadeKind::Photogrammetric:  // the wall sides; the rest follows photogrammetric_wall
+      return {1.5, 3.0, 1.0, 2.5, 0.01};
   }
   return {1, 2, 1, 2, 0};
 }
@@ -276,6 +279,13 @@ PhotoBuilding make_photogrammetric(const BuildingPlan& p,
     top_ids[r].resize(p.rings[r].size());
     top_s[r].resize(p.rings[r].size());
     for (size_t w = 0; w < p.rings[r].size(); ++w) {
+      if (p.facade == FacadeKind::Photogrammetric) {
+        WallRow row = add_photogrammetric_wall(m, p, static_cast<int>(r), static_cast<int>(w),
+                                               z_breaks, comps, atlas, rng);
+        top_ids[r][w] = std::move(row.ids);
+        top_s[r][w] = std::move(row.s);
+        continue;
+      }
       const WallCurve& wall = p.rings[r][w];
       const Spacing sp = spacing_for(p.facade, wall);
       const std::vector<double> s_breaks = random_breaks(0, wall.length, sp.s_min, sp.s_max, rng);

@@ -33,6 +33,39 @@ void add_pose_noise(Placement& p, Rng& rng) {
       normalized({p.up[0] - d * p.normal[0], p.up[1] - d * p.normal[1], p.up[2] - d * p.normal[2]});
 }
 
+Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+// Rodrigues: v turned by `angle` about the unit `axis`.
+Vec3 rotated(const Vec3& v, const Vec3& axis, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  const double k = (axis[0] * v[0] + axis[1] * v[1] + axis[2] * v[2]) * (1 - c);
+  const Vec3 x = cross(axis, v);
+  return {v[0] * c + x[0] * s + axis[0] * k, v[1] * c + x[1] * s + axis[1] * k,
+          v[2] * c + x[2] * s + axis[2] * k};
+}
+
+// What a detector on a photogrammetric mesh delivers (a box fitted to a blurred dent):
+// the centre up to 5 cm off along each axis of the component's frame, the frame turned
+// by up to 3 degrees about a random axis, width and height each up to 10 % off. Uniform
+// within those bounds, so tests can hold the bounds exactly.
+void add_detection_error(Placement& p, Rng& rng) {
+  const Vec3 n = p.normal, u = p.up, r = cross(u, n);
+  const double dr = rng.uniform(-0.05, 0.05), du = rng.uniform(-0.05, 0.05);
+  const double dn = rng.uniform(-0.05, 0.05);
+  for (int k = 0; k < 3; ++k)
+    p.centre[k] += dr * r[k] + du * u[k] + dn * n[k];
+  const double z = rng.uniform(-1, 1), phi = rng.uniform(0, 6.283185307179586);
+  const double xy = std::sqrt(1 - z * z);
+  const Vec3 axis{xy * std::cos(phi), xy * std::sin(phi), z};
+  const double angle = rng.uniform(0, 3.0) * 3.141592653589793 / 180;
+  p.normal = normalized(rotated(n, axis, angle));
+  p.up = normalized(rotated(u, axis, angle));
+  p.width *= rng.uniform(0.9, 1.1);
+  p.height *= rng.uniform(0.9, 1.1);
+}
+
 void add_bad_placements(const BuildingPlan& plan, std::vector<PlannedComponent>& comps,
                         double fraction) {
   const size_t valid = comps.size();
@@ -144,7 +177,10 @@ std::vector<PlannedComponent> plan_components(const BuildingPlan& plan, uint64_t
           p.height = size.height * k;
           p.expect = "fuse";
           pc.written = p;
-          add_pose_noise(pc.written, rng);
+          if (plan.facade == FacadeKind::Photogrammetric)
+            add_detection_error(pc.written, rng);
+          else
+            add_pose_noise(pc.written, rng);
           comps.push_back(std::move(pc));
         }
       }

@@ -11,7 +11,6 @@
 #include <nlohmann/json.hpp>
 
 #include "building_mesh.hpp"
-#include "semanticmesh/synth/components.hpp"
 #include "components_plan.hpp"
 #include "layout.hpp"
 #include "semanticmesh/io/component_library.hpp"
@@ -20,6 +19,7 @@
 #include "semanticmesh/io/obj.hpp"
 #include "semanticmesh/io/placements.hpp"
 #include "semanticmesh/io/tileset_metadata.hpp"
+#include "semanticmesh/synth/components.hpp"
 #include "semanticmesh/tiling/geodesy.hpp"
 #include "tiles.hpp"
 
@@ -39,6 +39,7 @@ Diagnostics check_options(const SynthOptions& o) {
     d.error("", 0, "--tile-size must be between 10 and 10000 metres");
   if (!(o.bad_placements >= 0 && o.bad_placements <= 1))
     d.error("", 0, "--bad-placements is a fraction of the valid placements, between 0 and 1");
+  if (o.facade_kinds.empty()) d.error("", 0, "--facade-kinds must name at least one kind");
   if (o.crs.kind == Crs::Kind::Enu)
     d.error("", 0, "--crs must be a projected CRS in metres (EPSG code or WKT)");
   if (!std::isfinite(o.origin[0]) || !std::isfinite(o.origin[1]))
@@ -174,6 +175,13 @@ Result<FootprintSet> footprints_of(const std::vector<BuildingPlan>& plans, const
   return make_result(std::move(set), std::move(d));
 }
 
+std::vector<std::string> facade_kind_names(const std::vector<FacadeKind>& kinds) {
+  std::vector<std::string> names;
+  for (FacadeKind k : kinds)
+    names.emplace_back(facade_kind_name(k));
+  return names;
+}
+
 nlohmann::ordered_json summary_json(const SynthOptions& o, const std::vector<BuildingPlan>& plans,
                                     const std::vector<BuildingResult>& br,
                                     const std::vector<TileIndex>& tiles,
@@ -187,7 +195,8 @@ nlohmann::ordered_json summary_json(const SynthOptions& o, const std::vector<Bui
       {"crs", to_string(o.crs)},
       {"origin", {o.origin[0], o.origin[1]}},
       {"footprint_crs", o.footprint_crs ? to_string(*o.footprint_crs) : to_string(o.crs)},
-      {"bad_placements", o.bad_placements}};
+      {"bad_placements", o.bad_placements},
+      {"facade_kinds", facade_kind_names(o.facade_kinds)}};
   j["counts"] = {{"buildings", s.buildings},
                  {"tiles", s.tiles},
                  {"tile_faces", s.tile_faces},

@@ -73,6 +73,44 @@ void make_shape(BuildingPlan& p, Rng& rng) {
   }
 }
 
+bool allowed(const std::vector<FacadeKind>& kinds, FacadeKind k) {
+  return std::find(kinds.begin(), kinds.end(), k) != kinds.end();
+}
+
+// Kinds that fit the walls: curved sampling for arcs, the straight-wall kinds for lines.
+bool fits(FacadeKind k, bool curved_shape) {
+  return k == FacadeKind::Photogrammetric || (k == FacadeKind::Curved) == curved_shape;
+}
+
+// `u` in [0, 1) over the shapes some allowed kind can take, in the same proportions as
+// when all can (then `u` maps exactly as it always has: the default district is unchanged).
+Shape draw_shape(double u, const std::vector<FacadeKind>& kinds) {
+  bool straight = false, curved = false;
+  for (FacadeKind k : kinds) {
+    straight = straight || fits(k, false);
+    curved = curved || fits(k, true);
+  }
+  const double v = straight && curved ? u : straight ? u * 0.77 : 0.77 + u * 0.23;
+  return v < 0.4    ? Shape::Rectangle
+         : v < 0.62 ? Shape::LShape
+         : v < 0.77 ? Shape::Courtyard
+         : v < 0.9  ? Shape::ArcFront
+                    : Shape::Cylinder;
+}
+
+// One of the allowed kinds that fit, equally likely; a single candidate draws nothing.
+// With the default kinds this is the old rule draw for draw: curved shapes are curved,
+// straight ones planar when uniform() < 0.5, else noisy.
+FacadeKind draw_facade_kind(bool curved_shape, const std::vector<FacadeKind>& kinds, Rng& rng) {
+  std::vector<FacadeKind> candidates;
+  for (FacadeKind k : kAllFacadeKinds) {
+    if (allowed(kinds, k) && fits(k, curved_shape)) candidates.push_back(k);
+  }
+  if (candidates.size() == 1) return candidates[0];
+  const auto n = static_cast<double>(candidates.size());
+  return candidates[std::min(candidates.size() - 1, static_cast<size_t>(rng.uniform() * n))];
+}
+
 }  // namespace
 
 const char* shape_name(Shape s) {
@@ -87,18 +125,6 @@ const char* shape_name(Shape s) {
       return "arc-front";
     case Shape::Cylinder:
       return "cylinder";
-  }
-  return "";
-}
-
-const char* facade_kind_name(FacadeKind k) {
-  switch (k) {
-    case FacadeKind::Planar:
-      return "planar";
-    case FacadeKind::Curved:
-      return "curved";
-    case FacadeKind::Noisy:
-      return "noisy";
   }
   return "";
 }
@@ -124,22 +150,18 @@ std::vector<BuildingPlan> plan_district(const SynthOptions& options) {
     std::snprintf(id, sizeof id, "b%04d", i + 1);
     p.id = id;
     p.lot_centre = {kStart + (i % cols + 0.5) * kLot, kStart + (i / cols + 0.5) * kLot};
-    const double u = rng.uniform();
-    p.shape = u < 0.4    ? Shape::Rectangle
-              : u < 0.62 ? Shape::LShape
-              : u < 0.77 ? Shape::Courtyard
-              : u < 0.9  ? Shape::ArcFront
-                         : Shape::Cylinder;
+    p.shape = draw_shape(rng.uniform(), options.facade_kinds);
     const bool curved_shape = p.shape == Shape::ArcFront || p.shape == Shape::Cylinder;
-    p.facade = curved_shape      ? FacadeKind::Curved
-               : rng.chance(0.5) ? FacadeKind::Planar
-                                 : FacadeKind::Noisy;
+    p.facade = draw_facade_kind(curved_shape, options.facade_kinds, rng);
     const double f = rng.uniform();
-    p.floors = 2 + static_cast<int>(18.999 * f * f * f);  // mostly low, a few towers
+    // Mostly low, a few towers; photogrammetric buildings up to 6 floors, since their
+    // 2-5 cm triangles make about 7,000 faces per window (a building stays under 0.6 M).
+    const double extra_floors = p.facade == FacadeKind::Photogrammetric ? 4.999 : 18.999;
+    p.floors = 2 + static_cast<int>(extra_floors * f * f * f);
     make_shape(p, rng);
     p.roof =
         p.shape == Shape::Rectangle && p.floors <= 5 && rng.chance(0.6) ? Roof::Gable : Roof::Flat;
-    p.balconies = p.facade != FacadeKind::Curved && p.floors >= 3 && rng.chance(0.35);
+    p.balconies = !curved_shape && p.floors >= 3 && rng.chance(0.35);
     for (uint8_t& c : p.colour)
       c = static_cast<uint8_t>(rng.uniform_int(150, 235));
 

@@ -7,16 +7,15 @@
 #include <vector>
 
 #include "semanticmesh/synth/district.hpp"
+#include "semanticmesh/synth/facade_kind.hpp"
 #include "wall_curve.hpp"
 
 namespace semanticmesh::synth::detail {
 
 enum class Shape { Rectangle, LShape, Courtyard, ArcFront, Cylinder };
 enum class Roof { Flat, Gable };
-enum class FacadeKind { Planar, Curved, Noisy };
 
 const char* shape_name(Shape s);
-const char* facade_kind_name(FacadeKind k);
 
 inline constexpr double kFloorHeight = 3.0;
 

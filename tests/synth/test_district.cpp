@@ -51,24 +51,38 @@ std::map<std::string, std::string> all_files(const fs::path& root) {
   return files;
 }
 
+// The district written with one thread and with two, as file name -> bytes.
+std::map<std::string, std::string> same_bytes_for_one_and_two_threads(const fs::path& dir,
+                                                                      SynthOptions o) {
+  o.threads = 1;
+  EXPECT_TRUE(write_district(dir / "a", o).ok());
+  o.threads = 2;
+  EXPECT_TRUE(write_district(dir / "b", o).ok());
+  const auto a = all_files(dir / "a"), b = all_files(dir / "b");
+  EXPECT_EQ(a.size(), b.size());
+  for (const auto& [name, bytes] : a) {
+    EXPECT_TRUE(b.count(name) && bytes == b.at(name)) << name << " differs";
+  }
+  return a;
+}
+
 TEST(Synth, SameOptionsGiveTheSameBytesForAnyThreadCount) {
   TempDir dir;
-  SynthOptions one = small(9), two = small(9);
-  one.threads = 1;
-  two.threads = 2;
-  ASSERT_TRUE(write_district(dir / "a", one).ok());
-  ASSERT_TRUE(write_district(dir / "b", two).ok());
-  const auto a = all_files(dir / "a"), b = all_files(dir / "b");
-  ASSERT_EQ(a.size(), b.size());
-  for (const auto& [name, bytes] : a) {
-    ASSERT_TRUE(b.count(name)) << name;
-    EXPECT_TRUE(bytes == b.at(name)) << name << " differs";
-  }
+  const auto a = same_bytes_for_one_and_two_threads(dir.path(), small(9));
   EXPECT_GT(a.size(), 9u * 5);  // obj, mtl, jpg per building, reference, tiles, ...
   SynthOptions other = small(9);
   other.seed = 8;
   ASSERT_TRUE(write_district(dir / "c", other).ok());
   EXPECT_NE(a.at("placements.geojson"), all_files(dir / "c").at("placements.geojson"));
+}
+
+TEST(Synth, PhotogrammetricFacadesGiveTheSameBytesForAnyThreadCount) {
+  TempDir dir;
+  SynthOptions o = small(2);
+  o.facade_kinds = {FacadeKind::Photogrammetric};
+  const auto a = same_bytes_for_one_and_two_threads(dir.path(), o);
+  EXPECT_GT(a.size(), 2u * 5);
+  EXPECT_NE(a.at("summary.json").find("\"photogrammetric\""), std::string::npos);
 }
 
 TEST(Synth, WritesTheLayoutTheIssueNames) {
@@ -159,7 +173,8 @@ TEST(Synth, GdalsOwnToolReadsTheGeoPackage) {
 double distance_to(const MeshSoup& m, const Vec3& p) {
   double best = 1e300;
   for (const Tri& t : m.triangles) {
-    const Vec3 q = closest_point_on_triangle(p, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]);
+    const Vec3 q =
+        closest_point_on_triangle(p, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]);
     best = std::min(best, distance(p, q));
   }
   return best;

@@ -9,9 +9,11 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "semanticmesh/core/diagnostics.hpp"
 #include "semanticmesh/core/frame.hpp"
+#include "semanticmesh/synth/facade_kind.hpp"
 
 namespace semanticmesh::synth {
 
@@ -23,7 +25,12 @@ struct SynthOptions {
   Vec2 origin{512000.0, 3456000.0};           // SRSOrigin x, y (z = 0)
   std::optional<Crs> footprint_crs;           // write footprints in another CRS (reprojected)
   double bad_placements = 0.0;                // extra deliberately bad placements, as a fraction
-  int threads = 0;                            // 0: all cores
+  // The kinds buildings may have. Curved is for arc and cylinder walls only, planar and
+  // noisy for straight ones, photogrammetric for either; shapes no allowed kind can take
+  // are not drawn. The default is the district of before the photogrammetric kind
+  // (byte-identical buildings, tiles and placements).
+  std::vector<FacadeKind> facade_kinds{FacadeKind::Planar, FacadeKind::Curved, FacadeKind::Noisy};
+  int threads = 0;  // 0: all cores
 };
 
 struct SynthSummary {
