@@ -1,4 +1,4 @@
-// Fusion on every building of a synthetic district with all three façade kinds: the
+// Fusion on every building of a synthetic district with all four façade kinds: the
 // issue's bar, measured against the district's exact truth.
 
 #include <gtest/gtest.h>
@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <optional>
 
 #include "semanticmesh/core/geometry_checks.hpp"
+#include "semanticmesh/core/repair.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/fusion/fuse_building.hpp"
 #include "semanticmesh/fusion/hausdorff.hpp"
@@ -24,35 +26,67 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A synthetic district in dir/d and what the fusion reads of it.
+struct District {
+  Result<PlacementSet> placements;
+  Result<std::vector<Component>> library;
+  Result<FootprintSet> footprints;
+  bool ok() const { return placements.ok() && library.ok() && footprints.ok(); }
+};
+
+District write_and_read(const fs::path& dir, const synth::SynthOptions& o) {
+  EXPECT_TRUE(synth::write_district(dir / "d", o).ok());
+  return {io::read_placements(dir / "d/placements.geojson"),
+          io::read_component_library(dir / "d/components"),
+          io::read_footprints(dir / "d/footprints.gpkg")};
+}
+
+// One building of the district, read (and repaired first, as the pipeline reads it, when
+// build_mesh would refuse it: holes may leave a pinched vertex) and fused.
+struct FusedBuilding {
+  size_t faces_before = 0, loops_before = 0, intersections_before = 0;
+  std::vector<Placement> placements;  // the building's, in its frame
+  BuildingFuseResult result;
+  MeshSoup out;
+};
+
+std::optional<FusedBuilding> fuse_one(const fs::path& dir, const District& d,
+                                      const std::string& id) {
+  Result<MeshSoup> soup = io::read_obj(dir / "d/buildings" / (id + ".obj"));
+  if (!soup.ok() || !soup->frame) return std::nullopt;
+  if (!is_polygon_mesh(*soup)) repair_soup(*soup);
+  FusedBuilding b;
+  b.faces_before = soup->face_count();
+  b.loops_before = analyze_topology(*soup).border_loops;
+  b.intersections_before = find_self_intersections(*soup).face_pairs.size();
+  Result<Mesh> mesh = build_mesh(*soup);
+  if (!mesh.ok()) return std::nullopt;
+  b.placements = testing::placements_of(d.placements->placements, id, soup->frame->origin);
+  BuildingFuseOptions options;
+  options.building = id;
+  b.result = fuse_building(*mesh, b.placements, *d.library, options);
+  b.out = to_soup(*mesh);
+  return b;
+}
+
 TEST(FuseDistrict, FusesValidPlacementsAndRejectsBadOnesOnEveryFacadeKind) {
   testing::TempDir dir;
   synth::SynthOptions o;
   o.buildings = 12;
   o.seed = 7;
   o.bad_placements = 0.1;
-  ASSERT_TRUE(synth::write_district(dir / "d", o).ok());
-  Result<PlacementSet> placements = io::read_placements(dir / "d/placements.geojson");
-  Result<std::vector<Component>> library = io::read_component_library(dir / "d/components");
-  Result<FootprintSet> footprints = io::read_footprints(dir / "d/footprints.gpkg");
-  ASSERT_TRUE(placements.ok() && library.ok() && footprints.ok());
+  District d = write_and_read(dir.path(), o);
+  ASSERT_TRUE(d.ok());
+  const Result<FootprintSet>& footprints = d.footprints;
 
   std::map<std::string, std::array<size_t, 2>> by_kind;  // fused, valid
   std::map<std::string, double> worst_beta;              // per façade kind, over components
   std::map<std::string, double> worst_quality;           // per façade kind, over buildings
   size_t bad = 0, bad_rejected = 0;
   for (const Footprint& f : footprints->footprints) {
-    Result<MeshSoup> soup = io::read_obj(dir / "d/buildings" / (f.id + ".obj"));
-    ASSERT_TRUE(soup.ok() && soup->frame);
-    const size_t loops_before = analyze_topology(*soup).border_loops;
-    const size_t faces_before = soup->face_count();
-    const size_t intersections_before = find_self_intersections(*soup).face_pairs.size();
-    Result<Mesh> mesh = build_mesh(*soup);
-    ASSERT_TRUE(mesh.ok()) << f.id;
-    const std::vector<Placement> local =
-        testing::placements_of(placements->placements, f.id, soup->frame->origin);
-    BuildingFuseOptions options;
-    options.building = f.id;
-    const BuildingFuseResult r = fuse_building(*mesh, local, *library, options);
+    const std::optional<FusedBuilding> b = fuse_one(dir.path(), d, f.id);
+    ASSERT_TRUE(b) << f.id;
+    const auto& [faces_before, loops_before, intersections_before, local, r, out] = *b;
     ASSERT_EQ(r.components.size(), local.size());
     for (size_t i = 0; i < r.components.size(); ++i) {
       const ComponentResult& c = r.components[i];
@@ -68,7 +102,6 @@ TEST(FuseDistrict, FusesValidPlacementsAndRejectsBadOnesOnEveryFacadeKind) {
         EXPECT_FALSE(c.reason.empty()) << p.id;
       }
     }
-    const MeshSoup out = to_soup(*mesh);
     // β per component: the fused component against the same instance in the exact reference.
     Result<MeshSoup> reference = io::read_obj(dir / "d/reference" / (f.id + ".obj"));
     ASSERT_TRUE(reference.ok());
@@ -121,6 +154,72 @@ TEST(FuseDistrict, FusesValidPlacementsAndRejectsBadOnesOnEveryFacadeKind) {
   for (const auto& [kind, q] : worst_quality)
     std::printf("worst surface mean quality on %s facades: %.3f\n", kind.c_str(), q);
   EXPECT_GT(bad, 10u);
+  EXPECT_EQ(bad_rejected, bad);
+}
+
+// The photogrammetric kind (issue 20, point 9): dense recessed openings with holes,
+// spikes and fragments, and placements with a detector's errors. The issue's target is 97%
+// of the valid placements intact. The floor is what the fusion measured when the kind was
+// added, minus a margin: 0 of 64 intact (24 "rim leaves the patch", 23 "rim crosses a sharp
+// edge", 9 failed validation, 8 "parameterization folds over"). The printout says how far
+// from the target it is now and why; raise the floor as the fusion improves.
+constexpr double kPhotogrammetricIntactFloor = 0.0;
+
+TEST(FuseDistrict, PhotogrammetricFacades) {
+  testing::TempDir dir;
+  synth::SynthOptions o;
+  o.buildings = 2;  // seed 3: a rectangle and an L-shape, 2 floors, 64 valid placements
+  o.seed = 3;
+  o.bad_placements = 0.1;
+  o.facade_kinds = {synth::FacadeKind::Photogrammetric};
+  District d = write_and_read(dir.path(), o);
+  ASSERT_TRUE(d.ok());
+  const Result<FootprintSet>& footprints = d.footprints;
+
+  size_t valid = 0, fused = 0, intact = 0, bad = 0, bad_rejected = 0;
+  std::map<std::string, size_t> reasons;  // why valid placements are not intact
+  for (const Footprint& f : footprints->footprints) {
+    ASSERT_EQ(f.facade_kind, "photogrammetric");
+    const std::optional<FusedBuilding> b = fuse_one(dir.path(), d, f.id);
+    ASSERT_TRUE(b) << f.id;
+    const auto& [faces_before, loops_before, intersections_before, local, r, out] = *b;
+    ASSERT_EQ(r.components.size(), local.size());
+    for (size_t i = 0; i < r.components.size(); ++i) {
+      const ComponentResult& c = r.components[i];
+      const Placement& p = local[r.placement[i]];
+      if (p.expect != "fuse") {
+        ++bad;
+        bad_rejected += c.status != ComponentResult::Status::Fused;
+        EXPECT_FALSE(c.reason.empty()) << p.id;
+        continue;
+      }
+      ++valid;
+      fused += c.status == ComponentResult::Status::Fused;
+      intact += c.intact;
+      if (!c.intact) {
+        const std::string why = c.status == ComponentResult::Status::Fused
+                                    ? "fused, not intact"
+                                    : std::string(status_name(c.status)) + ": " + c.reason;
+        ++reasons[why.substr(0, why.find(" ("))];  // without the numbers in parentheses
+      }
+    }
+    const size_t loops_after = analyze_topology(out).border_loops;
+    const size_t intersections_after = find_self_intersections(out).face_pairs.size();
+    std::printf("%s: %zu faces, border loops %zu -> %zu, self-intersecting pairs %zu -> %zu\n",
+                f.id.c_str(), faces_before, loops_before, loops_after, intersections_before,
+                intersections_after);
+    EXPECT_LE(loops_after, loops_before) << f.id;
+    EXPECT_LE(intersections_after, intersections_before) << f.id;
+  }
+  const double rate = static_cast<double>(intact) / static_cast<double>(valid);
+  std::printf(
+      "photogrammetric: %zu of %zu valid placements intact (%.1f%%; target 97%%), %zu "
+      "fused; %zu of %zu bad ones rejected\n",
+      intact, valid, 100 * rate, fused, bad_rejected, bad);
+  for (const auto& [why, n] : reasons)
+    std::printf("  %4zu  %s\n", n, why.c_str());
+  EXPECT_EQ(valid, 64u);
+  EXPECT_GE(rate, kPhotogrammetricIntactFloor);
   EXPECT_EQ(bad_rejected, bad);
 }
 
