@@ -187,7 +187,7 @@ WallRow add_photogrammetric_wall(MeshSoup& m, const BuildingPlan& p, int r, int 
   for (size_t j = z_breaks.size() - 1; j > 0; --j)
     outline.push_back({0.0, z_breaks[j]});
   const std::vector<Point2> inner = sample_wall(openings, domain, rng);
-  const auto tris = triangulate_domain({outline}, inner);
+  const auto tris = triangulate_domain({outline}, inner, /*coherent=*/true);
 
   // Offsets: none on the outline (it is shared with the neighbouring walls and the roof),
   // noise, bulges and recesses inside, and spikes on a few single vertices.

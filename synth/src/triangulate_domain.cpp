@@ -53,7 +53,8 @@ void mark_domains(Cdt& cdt) {
 }  // namespace
 
 std::vector<std::array<int32_t, 3>> triangulate_domain(const std::vector<Ring>& rings,
-                                                       const std::vector<Point2>& points) {
+                                                       const std::vector<Point2>& points,
+                                                       bool coherent) {
   Cdt cdt;
   int32_t next = 0;
   for (const Ring& ring : rings) {
@@ -66,9 +67,13 @@ std::vector<std::array<int32_t, 3>> triangulate_domain(const std::vector<Ring>& 
     for (size_t i = 0; i < vs.size(); ++i)
       cdt.insert_constraint(vs[i], vs[(i + 1) % vs.size()]);
   }
+  Cdt::Face_handle hint;
   for (const Point2& p : points) {
-    Cdt::Vertex_handle v = cdt.insert(K::Point_2(p[0], p[1]));
+    Cdt::Vertex_handle v = coherent && hint != Cdt::Face_handle()
+                               ? cdt.insert(K::Point_2(p[0], p[1]), hint)
+                               : cdt.insert(K::Point_2(p[0], p[1]));
     v->info() = next++;
+    hint = v->face();
   }
   std::vector<std::array<int32_t, 3>> out;
   // Crossing constraints would have added vertices of their own: refuse, do not guess.

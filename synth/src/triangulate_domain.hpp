@@ -13,7 +13,11 @@ namespace semanticmesh::synth::detail {
 // vertices. Returns counter-clockwise triangles as indices into the concatenation of all
 // ring points (in order) followed by `points`. Every ring edge is kept as an edge.
 // Empty when rings cross each other or points coincide (the caller's inputs are wrong).
+// `coherent`: `points` come in a spatially coherent order (each near the one before), so
+// each is looked up from the last one inserted: linear instead of n^1.5 on a dense wall.
+// The faces may then come in another order, so callers whose bytes are pinned keep false.
 std::vector<std::array<int32_t, 3>> triangulate_domain(const std::vector<Ring>& rings,
-                                                       const std::vector<Point2>& points);
+                                                       const std::vector<Point2>& points,
+                                                       bool coherent = false);
 
 }  // namespace semanticmesh::synth::detail

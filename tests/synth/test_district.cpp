@@ -79,6 +79,7 @@ TEST(Synth, SameOptionsGiveTheSameBytesForAnyThreadCount) {
 TEST(Synth, PhotogrammetricFacadesGiveTheSameBytesForAnyThreadCount) {
   TempDir dir;
   SynthOptions o = small(2);
+  o.seed = 13;  // a cylinder and an L-shape of 2 floors: arcs and straight walls, kept small
   o.facade_kinds = {FacadeKind::Photogrammetric};
   const auto a = same_bytes_for_one_and_two_threads(dir.path(), o);
   EXPECT_GT(a.size(), 2u * 5);
