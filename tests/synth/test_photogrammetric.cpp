@@ -203,13 +203,9 @@ TEST(Photogrammetric, FacadeKindsOptionChoosesTheKinds) {
   const std::string summary = testing::read_text(dir / "p/summary.json");
   EXPECT_EQ(summary.find("cylinder"), std::string::npos);
   EXPECT_EQ(summary.find("arc-front"), std::string::npos);
-
-  ASSERT_EQ(buildings().size(), 4u);
-  for (const Building& b : buildings())
-    EXPECT_EQ(b.footprint.facade_kind, "photogrammetric") << b.footprint.id;
 }
 
-TEST(Photogrammetric, DenseAroundTheComponentsAndCoarseElsewhere) {
+void dense_around_the_components_and_coarse_elsewhere() {
   size_t total = 0;
   for (const Building& b : buildings()) {
     SCOPED_TRACE(b.footprint.id);
@@ -248,7 +244,7 @@ TEST(Photogrammetric, DenseAroundTheComponentsAndCoarseElsewhere) {
   EXPECT_GT(total, 100000u);
 }
 
-TEST(Photogrammetric, OpeningsAreRecessedIntoTheWall) {
+void openings_are_recessed_into_the_wall() {
   size_t windows = 0, measured = 0;
   double shallowest = 1, deepest = 0;
   for (const Building& b : buildings()) {
@@ -317,7 +313,7 @@ std::vector<int32_t> components_of(const MeshSoup& m) {
   return parent;
 }
 
-TEST(Photogrammetric, HolesSpikesAndFragments) {
+void holes_spikes_and_fragments() {
   size_t holes = 0, fragments = 0, spikes = 0;
   for (const Building& b : buildings()) {
     SCOPED_TRACE(b.footprint.id);
@@ -373,7 +369,7 @@ TEST(Photogrammetric, HolesSpikesAndFragments) {
   EXPECT_GT(fragments, 20u);
 }
 
-TEST(Photogrammetric, PlacementsHaveDetectionLikeErrorsWithinTheirBounds) {
+void placements_have_detection_like_errors_within_their_bounds() {
   size_t n = 0;
   double worst_offset = 0, worst_angle = 0, low = 2, high = 0;
   for (const Building& b : buildings()) {
@@ -408,6 +404,23 @@ TEST(Photogrammetric, PlacementsHaveDetectionLikeErrorsWithinTheirBounds) {
   EXPECT_GT(worst_angle, 2.7);
   EXPECT_LT(low, 0.91);
   EXPECT_GT(high, 1.09);
+}
+
+// One test over one district: a process per test (ctest) would make it again each time.
+TEST(Photogrammetric, IsMadeTheWayPhotogrammetryFails) {
+  ASSERT_EQ(buildings().size(), 4u);
+  for (const Building& b : buildings())
+    EXPECT_EQ(b.footprint.facade_kind, "photogrammetric") << b.footprint.id;
+  for (const auto& [name, check] :
+       {std::pair{"dense around the components, coarse elsewhere",
+                  &dense_around_the_components_and_coarse_elsewhere},
+        std::pair{"openings recessed into the wall", &openings_are_recessed_into_the_wall},
+        std::pair{"holes, spikes and fragments", &holes_spikes_and_fragments},
+        std::pair{"placements with a detector's errors, within their bounds",
+                  &placements_have_detection_like_errors_within_their_bounds}}) {
+    SCOPED_TRACE(name);
+    check();
+  }
 }
 
 }  // namespace
