@@ -23,9 +23,10 @@ double Footprint::signed_distance(const Vec3& p, double exact_within) const {
   const double dx = std::max({lo[0] - exact_within - q[0], 0.0, q[0] - hi[0] - exact_within});
   const double dy = std::max({lo[1] - exact_within - q[1], 0.0, q[1] - hi[1] - exact_within});
   if (dx > 0 || dy > 0) return std::hypot(dx, dy) + exact_within;
-  double d = std::numeric_limits<double>::infinity();
+  double d2 = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < rim.size(); ++k)
-    d = std::min(d, segment_distance(q, rim[k], rim[(k + 1) % rim.size()]));
+    d2 = std::min(d2, segment_distance_squared(q, rim[k], rim[(k + 1) % rim.size()]));
+  const double d = std::sqrt(d2);
   return inside_polygon(rim, q) ? -d : d;
 }
 

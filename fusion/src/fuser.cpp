@@ -251,11 +251,17 @@ struct Fuser::Impl {
     // mesh would pay that inside its first component (0.3 s on a 1M-face building).
     sm.reserve(sm.number_of_vertices() * 5 / 4, sm.number_of_edges() * 5 / 4,
                sm.number_of_faces() * 5 / 4);
+    double area = 0;
     for (FaceIndex f : sm.faces()) {
       const HalfedgeIndex h = sm.halfedge(f);
       triangles.emplace_back(sm.point(sm.source(h)), sm.point(sm.target(h)),
                              sm.point(sm.target(sm.next(h))));
       triangle_face.push_back(f);
+      area += std::sqrt(CGAL::to_double(triangles.back().squared_area()));
+    }
+    if (!triangles.empty()) {
+      const double edge = std::sqrt(2 * area / static_cast<double>(triangles.size()));
+      if (std::isfinite(edge) && edge > 0) cell = std::min(cell, 8 * edge);
     }
     tree.insert(triangles.cbegin(), triangles.cend());
     // Built here, not lazily by the first query: that cost is the building's, and timing
@@ -366,14 +372,19 @@ struct Fuser::Impl {
     return it->second;
   }
 
-  // Faces added since the tree was built, bucketed in a grid of 2 m cells: the seed search
-  // looks at the cells near the point only, so its cost does not grow with the number of
-  // components fused before.
-  static constexpr double kCell = 2.0;
+  // Faces added since the tree was built, bucketed in a grid: the seed search and the
+  // collision check look at the cells near the point only, so their cost does not grow
+  // with the number of components fused before. Cells of 2 m, or eight of the mesh's
+  // typical edges where it is finer (a dense real mesh, a model in its own small unit:
+  // there 2 m cells would hold every component fused so far).
+  double cell = 2.0;
   std::unordered_map<uint64_t, std::vector<FaceIndex>> added_cells;
+  // for_each_added's "seen" marks, by face index: a stamp per call, not a set per call.
+  mutable std::vector<uint32_t> seen_stamp;
+  mutable uint32_t stamp = 0;
 
   static uint64_t cell_key(int64_t x, int64_t y, int64_t z) { return detail::cell_key(x, y, z); }
-  static int64_t cell_of(double v) { return static_cast<int64_t>(std::floor(v / kCell)); }
+  int64_t cell_of(double v) const { return static_cast<int64_t>(std::floor(v / cell)); }
 
   void remember_added(FaceIndex f) {
     const SurfaceMesh& sm = mesh.surface();
@@ -398,14 +409,21 @@ struct Fuser::Impl {
   template <class Visit>
   void for_each_added(const CGAL::Bbox_3& box, Visit&& visit) const {
     const SurfaceMesh& sm = mesh.surface();
-    std::set<uint32_t> seen;
+    if (seen_stamp.size() < sm.number_of_faces() + sm.number_of_removed_faces())
+      seen_stamp.resize(2 * (sm.number_of_faces() + sm.number_of_removed_faces()), 0);
+    if (++stamp == 0) {  // wrapped: every mark is stale
+      std::fill(seen_stamp.begin(), seen_stamp.end(), 0);
+      stamp = 1;
+    }
     for (int64_t x = cell_of(box.xmin()); x <= cell_of(box.xmax()); ++x) {
       for (int64_t y = cell_of(box.ymin()); y <= cell_of(box.ymax()); ++y) {
         for (int64_t z = cell_of(box.zmin()); z <= cell_of(box.zmax()); ++z) {
           const auto it = added_cells.find(cell_key(x, y, z));
           if (it == added_cells.end()) continue;
           for (FaceIndex f : it->second) {
-            if (!sm.is_removed(f) && seen.insert(f.idx()).second) visit(f);
+            if (sm.is_removed(f) || seen_stamp[f.idx()] == stamp) continue;
+            seen_stamp[f.idx()] = stamp;
+            visit(f);
           }
         }
       }

@@ -25,6 +25,8 @@ bool inside_polygon(const std::vector<Vec2>& poly, const Vec2& p);
 // 1e-9 relative), or -1.
 double rim_parameter(const std::vector<Vec2>& rim, const Vec2& p);
 double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b);
+// The same, squared (no square root: for the nearest of many segments).
+double segment_distance_squared(const Vec2& p, const Vec2& a, const Vec2& b);
 // Mean edge length of a closed polygon.
 double mean_edge(const std::vector<Vec2>& polygon);
 

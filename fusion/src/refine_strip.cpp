@@ -208,6 +208,17 @@ void refine_strip(Cdt& cdt, const std::vector<Vec2>& rim, const std::vector<Segm
                   double min_edge, size_t region_faces, size_t max_added_faces,
                   const std::function<bool(const Vec2&)>& in_strip) {
   std::set<EdgeKey> fixed;
+  // The outline's segments bucketed: each constrained edge asks only those near it.
+  double outline_length = 0;
+  for (const auto& [sa, sb] : outline)
+    outline_length += std::hypot(sb[0] - sa[0], sb[1] - sa[1]);
+  Grid2 outline_grid(
+      outline.empty() ? 1.0 : std::max(outline_length / static_cast<double>(outline.size()), 1e-9));
+  for (size_t k = 0; k < outline.size(); ++k) {
+    const auto& [sa, sb] = outline[k];
+    outline_grid.insert(static_cast<int32_t>(k), {std::min(sa[0], sb[0]), std::min(sa[1], sb[1])},
+                        {std::max(sa[0], sb[0]), std::max(sa[1], sb[1])});
+  }
   for (Cdt::Finite_edges_iterator it = cdt.finite_edges_begin(); it != cdt.finite_edges_end();
        ++it) {
     const auto& [fh, i] = *it;
@@ -216,9 +227,13 @@ void refine_strip(Cdt& cdt, const std::vector<Vec2>& rim, const std::vector<Segm
     const Vec2 pa = to_vec2(a->point()), pb = to_vec2(b->point());
     const Vec2 mid{(pa[0] + pb[0]) / 2, (pa[1] + pb[1]) / 2};
     const double len = std::hypot(pa[0] - pb[0], pa[1] - pb[1]);
+    const double tolerance = 1e-9 * std::max(1.0, len);
     bool on_outline = false;
-    for (const auto& [sa, sb] : outline)
-      on_outline = on_outline || segment_distance(mid, sa, sb) <= 1e-9 * std::max(1.0, len);
+    for (const int32_t k : outline_grid.query({mid[0] - tolerance, mid[1] - tolerance},
+                                              {mid[0] + tolerance, mid[1] + tolerance})) {
+      const auto& [sa, sb] = outline[k];
+      on_outline = on_outline || segment_distance(mid, sa, sb) <= tolerance;
+    }
     if (on_outline || rim_parameter(rim, mid) >= 0) fixed.insert(edge_key(a, b));
   }
   const size_t strip_faces = mark_strip_faces(cdt, in_strip);
