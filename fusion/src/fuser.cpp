@@ -228,6 +228,7 @@ struct Fuser::Impl {
   Mesh& mesh;
   FuseOptions options;
   std::optional<FuseOptions::Frames> forced_frames;  // set while retrying with the other frames
+  bool zip_bands = true;  // false while retrying with the rim's split bands fanned
   std::map<std::string, LibraryEntry> library;
   TriangleList triangles;  // the faces as they were when the Fuser was made
   std::vector<FaceIndex> triangle_face;
@@ -860,23 +861,38 @@ Fuser::Fuser(Mesh& mesh, std::vector<Component> library, FuseOptions options)
 Fuser::~Fuser() = default;
 
 ComponentResult Fuser::fuse(const Placement& placement, int instance) {
-  ComponentResult r = impl_->fuse_contained(placement, instance);
-  // With Auto frames, a patch that intersects the surface around it is tried once more
-  // with the other frames: on a bulging façade the rigid component frame often clears
-  // the bulge where the surface frames bend the component into it (and vice versa).
-  if (impl_->options.frames == FuseOptions::Frames::Auto &&
-      r.status == ComponentResult::Status::Failed &&
-      r.reason.find("intersects") != std::string::npos) {
-    impl_->forced_frames =
-        r.frames == "surface" ? FuseOptions::Frames::Component : FuseOptions::Frames::Surface;
-    ComponentResult second = impl_->fuse_contained(placement, instance);
-    impl_->forced_frames.reset();
-    if (second.status == ComponentResult::Status::Fused) {
-      second.seconds += r.seconds;
-      return second;
+  // A patch that intersects the surface around it is tried again: with Auto frames, with
+  // the other frames (on a bulging façade the rigid component frame often clears the
+  // bulge where the surface frames bend the component into it, and vice versa); then with
+  // the rim's split bands fanned rather than zipped (split_rim.hpp), each way round. The
+  // first that fuses is the result; if none does, the first attempt's reason is.
+  const auto intersects = [](const ComponentResult& c) {
+    return c.status == ComponentResult::Status::Failed &&
+           c.reason.find("intersects") != std::string::npos;
+  };
+  const bool auto_frames = impl_->options.frames == FuseOptions::Frames::Auto;
+  ComponentResult first = impl_->fuse_contained(placement, instance);
+  double seconds = first.seconds;
+  for (const bool zip : {true, false}) {
+    impl_->zip_bands = zip;
+    ComponentResult r = zip ? first : impl_->fuse_contained(placement, instance);
+    if (!zip) seconds += r.seconds;
+    if (auto_frames && intersects(r)) {
+      impl_->forced_frames =
+          r.frames == "surface" ? FuseOptions::Frames::Component : FuseOptions::Frames::Surface;
+      r = impl_->fuse_contained(placement, instance);
+      impl_->forced_frames.reset();
+      seconds += r.seconds;
+    }
+    if (r.status == ComponentResult::Status::Fused || !intersects(r)) {
+      impl_->zip_bands = true;
+      r.seconds = seconds;
+      return r.status == ComponentResult::Status::Fused || !zip ? r : first;
     }
   }
-  return r;
+  impl_->zip_bands = true;
+  first.seconds = seconds;
+  return first;
 }
 
 double Fuser::distance_to_surface(const Vec3& point, double reach) {
@@ -923,7 +939,8 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   MeshSoup comp = posed.entry->component.mesh;
   for (Vec3& q : comp.positions)
     q = posed.pose.apply(q);
-  if (std::string problem = detail::split_component_rim(comp, posed.entry->rim, fit.emb, split);
+  if (std::string problem =
+          detail::split_component_rim(comp, posed.entry->rim, fit.emb, split, zip_bands);
       !problem.empty())
     return reject(problem);
 

@@ -143,12 +143,14 @@ TEST(FuseDistrict, FusesValidPlacementsAndRejectsBadOnesOnEveryFacadeKind) {
   }
   ASSERT_EQ(by_kind.size(), 3u);
   size_t fused = 0, valid = 0;
+  // Issue 20's bar: 99% of the valid placements on each kind.
   for (const auto& [kind, n] : by_kind) {
-    EXPECT_GE(static_cast<double>(n[0]), 0.95 * static_cast<double>(n[1])) << kind;
+    std::printf("%s facades: %zu of %zu valid placements fused\n", kind.c_str(), n[0], n[1]);
+    EXPECT_GE(static_cast<double>(n[0]), 0.99 * static_cast<double>(n[1])) << kind;
     fused += n[0];
     valid += n[1];
   }
-  EXPECT_GE(static_cast<double>(fused), 0.98 * static_cast<double>(valid));
+  EXPECT_GE(static_cast<double>(fused), 0.99 * static_cast<double>(valid));
   for (const auto& [kind, beta] : worst_beta)
     std::printf("worst component beta on %s facades: %.4f m\n", kind.c_str(), beta);
   for (const auto& [kind, q] : worst_quality)
