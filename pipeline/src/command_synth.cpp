@@ -46,6 +46,7 @@ int run_synth(const SynthArgs& a) {
     return kExitUsageError;
   }
   o.facade_kinds = *kinds;
+  o.progress = [](const std::string& line) { std::cerr << "synth: " << line << "\n"; };
   Result<synth::SynthSummary> r = synth::write_district(a.out, o);
   print_diagnostics(r.diagnostics);
   if (!r) return kExitInputError;

@@ -248,9 +248,12 @@ Result<SynthSummary> write_district(const fs::path& out, const SynthOptions& o) 
 
   const auto start = std::chrono::steady_clock::now();
   auto log = [&](const std::string& what) {
+    if (!o.progress) return;
     const double s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::fprintf(stderr, "synth: %6.1f s  %s\n", s, what.c_str());
+    char line[32];
+    std::snprintf(line, sizeof line, "%6.1f s  ", s);
+    o.progress(line + what);
   };
   const std::vector<BuildingPlan> plans = plan_district(o);
   const std::vector<Component> library = default_component_library();

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,6 +32,9 @@ struct SynthOptions {
   // (byte-identical buildings, tiles and placements).
   std::vector<FacadeKind> facade_kinds{FacadeKind::Planar, FacadeKind::Curved, FacadeKind::Noisy};
   int threads = 0;  // 0: all cores
+  // Called with a line of progress as each stage ends ("planned 12 buildings on 4 tiles");
+  // the library prints nothing itself. Empty: no progress.
+  std::function<void(const std::string&)> progress;
 };
 
 struct SynthSummary {
