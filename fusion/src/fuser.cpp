@@ -861,36 +861,37 @@ Fuser::Fuser(Mesh& mesh, std::vector<Component> library, FuseOptions options)
 Fuser::~Fuser() = default;
 
 ComponentResult Fuser::fuse(const Placement& placement, int instance) {
-  // A patch that intersects the surface around it is tried again: with Auto frames, with
-  // the other frames (on a bulging façade the rigid component frame often clears the
-  // bulge where the surface frames bend the component into it, and vice versa); then with
-  // the rim's split bands fanned rather than zipped (split_rim.hpp), each way round. The
-  // first that fuses is the result; if none does, the first attempt's reason is.
+  // A patch that intersects the surface around it is tried again, until one fuses or
+  // fails for another reason: with Auto frames, with the other frames (on a bulging façade
+  // the rigid component frame often clears the bulge where the surface frames bend the
+  // component into it, and vice versa); then with the rim's split bands fanned rather
+  // than zipped (split_rim.hpp), each way round. If none fuses, the first try's reason is
+  // the result.
   const auto intersects = [](const ComponentResult& c) {
     return c.status == ComponentResult::Status::Failed &&
            c.reason.find("intersects") != std::string::npos;
   };
-  const bool auto_frames = impl_->options.frames == FuseOptions::Frames::Auto;
-  ComponentResult first = impl_->fuse_contained(placement, instance);
+  Impl& impl = *impl_;
+  ComponentResult first = impl.fuse_contained(placement, instance);
+  const bool auto_frames = impl.options.frames == FuseOptions::Frames::Auto;
+  const FuseOptions::Frames other =
+      first.frames == "surface" ? FuseOptions::Frames::Component : FuseOptions::Frames::Surface;
+  const std::array<std::pair<bool, bool>, 3> retries{{{true, true}, {false, false}, {false, true}}};
   double seconds = first.seconds;
-  for (const bool zip : {true, false}) {
-    impl_->zip_bands = zip;
-    ComponentResult r = zip ? first : impl_->fuse_contained(placement, instance);
-    if (!zip) seconds += r.seconds;
-    if (auto_frames && intersects(r)) {
-      impl_->forced_frames =
-          r.frames == "surface" ? FuseOptions::Frames::Component : FuseOptions::Frames::Surface;
-      r = impl_->fuse_contained(placement, instance);
-      impl_->forced_frames.reset();
-      seconds += r.seconds;
-    }
-    if (r.status == ComponentResult::Status::Fused || !intersects(r)) {
-      impl_->zip_bands = true;
+  for (const auto& [zip, other_frames] : retries) {
+    if (!intersects(first) || (other_frames && !auto_frames)) continue;
+    impl.zip_bands = zip;
+    if (other_frames) impl.forced_frames = other;
+    ComponentResult r = impl.fuse_contained(placement, instance);
+    impl.zip_bands = true;
+    impl.forced_frames.reset();
+    seconds += r.seconds;
+    if (r.status == ComponentResult::Status::Fused) {
       r.seconds = seconds;
-      return r.status == ComponentResult::Status::Fused || !zip ? r : first;
+      return r;
     }
+    if (!intersects(r)) break;
   }
-  impl_->zip_bands = true;
   first.seconds = seconds;
   return first;
 }
