@@ -382,15 +382,8 @@ MeshSoup make_reference(const BuildingPlan& p, const std::vector<PlannedComponen
       const bool arc = wall.kind == WallCurve::Kind::Arc;
       const std::vector<double> s_breaks = even_breaks(0, wall.length, arc ? 0.25 : 2.0);
       // The wall's outline in (s, z), counter-clockwise: bottom, right side, top, left side.
-      Ring outline;
-      for (size_t i = 0; i + 1 < s_breaks.size(); ++i)
-        outline.push_back({s_breaks[i], p.base_z});
-      for (size_t j = 0; j + 1 < z_breaks.size(); ++j)
-        outline.push_back({wall.length, z_breaks[j]});
-      for (size_t i = s_breaks.size() - 1; i > 0; --i)
-        outline.push_back({s_breaks[i], p.eave_z});
-      for (size_t j = z_breaks.size() - 1; j > 0; --j)
-        outline.push_back({0.0, z_breaks[j]});
+      const Ring outline =
+          wall_outline(s_breaks, s_breaks, z_breaks, wall.length, p.base_z, p.eave_z);
       std::vector<Ring> rings{outline};
 
       // Holes: the rims of the valid components on this wall, and the components themselves.

@@ -177,15 +177,7 @@ WallRow add_photogrammetric_wall(MeshSoup& m, const BuildingPlan& p, int r, int 
   // The outline, counter-clockwise in (s, z): bottom row, right side, top row, left side.
   const std::vector<double> bottom = row_breaks(openings, domain, p.base_z);
   const std::vector<double> top = row_breaks(openings, domain, p.eave_z);
-  Ring outline;
-  for (size_t i = 0; i + 1 < bottom.size(); ++i)
-    outline.push_back({bottom[i], p.base_z});
-  for (size_t j = 0; j + 1 < z_breaks.size(); ++j)
-    outline.push_back({wall.length, z_breaks[j]});
-  for (size_t i = top.size() - 1; i > 0; --i)
-    outline.push_back({top[i], p.eave_z});
-  for (size_t j = z_breaks.size() - 1; j > 0; --j)
-    outline.push_back({0.0, z_breaks[j]});
+  const Ring outline = wall_outline(bottom, top, z_breaks, wall.length, p.base_z, p.eave_z);
   const std::vector<Point2> inner = sample_wall(openings, domain, rng);
   const auto tris = triangulate_domain({outline}, inner, /*coherent=*/true);
 

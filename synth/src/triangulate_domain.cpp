@@ -8,6 +8,21 @@
 #include <list>
 
 namespace semanticmesh::synth::detail {
+
+Ring wall_outline(const std::vector<double>& bottom, const std::vector<double>& top,
+                  const std::vector<double>& z_breaks, double length, double base_z,
+                  double eave_z) {
+  Ring outline;
+  for (size_t i = 0; i + 1 < bottom.size(); ++i)
+    outline.push_back({bottom[i], base_z});
+  for (size_t j = 0; j + 1 < z_breaks.size(); ++j)
+    outline.push_back({length, z_breaks[j]});
+  for (size_t i = top.size() - 1; i > 0; --i)
+    outline.push_back({top[i], eave_z});
+  for (size_t j = z_breaks.size() - 1; j > 0; --j)
+    outline.push_back({0.0, z_breaks[j]});
+  return outline;
+}
 namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;

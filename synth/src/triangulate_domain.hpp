@@ -9,6 +9,12 @@
 
 namespace semanticmesh::synth::detail {
 
+// A wall's outline in (s, z), counter-clockwise: the bottom row's breaks at base_z, the
+// side's z breaks at s = length, the top row's breaks at eave_z, the side's at s = 0 (each
+// row from 0 to length, z_breaks from base_z to eave_z, every corner once).
+Ring wall_outline(const std::vector<double>& bottom, const std::vector<double>& top,
+                  const std::vector<double>& z_breaks, double length, double base_z, double eave_z);
+
 // `rings[0]` is the outer boundary, the others holes; `points` are extra interior
 // vertices. Returns counter-clockwise triangles as indices into the concatenation of all
 // ring points (in order) followed by `points`. Every ring edge is kept as an edge.
