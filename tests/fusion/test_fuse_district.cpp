@@ -161,11 +161,12 @@ TEST(FuseDistrict, FusesValidPlacementsAndRejectsBadOnesOnEveryFacadeKind) {
 
 // The photogrammetric kind (issue 20, point 9): dense recessed openings with holes,
 // spikes and fragments, and placements with a detector's errors. The issue's target is 97%
-// of the valid placements intact. The floor is what the fusion measures, minus a margin:
+// of the valid placements intact. Measured:
 // 1 of 64 intact (24 "rim leaves the patch", 23 "rim crosses a sharp edge", 8 failed
-// validation, 8 "parameterization folds over"; docs/results.md says why). The printout
-// says how far from the target it is now and why; raise the floor as the fusion improves.
-constexpr double kPhotogrammetricIntactFloor = 0.0;
+// validation, 8 "parameterization folds over"; docs/results.md says why): the floor is
+// that one, so a fusion that loses it fails here. The printout says how far from the
+// target it is now and why; raise the floor as the fusion improves.
+constexpr double kPhotogrammetricIntactFloor = 1.0 / 64;
 
 TEST(FuseDistrict, PhotogrammetricFacades) {
   testing::TempDir dir;
