@@ -405,7 +405,7 @@ bool build_cdt(Cdt& cdt, const PatchInU& in, const std::vector<int32_t>& faces,
   for (int32_t f : faces) {
     for (int i = 0; i < 3; ++i) {
       const int32_t v = tris[f][i], w = tris[f][(i + 1) % 3];
-      uses[{std::min(v, w), std::max(v, w)}]++;
+      if (!keep_edges) uses[{std::min(v, w), std::max(v, w)}]++;  // the outline, below
       if (handle.count(v)) continue;
       Cdt::Vertex_handle h = cdt.insert(K::Point_2(in.u[v][0], in.u[v][1]));
       h->info().id = v;
