@@ -44,6 +44,10 @@ constexpr double kPi = 3.141592653589793;
 // corner) are left out of the frames' smoothing; the sharp-edge test sees them all.
 constexpr double kWallCos = 0.5;
 
+constexpr const char* kCrossesCrease =
+    "the rim crosses a sharp edge (a roof edge or a building corner): a flat component cannot "
+    "follow it; one bent over the edge (the library's cornice) can";
+
 double angle_deg(const Vec3& a, const Vec3& b) {
   return std::acos(std::clamp(dot(a, b) / (norm(a) * norm(b)), -1.0, 1.0)) * 180 / kPi;
 }
@@ -155,8 +159,10 @@ struct Posed {
 struct Fit {
   double radius = 0;
   detail::Patch patch;
-  std::vector<detail::FaceSample> samples;                // per patch face
+  std::vector<detail::FaceSample> samples;  // per patch face
+  std::vector<detail::FaceSample> pieces;   // the patch in pieces of half the frames' disc
   std::optional<detail::SmoothedNormals> smooth, crease;  // frames; the sharp-edge test
+  detail::HeightFit wall;  // a flat component's wall over the patch (its frames)
   std::vector<Vec2> u;
   Vec3 plane_origin{0, 0, 0}, plane_x{1, 0, 0}, plane_y{0, 1, 0};  // the frame ∂q is drawn in
   detail::Embedding emb;
@@ -738,6 +744,25 @@ struct Fuser::Impl {
            "of the two faces and its centre on the edge";
   }
 
+  // The share of a flat rim's length that lies farther than a quarter of the component's
+  // smaller side from any face: a rim over the eaves or past a corner runs in the air.
+  double rim_share_off_surface(const std::vector<Vec3>& rim3d, const detail::Footprint& fp) {
+    const double tolerance = options.bent_rim_tolerance_share * fp.min_size;
+    std::vector<bool> off(rim3d.size());
+    for (size_t i = 0; i < rim3d.size(); ++i) {
+      const auto [face, p] = closest(rim3d[i], tolerance);
+      off[i] = face == SurfaceMesh::null_face() || distance(p, rim3d[i]) > tolerance;
+    }
+    double length = 0, away = 0;
+    for (size_t i = 0; i < rim3d.size(); ++i) {
+      const size_t j = (i + 1) % rim3d.size();
+      const double l = distance(rim3d[i], rim3d[j]);
+      length += l;
+      away += l * 0.5 * (static_cast<double>(off[i]) + static_cast<double>(off[j]));
+    }
+    return length > 0 ? away / length : 0;
+  }
+
   // Step 2 at the component's scale: fills `site` or says why the placement has no place
   // on the wall: the rim's supporting plane (a robust fit over the ring the rim lies
   // in), the faces under the component (removed whatever they are), and the seed the
@@ -796,6 +821,12 @@ struct Fuser::Impl {
     } else if (std::string problem = fit_wall(ring, pose, rim3d, reach_back, site);
                !problem.empty()) {
       return problem;
+    } else if (const double off = rim_share_off_surface(rim3d, site.footprint);
+               off > options.max_crease_share) {
+      char detail[96];
+      std::snprintf(detail, sizeof detail, " (%.0f%% of it runs more than %.2f m from any face)",
+                    100 * off, options.bent_rim_tolerance_share * site.footprint.min_size);
+      return std::string(kCrossesCrease) + detail;
     }
     const detail::Footprint& wall = site.footprint;
     // The faces under the component; the seed: the nearest face of the ring that is not.
@@ -842,6 +873,8 @@ struct Fuser::Impl {
   std::vector<Vec2> rim_through_surface(const Posed& posed, const Fit& fit) const;
   void embed(const Posed& posed, const Site& site, const std::vector<Vec2>& rim2d, Fit& fit) const;
   bool release_orphans(Site& site, const Fit& fit) const;
+  double rim_noise(const Posed& posed, const Fit& fit) const;
+  void seat_rim_on_wall(const Site& site, Fit& fit) const;
   std::string deform(const Posed& posed, const Site& site, const Fit& fit,
                      const detail::SplitComponent& split, std::vector<Vec3>& out,
                      ComponentResult& r) const;
@@ -934,6 +967,8 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   if (std::string problem = fit_patch(posed, site, r.patch_radius, fit); !problem.empty())
     return reject(problem);
   r.patch_radius = fit.radius;
+  r.rim_noise = rim_noise(posed, fit);
+  if (!posed.entry->bent) seat_rim_on_wall(site, fit);
 
   step("split rim");  // 5 (end): the component's rim split where ∂q met patch edges
   detail::SplitComponent split;
@@ -1038,8 +1073,7 @@ std::string Fuser::Impl::fit_patch(const Posed& posed, Site& site, double base_r
     // share of the rim; the validation after the stitch answers for what the strip does.
     // A bent component is made for such an edge.
     if (!posed.entry->bent && crosses_crease(posed.rim3d, *fit.crease, site.footprint.normal)) {
-      return "the rim crosses a sharp edge (a roof edge or a building corner): a flat "
-             "component cannot follow it; one bent over the edge (the library's cornice) can";
+      return kCrossesCrease;
     }
     parameterize(posed, site, fit);
     embed(posed, site, draw_rim(posed, site, fit), fit);
@@ -1066,9 +1100,26 @@ std::string Fuser::Impl::fit_patch(const Posed& posed, Site& site, double base_r
   return {};
 }
 
-// Frames at the component's scale: every vertex's from the normals smoothed over a disc
-// of a sixth of the component's smaller side (the sharp-edge test's over a third), the
-// seed's the ring's plane.
+// Whether face sample s is a reveal of the recess a component fills: behind the wall, and
+// facing back towards the component's centre (a convex edge of the building - the eaves,
+// a corner - faces away from it; a terrace or a wall rising in front lies in front).
+bool is_reveal(const detail::Footprint& fp, const detail::FaceSample& s) {
+  const Vec3 d = sub(s.centroid, fp.origin);
+  const double towards_centre =
+      dot(s.normal, fp.x) * dot(d, fp.x) + dot(s.normal, fp.y) * dot(d, fp.y);
+  return towards_centre < 0 && fp.depth(s.centroid) < 0;
+}
+
+// The surface at the component's scale (surface_scale.hpp). The smoothed normals see the
+// patch's faces in pieces of at most half the frames' disc, so a large face beside the
+// rim (a roof of three triangles) is near it. The sharp-edge test sees the reveals of the
+// recess the component fills as wall: they are what it replaces, not a crease (a detector
+// sizes a window a few centimetres small, and its rim runs down the reveal). A flat
+// component's frames are the normals of the wall's robust quadric over the patch: they
+// follow a curved wall and a bulge, never the noise, and on a plane they are one frame,
+// so u is the projection on the wall and has no twist to gather round the hole the faces
+// under the component leave. A bent one's are the smoothed normals: no quadric spans the
+// edge it is made for.
 void Fuser::Impl::see_at_component_scale(const Posed& posed, const Site& site, Fit& fit) const {
   const detail::Footprint& fp = site.footprint;
   PatchGeometry& g = fit.patch.geometry;
@@ -1076,16 +1127,33 @@ void Fuser::Impl::see_at_component_scale(const Posed& posed, const Site& site, F
     fit.samples.push_back(
         detail::face_sample(g.positions[t[0]], g.positions[t[1]], g.positions[t[2]]));
   // Never below a few of the mesh's own edges: a disc that holds one or two faces is no
-  // smoothing at all, and frames that turn from face to face accumulate a twist in the
-  // transport of eq. 4 (the rim would land centimetres off on a coarse mesh).
+  // smoothing at all.
   const double edge = median_edge_length(g);
-  fit.smooth.emplace(fit.samples, std::max(options.frame_smoothing_share * fp.min_size, 3 * edge),
-                     fp.normal, kWallCos);
-  fit.crease.emplace(fit.samples, std::max(options.crease_smoothing_share * fp.min_size, 3 * edge),
-                     fp.normal, kWallCos);
+  const double frames_rho = std::max(options.frame_smoothing_share * fp.min_size, 3 * edge);
+  const double crease_rho = std::max(options.crease_smoothing_share * fp.min_size, 3 * edge);
+  std::vector<detail::FaceSample> pieces;
+  for (const Tri& t : g.triangles)
+    detail::add_face_samples(g.positions[t[0]], g.positions[t[1]], g.positions[t[2]],
+                             0.5 * frames_rho, fp.origin, fit.radius + crease_rho, pieces);
+  fit.smooth.emplace(pieces, frames_rho, fp.normal, kWallCos);
+  const bool bent = posed.entry->bent;
+  if (!bent) {
+    std::vector<detail::FaceSample> wall;
+    for (const detail::FaceSample& s : pieces) {
+      if (dot(s.normal, fp.normal) >= kWallCos) wall.push_back(s);
+    }
+    fit.wall = detail::fit_height_robust(wall, fp.origin, fp.x, fp.y, fp.normal);
+  }
+  fit.pieces = pieces;
+  if (!bent) {
+    for (detail::FaceSample& s : pieces) {
+      if (is_reveal(fp, s)) s.normal = fp.normal;
+    }
+  }
+  fit.crease.emplace(pieces, crease_rho, fp.normal, kWallCos);
   g.normals.clear();
   for (const Vec3& p : g.positions)
-    g.normals.push_back(fit.smooth->along(p));
+    g.normals.push_back(fit.wall.ok ? fit.wall.normal_at(p) : fit.smooth->along(p));
   g.x_axis = posed.pose.right;
   // The seed: the patch vertex nearest the centre seen along the wall's normal. The faces
   // under the component are not in the patch (they go, whatever they are, and a dent's
@@ -1120,7 +1188,7 @@ void Fuser::Impl::parameterize(const Posed& posed, const Site& site, Fit& fit) c
   ParameterizeOptions po;
   // The frames are smoothed (see the option). Over an edge a bent component spans, the
   // smoothed frames turn by up to 45 degrees from the faces: lengths are kept there.
-  po.max_stretch = posed.entry->bent ? std::sqrt(2.0) : 1.1;
+  po.max_stretch = posed.entry->bent ? std::sqrt(2.0) : fit.wall.ok ? 1.05 : 1.1;
   fit.u = parameterize_geodesic_vectors(g, po);
 }
 
@@ -1249,19 +1317,77 @@ bool Fuser::Impl::release_orphans(Site& site, const Fit& fit) const {
   return !orphans.empty();
 }
 
+// Rim noise: how far the embedded rim strays from the smooth (quadratic) surface that
+// fits it best. Curvature fits; photogrammetric noise and bumps do not.
+double Fuser::Impl::rim_noise(const Posed& posed, const Fit& fit) const {
+  std::vector<Vec3> rim_points;
+  for (int32_t v : fit.emb.rim)
+    rim_points.push_back(fit.emb.positions[v]);
+  const ComponentPose& pose = posed.pose;
+  return detail::quadric_residual(rim_points, pose.centre, pose.right, pose.up, pose.normal);
+}
+
+// The rim, embedded where u put it, lies on the surface as it is: on a photogrammetric
+// façade on its noise, on a spike a vertex of it caught, down the reveal of a recess the
+// detector sized a little small. The component is seated on the wall instead - each rim
+// point moved along the wall's normal onto the wall at the component's scale (a robust
+// quadric through the ring outside the rim, which follows a curved wall and a bulge but
+// not the noise, the spikes or the reveals; to within FuseOptions::seat_tolerance_share
+// of it) - and the strip spans what lies between. The move is along the wall's normal, so
+// the strip stays outside the rim.
+void Fuser::Impl::seat_rim_on_wall(const Site& site, Fit& fit) const {
+  const detail::Footprint& fp = site.footprint;
+  const double band = 0.25 * fp.min_size;
+  // The ring in pieces of at most half its width, so that a coarse mesh's few large faces
+  // beside the rim weigh by the part of them that lies in it.
+  const PatchGeometry& g = fit.patch.geometry;
+  const double reach = 0.5 * std::hypot(fp.hi[0] - fp.lo[0], fp.hi[1] - fp.lo[1]) + band;
+  std::vector<detail::FaceSample> pieces, ring;
+  for (const Tri& t : g.triangles)
+    detail::add_face_samples(g.positions[t[0]], g.positions[t[1]], g.positions[t[2]], 0.5 * band,
+                             fp.origin, reach, pieces);
+  for (const detail::FaceSample& s : pieces) {
+    if (dot(s.normal, fp.normal) < kWallCos) continue;
+    const double d = fp.signed_distance(s.centroid, 2 * band);
+    if (d > 0 && d <= band) ring.push_back(s);
+  }
+  // The quadric, or the plane where the quadric bends away from the rim by more than the
+  // depth envelope in front (a few samples on one side of a rim set its curvature
+  // freely), or nothing where the plane does too.
+  std::vector<Vec3>& positions = fit.emb.positions;
+  const auto moves_within_reach = [&](const detail::HeightFit& wall) {
+    if (!wall.ok) return false;
+    for (int32_t v : fit.emb.rim) {
+      if (distance(wall.onto(positions[v]), positions[v]) > fp.front) return false;
+    }
+    return true;
+  };
+  detail::HeightFit wall = detail::fit_height_robust(ring, fp.origin, fp.x, fp.y, fp.normal);
+  if (!moves_within_reach(wall)) {
+    wall = detail::fit_height_robust(ring, fp.origin, fp.x, fp.y, fp.normal, /*quadric=*/false);
+    if (!moves_within_reach(wall)) return;
+  }
+  // Within the tolerance of the wall a rim point stays where it lies (the surface around
+  // is kept exactly there); farther, it comes to the tolerance's edge.
+  const double tolerance = options.seat_tolerance_share * fp.min_size;
+  for (int32_t v : fit.emb.rim) {
+    const Vec3 on_wall = wall.onto(positions[v]);
+    const Vec3 off = sub(positions[v], on_wall);
+    const double d = norm(off);
+    if (d > tolerance) positions[v] = add(on_wall, scale(off, tolerance / d));
+  }
+}
+
 // Step 6. The rim's frames follow the wall at the component's scale (smoothed normals),
 // or the component's own frame where the rim is noisy (Auto) or when asked.
 std::string Fuser::Impl::deform(const Posed& posed, const Site& site, const Fit& fit,
                                 const detail::SplitComponent& split, std::vector<Vec3>& out,
                                 ComponentResult& r) const {
   const detail::Embedding& emb = fit.emb;
-  // Rim noise: how far the embedded rim strays from the smooth (quadratic) surface that
-  // fits it best. Curvature fits; photogrammetric noise and bumps do not.
   std::vector<Vec3> rim_points;
   for (int32_t v : emb.rim)
     rim_points.push_back(emb.positions[v]);
   const ComponentPose& pose = posed.pose;
-  r.rim_noise = detail::quadric_residual(rim_points, pose.centre, pose.right, pose.up, pose.normal);
   const FuseOptions::Frames frames = forced_frames.value_or(options.frames);
   // A bent component's rim frames are its own at rest, not its normal turned: it keeps them.
   const bool component_frames = posed.entry->bent || frames == FuseOptions::Frames::Component ||

@@ -27,6 +27,32 @@ FaceSample face_sample(const Vec3& a, const Vec3& b, const Vec3& c) {
   return s;
 }
 
+void add_face_samples(const Vec3& a, const Vec3& b, const Vec3& c, double max_edge,
+                      const Vec3& centre, double reach, std::vector<FaceSample>& out) {
+  const double ab = norm(sub(b, a)), bc = norm(sub(c, b)), ca = norm(sub(a, c));
+  const double longest = std::max({ab, bc, ca});
+  // The piece's corners are within its longest edge of each other: far enough from the
+  // centre, no part of it comes near.
+  if (norm(sub(a, centre)) > reach + longest) return;
+  if (longest <= max_edge || !(max_edge > 0)) {
+    out.push_back(face_sample(a, b, c));
+    return;
+  }
+  if (ab == longest) {
+    const Vec3 m = scale(add(a, b), 0.5);
+    add_face_samples(a, m, c, max_edge, centre, reach, out);
+    add_face_samples(m, b, c, max_edge, centre, reach, out);
+  } else if (bc == longest) {
+    const Vec3 m = scale(add(b, c), 0.5);
+    add_face_samples(a, b, m, max_edge, centre, reach, out);
+    add_face_samples(a, m, c, max_edge, centre, reach, out);
+  } else {
+    const Vec3 m = scale(add(c, a), 0.5);
+    add_face_samples(a, b, m, max_edge, centre, reach, out);
+    add_face_samples(m, b, c, max_edge, centre, reach, out);
+  }
+}
+
 uint64_t cell_key(int64_t x, int64_t y, int64_t z) {
   const auto pack = [](int64_t v) {
     return static_cast<uint64_t>(v + (int64_t{1} << 20)) & 0x1FFFFFull;
@@ -83,6 +109,33 @@ Vec3 SmoothedNormals::along(const Vec3& p) const {
   return sum(p, true);
 }
 
+namespace {
+
+// Tukey's biweight of each sample's residual, its scale from the area-weighted median of
+// the absolute residuals (1.4826 MAD for a Gaussian).
+void biweight(const std::vector<FaceSample>& samples, const std::vector<double>& residual,
+              double total_area, std::vector<double>& weight) {
+  std::vector<std::pair<double, double>> dist;  // (|residual|, area)
+  for (size_t i = 0; i < samples.size(); ++i)
+    dist.push_back({std::abs(residual[i]), samples[i].area});
+  std::sort(dist.begin(), dist.end());
+  double acc = 0, median = dist.back().first;
+  for (const auto& [d, a] : dist) {
+    acc += a;
+    if (acc >= 0.5 * total_area) {
+      median = d;
+      break;
+    }
+  }
+  const double cutoff = 4.685 * std::max(1.4826 * median, 1e-9);
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const double r = std::abs(residual[i]) / cutoff;
+    weight[i] = r < 1 ? (1 - r * r) * (1 - r * r) : 0;
+  }
+}
+
+}  // namespace
+
 PlaneFit fit_plane_robust(const std::vector<FaceSample>& samples, const Vec3& normal_hint) {
   PlaneFit fit;
   double total_area = 0;
@@ -122,24 +175,10 @@ PlaneFit fit_plane_robust(const std::vector<FaceSample>& samples, const Vec3& no
     const Eigen::Vector3d n = eig.eigenvectors().col(0);
     normal = {n(0), n(1), n(2)};
     origin = c;
-    // The scale: weighted median of the absolute distances (1.4826 MAD for a Gaussian).
-    std::vector<std::pair<double, double>> dist;  // (|d|, area)
+    std::vector<double> residual(samples.size());
     for (size_t i = 0; i < samples.size(); ++i)
-      dist.push_back({std::abs(dot(sub(samples[i].centroid, c), normal)), samples[i].area});
-    std::sort(dist.begin(), dist.end());
-    double acc = 0, median = dist.back().first;
-    for (const auto& [d, a] : dist) {
-      acc += a;
-      if (acc >= 0.5 * total_area) {
-        median = d;
-        break;
-      }
-    }
-    const double cutoff = 4.685 * std::max(1.4826 * median, 1e-9);
-    for (size_t i = 0; i < samples.size(); ++i) {
-      const double r = std::abs(dot(sub(samples[i].centroid, c), normal)) / cutoff;
-      weight[i] = r < 1 ? (1 - r * r) * (1 - r * r) : 0;
-    }
+      residual[i] = dot(sub(samples[i].centroid, c), normal);
+    biweight(samples, residual, total_area, weight);
   }
   if (dot(normal, mean_normal) < 0 || (norm(mean_normal) == 0 && dot(normal, normal_hint) < 0))
     normal = scale(normal, -1);
@@ -153,6 +192,81 @@ PlaneFit fit_plane_robust(const std::vector<FaceSample>& samples, const Vec3& no
   fit.ok = wsum > 0;
   fit.origin = origin;
   fit.normal = normal;
+  fit.rms = wsum > 0 ? std::sqrt(sq / wsum) : 0;
+  return fit;
+}
+
+double HeightFit::height(double px, double py) const {
+  return coef[0] + coef[1] * px + coef[2] * py + coef[3] * px * px + coef[4] * px * py +
+         coef[5] * py * py;
+}
+
+Vec3 HeightFit::onto(const Vec3& p) const {
+  const Vec3 d = sub(p, origin);
+  return add(p, scale(normal, height(dot(d, x), dot(d, y)) - dot(d, normal)));
+}
+
+Vec3 HeightFit::normal_at(const Vec3& p) const {
+  const Vec3 d = sub(p, origin);
+  const double px = dot(d, x), py = dot(d, y);
+  const double hx = coef[1] + 2 * coef[3] * px + coef[4] * py;
+  const double hy = coef[2] + coef[4] * px + 2 * coef[5] * py;
+  return normalized(sub(normal, add(scale(x, hx), scale(y, hy))));
+}
+
+HeightFit fit_height_robust(const std::vector<FaceSample>& samples, const Vec3& origin,
+                            const Vec3& x, const Vec3& y, const Vec3& normal, bool quadric) {
+  HeightFit fit;
+  fit.origin = origin;
+  fit.x = x;
+  fit.y = y;
+  fit.normal = normal;
+  const int terms = quadric && samples.size() >= 12 ? 6 : 3;
+  if (samples.size() < 3) return fit;
+  std::vector<Eigen::Matrix<double, 6, 1>> row(samples.size());
+  std::vector<double> h(samples.size()), weight(samples.size(), 1.0);
+  double total_area = 0;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const Vec3 d = sub(samples[i].centroid, origin);
+    const double u = dot(d, x), v = dot(d, y);
+    row[i] << 1, u, v, u * u, u * v, v * v;
+    h[i] = dot(d, normal);
+    total_area += samples[i].area;
+  }
+  if (!(total_area > 0)) return fit;
+  Eigen::Matrix<double, 6, 1> coef = Eigen::Matrix<double, 6, 1>::Zero();
+  // Least squares, then the biweight, as fit_plane_robust.
+  for (int round = 0; round < 6; ++round) {
+    Eigen::MatrixXd ata = Eigen::MatrixXd::Zero(terms, terms);
+    Eigen::VectorXd atb = Eigen::VectorXd::Zero(terms);
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const double w = weight[i] * samples[i].area;
+      if (w == 0) continue;
+      const Eigen::VectorXd r = row[i].head(terms);
+      ata += w * r * r.transpose();
+      atb += w * h[i] * r;
+    }
+    // A whisker of ridge keeps the quadratic terms tame when the samples lie on one line.
+    ata.diagonal().array() += 1e-12 * std::max(1.0, ata.trace());
+    const Eigen::VectorXd c = ata.ldlt().solve(atb);
+    if (!c.allFinite()) break;
+    coef.setZero();
+    coef.head(terms) = c;
+    fit.ok = true;
+    std::vector<double> residual(samples.size());
+    for (size_t i = 0; i < samples.size(); ++i)
+      residual[i] = row[i].dot(coef) - h[i];
+    biweight(samples, residual, total_area, weight);
+  }
+  for (int k = 0; k < 6; ++k)
+    fit.coef[k] = coef(k);
+  double wsum = 0, sq = 0;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const double w = weight[i] * samples[i].area;
+    const double r = row[i].dot(coef) - h[i];
+    wsum += w;
+    sq += w * r * r;
+  }
   fit.rms = wsum > 0 ? std::sqrt(sq / wsum) : 0;
   return fit;
 }

@@ -6,6 +6,7 @@
 // So every normal the fusion judges by is averaged over a disc of the component's size,
 // and the rim's supporting plane is a robust fit over the ring the rim lies in.
 
+#include <array>
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
@@ -22,6 +23,13 @@ struct FaceSample {
 };
 
 FaceSample face_sample(const Vec3& a, const Vec3& b, const Vec3& c);
+
+// Triangle abc as samples no longer than `max_edge` (halved at its longest edge until
+// each piece is that small), keeping only the pieces that come within `reach` of
+// `centre`: the smoothed normals below know a face by its centroid, and a roof of three
+// large triangles beside a window would otherwise not be near it at all.
+void add_face_samples(const Vec3& a, const Vec3& b, const Vec3& c, double max_edge,
+                      const Vec3& centre, double reach, std::vector<FaceSample>& out);
 
 // A key for the cell (x, y, z) of a uniform 3D grid (21 bits a coordinate, about +-10^6
 // cells): the smoothed normals' cells and the Fuser's grid of added faces.
@@ -68,5 +76,25 @@ struct PlaneFit {
   double inlier_area_share = 0;  // area with a non-zero final weight / all area
 };
 PlaneFit fit_plane_robust(const std::vector<FaceSample>& samples, const Vec3& normal_hint);
+
+// The wall at a component's scale as a height field over a frame: h(x, y), a quadric in
+// the frame's (x, y), fitted to face samples as the plane above is (area-weighted least
+// squares, reweighted with Tukey's biweight on the height residual). A quadric follows a
+// curved wall and a bulge metres wide; the noise, the spikes and a recess's reveals are
+// its outliers. Fewer than a dozen samples (or quadric = false) fit the plane alone
+// (h = a + bx + cy).
+struct HeightFit {
+  bool ok = false;
+  Vec3 origin{0, 0, 0}, x{1, 0, 0}, y{0, 1, 0}, normal{0, 0, 1};
+  std::array<double, 6> coef{};  // 1, x, y, x², xy, y²
+  double rms = 0;                // weighted RMS residual of the inliers
+  double height(double px, double py) const;
+  // p moved along the frame's normal onto the fitted surface.
+  Vec3 onto(const Vec3& p) const;
+  // The fitted surface's unit normal under p.
+  Vec3 normal_at(const Vec3& p) const;
+};
+HeightFit fit_height_robust(const std::vector<FaceSample>& samples, const Vec3& origin,
+                            const Vec3& x, const Vec3& y, const Vec3& normal, bool quadric = true);
 
 }  // namespace semanticmesh::fusion::detail

@@ -117,7 +117,7 @@ SceauxRun fuse_sceaux(const fs::path& mesh_file, const std::string& building) {
     size_t left = 0;
     for (size_t f = 0; f < out.face_count(); ++f) {
       const int32_t g = out.face_group.empty() ? kNone : out.face_group[f];
-      if (g != kNone && out.groups[g].name.rfind("window_", 0) == 0) continue;
+      if (g != kNone && out.groups[g].instance >= 0) continue;  // a fused component's
       Vec3 centroid{0, 0, 0};
       for (int32_t v : out.triangles[f])
         centroid = add(centroid, scale(out.positions[v], 1.0 / 3));
@@ -199,18 +199,17 @@ TEST(RealData, WindowsReplaceTheRecessesOfTheCoarseSceauxMesh) {
 }
 
 // The recesses tests/data/detect_sceaux_recesses.py finds on the coarse mesh. Measured:
-// 6 of 9; the coarse mesh blurs its recesses (the detector's rectangles are loose there:
-// d05, d09 cross its creases) and d08 is the door, which reaches the terrace.
+// 8 of 9; d08 is the door, which reaches the terrace: its patch would open a border there.
 TEST(RealData, WindowsReplaceTheDetectedRecessesOfTheCoarseSceauxMesh) {
-  expect_windows_replace_recesses("scene_mesh.ply", "sceaux-detected", 9, 6);
+  expect_windows_replace_recesses("scene_mesh.ply", "sceaux-detected", 9, 8);
 }
 
 // The dense mesh (175k faces, what current photogrammetry delivers), at the 18 recesses
-// the detector finds on it. Measured: 15 of 18 (issue 20 asks for 90%, 17). Left: rd11,
-// whose rim reaches the left wing's side wall; rd13, whose patch the validation finds
-// cutting the surface around it; rd14, the door, whose sill lies on the terrace's edge.
+// the detector finds on it. Measured: 16 of 18 (issue 20 asks for 90%, 17). Left: rd10,
+// whose patch the validation finds cutting the surface around it; rd14, the door, whose
+// sill lies on the terrace's edge (refused at the sharp edge).
 TEST(RealData, WindowsReplaceTheDetectedRecessesOfTheDenseSceauxMesh) {
-  expect_windows_replace_recesses("scene_mesh_refine.ply", "sceaux-refine-detected", 18, 15);
+  expect_windows_replace_recesses("scene_mesh_refine.ply", "sceaux-refine-detected", 18, 16);
 }
 
 }  // namespace

@@ -392,10 +392,7 @@ TEST(BadRunInputs, EveryBadPlacementIsRejectedWithItsReasonAndTheRestIsFused) {
       {"inward", {"rejected", "the normal points into the building"}},
       {"outside", {"rejected", "on no footprint"}},
       {"seam", {"fused", ""}},
-      {"corner",
-       {"rejected",
-        "the rim crosses a sharp edge (a roof edge or a building corner): a flat component "
-        "cannot follow it; one bent over the edge (the library's cornice) can"}},
+
       {"features[" + std::to_string(bad.features - 1) + "]",
        {"rejected", "unreadable in " + file + ": no id (a string)"}},
   };
@@ -403,6 +400,13 @@ TEST(BadRunInputs, EveryBadPlacementIsRejectedWithItsReasonAndTheRestIsFused) {
     ASSERT_TRUE(all.count(id)) << id;
     EXPECT_EQ(all.at(id), want) << id;
   }
+  // Past the building's corner a third of the rim runs in the air.
+  ASSERT_TRUE(all.count("corner"));
+  EXPECT_EQ(all.at("corner").first, "rejected");
+  EXPECT_TRUE(all.at("corner").second.starts_with(
+      "the rim crosses a sharp edge (a roof edge or a building corner): a flat component "
+      "cannot follow it; one bent over the edge (the library's cornice) can ("))
+      << all.at("corner").second;
   ASSERT_TRUE(all.count("overlap"));
   EXPECT_EQ(all.at("overlap").first, "rejected");
   EXPECT_TRUE(all.at("overlap").second.starts_with("overlaps window_")) << all.at("overlap").second;

@@ -31,6 +31,11 @@ struct FuseOptions {
   // sill and reveal a few centimetres deep, do not.
   double frame_smoothing_share = 1.0 / 6;
   double crease_smoothing_share = 1.0 / 3;
+  // A flat component's rim is seated on the wall at its scale (a robust quadric through
+  // the ring outside the rim): a rim point farther from it than this share of the
+  // component's smaller side (down a reveal, on a spike, on the noise) is brought to that
+  // distance; nearer, it stays on the surface, which is then kept exactly around it.
+  double seat_tolerance_share = 0.001;
   // Metres from the placement centre to the surface (noisy façades bulge up to 0.5).
   double max_seed_distance = 1.0;
   // The wall under the rim (its robust plane, and its normals at the component's scale
