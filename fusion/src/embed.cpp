@@ -637,6 +637,24 @@ void strip_triangles(const Cdt& cdt, const RegionLocator& where,
   }
 }
 
+// The median length of the patch's edges in u (each face's three, finite ones only);
+// infinity for a patch without any.
+double median_edge_in_u(const PatchGeometry& patch, const std::vector<Vec2>& u) {
+  std::vector<double> lengths;
+  for (const Tri& t : patch.triangles) {
+    for (int i = 0; i < 3; ++i) {
+      const Vec2 &a = u[t[i]], &b = u[t[(i + 1) % 3]];
+      const double l = std::hypot(a[0] - b[0], a[1] - b[1]);
+      if (std::isfinite(l)) lengths.push_back(l);
+    }
+  }
+  if (lengths.empty()) return std::numeric_limits<double>::infinity();
+  std::nth_element(lengths.begin(),
+                   lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2),
+                   lengths.end());
+  return lengths[lengths.size() / 2];
+}
+
 }  // namespace
 
 // Step 5 and step 7, in order: the rim's collapse onto nearby patch vertices, the faces
@@ -648,9 +666,11 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
                     size_t max_added_faces, EmbedMode mode,
                     const std::vector<bool>& holds_component, const std::vector<bool>& corners) {
   Embedding e;
-  // A hair is 0.2 of the rim's mean edge. The rim moves by less than that; the original
-  // surface not at all.
-  const double hair = 0.2 * mean_edge(rim_in);
+  // A hair is 0.2 of the rim's mean edge, or of the patch's median edge in u where the
+  // mesh is finer (a dense photogrammetric wall: snapped or threaded a rim's hair of 3 cm
+  // from its course, the component's rim would zig-zag through the strip). The rim moves
+  // by less than that; the original surface not at all.
+  const double hair = 0.2 * std::min(mean_edge(rim_in), median_edge_in_u(patch, u));
   const PatchInU in(patch, u, std::max(mean_edge(rim_in), 1e-9));
   std::vector<bool> on_rim(patch.positions.size(), false);
   std::vector<Vec2> moved = snap_rim_vertices(in, rim_in, hair, on_rim);

@@ -234,7 +234,8 @@ struct Fuser::Impl {
   Mesh& mesh;
   FuseOptions options;
   std::optional<FuseOptions::Frames> forced_frames;  // set while retrying with the other frames
-  bool zip_bands = true;  // false while retrying with the rim's split bands fanned
+  bool zip_bands = true;         // false while retrying with the rim's split bands fanned
+  bool project_on_wall = false;  // true while retrying a flat component with u projected
   std::map<std::string, LibraryEntry> library;
   TriangleList triangles;  // the faces as they were when the Fuser was made
   std::vector<FaceIndex> triangle_face;
@@ -898,8 +899,11 @@ ComponentResult Fuser::fuse(const Placement& placement, int instance) {
   // fails for another reason: with Auto frames, with the other frames (on a bulging façade
   // the rigid component frame often clears the bulge where the surface frames bend the
   // component into it, and vice versa); then with the rim's split bands fanned rather
-  // than zipped (split_rim.hpp), each way round. If none fuses, the first try's reason is
-  // the result.
+  // than zipped (split_rim.hpp), each way round; last, a flat component with u the
+  // projection on the wall (where the wall's quadric bends the frames over a bulge, u and
+  // the projection part by a centimetre or two near the rim, and a strip vertex u puts
+  // outside the rim may lie under the component's frame). If none fuses, the first try's
+  // reason is the result.
   const auto intersects = [](const ComponentResult& c) {
     return c.status == ComponentResult::Status::Failed &&
            c.reason.find("intersects") != std::string::npos;
@@ -909,15 +913,21 @@ ComponentResult Fuser::fuse(const Placement& placement, int instance) {
   const bool auto_frames = impl.options.frames == FuseOptions::Frames::Auto;
   const FuseOptions::Frames other =
       first.frames == "surface" ? FuseOptions::Frames::Component : FuseOptions::Frames::Surface;
-  const std::array<std::pair<bool, bool>, 3> retries{{{true, true}, {false, false}, {false, true}}};
+  struct Retry {
+    bool zip, other_frames, projection;
+  };
+  const std::array<Retry, 4> retries{
+      {{true, true, false}, {false, false, false}, {false, true, false}, {true, false, true}}};
   double seconds = first.seconds;
-  for (const auto& [zip, other_frames] : retries) {
+  for (const auto& [zip, other_frames, projection] : retries) {
     if (!intersects(first) || (other_frames && !auto_frames)) continue;
     impl.zip_bands = zip;
     if (other_frames) impl.forced_frames = other;
+    impl.project_on_wall = projection;
     ComponentResult r = impl.fuse_contained(placement, instance);
     impl.zip_bands = true;
     impl.forced_frames.reset();
+    impl.project_on_wall = false;
     seconds += r.seconds;
     if (r.status == ComponentResult::Status::Fused) {
       r.seconds = seconds;
@@ -1179,7 +1189,8 @@ void Fuser::Impl::parameterize(const Posed& posed, const Site& site, Fit& fit) c
   const PatchGeometry& g = fit.patch.geometry;
   fit.plane_x = site.footprint.x;
   fit.plane_y = site.footprint.y;
-  if (options.parameterization == FuseOptions::Parameterization::PlanarProjection) {
+  if (options.parameterization == FuseOptions::Parameterization::PlanarProjection ||
+      (project_on_wall && !posed.entry->bent)) {
     const Vec3& o = g.positions[g.seed];
     for (const Vec3& q : g.positions)
       fit.u.push_back({dot(sub(q, o), fit.plane_x), dot(sub(q, o), fit.plane_y)});

@@ -205,11 +205,10 @@ TEST(RealData, WindowsReplaceTheDetectedRecessesOfTheCoarseSceauxMesh) {
 }
 
 // The dense mesh (175k faces, what current photogrammetry delivers), at the 18 recesses
-// the detector finds on it. Measured: 16 of 18 (issue 20 asks for 90%, 17). Left: rd10,
-// whose patch the validation finds cutting the surface around it; rd14, the door, whose
-// sill lies on the terrace's edge (refused at the sharp edge).
+// the detector finds on it. Measured: 17 of 18 (issue 20's 90%). Left: rd14, the door,
+// whose sill lies on the terrace's edge (refused at the sharp edge).
 TEST(RealData, WindowsReplaceTheDetectedRecessesOfTheDenseSceauxMesh) {
-  expect_windows_replace_recesses("scene_mesh_refine.ply", "sceaux-refine-detected", 18, 16);
+  expect_windows_replace_recesses("scene_mesh_refine.ply", "sceaux-refine-detected", 18, 17);
 }
 
 }  // namespace
