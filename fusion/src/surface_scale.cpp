@@ -118,15 +118,29 @@ void biweight(const std::vector<FaceSample>& samples, const std::vector<double>&
   std::vector<std::pair<double, double>> dist;  // (|residual|, area)
   for (size_t i = 0; i < samples.size(); ++i)
     dist.push_back({std::abs(residual[i]), samples[i].area});
-  std::sort(dist.begin(), dist.end());
-  double acc = 0, median = dist.back().first;
-  for (const auto& [d, a] : dist) {
-    acc += a;
-    if (acc >= 0.5 * total_area) {
-      median = d;
-      break;
+  // The weighted median by selection, not a sort: a dense patch gives 10^4 samples a fit
+  // and the fit reweights them six times. Each step keeps the side of the pivot that
+  // holds the half-area point.
+  double below = 0;  // the area of what was cut away below [lo, hi)
+  auto lo = dist.begin(), hi = dist.end();
+  double median = dist.back().first;
+  while (hi - lo > 1) {
+    const auto mid = lo + (hi - lo) / 2;
+    std::nth_element(lo, mid, hi);
+    double left = below;
+    for (auto it = lo; it != mid; ++it)
+      left += it->second;
+    if (left >= 0.5 * total_area) {
+      hi = mid;
+    } else if (left + mid->second >= 0.5 * total_area) {
+      lo = mid;
+      hi = mid + 1;
+    } else {
+      below = left + mid->second;
+      lo = mid + 1;
     }
   }
+  if (lo != dist.end()) median = lo->first;
   const double cutoff = 4.685 * std::max(1.4826 * median, 1e-9);
   for (size_t i = 0; i < samples.size(); ++i) {
     const double r = std::abs(residual[i]) / cutoff;
@@ -237,18 +251,20 @@ HeightFit fit_height_robust(const std::vector<FaceSample>& samples, const Vec3& 
   Eigen::Matrix<double, 6, 1> coef = Eigen::Matrix<double, 6, 1>::Zero();
   // Least squares, then the biweight, as fit_plane_robust.
   for (int round = 0; round < 6; ++round) {
-    Eigen::MatrixXd ata = Eigen::MatrixXd::Zero(terms, terms);
-    Eigen::VectorXd atb = Eigen::VectorXd::Zero(terms);
+    // Fixed-size sums (the plane uses their top-left corner): no allocation per sample.
+    Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
     for (size_t i = 0; i < samples.size(); ++i) {
       const double w = weight[i] * samples[i].area;
       if (w == 0) continue;
-      const Eigen::VectorXd r = row[i].head(terms);
-      ata += w * r * r.transpose();
-      atb += w * h[i] * r;
+      ata.selfadjointView<Eigen::Lower>().rankUpdate(row[i], w);
+      atb += (w * h[i]) * row[i];
     }
+    Eigen::MatrixXd normal = ata.selfadjointView<Eigen::Lower>();
+    normal = normal.topLeftCorner(terms, terms).eval();
     // A whisker of ridge keeps the quadratic terms tame when the samples lie on one line.
-    ata.diagonal().array() += 1e-12 * std::max(1.0, ata.trace());
-    const Eigen::VectorXd c = ata.ldlt().solve(atb);
+    normal.diagonal().array() += 1e-12 * std::max(1.0, normal.trace());
+    const Eigen::VectorXd c = normal.ldlt().solve(atb.head(terms));
     if (!c.allFinite()) break;
     coef.setZero();
     coef.head(terms) = c;
