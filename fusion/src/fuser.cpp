@@ -4,6 +4,7 @@
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
 
 #include <chrono>
@@ -636,33 +637,57 @@ struct Fuser::Impl {
   // Candidates come from the search tree (original faces) and the grid of added ones.
   std::string collision(const std::vector<FaceIndex>& fresh) {
     const SurfaceMesh& sm = mesh.surface();
+    if (fresh.empty()) return {};
     const std::unordered_set<uint32_t> mine = [&] {
       std::unordered_set<uint32_t> s;
       for (FaceIndex f : fresh)
         s.insert(f.idx());
       return s;
     }();
-    for (FaceIndex f : fresh) {
-      const HalfedgeIndex h = sm.halfedge(f);
-      const std::array<VertexIndex, 3> v{sm.source(h), sm.target(h), sm.target(sm.next(h))};
-      const Kernel::Triangle_3 tri(sm.point(v[0]), sm.point(v[1]), sm.point(v[2]));
-      if (tri.is_degenerate()) continue;
-      for (FaceIndex g : faces_in_box(tri.bbox())) {
-        if (mine.count(g.idx())) continue;
-        bool shares = false;
-        for (VertexIndex w : CGAL::vertices_around_face(sm.halfedge(g), sm))
-          shares = shares || w == v[0] || w == v[1] || w == v[2];
-        if (shares) continue;
-        const auto c = corners_of(g);
-        const Kernel::Triangle_3 other(to_point(c[0]), to_point(c[1]), to_point(c[2]));
-        if (other.is_degenerate() || !CGAL::do_intersect(tri, other)) continue;
-        const int32_t grp = mesh.group()[g];
-        if (grp != kNone && is_component_class(mesh.groups()[grp].semantic))
-          return mesh.groups()[grp].name + " (fused before)";
-        return "the surface";
-      }
+    // One search of the tree for the edit's box, then the new faces' boxes against the
+    // candidates' by a sweep, not a search of the tree per new face.
+    using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, size_t>;
+    std::vector<Box> new_boxes, old_boxes;
+    std::vector<Kernel::Triangle_3> new_tris;
+    CGAL::Bbox_3 all;
+    for (size_t i = 0; i < fresh.size(); ++i) {
+      const auto c = corners_of(fresh[i]);
+      new_tris.emplace_back(to_point(c[0]), to_point(c[1]), to_point(c[2]));
+      if (new_tris.back().is_degenerate()) continue;
+      new_boxes.emplace_back(new_tris.back().bbox(), i);
+      all += new_tris.back().bbox();
     }
-    return {};
+    if (new_boxes.empty()) return {};
+    const std::vector<FaceIndex> candidates = faces_in_box(all);
+    for (size_t j = 0; j < candidates.size(); ++j) {
+      if (mine.count(candidates[j].idx())) continue;
+      const auto c = corners_of(candidates[j]);
+      old_boxes.emplace_back(to_point(c[0]).bbox() + to_point(c[1]).bbox() + to_point(c[2]).bbox(),
+                             j);
+    }
+    // The first cut in the order of the new faces, then of the candidates (by index): the
+    // same answer whatever order the sweep meets the pairs in.
+    std::pair<size_t, size_t> first{std::numeric_limits<size_t>::max(), 0};
+    CGAL::box_intersection_d(
+        new_boxes.begin(), new_boxes.end(), old_boxes.begin(), old_boxes.end(),
+        [&](const Box& a, const Box& b) {
+          const size_t i = a.info(), j = b.info();
+          if (std::make_pair(i, j) >= first) return;
+          const HalfedgeIndex h = sm.halfedge(fresh[i]);
+          const std::array<VertexIndex, 3> v{sm.source(h), sm.target(h), sm.target(sm.next(h))};
+          for (VertexIndex w : CGAL::vertices_around_face(sm.halfedge(candidates[j]), sm)) {
+            if (w == v[0] || w == v[1] || w == v[2]) return;
+          }
+          const auto c = corners_of(candidates[j]);
+          const Kernel::Triangle_3 other(to_point(c[0]), to_point(c[1]), to_point(c[2]));
+          if (other.is_degenerate() || !CGAL::do_intersect(new_tris[i], other)) return;
+          first = {i, j};
+        });
+    if (first.first == std::numeric_limits<size_t>::max()) return {};
+    const int32_t grp = mesh.group()[candidates[first.second]];
+    if (grp != kNone && is_component_class(mesh.groups()[grp].semantic))
+      return mesh.groups()[grp].name + " (fused before)";
+    return "the surface";
   }
 
   // Whether the closed polyline `rim` runs, for more than options.max_crease_share of
