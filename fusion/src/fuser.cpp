@@ -901,6 +901,8 @@ struct Fuser::Impl {
   bool release_orphans(Site& site, const Fit& fit) const;
   double rim_noise(const Posed& posed, const Fit& fit) const;
   void seat_rim_on_wall(const Site& site, Fit& fit) const;
+  void lower_strip_near_rim(const Site& site, const detail::HeightFit& wall, double tolerance,
+                            Fit& fit) const;
   std::string deform(const Posed& posed, const Site& site, const Fit& fit,
                      const detail::SplitComponent& split, std::vector<Vec3>& out,
                      ComponentResult& r) const;
@@ -1411,6 +1413,43 @@ void Fuser::Impl::seat_rim_on_wall(const Site& site, Fit& fit) const {
     const Vec3 off = sub(positions[v], on_wall);
     const double d = norm(off);
     if (d > tolerance) positions[v] = add(on_wall, scale(off, tolerance / d));
+  }
+  lower_strip_near_rim(site, wall, tolerance, fit);
+}
+
+// The strip within a twentieth of the component's size outside the rim stands no prouder
+// of the seated wall than the rim does: a noise bump of 2-3 cm there leans into a window
+// frame that rises straight from its rim. Only vertices the strip alone holds move (they
+// are made anew by the stitch); one a face that stays holds keeps its place.
+void Fuser::Impl::lower_strip_near_rim(const Site& site, const detail::HeightFit& wall,
+                                       double tolerance, Fit& fit) const {
+  const detail::Footprint& fp = site.footprint;
+  const SurfaceMesh& sm = mesh.surface();
+  std::unordered_set<uint32_t> going(site.under_set);
+  for (const auto* faces : {&fit.emb.replaced_faces, &fit.emb.inside_faces}) {
+    for (int32_t f : *faces)
+      going.insert(fit.patch.faces[f].idx());
+  }
+  std::vector<bool> on_rim(fit.emb.positions.size(), false);
+  for (int32_t v : fit.emb.rim)
+    on_rim[v] = true;
+  const double near = 0.05 * fp.min_size;
+  for (size_t i = 0; i < fit.emb.positions.size(); ++i) {
+    if (on_rim[i]) continue;
+    Vec3& p = fit.emb.positions[i];
+    const double sd = fp.signed_distance(p, 2 * near);
+    if (sd < 0 || sd > near) continue;
+    const Vec3 on_wall = wall.onto(p);
+    const double above = dot(sub(p, on_wall), fp.normal);
+    if (above <= tolerance) continue;
+    if (const int32_t o = fit.emb.original[i]; o != kNone) {
+      const VertexIndex v = fit.patch.vertices[o];
+      bool all_going = true;
+      for (FaceIndex f : CGAL::faces_around_target(sm.halfedge(v), sm))
+        all_going = all_going && f != SurfaceMesh::null_face() && going.count(f.idx());
+      if (!all_going) continue;  // a face that stays holds it: it keeps its place
+    }
+    p = add(on_wall, scale(fp.normal, tolerance));
   }
 }
 

@@ -165,10 +165,9 @@ TEST(FuseDistrict, FusesValidPlacementsAndRejectsBadOnesOnEveryFacadeKind) {
 // The photogrammetric kind (issue 20, point 9): dense recessed openings with holes,
 // spikes and fragments, and placements with a detector's errors. The issue's target is 97%
 // of the valid placements intact. Measured:
-// 62 of 64 intact (96.9%; the other 2 fail the validation: the patch cuts the surface
-// around it; docs/results.md says more). The floor is that, so a fusion that loses one
-// fails here. The printout says how far from the target it is now and why.
-constexpr double kPhotogrammetricIntactFloor = 62.0 / 64;
+// 63 of 64 intact (98.4%; the other one fails the validation: the patch cuts the surface
+// around it; docs/results.md says more). The floor is the issue's 97%.
+constexpr double kPhotogrammetricIntactFloor = 0.97;
 
 TEST(FuseDistrict, PhotogrammetricFacades) {
   testing::TempDir dir;
