@@ -160,8 +160,7 @@ struct Posed {
 struct Fit {
   double radius = 0;
   detail::Patch patch;
-  std::vector<detail::FaceSample> samples;  // per patch face
-  std::vector<detail::FaceSample> pieces;   // the patch in pieces of half the frames' disc
+  std::vector<detail::FaceSample> samples;                // per patch face
   std::optional<detail::SmoothedNormals> smooth, crease;  // frames; the sharp-edge test
   detail::HeightFit wall;  // a flat component's wall over the patch (its frames)
   std::vector<Vec2> u;
@@ -175,6 +174,19 @@ struct Stitched {
   std::set<std::pair<Point3, Point3>> border_before;
   std::vector<VertexIndex> comp_vertex;  // mesh vertex of each component vertex
 };
+
+// The share of the closed polyline's length where `flagged` holds: an edge counts in
+// full when both its ends are flagged, half when one is.
+double share_of_length(const std::vector<Vec3>& loop, const std::vector<bool>& flagged) {
+  double length = 0, share = 0;
+  for (size_t i = 0; i < loop.size(); ++i) {
+    const size_t j = (i + 1) % loop.size();
+    const double l = distance(loop[i], loop[j]);
+    length += l;
+    share += l * 0.5 * (static_cast<double>(flagged[i]) + static_cast<double>(flagged[j]));
+  }
+  return length > 0 ? share / length : 0;
+}
 
 double median_edge_length(const PatchGeometry& g) {
   std::vector<double> len;
@@ -695,17 +707,10 @@ struct Fuser::Impl {
   // max_normal_angle_deg from the wall's normal.
   bool crosses_crease(const std::vector<Vec3>& rim, const detail::SmoothedNormals& crease,
                       const Vec3& wall) const {
-    double turned = 0, perimeter = 0;
-    for (size_t i = 0; i < rim.size(); ++i) {
-      const Vec3& a = rim[i];
-      const Vec3& b = rim[(i + 1) % rim.size()];
-      const double len = norm(sub(b, a));
-      const bool ta = angle_deg(crease.at(a), wall) > options.max_normal_angle_deg;
-      const bool tb = angle_deg(crease.at(b), wall) > options.max_normal_angle_deg;
-      perimeter += len;
-      turned += len * (ta && tb ? 1.0 : ta || tb ? 0.5 : 0.0);
-    }
-    return perimeter > 0 && turned > options.max_crease_share * perimeter;
+    std::vector<bool> turned(rim.size());
+    for (size_t i = 0; i < rim.size(); ++i)
+      turned[i] = angle_deg(crease.at(rim[i]), wall) > options.max_normal_angle_deg;
+    return share_of_length(rim, turned) > options.max_crease_share;
   }
 
   // Live faces whose triangle meets `box`: the tree's (removed ones skipped) and the
@@ -759,10 +764,8 @@ struct Fuser::Impl {
   std::string rim_off_surface(const std::vector<Vec3>& rim3d, const detail::Footprint& fp) {
     const double tolerance = options.bent_rim_tolerance_share * fp.min_size;
     double worst = 0;
-    for (const Vec3& q : rim3d) {
-      const auto [face, p] = closest(q, 4 * tolerance);
-      worst = std::max(worst, face == SurfaceMesh::null_face() ? 4 * tolerance : distance(p, q));
-    }
+    for (double d : distances_to_surface(rim3d, 4 * tolerance))
+      worst = std::max(worst, std::min(d, 4 * tolerance));
     if (worst <= tolerance) return {};
     return "the bent component's rim is " + format_double(worst) + " m off the surface (at most " +
            format_double(tolerance) +
@@ -774,19 +777,22 @@ struct Fuser::Impl {
   // smaller side from any face: a rim over the eaves or past a corner runs in the air.
   double rim_share_off_surface(const std::vector<Vec3>& rim3d, const detail::Footprint& fp) {
     const double tolerance = options.bent_rim_tolerance_share * fp.min_size;
+    const std::vector<double> d = distances_to_surface(rim3d, tolerance);
     std::vector<bool> off(rim3d.size());
-    for (size_t i = 0; i < rim3d.size(); ++i) {
-      const auto [face, p] = closest(rim3d[i], tolerance);
-      off[i] = face == SurfaceMesh::null_face() || distance(p, rim3d[i]) > tolerance;
+    for (size_t i = 0; i < rim3d.size(); ++i)
+      off[i] = d[i] > tolerance;
+    return share_of_length(rim3d, off);
+  }
+
+  // Each point's distance to the nearest live face within `reach`; infinity where none is.
+  std::vector<double> distances_to_surface(const std::vector<Vec3>& points, double reach) {
+    std::vector<double> out;
+    for (const Vec3& q : points) {
+      const auto [face, p] = closest(q, reach);
+      out.push_back(face == SurfaceMesh::null_face() ? std::numeric_limits<double>::infinity()
+                                                     : distance(p, q));
     }
-    double length = 0, away = 0;
-    for (size_t i = 0; i < rim3d.size(); ++i) {
-      const size_t j = (i + 1) % rim3d.size();
-      const double l = distance(rim3d[i], rim3d[j]);
-      length += l;
-      away += l * 0.5 * (static_cast<double>(off[i]) + static_cast<double>(off[j]));
-    }
-    return length > 0 ? away / length : 0;
+    return out;
   }
 
   // Step 2 at the component's scale: fills `site` or says why the placement has no place
@@ -1173,16 +1179,12 @@ void Fuser::Impl::see_at_component_scale(const Posed& posed, const Site& site, F
     detail::add_face_samples(g.positions[t[0]], g.positions[t[1]], g.positions[t[2]],
                              0.5 * frames_rho, fp.origin, fit.radius + crease_rho, pieces);
   fit.smooth.emplace(pieces, frames_rho, fp.normal, kWallCos);
-  const bool bent = posed.entry->bent;
-  if (!bent) {
+  if (!posed.entry->bent) {
     std::vector<detail::FaceSample> wall;
     for (const detail::FaceSample& s : pieces) {
       if (dot(s.normal, fp.normal) >= kWallCos) wall.push_back(s);
     }
     fit.wall = detail::fit_height_robust(wall, fp.origin, fp.x, fp.y, fp.normal);
-  }
-  fit.pieces = pieces;
-  if (!bent) {
     for (detail::FaceSample& s : pieces) {
       if (is_reveal(fp, s)) s.normal = fp.normal;
     }

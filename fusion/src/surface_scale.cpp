@@ -260,11 +260,11 @@ HeightFit fit_height_robust(const std::vector<FaceSample>& samples, const Vec3& 
       ata.selfadjointView<Eigen::Lower>().rankUpdate(row[i], w);
       atb += (w * h[i]) * row[i];
     }
-    Eigen::MatrixXd normal = ata.selfadjointView<Eigen::Lower>();
-    normal = normal.topLeftCorner(terms, terms).eval();
+    const Eigen::Matrix<double, 6, 6> full = ata.selfadjointView<Eigen::Lower>();
+    Eigen::MatrixXd lhs = full.topLeftCorner(terms, terms);
     // A whisker of ridge keeps the quadratic terms tame when the samples lie on one line.
-    normal.diagonal().array() += 1e-12 * std::max(1.0, normal.trace());
-    const Eigen::VectorXd c = normal.ldlt().solve(atb.head(terms));
+    lhs.diagonal().array() += 1e-12 * std::max(1.0, lhs.trace());
+    const Eigen::VectorXd c = lhs.ldlt().solve(atb.head(terms));
     if (!c.allFinite()) break;
     coef.setZero();
     coef.head(terms) = c;
@@ -276,14 +276,6 @@ HeightFit fit_height_robust(const std::vector<FaceSample>& samples, const Vec3& 
   }
   for (int k = 0; k < 6; ++k)
     fit.coef[k] = coef(k);
-  double wsum = 0, sq = 0;
-  for (size_t i = 0; i < samples.size(); ++i) {
-    const double w = weight[i] * samples[i].area;
-    const double r = row[i].dot(coef) - h[i];
-    wsum += w;
-    sq += w * r * r;
-  }
-  fit.rms = wsum > 0 ? std::sqrt(sq / wsum) : 0;
   return fit;
 }
 

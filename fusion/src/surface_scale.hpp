@@ -87,7 +87,6 @@ struct HeightFit {
   bool ok = false;
   Vec3 origin{0, 0, 0}, x{1, 0, 0}, y{0, 1, 0}, normal{0, 0, 1};
   std::array<double, 6> coef{};  // 1, x, y, x², xy, y²
-  double rms = 0;                // weighted RMS residual of the inliers
   double height(double px, double py) const;
   // p moved along the frame's normal onto the fitted surface.
   Vec3 onto(const Vec3& p) const;
