@@ -49,7 +49,9 @@ target_include_directories(test_tiling PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(test_tiling PRIVATE ${GeographicLib_LIBRARIES})
 semanticmesh_test(test_split SOURCES tiling/test_split_district.cpp
   LIBS semanticmesh::tiling semanticmesh::io semanticmesh::synth semanticmesh::fusion)
-semanticmesh_test(test_fusion SOURCES fusion/test_quality.cpp fusion/test_deform.cpp fusion/test_parameterize.cpp fusion/test_hausdorff.cpp LIBS semanticmesh::fusion)
+semanticmesh_test(test_fusion SOURCES fusion/test_quality.cpp fusion/test_deform.cpp fusion/test_parameterize.cpp fusion/test_hausdorff.cpp fusion/test_footprint.cpp LIBS semanticmesh::fusion)
+# test_footprint reads fusion's internal, CGAL-free footprint.hpp.
+target_include_directories(test_fusion PRIVATE ${CMAKE_SOURCE_DIR}/fusion/src)
 semanticmesh_test(test_baselines SOURCES baselines/test_baselines.cpp
   LIBS semanticmesh::baselines semanticmesh::synth)
 semanticmesh_test(test_cli SOURCES pipeline/test_cli.cpp pipeline/test_view.cpp

@@ -7,11 +7,34 @@
 // the component's depth envelope in front of and behind the wall. Such faces are removed
 // without being judged; only the ring the rim lies in (the strip) must be usable.
 
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "semanticmesh/core/vec.hpp"
 
 namespace semanticmesh::fusion::detail {
+
+// The rim's signed distance from a few segments: a grid over the rim's box grown by
+// `pad` whose cells each keep the segments that can be nearest to a point in them, and
+// whether they lie wholly inside or outside the rim. A dense patch asks 10^4 points per
+// component, and the full loop over a rim's segments for each was a seventh of the
+// fusion's time. Answers are those of the full loop, exactly (the same minimum of the
+// same segment distances).
+class RimIndex {
+ public:
+  RimIndex(const std::vector<Vec2>& rim, const Vec2& lo, const Vec2& hi, double pad);
+  // The signed distance of q (negative inside), or false when q is off the grid.
+  bool signed_distance(const std::vector<Vec2>& rim, const Vec2& q, double& out) const;
+
+ private:
+  Vec2 origin_{0, 0};
+  double cell_ = 1;
+  int64_t nx_ = 0, ny_ = 0;
+  std::vector<int32_t> first_;  // the segments of cell c: segments_[first_[c], first_[c + 1])
+  std::vector<int32_t> segments_;
+  std::vector<int8_t> side_;  // -1 wholly inside, +1 wholly outside, 0 the rim crosses it
+};
 
 struct Footprint {
   Vec3 origin{0, 0, 0};                          // on the wall plane, under the placement's centre
@@ -29,6 +52,8 @@ struct Footprint {
   // lower bound, which decides every comparison with a smaller threshold just as well
   // and keeps the cost of a far face at four comparisons.
   double signed_distance(const Vec3& p, double exact_within = 0) const;
+
+  std::shared_ptr<const RimIndex> index;  // set by make_footprint; without it, the full loop
 };
 
 // The footprint of the posed rim `rim3d` over the plane (origin, normal): `right` is the
