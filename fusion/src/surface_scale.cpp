@@ -76,29 +76,42 @@ SmoothedNormals::SmoothedNormals(const std::vector<FaceSample>& faces, double rh
 }
 
 Vec3 SmoothedNormals::sum(const Vec3& p, bool wall_only) const {
+  // The cells whose centre is within rho: about a quarter of the 5 x 5 x 5 around p, so
+  // the distance is checked before the cell is looked up.
   Vec3 total{0, 0, 0};
+  const int64_t cx = cell(p[0], cell_), cy = cell(p[1], cell_), cz = cell(p[2], cell_);
+  const auto centre = [&](int64_t x, int64_t y, int64_t z) {
+    return Vec3{(static_cast<double>(x) + 0.5) * cell_, (static_cast<double>(y) + 0.5) * cell_,
+                (static_cast<double>(z) + 0.5) * cell_};
+  };
+  for (int64_t x = cx - 2; x <= cx + 2; ++x) {
+    for (int64_t y = cy - 2; y <= cy + 2; ++y) {
+      for (int64_t z = cz - 2; z <= cz + 2; ++z) {
+        if (norm(sub(centre(x, y, z), p)) > rho_) continue;
+        const auto it = cells_.find(cell_key(x, y, z));
+        if (it != cells_.end()) total = add(total, wall_only ? it->second.wall : it->second.all);
+      }
+    }
+  }
+  const double len = norm(total);
+  if (len > 0) return scale(total, 1.0 / len);
+  // None near (or they cancel out): the nearest cell's largest face.
   double nearest = std::numeric_limits<double>::infinity();
   Vec3 fallback{0, 0, 0};
-  const int64_t cx = cell(p[0], cell_), cy = cell(p[1], cell_), cz = cell(p[2], cell_);
   for (int64_t x = cx - 2; x <= cx + 2; ++x) {
     for (int64_t y = cy - 2; y <= cy + 2; ++y) {
       for (int64_t z = cz - 2; z <= cz + 2; ++z) {
         const auto it = cells_.find(cell_key(x, y, z));
         if (it == cells_.end()) continue;
-        const Vec3 centre{(static_cast<double>(x) + 0.5) * cell_,
-                          (static_cast<double>(y) + 0.5) * cell_,
-                          (static_cast<double>(z) + 0.5) * cell_};
-        const double d = norm(sub(centre, p));
+        const double d = norm(sub(centre(x, y, z), p));
         if (d < nearest) {
           nearest = d;
           fallback = it->second.largest;
         }
-        if (d <= rho_) total = add(total, wall_only ? it->second.wall : it->second.all);
       }
     }
   }
-  const double len = norm(total);
-  return len > 0 ? scale(total, 1.0 / len) : fallback;
+  return fallback;
 }
 
 Vec3 SmoothedNormals::at(const Vec3& p) const {
@@ -237,13 +250,13 @@ HeightFit fit_height_robust(const std::vector<FaceSample>& samples, const Vec3& 
   fit.normal = normal;
   const int terms = quadric && samples.size() >= 12 ? 6 : 3;
   if (samples.size() < 3) return fit;
-  std::vector<Eigen::Matrix<double, 6, 1>> row(samples.size());
+  std::vector<std::array<double, 6>> row(samples.size());
   std::vector<double> h(samples.size()), weight(samples.size(), 1.0);
   double total_area = 0;
   for (size_t i = 0; i < samples.size(); ++i) {
     const Vec3 d = sub(samples[i].centroid, origin);
     const double u = dot(d, x), v = dot(d, y);
-    row[i] << 1, u, v, u * u, u * v, v * v;
+    row[i] = {1, u, v, u * u, u * v, v * v};
     h[i] = dot(d, normal);
     total_area += samples[i].area;
   }
@@ -251,17 +264,32 @@ HeightFit fit_height_robust(const std::vector<FaceSample>& samples, const Vec3& 
   Eigen::Matrix<double, 6, 1> coef = Eigen::Matrix<double, 6, 1>::Zero();
   // Least squares, then the biweight, as fit_plane_robust.
   for (int round = 0; round < 6; ++round) {
-    // Fixed-size sums (the plane uses their top-left corner): no allocation per sample.
-    Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
-    Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
+    // The normal equations' lower triangle summed in plain arrays (the plane uses their
+    // top-left corner): a rank-one update of an Eigen matrix per sample cost five times
+    // as much, and a dense patch gives 10^4 samples six times over.
+    std::array<double, 21> lower{};
+    std::array<double, 6> rhs{};
     for (size_t i = 0; i < samples.size(); ++i) {
       const double w = weight[i] * samples[i].area;
       if (w == 0) continue;
-      ata.selfadjointView<Eigen::Lower>().rankUpdate(row[i], w);
-      atb += (w * h[i]) * row[i];
+      const std::array<double, 6>& r = row[i];
+      size_t at = 0;
+      for (size_t a = 0; a < 6; ++a) {
+        const double wa = w * r[a];
+        rhs[a] += wa * h[i];
+        for (size_t b = 0; b <= a; ++b)
+          lower[at++] += wa * r[b];
+      }
     }
-    const Eigen::Matrix<double, 6, 6> full = ata.selfadjointView<Eigen::Lower>();
-    Eigen::MatrixXd lhs = full.topLeftCorner(terms, terms);
+    Eigen::MatrixXd lhs(terms, terms);
+    for (size_t a = 0, at = 0; a < 6; ++a) {
+      for (size_t b = 0; b <= a; ++b, ++at) {
+        if (a >= static_cast<size_t>(terms)) continue;
+        lhs(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = lower[at];
+        lhs(static_cast<Eigen::Index>(b), static_cast<Eigen::Index>(a)) = lower[at];
+      }
+    }
+    const Eigen::Map<const Eigen::Matrix<double, 6, 1>> atb(rhs.data());
     // A whisker of ridge keeps the quadratic terms tame when the samples lie on one line.
     lhs.diagonal().array() += 1e-12 * std::max(1.0, lhs.trace());
     const Eigen::VectorXd c = lhs.ldlt().solve(atb.head(terms));
@@ -270,8 +298,12 @@ HeightFit fit_height_robust(const std::vector<FaceSample>& samples, const Vec3& 
     coef.head(terms) = c;
     fit.ok = true;
     std::vector<double> residual(samples.size());
-    for (size_t i = 0; i < samples.size(); ++i)
-      residual[i] = row[i].dot(coef) - h[i];
+    for (size_t i = 0; i < samples.size(); ++i) {
+      double at = 0;
+      for (size_t a = 0; a < 6; ++a)
+        at += row[i][a] * coef(static_cast<Eigen::Index>(a));
+      residual[i] = at - h[i];
+    }
     biweight(samples, residual, total_area, weight);
   }
   for (int k = 0; k < 6; ++k)
