@@ -1,8 +1,9 @@
 #include "patch.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
-#include <set>
+#include <unordered_set>
 
 #include "semanticmesh/core/geometry.hpp"
 
@@ -60,7 +61,9 @@ Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point
                c = to_vec(sm.point(sm.target(sm.next(h))));
     return distance(centre, closest_point_on_triangle(centre, a, b, c));
   };
-  std::set<uint32_t> faces{seed_face.idx()};
+  // Hash sets, not ordered ones: a dense patch holds 10^4 faces, asked about several
+  // times each. The faces are listed in ascending order below, whatever the growth.
+  std::unordered_set<uint32_t> faces{seed_face.idx()};
   std::vector<FaceIndex> stack{seed_face};
   while (!stack.empty()) {
     const FaceIndex f = stack.back();
@@ -74,8 +77,10 @@ Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point
       stack.push_back(n);
     }
   }
-  std::set<std::pair<uint32_t, uint32_t>> edges;
-  for (uint32_t fi : faces) {
+  std::vector<uint32_t> sorted(faces.begin(), faces.end());
+  std::sort(sorted.begin(), sorted.end());
+  patch.local.reserve(2 * sorted.size());
+  for (uint32_t fi : sorted) {
     const FaceIndex f(fi);
     patch.faces.push_back(f);
     Tri t{};
@@ -91,8 +96,6 @@ Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point
       }
       uv[k] = mesh.uv()[h];
       t[k++] = it->second;
-      const uint32_t a = sm.source(h).idx(), b = v.idx();
-      edges.insert({std::min(a, b), std::max(a, b)});
     }
     patch.geometry.triangles.push_back(t);
     patch.face_uv.push_back(uv);
@@ -108,7 +111,7 @@ Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point
   auto is_patch_border = [&](HalfedgeIndex h) { return in_patch(h) && !in_patch(sm.opposite(h)); };
   std::vector<HalfedgeIndex> border;
   std::unordered_map<uint32_t, int> border_out;  // vertex -> border halfedges leaving it
-  for (uint32_t fi : faces) {
+  for (uint32_t fi : sorted) {
     for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(FaceIndex(fi)), sm)) {
       if (!is_patch_border(h)) continue;
       border.push_back(h);
@@ -121,7 +124,7 @@ Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point
       g = sm.next(sm.opposite(g));
     return g;
   };
-  std::set<uint32_t> walked;
+  std::unordered_set<uint32_t> walked;
   for (HalfedgeIndex start : border) {
     if (walked.count(start.idx())) continue;
     ++patch.boundary_loops;
@@ -132,8 +135,10 @@ Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point
   long split_vertices = 0;
   for (const auto& [v, count] : border_out)
     split_vertices += count - 1;
-  const auto V = static_cast<long>(patch.vertices.size()), E = static_cast<long>(edges.size()),
-             F = static_cast<long>(patch.faces.size());
+  // Each face has three halfedges; an inner edge is two of them, a border edge one.
+  const auto V = static_cast<long>(patch.vertices.size()),
+             F = static_cast<long>(patch.faces.size()),
+             E = (3 * F + static_cast<long>(border.size())) / 2;
   const long chi = V + split_vertices - E + F;
   patch.is_planar = chi == 2 - patch.boundary_loops;
   // The seed vertex: the seed face's corner nearest to the seed point.
