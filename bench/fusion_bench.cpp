@@ -261,6 +261,18 @@ void BM_FuseSceauxDense(benchmark::State& state) {
   if (!s.mesh || s.windows.empty()) return state.SkipWithError("../shared/data/sceaux is absent");
   fusion::FuseOptions o;
   o.min_scale = 0.15;  // the Sceaux unit is about a quarter of a metre
+  // Where the time goes: each step's mean share, from the fuser's step hook (the last
+  // step runs until fuse returns).
+  std::map<std::string, double> step_ms;
+  std::string current;
+  Clock::time_point step_start;
+  o.on_step = [&](const char* name) {
+    const Clock::time_point now = Clock::now();
+    if (!current.empty())
+      step_ms[current] += std::chrono::duration<double, std::milli>(now - step_start).count();
+    current = name;
+    step_start = now;
+  };
   std::vector<double> ms;
   size_t fused = 0, next = 0;
   std::unique_ptr<Mesh> mesh;
@@ -277,11 +289,20 @@ void BM_FuseSceauxDense(benchmark::State& state) {
     const auto start = Clock::now();
     const fusion::ComponentResult r = fuser->fuse(p, static_cast<int>(next % s.windows.size()) + 1);
     ms.push_back(ms_since(start));
+    if (!current.empty())
+      step_ms[current] +=
+          std::chrono::duration<double, std::milli>(Clock::now() - step_start).count();
+    current.clear();
     fused += r.status == fusion::ComponentResult::Status::Fused;
     ++next;
   }
   per_component_counters(state, ms);
   state.counters["fused"] = static_cast<double>(fused);
+  for (const auto& [name, total] : step_ms) {
+    std::string key = "step_" + name + "_ms";
+    std::replace(key.begin(), key.end(), ' ', '_');
+    state.counters[key] = total / static_cast<double>(ms.size());
+  }
 }
 
 struct Series {

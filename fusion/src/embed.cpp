@@ -319,7 +319,7 @@ std::vector<int32_t> touched_faces(const PatchInU& in, const std::vector<Vec2>& 
 // or fold over in u stay as they are.
 std::vector<int32_t> grow_region(const PatchInU& in, const std::vector<int32_t>& touched,
                                  const std::vector<int32_t>& inside,
-                                 const std::vector<bool>& remeshable) {
+                                 const std::function<bool(int32_t)>& remeshable) {
   const auto& tris = in.patch.triangles;
   std::vector<int32_t> region = touched;
   std::vector<bool> in_touched(tris.size(), false);
@@ -327,19 +327,30 @@ std::vector<int32_t> grow_region(const PatchInU& in, const std::vector<int32_t>&
     in_touched[f] = true;
   for (int32_t f : inside)
     in_touched[f] = true;  // removed with the component, never part of the strip
-  std::map<std::pair<int32_t, int32_t>, std::vector<int32_t>> faces_of_edge;
+  // The faces round each vertex, ascending (a counting sort, not a map of all the
+  // patch's edges: only the touched faces' neighbours are asked for).
+  std::vector<int32_t> first(in.patch.positions.size() + 1, 0);
+  for (const Tri& t : tris) {
+    for (int32_t v : t)
+      ++first[v + 1];
+  }
+  for (size_t v = 0; v + 1 < first.size(); ++v)
+    first[v + 1] += first[v];
+  std::vector<int32_t> faces_round(static_cast<size_t>(first.back()));
+  std::vector<int32_t> fill(first.begin(), first.end() - 1);
   for (size_t f = 0; f < tris.size(); ++f) {
-    for (int i = 0; i < 3; ++i) {
-      const int32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
-      faces_of_edge[{std::min(a, b), std::max(a, b)}].push_back(static_cast<int32_t>(f));
-    }
+    for (int32_t v : tris[f])
+      faces_round[fill[v]++] = static_cast<int32_t>(f);
   }
   std::vector<bool> added(tris.size(), false);
   for (int32_t f : touched) {
     for (int i = 0; i < 3; ++i) {
       const int32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
-      for (int32_t g : faces_of_edge[{std::min(a, b), std::max(a, b)}]) {
-        if (in_touched[g] || added[g] || !remeshable[g]) continue;
+      for (int32_t j = first[a]; j < first[a + 1]; ++j) {
+        const int32_t g = faces_round[j];
+        const Tri& tg = tris[g];
+        if (tg[0] != b && tg[1] != b && tg[2] != b) continue;  // not across edge ab
+        if (in_touched[g] || added[g] || !remeshable(g)) continue;
         const auto t = in.tri(g);
         if (!in.finite(g) || cross(t[0], t[1], t[2]) <= 0) continue;
         added[g] = true;
@@ -372,18 +383,86 @@ std::vector<int32_t> whole_region(const PatchInU& in, const std::vector<int32_t>
   return region;
 }
 
-// ∂q into the CDT as a closed constraint, after the patch's part; false when constraints
-// that crossed each other made a vertex off the rim (only the rim may cross patch edges:
-// the parameterization overlaps there).
-bool insert_rim(Cdt& cdt, const std::vector<Vec2>& rim) {
+// Where rim segment k properly crosses constraint e (no endpoint on the other's line):
+// the crossing's place along each and the point, in doubles.
+struct Crossing {
+  size_t rim_segment, edge;
+  double along_rim, along_edge;
+  Vec2 at;
+};
+
+std::vector<Crossing> proper_crossings(const std::vector<Vec2>& rim,
+                                       const std::vector<std::pair<Vec2, Vec2>>& edges) {
+  std::vector<Crossing> out;
+  const auto sign = [](double v) { return v > 0 ? 1 : v < 0 ? -1 : 0; };
+  for (size_t k = 0; k < rim.size(); ++k) {
+    const Vec2 &p = rim[k], &q = rim[(k + 1) % rim.size()];
+    const auto [lo, hi] = bounds({p, q});
+    for (size_t e = 0; e < edges.size(); ++e) {
+      const auto& [a, b] = edges[e];
+      if (std::max(a[0], b[0]) < lo[0] || std::min(a[0], b[0]) > hi[0] ||
+          std::max(a[1], b[1]) < lo[1] || std::min(a[1], b[1]) > hi[1])
+        continue;
+      const int s1 = sign(cross(a, b, p)), s2 = sign(cross(a, b, q));
+      const int s3 = sign(cross(p, q, a)), s4 = sign(cross(p, q, b));
+      if (s1 * s2 != -1 || s3 * s4 != -1) continue;
+      const double den = (q[0] - p[0]) * (b[1] - a[1]) - (q[1] - p[1]) * (b[0] - a[0]);
+      const double t = ((a[0] - p[0]) * (b[1] - a[1]) - (a[1] - p[1]) * (b[0] - a[0])) / den;
+      const double s = ((a[0] - p[0]) * (q[1] - p[1]) - (a[1] - p[1]) * (q[0] - p[0])) / den;
+      // All but through an endpoint: CGAL's exact split handles it (a rounded point
+      // there would make a sliver edge).
+      if (!(t > 1e-12 && t < 1 - 1e-12 && s > 1e-12 && s < 1 - 1e-12)) continue;
+      out.push_back({k, e, t, s, {p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])}});
+    }
+  }
+  return out;
+}
+
+// The constraints into the CDT - the patch's `edges` (as vertex pairs; `at` their
+// handles), then ∂q closed - each split at its proper crossings, computed here in
+// doubles and inserted as points of both. Left to the CDT, the crossings would be exact
+// constructions whose every later predicate is degenerate by design (the point lies on
+// both segments): the rational arithmetic that forces took a seventh of the fusion on a
+// dense façade. A rounded crossing bends the two segments by a rounding error; every
+// later step finds it on the rim within its tolerance, as it found the exact one.
+// False when constraints that crossed each other otherwise made a vertex off the rim
+// (only the rim may cross patch edges: the parameterization overlaps there).
+bool insert_constraints(Cdt& cdt, const PatchInU& in,
+                        const std::vector<std::pair<int32_t, int32_t>>& edges,
+                        const std::map<int32_t, Cdt::Vertex_handle>& at,
+                        const std::vector<Vec2>& rim) {
+  std::vector<std::pair<Vec2, Vec2>> segments;
+  for (const auto& [v, w] : edges)
+    segments.push_back({in.u[v], in.u[w]});
+  const std::vector<Crossing> crossings = proper_crossings(rim, segments);
   std::vector<Cdt::Vertex_handle> rim_handles;
   for (size_t k = 0; k < rim.size(); ++k) {
     Cdt::Vertex_handle h = cdt.insert(K::Point_2(rim[k][0], rim[k][1]));
     h->info().rim = static_cast<int32_t>(k);
     rim_handles.push_back(h);
   }
+  std::vector<Cdt::Vertex_handle> crossing_handles;
+  for (const Crossing& c : crossings)
+    crossing_handles.push_back(cdt.insert(K::Point_2(c.at[0], c.at[1])));
+  // Each segment as a chain through its crossings, in order along it.
+  std::vector<std::vector<std::pair<double, size_t>>> on_edge(edges.size()), on_rim(rim.size());
+  for (size_t i = 0; i < crossings.size(); ++i) {
+    on_edge[crossings[i].edge].push_back({crossings[i].along_edge, i});
+    on_rim[crossings[i].rim_segment].push_back({crossings[i].along_rim, i});
+  }
+  const auto chain = [&](Cdt::Vertex_handle from, Cdt::Vertex_handle to,
+                         std::vector<std::pair<double, size_t>>& through) {
+    std::sort(through.begin(), through.end());
+    for (const auto& [t, i] : through) {
+      cdt.insert_constraint(from, crossing_handles[i]);
+      from = crossing_handles[i];
+    }
+    cdt.insert_constraint(from, to);
+  };
+  for (size_t e = 0; e < edges.size(); ++e)
+    chain(at.at(edges[e].first), at.at(edges[e].second), on_edge[e]);
   for (size_t k = 0; k < rim.size(); ++k)
-    cdt.insert_constraint(rim_handles[k], rim_handles[(k + 1) % rim.size()]);
+    chain(rim_handles[k], rim_handles[(k + 1) % rim.size()], on_rim[k]);
   for (Cdt::Finite_vertices_iterator v = cdt.finite_vertices_begin();
        v != cdt.finite_vertices_end(); ++v) {
     if (v->info().id == kNone && v->info().rim == kNone &&
@@ -401,28 +480,22 @@ bool build_cdt(Cdt& cdt, const PatchInU& in, const std::vector<int32_t>& faces,
   const auto& tris = in.patch.triangles;
   cdt.clear();
   std::map<int32_t, Cdt::Vertex_handle> handle;
-  std::map<std::pair<int32_t, int32_t>, int> uses;
+  std::map<std::pair<int32_t, int32_t>, int> uses;  // each edge once, in a fixed order
   for (int32_t f : faces) {
     for (int i = 0; i < 3; ++i) {
       const int32_t v = tris[f][i], w = tris[f][(i + 1) % 3];
-      if (!keep_edges) uses[{std::min(v, w), std::max(v, w)}]++;  // the outline, below
+      uses[{std::min(v, w), std::max(v, w)}]++;
       if (handle.count(v)) continue;
       Cdt::Vertex_handle h = cdt.insert(K::Point_2(in.u[v][0], in.u[v][1]));
       h->info().id = v;
       handle[v] = h;
     }
   }
-  if (keep_edges) {
-    for (int32_t f : faces) {
-      for (int i = 0; i < 3; ++i)
-        cdt.insert_constraint(handle[tris[f][i]], handle[tris[f][(i + 1) % 3]]);
-    }
-  } else {
-    for (const auto& [vw, count] : uses) {
-      if (count == 1) cdt.insert_constraint(handle[vw.first], handle[vw.second]);
-    }
+  std::vector<std::pair<int32_t, int32_t>> edges;
+  for (const auto& [vw, count] : uses) {
+    if (keep_edges || count == 1) edges.push_back(vw);  // re-triangulating: the outline
   }
-  return insert_rim(cdt, rim);
+  return insert_constraints(cdt, in, edges, handle, rim);
 }
 
 // The region face holding a 2D point best (largest smallest barycentric coordinate).
@@ -662,7 +735,7 @@ double median_edge_in_u(const PatchGeometry& patch, const std::vector<Vec2>& u) 
 // strip read back out with its 3D positions and texture coordinates.
 Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
                     const std::vector<std::array<Vec2, 3>>& face_uv,
-                    const std::vector<Vec2>& rim_in, const std::vector<bool>& remeshable,
+                    const std::vector<Vec2>& rim_in, const std::function<bool(int32_t)>& remeshable,
                     size_t max_added_faces, EmbedMode mode,
                     const std::vector<bool>& holds_component, const std::vector<bool>& corners) {
   Embedding e;

@@ -7,6 +7,7 @@
 // the strip - the touched faces and their neighbours across an edge - by Delaunay
 // refinement inside the original triangles; faces farther out are left alone entirely.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -44,8 +45,9 @@ struct Embedding {
 enum class EmbedMode { KeepOriginalEdges, Retriangulate };
 
 // `u`: parameter coordinates of the patch vertices; `face_uv`: texture coordinates per
-// face corner; `rim`: ∂q, a simple polygon, counter-clockwise; `remeshable`: per patch
-// face, whether step 7 may re-triangulate it when the rim does not touch it;
+// face corner; `rim`: ∂q, a simple polygon, counter-clockwise; `remeshable`: whether
+// step 7 may re-triangulate a patch face the rim does not touch (asked only of the
+// touched faces' neighbours);
 // `max_added_faces`: how many more faces than it replaces the strip may have at most
 // (step 7's refinement stops there, which bounds gamma); `holds_component`: per patch
 // face (Retriangulate only; empty: none does); `corners`: per rim vertex, whether it is a
@@ -53,7 +55,7 @@ enum class EmbedMode { KeepOriginalEdges, Retriangulate };
 // edges are collinear in u (a bent rim's apex over an edge; empty: none is).
 Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
                     const std::vector<std::array<Vec2, 3>>& face_uv, const std::vector<Vec2>& rim,
-                    const std::vector<bool>& remeshable, size_t max_added_faces,
+                    const std::function<bool(int32_t face)>& remeshable, size_t max_added_faces,
                     EmbedMode mode = EmbedMode::KeepOriginalEdges,
                     const std::vector<bool>& holds_component = {},
                     const std::vector<bool>& corners = {});

@@ -3,7 +3,6 @@
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
 
@@ -643,63 +642,101 @@ struct Fuser::Impl {
     return r;
   }
 
-  // What part of the building one of `fresh` faces cuts through, among the faces that
-  // share no vertex with it (the ones that do were checked with exact predicates around
-  // the patch): "window_0012 (fused before)", "the surface", or empty when none.
-  // Candidates come from the search tree (original faces) and the grid of added ones.
-  std::string collision(const std::vector<FaceIndex>& fresh) {
+  // Whether faces a and b intersect other than along what they share: PMP's test of a
+  // pair in self_intersections (a shared edge: only if the two fold onto each other; a
+  // shared vertex: if either's opposite edge meets the other; else any contact).
+  bool faces_intersect(FaceIndex a, FaceIndex b) const {
     const SurfaceMesh& sm = mesh.surface();
-    if (fresh.empty()) return {};
-    const std::unordered_set<uint32_t> mine = [&] {
-      std::unordered_set<uint32_t> s;
-      for (FaceIndex f : fresh)
-        s.insert(f.idx());
-      return s;
-    }();
-    // One search of the tree for the edit's box, then the new faces' boxes against the
-    // candidates' by a sweep, not a search of the tree per new face.
+    const auto point = [&](VertexIndex v) { return sm.point(v); };
+    HalfedgeIndex h = sm.halfedge(a);
+    for (int i = 0; i < 3; ++i, h = sm.next(h)) {
+      if (sm.face(sm.opposite(h)) != b) continue;
+      const auto& p = point(sm.source(h));
+      const auto& q = point(sm.target(h));
+      const auto& r = point(sm.target(sm.next(h)));
+      const auto& s = point(sm.target(sm.next(sm.opposite(h))));
+      // Folded: coplanar, with the third corners r and s on the same side of pq.
+      return CGAL::coplanar(p, q, r, s) && CGAL::coplanar_orientation(p, q, r, s) == CGAL::POSITIVE;
+    }
+    const HalfedgeIndex ha = sm.halfedge(a), hb = sm.halfedge(b);
+    const std::array<VertexIndex, 3> va{sm.target(ha), sm.target(sm.next(ha)), sm.source(ha)};
+    const std::array<VertexIndex, 3> vb{sm.target(hb), sm.target(sm.next(hb)), sm.source(hb)};
+    const Kernel::Triangle_3 ta(point(va[0]), point(va[1]), point(va[2]));
+    const Kernel::Triangle_3 tb(point(vb[0]), point(vb[1]), point(vb[2]));
+    if (ta.is_degenerate() || tb.is_degenerate()) return false;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        if (va[i] != vb[j]) continue;
+        const Kernel::Segment_3 sa(point(va[(i + 1) % 3]), point(va[(i + 2) % 3]));
+        const Kernel::Segment_3 sb(point(vb[(j + 1) % 3]), point(vb[(j + 2) % 3]));
+        return CGAL::do_intersect(ta, sb) || CGAL::do_intersect(tb, sa);
+      }
+    }
+    return CGAL::do_intersect(ta, tb);
+  }
+
+  // The validation's geometric half, for the `fresh` faces in one sweep of boxes: their
+  // pairs with each other and with every live face near them (the search tree's original
+  // faces and the grid of added ones), not PMP's self-intersection of the whole
+  // neighbourhood, which tested every pair of old faces there too. The first cut in the
+  // order of the fresh faces, then of the others (by index): the same answer whatever
+  // order the sweep meets the pairs in. `around` says the cut is the new patch against
+  // itself or a face sharing a vertex with it; otherwise `hit` names what it cuts
+  // ("window_0012 (fused before)", "the surface"). False when nothing is cut.
+  struct Cut {
+    bool around = false;
+    std::string hit;
+  };
+  std::optional<Cut> first_cut(const std::vector<FaceIndex>& fresh) {
+    const SurfaceMesh& sm = mesh.surface();
+    if (fresh.empty()) return std::nullopt;
+    std::unordered_set<uint32_t> mine, fresh_vertices;
+    for (FaceIndex f : fresh) {
+      mine.insert(f.idx());
+      for (VertexIndex v : CGAL::vertices_around_face(sm.halfedge(f), sm))
+        fresh_vertices.insert(v.idx());
+    }
+    // Fresh faces first (ids 0 .. fresh.size()), then the others near them.
+    std::vector<FaceIndex> faces(fresh);
     using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, size_t>;
     std::vector<Box> new_boxes, old_boxes;
-    std::vector<Kernel::Triangle_3> new_tris;
     CGAL::Bbox_3 all;
     for (size_t i = 0; i < fresh.size(); ++i) {
       const auto c = corners_of(fresh[i]);
-      new_tris.emplace_back(to_point(c[0]), to_point(c[1]), to_point(c[2]));
-      if (new_tris.back().is_degenerate()) continue;
-      new_boxes.emplace_back(new_tris.back().bbox(), i);
-      all += new_tris.back().bbox();
+      const CGAL::Bbox_3 b = to_point(c[0]).bbox() + to_point(c[1]).bbox() + to_point(c[2]).bbox();
+      new_boxes.emplace_back(b, i);
+      all += b;
     }
-    if (new_boxes.empty()) return {};
-    const std::vector<FaceIndex> candidates = faces_in_box(all);
-    for (size_t j = 0; j < candidates.size(); ++j) {
-      if (mine.count(candidates[j].idx())) continue;
-      const auto c = corners_of(candidates[j]);
+    std::vector<bool> touches_fresh(fresh.size(), true);
+    for (FaceIndex f : faces_in_box(all)) {
+      if (mine.count(f.idx())) continue;
+      const auto c = corners_of(f);
       old_boxes.emplace_back(to_point(c[0]).bbox() + to_point(c[1]).bbox() + to_point(c[2]).bbox(),
-                             j);
+                             faces.size());
+      bool shares = false;
+      for (VertexIndex v : CGAL::vertices_around_face(sm.halfedge(f), sm))
+        shares = shares || fresh_vertices.count(v.idx()) > 0;
+      faces.push_back(f);
+      touches_fresh.push_back(shares);
     }
-    // The first cut in the order of the new faces, then of the candidates (by index): the
-    // same answer whatever order the sweep meets the pairs in.
-    std::pair<size_t, size_t> first{std::numeric_limits<size_t>::max(), 0};
-    CGAL::box_intersection_d(
-        new_boxes.begin(), new_boxes.end(), old_boxes.begin(), old_boxes.end(),
-        [&](const Box& a, const Box& b) {
-          const size_t i = a.info(), j = b.info();
-          if (std::make_pair(i, j) >= first) return;
-          const HalfedgeIndex h = sm.halfedge(fresh[i]);
-          const std::array<VertexIndex, 3> v{sm.source(h), sm.target(h), sm.target(sm.next(h))};
-          for (VertexIndex w : CGAL::vertices_around_face(sm.halfedge(candidates[j]), sm)) {
-            if (w == v[0] || w == v[1] || w == v[2]) return;
-          }
-          const auto c = corners_of(candidates[j]);
-          const Kernel::Triangle_3 other(to_point(c[0]), to_point(c[1]), to_point(c[2]));
-          if (other.is_degenerate() || !CGAL::do_intersect(new_tris[i], other)) return;
-          first = {i, j};
-        });
-    if (first.first == std::numeric_limits<size_t>::max()) return {};
-    const int32_t grp = mesh.group()[candidates[first.second]];
+    constexpr size_t none = std::numeric_limits<size_t>::max();
+    std::pair<size_t, size_t> first_around{none, 0}, first_other{none, 0};
+    const auto test = [&](const Box& x, const Box& y) {
+      size_t i = x.info(), j = y.info();
+      if (i > j) std::swap(i, j);  // i is fresh
+      std::pair<size_t, size_t>& first = touches_fresh[j] ? first_around : first_other;
+      if (std::make_pair(i, j) >= first) return;
+      if (faces_intersect(faces[i], faces[j])) first = {i, j};
+    };
+    CGAL::box_self_intersection_d(new_boxes.begin(), new_boxes.end(), test);
+    CGAL::box_intersection_d(new_boxes.begin(), new_boxes.end(), old_boxes.begin(), old_boxes.end(),
+                             test);
+    if (first_around.first != none) return Cut{true, {}};
+    if (first_other.first == none) return std::nullopt;
+    const int32_t grp = mesh.group()[faces[first_other.second]];
     if (grp != kNone && is_component_class(mesh.groups()[grp].semantic))
-      return mesh.groups()[grp].name + " (fused before)";
-    return "the surface";
+      return Cut{false, mesh.groups()[grp].name + " (fused before)"};
+    return Cut{false, "the surface"};
   }
 
   // Whether the closed polyline `rim` runs, for more than options.max_crease_share of
@@ -1313,10 +1350,13 @@ void Fuser::Impl::embed(const Posed& posed, const Site& site, const std::vector<
   }
   const detail::Footprint& fp = site.footprint;
   const detail::Patch& patch = fit.patch;
-  std::vector<bool> remeshable(patch.faces.size()), holds_component(patch.faces.size());
+  std::vector<bool> holds_component(patch.faces.size());
   for (size_t f = 0; f < patch.faces.size(); ++f) {
     const int32_t g = mesh.group()[patch.faces[f]];
     holds_component[f] = g != kNone && is_component_class(mesh.groups()[g].semantic);
+  }
+  // Asked only of the neighbours of the faces the rim touches (a few hundred of 10^4).
+  const auto remeshable = [&](int32_t f) {
     const Tri& t = patch.geometry.triangles[f];
     const auto& p = patch.geometry.positions;
     const double size = std::max(
@@ -1324,10 +1364,10 @@ void Fuser::Impl::embed(const Posed& posed, const Site& site, const std::vector<
     const double near = 0.25 * fp.min_size + 2 * size;
     const Vec3& c = fit.samples[f].centroid;
     // (Over the edge a bent component spans, both faces turn from its frame by design.)
-    remeshable[f] = !holds_component[f] && std::abs(fp.signed_distance(c, near)) <= near &&
-                    (posed.entry->bent ||
-                     angle_deg(fit.crease->at(c), fp.normal) <= options.max_normal_angle_deg);
-  }
+    return !holds_component[f] && std::abs(fp.signed_distance(c, near)) <= near &&
+           (posed.entry->bent ||
+            angle_deg(fit.crease->at(c), fp.normal) <= options.max_normal_angle_deg);
+  };
   const auto budget =
       static_cast<size_t>(options.strip_face_budget *
                           static_cast<double>(posed.entry->component.mesh.triangles.size()));
@@ -1658,31 +1698,13 @@ std::string Fuser::Impl::validate(const Stitched& stitched) {
       }
     }
   }
-  std::set<uint32_t> range_set;
-  for (FaceIndex f : new_faces) {
-    range_set.insert(f.idx());
-    for (VertexIndex v : CGAL::vertices_around_face(sm.halfedge(f), sm)) {
-      for (FaceIndex n : CGAL::faces_around_target(sm.halfedge(v), sm)) {
-        if (n != SurfaceMesh::null_face()) range_set.insert(n.idx());
-      }
-    }
+  // No self-intersection, and nothing collides: the new faces against the whole
+  // building, not only the faces around them (a balcony's slab reaching the wall across
+  // a courtyard, two components at a building's corner, a door sill through the terrain).
+  if (const std::optional<Cut> cut = first_cut(new_faces)) {
+    return cut->around ? "validation: the fused patch intersects itself or the surface around it"
+                       : "validation: the component cuts " + cut->hit;
   }
-  std::vector<FaceIndex> range;
-  for (uint32_t f : range_set)
-    range.push_back(FaceIndex(f));
-  std::vector<std::pair<FaceIndex, FaceIndex>> pairs;
-  CGAL::Polygon_mesh_processing::self_intersections(range, sm, std::back_inserter(pairs));
-  const std::set<FaceIndex> fresh(new_faces.begin(), new_faces.end());
-  for (const auto& [fa, fb] : pairs) {
-    if (fresh.count(fa) || fresh.count(fb)) {
-      return "validation: the fused patch intersects itself or the surface around it";
-    }
-  }
-  // Nothing collides: the new faces against the whole building, not only the faces
-  // around them (a balcony's slab reaching the wall across a courtyard, two components
-  // at a building's corner, a door sill through the terrain).
-  if (std::string hit = collision(new_faces); !hit.empty())
-    return "validation: the component cuts " + hit;
   return {};
 }
 

@@ -15,9 +15,10 @@
 
 namespace semanticmesh::fusion::detail {
 
-// Exact constructions: the rim's crossings with patch edges and the refinement's split
-// points then lie exactly on their edges, which Mesh_2 relies on (with rounded ones it
-// meets flat triangles it cannot handle). The CDT is small, so the cost stays local.
+// Exact constructions: the refinement's split points then lie exactly on their edges,
+// which Mesh_2 relies on (with rounded ones it meets flat triangles it cannot handle).
+// The rim's crossings with patch edges are computed before, in doubles (embed.cpp says
+// why); the CDT only constructs where constraints it was not told of cross.
 using K = CGAL::Exact_predicates_exact_constructions_kernel;
 struct VInfo {
   int32_t id = kNone;    // patch-local vertex, or kNone for a vertex the embedding made
