@@ -61,24 +61,28 @@ Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point
                c = to_vec(sm.point(sm.target(sm.next(h))));
     return distance(centre, closest_point_on_triangle(centre, a, b, c));
   };
-  // Hash sets, not ordered ones: a dense patch holds 10^4 faces, asked about several
-  // times each. The faces are listed in ascending order below, whatever the growth.
-  std::unordered_set<uint32_t> faces{seed_face.idx()};
+  // One bit per face of the mesh, for the faces taken and those asked about (a face
+  // beyond the radius is asked from each neighbour in the patch): a dense patch holds
+  // 10^4 faces, and the bits of a million-face building are 125 kB to clear.
+  std::vector<bool> taken(sm.num_faces(), false), asked(sm.num_faces(), false);
+  std::vector<uint32_t> sorted{seed_face.idx()};
+  taken[seed_face.idx()] = asked[seed_face.idx()] = true;
   std::vector<FaceIndex> stack{seed_face};
   while (!stack.empty()) {
     const FaceIndex f = stack.back();
     stack.pop_back();
     for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
       const FaceIndex n = sm.face(sm.opposite(h));
-      if (n == SurfaceMesh::null_face() || faces.count(n.idx())) continue;
+      if (n == SurfaceMesh::null_face() || asked[n.idx()]) continue;
+      asked[n.idx()] = true;
       if (excluded && excluded->count(n.idx())) continue;
       if (face_distance(n) > radius) continue;
-      faces.insert(n.idx());
+      taken[n.idx()] = true;
+      sorted.push_back(n.idx());
       stack.push_back(n);
     }
   }
-  std::vector<uint32_t> sorted(faces.begin(), faces.end());
-  std::sort(sorted.begin(), sorted.end());
+  std::sort(sorted.begin(), sorted.end());  // the patch's faces in ascending order
   patch.local.reserve(2 * sorted.size());
   for (uint32_t fi : sorted) {
     const FaceIndex f(fi);
@@ -106,7 +110,7 @@ Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point
   // that vertex twice: the topology is counted as if the vertex were split there.
   auto in_patch = [&](HalfedgeIndex h) {
     const FaceIndex f = sm.face(h);
-    return f != SurfaceMesh::null_face() && faces.count(f.idx());
+    return f != SurfaceMesh::null_face() && taken[f.idx()];
   };
   auto is_patch_border = [&](HalfedgeIndex h) { return in_patch(h) && !in_patch(sm.opposite(h)); };
   std::vector<HalfedgeIndex> border;
