@@ -260,6 +260,83 @@ CutRim thread_onto_rim(const PatchInU& in, const std::vector<Vec2>& moved,
   return cut;
 }
 
+// Where segment pq crosses segment ab properly (no endpoint on the other's line), as the
+// fraction along pq; negative when it does not.
+double proper_crossing(const Vec2& p, const Vec2& q, const Vec2& a, const Vec2& b) {
+  const auto sign = [](double v) { return v > 0 ? 1 : v < 0 ? -1 : 0; };
+  if (sign(cross(a, b, p)) * sign(cross(a, b, q)) != -1 ||
+      sign(cross(p, q, a)) * sign(cross(p, q, b)) != -1)
+    return -1;
+  const double den = (q[0] - p[0]) * (b[1] - a[1]) - (q[1] - p[1]) * (b[0] - a[0]);
+  return ((a[0] - p[0]) * (b[1] - a[1]) - (a[1] - p[1]) * (b[0] - a[0])) / den;
+}
+
+// Step 5's resampling of the library rim to the local edge length: no stretch of the rim
+// between the points the strip will have there (the rim's vertices, the patch vertices
+// threaded onto it, its crossings with patch edges) is longer than 1.5 times the median
+// edge in u of the faces it runs over; longer ones get evenly spaced points. A library
+// rim coarser than the mesh (a 4-vertex panel, a coarse door), or one running along a
+// big photogrammetric triangle, then meets the strip with edges of the mesh's size: the
+// refinement, which never splits the rim, could not mend that later. The component's
+// rim is split at the new points as at the crossings (split_rim.hpp).
+void resample_to_local_edges(const PatchInU& in, CutRim& cut) {
+  const size_t m = cut.points.size();
+  std::vector<std::vector<double>> stops(m);  // per rim segment: its crossings, 0 and 1
+  std::vector<double> lengths;
+  std::vector<bool> measured(in.patch.triangles.size(), false);
+  for (size_t j = 0; j < m; ++j) {
+    const Vec2 &p = cut.points[j], &q = cut.points[(j + 1) % m];
+    const auto [lo, hi] = bounds({p, q});
+    stops[j] = {0.0, 1.0};
+    bool along_edge = false;
+    for (const int32_t f : in.faces.query(lo, hi)) {
+      if (!in.finite(f)) continue;
+      const auto t = in.tri(f);
+      for (int i = 0; i < 3; ++i) {
+        const Vec2 &a = t[i], &b = t[(i + 1) % 3];
+        const double l = std::hypot(b[0] - a[0], b[1] - a[1]);
+        if (!measured[f]) lengths.push_back(l);
+        if (const double at = proper_crossing(p, q, a, b); at > 0 && at < 1) stops[j].push_back(at);
+        // The rim threaded along a patch edge: that edge is the strip's, and a point on
+        // it (a rounding error off) would make a sliver the strip loses.
+        along_edge = along_edge || (std::abs(cross(a, b, p)) <= 1e-9 * l * l &&
+                                    std::abs(cross(a, b, q)) <= 1e-9 * l * l);
+      }
+      measured[f] = true;
+    }
+    if (along_edge) stops[j] = {0.0};
+  }
+  if (lengths.empty()) return;
+  std::nth_element(lengths.begin(),
+                   lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2),
+                   lengths.end());
+  const double longest = 1.5 * lengths[lengths.size() / 2];
+  if (!(longest > 0)) return;
+  CutRim out;
+  out.n = cut.n;
+  out.vertex_place = cut.vertex_place;
+  for (size_t j = 0; j < m; ++j) {
+    const Vec2 &p = cut.points[j], &q = cut.points[(j + 1) % m];
+    const double from = cut.point_place[j];
+    const double to = j + 1 < m ? cut.point_place[j + 1] : static_cast<double>(cut.n);
+    out.points.push_back(p);
+    out.point_place.push_back(from);
+    const double length = std::hypot(q[0] - p[0], q[1] - p[1]);
+    std::sort(stops[j].begin(), stops[j].end());
+    for (size_t i = 0; i + 1 < stops[j].size(); ++i) {
+      const double gap = (stops[j][i + 1] - stops[j][i]) * length;
+      if (!(gap > longest)) continue;
+      const auto pieces = static_cast<int>(std::ceil(gap / longest));
+      for (int k = 1; k < pieces; ++k) {
+        const double t = stops[j][i] + (stops[j][i + 1] - stops[j][i]) * k / pieces;
+        out.points.push_back({p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])});
+        out.point_place.push_back(from + t * (to - from));
+      }
+    }
+  }
+  cut = std::move(out);
+}
+
 // Which faces the rim touches (crossed by a rim edge, holding a rim vertex), and which
 // lie wholly inside it (into e.inside_faces). Sets e.problem when the rim leaves the
 // patch or the parameterization folds where the rim is.
@@ -394,7 +471,6 @@ struct Crossing {
 std::vector<Crossing> proper_crossings(const std::vector<Vec2>& rim,
                                        const std::vector<std::pair<Vec2, Vec2>>& edges) {
   std::vector<Crossing> out;
-  const auto sign = [](double v) { return v > 0 ? 1 : v < 0 ? -1 : 0; };
   for (size_t k = 0; k < rim.size(); ++k) {
     const Vec2 &p = rim[k], &q = rim[(k + 1) % rim.size()];
     const auto [lo, hi] = bounds({p, q});
@@ -403,12 +479,9 @@ std::vector<Crossing> proper_crossings(const std::vector<Vec2>& rim,
       if (std::max(a[0], b[0]) < lo[0] || std::min(a[0], b[0]) > hi[0] ||
           std::max(a[1], b[1]) < lo[1] || std::min(a[1], b[1]) > hi[1])
         continue;
-      const int s1 = sign(cross(a, b, p)), s2 = sign(cross(a, b, q));
-      const int s3 = sign(cross(p, q, a)), s4 = sign(cross(p, q, b));
-      if (s1 * s2 != -1 || s3 * s4 != -1) continue;
-      const double den = (q[0] - p[0]) * (b[1] - a[1]) - (q[1] - p[1]) * (b[0] - a[0]);
-      const double t = ((a[0] - p[0]) * (b[1] - a[1]) - (a[1] - p[1]) * (b[0] - a[0])) / den;
-      const double s = ((a[0] - p[0]) * (q[1] - p[1]) - (a[1] - p[1]) * (q[0] - p[0])) / den;
+      const double t = proper_crossing(p, q, a, b);
+      if (t < 0) continue;
+      const double s = proper_crossing(a, b, p, q);
       // All but through an endpoint: CGAL's exact split handles it (a rounded point
       // there would make a sliver edge).
       if (!(t > 1e-12 && t < 1 - 1e-12 && s > 1e-12 && s < 1 - 1e-12)) continue;
@@ -531,30 +604,18 @@ struct RegionLocator {
 };
 
 // Re-triangulated, no refinement: the faces the Delaunay triangulation makes are the
-// result. A face of the free triangulation may span several original faces, so its
-// centroid alone does not say it lies in the region (where the region's vertices are
-// cocircular, a Delaunay tie can put one across a notch of the outline): its edges'
-// midpoints must lie in region faces too.
-void mark_free_strip(Cdt& cdt, const RegionLocator& where,
-                     const std::function<bool(const Vec2&)>& in_strip) {
+// result, but for slivers of rounding-error area between nearly collinear outline points
+// (where the outline bends in by a rounding error), which lie outside the region.
+void mark_free_strip(Cdt& cdt, const std::function<bool(const std::array<Vec2, 3>&)>& in_strip) {
   for (Cdt::Finite_faces_iterator f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
     std::array<Vec2, 3> p{};
     for (int i = 0; i < 3; ++i)
       p[i] = to_vec2(f->vertex(i)->point());
-    // A sliver of rounding-error area between nearly collinear outline points lies
-    // outside the region (where the outline bends in by a rounding error).
     double longest = 0;
     for (int i = 0; i < 3; ++i)
       longest =
           std::max(longest, std::hypot(p[(i + 1) % 3][0] - p[i][0], p[(i + 1) % 3][1] - p[i][1]));
-    bool in = std::abs(cross(p[0], p[1], p[2])) > 1e-12 * longest * longest &&
-              in_strip({(p[0][0] + p[1][0] + p[2][0]) / 3, (p[0][1] + p[1][1] + p[2][1]) / 3});
-    for (int i = 0; i < 3 && in; ++i) {
-      const Vec2 mid{(p[i][0] + p[(i + 1) % 3][0]) / 2, (p[i][1] + p[(i + 1) % 3][1]) / 2};
-      std::array<double, 3> b{};
-      in = where.holder(mid, b) != kNone;
-    }
-    f->set_in_domain(in);
+    f->set_in_domain(std::abs(cross(p[0], p[1], p[2])) > 1e-12 * longest * longest && in_strip(p));
   }
 }
 
@@ -749,7 +810,8 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
   std::vector<Vec2> moved = snap_rim_vertices(in, rim_in, hair, on_rim);
   snap_corners_to_creases(in, corners, hair, moved);
   std::vector<double> place = slide_rim_vertices(in, rim_in, hair, corners, moved);
-  const CutRim cut = thread_onto_rim(in, moved, std::move(place), hair, on_rim);
+  CutRim cut = thread_onto_rim(in, moved, std::move(place), hair, on_rim);
+  resample_to_local_edges(in, cut);
   const std::vector<Vec2>& rim = cut.points;
 
   const std::vector<int32_t> touched = touched_faces(in, rim, e);
@@ -773,16 +835,28 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     }
   }
   const RegionLocator where(in, region);
-  auto in_strip = [&](const Vec2& c) {
+  // A CDT triangle is in the strip when its centroid lies in a region face and outside
+  // ∂q, and its edges' midpoints lie in region faces too. A triangle of the CDT's hull
+  // along a straight stretch of the region's outline (the patch's vertices there are
+  // collinear, or all but) has its centroid a rounding error from a region face, and a
+  // midpoint outside the region. (Free triangulation: one may span several original
+  // faces, which the midpoints also catch where the region's vertices are cocircular.)
+  auto in_strip = [&](const std::array<Vec2, 3>& p) {
+    const Vec2 c{(p[0][0] + p[1][0] + p[2][0]) / 3, (p[0][1] + p[1][1] + p[2][1]) / 3};
     std::array<double, 3> b{};
     const int32_t face = where.holder(c, b);
-    return face != kNone && std::min({b[0], b[1], b[2]}) >= 0 && !inside_polygon(rim, c);
+    if (face == kNone || std::min({b[0], b[1], b[2]}) < 0 || inside_polygon(rim, c)) return false;
+    for (int i = 0; i < 3; ++i) {
+      const Vec2 mid{(p[i][0] + p[(i + 1) % 3][0]) / 2, (p[i][1] + p[(i + 1) % 3][1]) / 2};
+      if (where.holder(mid, b) == kNone) return false;
+    }
+    return true;
   };
   if (keep_edges) {
     refine_strip(cdt, rim, region_outline(patch.triangles, u, region), 0.5 * mean_edge(rim),
                  region.size(), max_added_faces, in_strip);
   } else {
-    mark_free_strip(cdt, where, in_strip);
+    mark_free_strip(cdt, in_strip);
   }
   std::vector<int32_t> same_as;
   const auto strip_id = strip_vertices(cdt, where, cut, e, same_as);

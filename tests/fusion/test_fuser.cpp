@@ -501,6 +501,80 @@ TEST(Fuser, ComponentsWhoseFacesHaveSeveralRimEdgesFuseClosed) {
   }
 }
 
+// The library rim resampled to the local edge length: a wall of 5 cm cells left of x = 0
+// and of columns 40 cm wide right of it (rows 5 cm high everywhere, so the mesh is
+// conforming and the rim's vertical sides cross a row every 5 cm). A panel whose rim is
+// its four corners straddles x = 0: its top and bottom cross a column line only every
+// 40 cm on the right. The median edge of the faces it runs over is 5 cm, so no stretch
+// of the fused rim is longer than 7.5 cm; unresampled, the right halves' were 20-40 cm.
+// Placed so that its top and bottom run along rows, the rim takes the rows' edges as
+// they are (40 cm on the right: a point on such an edge would be a rounding error off
+// it). Both placements fuse closed (the second was refused before: the CDT's hull along
+// the straight outline of such a region made slivers that passed for strip).
+TEST(Fuser, ACoarseLibraryRimIsResampledToTheLocalEdgeLength) {
+  MeshSoup soup;
+  std::vector<double> xs;
+  for (int i = 0; i <= 60; ++i)
+    xs.push_back(-3.0 + 0.05 * i);
+  for (int i = 1; i <= 8; ++i)
+    xs.push_back(0.4 * i);
+  const int rows = 80;
+  for (int j = 0; j <= rows; ++j) {
+    for (double x : xs)
+      soup.positions.push_back({x, -2.0 + 0.05 * j, 0.0});
+  }
+  const auto cols = static_cast<int32_t>(xs.size());
+  const auto id = [&](int32_t i, int32_t j) { return j * cols + i; };
+  for (int32_t j = 0; j < rows; ++j) {
+    for (int32_t i = 0; i + 1 < cols; ++i) {
+      soup.add_triangle({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      soup.add_triangle({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  Result<Mesh> built = build_mesh(soup);
+  ASSERT_TRUE(built.ok());
+  const Mesh wall_mesh = std::move(*built);
+  Component panel;
+  panel.spec = {"panel", SemanticClass::Window, 1.2, 1.4, 0, "panel.obj"};
+  panel.mesh.positions = {{-0.6, -0.7, 0}, {0.6, -0.7, 0}, {0.6, 0.7, 0}, {-0.6, 0.7, 0}};
+  panel.mesh.add_triangle({0, 1, 2});
+  panel.mesh.add_triangle({0, 2, 3});
+  for (const double y : {0.03, 0.0}) {
+    SCOPED_TRACE(y);
+    Mesh mesh = wall_mesh;
+    Fuser fuser(mesh, {panel});
+    Placement p = window_at(0.02, y);
+    p.component = "panel";
+    const ComponentResult r = fuser.fuse(p, 1);
+    ASSERT_EQ(r.status, ComponentResult::Status::Fused) << r.reason;
+    EXPECT_TRUE(r.intact);
+    const MeshSoup out = to_soup(mesh);
+    const TopologyReport t = analyze_topology(out);
+    EXPECT_EQ(t.border_loops, 1u);  // the wall's own outline only
+    EXPECT_EQ(t.non_manifold_edges + t.non_manifold_vertices + t.inconsistent_edges, 0u);
+    // The fused rim: the component's border edges.
+    const MeshSoup group = extract_group(out, r.group);
+    std::map<std::pair<int32_t, int32_t>, int> uses;
+    for (const Tri& f : group.triangles) {
+      for (int i = 0; i < 3; ++i)
+        ++uses[{std::min(f[i], f[(i + 1) % 3]), std::max(f[i], f[(i + 1) % 3])}];
+    }
+    double longest = 0;
+    size_t rim_edges = 0;
+    for (const auto& [e, n] : uses) {
+      if (n != 1) continue;
+      ++rim_edges;
+      longest = std::max(longest, distance(group.positions[e.first], group.positions[e.second]));
+    }
+    if (y == 0.0) {
+      EXPECT_NEAR(longest, 0.4, 1e-9);  // a row's edge in a 40 cm column
+    } else {
+      EXPECT_LE(longest, 1.5 * 0.05 + 1e-9);
+      EXPECT_GE(rim_edges, static_cast<size_t>(2 * (1.2 + 1.4) / 0.075));
+    }
+  }
+}
+
 // k(Q) means intact: a window placed 3 cm in front of the wall has its rim pulled onto
 // the wall, so its shape leaves the posed library shape by 3 cm - within a quarter of
 // its size (intact), but not within 1 cm (fused, yet damaged: alpha counts it as 0).
