@@ -588,17 +588,20 @@ struct RegionLocator {
     int32_t best = kNone;
     double best_min = -1e-7;
     // Within a hair of the point: a face holding it within the tolerance below.
-    for (const int32_t i : grid.query({p[0] - 1e-6, p[1] - 1e-6}, {p[0] + 1e-6, p[1] + 1e-6})) {
+    int32_t best_i = -1;
+    grid.visit({p[0] - 1e-6, p[1] - 1e-6}, {p[0] + 1e-6, p[1] + 1e-6}, [&](int32_t i) {
       const int32_t f = region[i];
       const auto t = in.tri(f);
       const auto b = barycentric(p, t[0], t[1], t[2]);
       const double m = std::min({b[0], b[1], b[2]});
-      if (m > best_min) {
+      // Ties go to the earlier face in `region`, whatever order the cells are visited in.
+      if (m > best_min || (m == best_min && best_i >= 0 && i < best_i)) {
         best_min = m;
         best = f;
+        best_i = i;
         bary = b;
       }
-    }
+    });
     return best;
   }
 };

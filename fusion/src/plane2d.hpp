@@ -39,6 +39,28 @@ class Grid2 {
   void insert(int32_t id, const Vec2& lo, const Vec2& hi);
   // The ids whose box may meet [lo, hi], ascending, each once.
   std::vector<int32_t> query(const Vec2& lo, const Vec2& hi) const;
+  // The same ids, in no order and an id once per cell it shares with [lo, hi], to
+  // `visit`: no list made and sorted (a point location asks this 10^4 times).
+  template <class Visit>
+  void visit(const Vec2& lo, const Vec2& hi, Visit&& visit) const {
+    const int64_t x0 = at(lo[0]), y0 = at(lo[1]), x1 = at(hi[0]), y1 = at(hi[1]);
+    if (static_cast<double>(x1 - x0 + 1) * static_cast<double>(y1 - y0 + 1) >
+        static_cast<double>(cells_.size())) {
+      for (const auto& [k, ids] : cells_) {
+        for (int32_t id : ids)
+          visit(id);
+      }
+      return;
+    }
+    for (int64_t x = x0; x <= x1; ++x) {
+      for (int64_t y = y0; y <= y1; ++y) {
+        const auto it = cells_.find(key(x, y));
+        if (it == cells_.end()) continue;
+        for (int32_t id : it->second)
+          visit(id);
+      }
+    }
+  }
 
  private:
   double cell_;
