@@ -306,11 +306,7 @@ void resample_to_local_edges(const PatchInU& in, CutRim& cut) {
     }
     if (along_edge) stops[j] = {0.0};
   }
-  if (lengths.empty()) return;
-  std::nth_element(lengths.begin(),
-                   lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2),
-                   lengths.end());
-  const double longest = 1.5 * lengths[lengths.size() / 2];
+  const double longest = 1.5 * upper_median(lengths, 0);
   if (!(longest > 0)) return;
   CutRim out;
   out.n = cut.n;
@@ -785,11 +781,7 @@ double median_edge_in_u(const PatchGeometry& patch, const std::vector<Vec2>& u) 
       if (std::isfinite(l)) lengths.push_back(l);
     }
   }
-  if (lengths.empty()) return std::numeric_limits<double>::infinity();
-  std::nth_element(lengths.begin(),
-                   lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2),
-                   lengths.end());
-  return lengths[lengths.size() / 2];
+  return upper_median(lengths, std::numeric_limits<double>::infinity());
 }
 
 }  // namespace

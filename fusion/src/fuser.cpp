@@ -19,6 +19,7 @@
 #include "footprint.hpp"
 #include "patch.hpp"
 #include "photo_texture.hpp"
+#include "plane2d.hpp"
 #include "rigid_fit.hpp"
 #include "semanticmesh/core/geometry.hpp"
 #include "semanticmesh/core/text.hpp"
@@ -193,9 +194,7 @@ double median_edge_length(const PatchGeometry& g) {
     for (int k = 0; k < 3; ++k)
       len.push_back(norm(sub(g.positions[t[(k + 1) % 3]], g.positions[t[k]])));
   }
-  if (len.empty()) return 0;
-  std::nth_element(len.begin(), len.begin() + static_cast<long>(len.size() / 2), len.end());
-  return len[len.size() / 2];
+  return detail::upper_median(len, 0);
 }
 
 // Barycentric coordinates of p (on the triangle's plane) in triangle abc.

@@ -67,6 +67,13 @@ double mean_edge(const std::vector<Vec2>& polygon) {
   return perimeter / static_cast<double>(std::max<size_t>(polygon.size(), 1));
 }
 
+double upper_median(std::vector<double>& values, double if_empty) {
+  if (values.empty()) return if_empty;
+  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
 Grid2::Grid2(double cell) : cell_(cell > 0 && std::isfinite(cell) ? cell : 1.0) {}
 
 int64_t Grid2::at(double v) const {

@@ -29,6 +29,8 @@ double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b);
 double segment_distance_squared(const Vec2& p, const Vec2& a, const Vec2& b);
 // Mean edge length of a closed polygon.
 double mean_edge(const std::vector<Vec2>& polygon);
+// The upper median of `values` (by selection, reordering them), or `if_empty`.
+double upper_median(std::vector<double>& values, double if_empty);
 
 // Items (ids) bucketed by their bounding box in a uniform grid of the plane, so a query
 // costs the items near it, not all of them: on a dense façade a patch holds 10^3-10^4

@@ -209,17 +209,12 @@ PlaneFit fit_plane_robust(const std::vector<FaceSample>& samples, const Vec3& no
   }
   if (dot(normal, mean_normal) < 0 || (norm(mean_normal) == 0 && dot(normal, normal_hint) < 0))
     normal = scale(normal, -1);
-  double wsum = 0, sq = 0;
-  for (size_t i = 0; i < samples.size(); ++i) {
-    const double d = dot(sub(samples[i].centroid, origin), normal);
-    const double w = weight[i] * samples[i].area;
-    wsum += w;
-    sq += w * d * d;
-  }
+  double wsum = 0;
+  for (size_t i = 0; i < samples.size(); ++i)
+    wsum += weight[i] * samples[i].area;
   fit.ok = wsum > 0;
   fit.origin = origin;
   fit.normal = normal;
-  fit.rms = wsum > 0 ? std::sqrt(sq / wsum) : 0;
   return fit;
 }
 

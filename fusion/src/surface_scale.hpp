@@ -72,8 +72,6 @@ struct PlaneFit {
   bool ok = false;       // false: no samples, or no area
   Vec3 origin{0, 0, 0};  // the weighted centroid
   Vec3 normal{0, 0, 1};
-  double rms = 0;                // weighted RMS distance of the inliers
-  double inlier_area_share = 0;  // area with a non-zero final weight / all area
 };
 PlaneFit fit_plane_robust(const std::vector<FaceSample>& samples, const Vec3& normal_hint);
 
