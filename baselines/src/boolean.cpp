@@ -100,6 +100,13 @@ std::string to_exact_mesh(const MeshSoup& soup, EMesh& mesh, std::vector<int32_t
   }
   PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
   if (mesh.number_of_faces() != origins.size()) return "it is not an oriented 2-manifold";
+  // Points no face uses become isolated vertices, and CGAL 5.5's volume test
+  // (does_bound_a_volume) reads the face of each vertex's halfedge: on a null one it
+  // crashed (a photogrammetric building's OBJ keeps the points of dropped faces). Face
+  // indices stay as they are.
+  for (auto v : mesh.vertices()) {
+    if (mesh.is_isolated(v)) mesh.remove_vertex(v);
+  }
   OriginMap origin = origin_map(mesh);
   for (EFace f : mesh.faces())
     origin[f] = origins[f.idx()];

@@ -231,6 +231,16 @@ TEST(Boolean, EditsAccumulateAndFailuresLeaveTheBuildingAsItWas) {
   expect_whole_window(result, "window_0002", b);
 }
 
+// A point no face uses (an OBJ keeps those of faces a repair dropped) is no part of the
+// volume: the box still bounds one. CGAL's volume test read the face of each vertex's
+// halfedge and crashed on such a point before it was left out.
+TEST(Boolean, APointNoFaceUsesDoesNotStopTheVolumeTest) {
+  MeshSoup building = box();
+  building.positions.push_back({30, 30, 30});
+  BooleanFuser fuser(building, synth::default_component_library());
+  EXPECT_EQ(fuser.problem(), "");
+}
+
 TEST(Boolean, AnOpenBuildingFailsUntilItsHolesAreClosed) {
   const MeshSoup open = box(false);
   {
