@@ -605,7 +605,7 @@ struct RegionLocator {
 // Re-triangulated, no refinement: the faces the Delaunay triangulation makes are the
 // result, but for slivers of rounding-error area between nearly collinear outline points
 // (where the outline bends in by a rounding error), which lie outside the region.
-void mark_free_strip(Cdt& cdt, const std::function<bool(const std::array<Vec2, 3>&)>& in_strip) {
+void mark_free_strip(Cdt& cdt, const StripTest& in_strip) {
   for (Cdt::Finite_faces_iterator f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
     std::array<Vec2, 3> p{};
     for (int i = 0; i < 3; ++i)
@@ -614,7 +614,7 @@ void mark_free_strip(Cdt& cdt, const std::function<bool(const std::array<Vec2, 3
     for (int i = 0; i < 3; ++i)
       longest =
           std::max(longest, std::hypot(p[(i + 1) % 3][0] - p[i][0], p[(i + 1) % 3][1] - p[i][1]));
-    f->set_in_domain(std::abs(cross(p[0], p[1], p[2])) > 1e-12 * longest * longest && in_strip(p));
+    f->set_in_domain(std::abs(cross(p[0], p[1], p[2])) > 1e-12 * longest * longest && in_strip(f));
   }
 }
 
@@ -831,19 +831,25 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
   }
   const RegionLocator where(in, region);
   // A CDT triangle is in the strip when its centroid lies in a region face and outside
-  // ∂q, and its edges' midpoints lie in region faces too. A triangle of the CDT's hull
-  // along a straight stretch of the region's outline (the patch's vertices there are
-  // collinear, or all but) has its centroid a rounding error from a region face, and a
-  // midpoint outside the region. (Free triangulation: one may span several original
-  // faces, which the midpoints also catch where the region's vertices are cocircular.)
-  auto in_strip = [&](const std::array<Vec2, 3>& p) {
+  // ∂q, and the midpoints of its edges that are no constraint lie in region faces too.
+  // A triangle of the CDT's hull along a straight stretch of the region's outline (the
+  // patch's vertices there are collinear, or all but) has its centroid a rounding error
+  // from a region face, and such an edge outside the region. (Free triangulation: one
+  // may span several original faces, which the midpoints also catch where the region's
+  // vertices are cocircular.) A constrained edge is a patch edge or the rim's: in the
+  // region's closure.
+  auto in_strip = [&](const Cdt::Face_handle& f) {
+    std::array<Vec2, 3> p{};
+    for (int i = 0; i < 3; ++i)
+      p[i] = to_vec2(f->vertex(i)->point());
     const Vec2 c{(p[0][0] + p[1][0] + p[2][0]) / 3, (p[0][1] + p[1][1] + p[2][1]) / 3};
     std::array<double, 3> b{};
     const int32_t face = where.holder(c, b);
     if (face == kNone || std::min({b[0], b[1], b[2]}) < 0 || inside_polygon(rim, c)) return false;
     for (int i = 0; i < 3; ++i) {
-      const Vec2 mid{(p[i][0] + p[(i + 1) % 3][0]) / 2, (p[i][1] + p[(i + 1) % 3][1]) / 2};
-      if (where.holder(mid, b) == kNone) return false;
+      if (f->is_constrained(i)) continue;  // the edge opposite vertex i
+      const Vec2 &a = p[Cdt::cw(i)], &q = p[Cdt::ccw(i)];
+      if (where.holder({(a[0] + q[0]) / 2, (a[1] + q[1]) / 2}, b) == kNone) return false;
     }
     return true;
   };

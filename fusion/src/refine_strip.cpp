@@ -185,16 +185,10 @@ using FacesLevel = CGAL::Mesh_2::Refine_faces<Cdt, StripCriteria, EdgesLevel, Of
 // point encroaches them, so every new vertex still lies in an original triangle (or on
 // an edge two of them share) and the surface and its texture keep their exact shape.
 // The rim and the outline stay whole; near them the bound cannot always be met.
-size_t mark_strip_faces(Cdt& cdt, const std::function<bool(const std::array<Vec2, 3>&)>& in_strip) {
+size_t mark_strip_faces(Cdt& cdt, const StripTest& in_strip) {
   size_t marked = 0;
   for (Cdt::All_faces_iterator f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
-    bool in = !cdt.is_infinite(f);
-    if (in) {
-      std::array<Vec2, 3> p{};
-      for (int i = 0; i < 3; ++i)
-        p[i] = to_vec2(f->vertex(i)->point());
-      in = in_strip(p);
-    }
+    const bool in = !cdt.is_infinite(f) && in_strip(f);
     f->set_in_domain(in);
     marked += in ? 1 : 0;
   }
@@ -203,7 +197,7 @@ size_t mark_strip_faces(Cdt& cdt, const std::function<bool(const std::array<Vec2
 
 void refine_strip(Cdt& cdt, const std::vector<Vec2>& rim, const std::vector<Segment>& outline,
                   double min_edge, size_t region_faces, size_t max_added_faces,
-                  const std::function<bool(const std::array<Vec2, 3>&)>& in_strip) {
+                  const StripTest& in_strip) {
   std::set<EdgeKey> fixed;
   // The outline's segments bucketed: each constrained edge asks only those near it.
   double outline_length = 0;

@@ -38,9 +38,12 @@ inline Vec2 to_vec2(const K::Point_2& p) {
 
 using Segment = std::pair<Vec2, Vec2>;
 
-// Marks each finite face of `cdt` as in the domain when `in_strip` accepts its corners
+// Whether a finite face of the CDT is strip.
+using StripTest = std::function<bool(const Cdt::Face_handle&)>;
+
+// Marks each finite face of `cdt` as in the domain when `in_strip` accepts it
 // (infinite faces never are); returns how many are.
-size_t mark_strip_faces(Cdt& cdt, const std::function<bool(const std::array<Vec2, 3>&)>& in_strip);
+size_t mark_strip_faces(Cdt& cdt, const StripTest& in_strip);
 
 // Step 7, the remeshing half: refines the faces of `cdt` that `in_strip` accepts and marks the
 // vertices it adds `steiner`. The rim (`rim`) and the region's `outline` are never split; triangles
@@ -48,6 +51,6 @@ size_t mark_strip_faces(Cdt& cdt, const std::function<bool(const std::array<Vec2
 // more faces than `region_faces` result.
 void refine_strip(Cdt& cdt, const std::vector<Vec2>& rim, const std::vector<Segment>& outline,
                   double min_edge, size_t region_faces, size_t max_added_faces,
-                  const std::function<bool(const std::array<Vec2, 3>&)>& in_strip);
+                  const StripTest& in_strip);
 
 }  // namespace semanticmesh::fusion::detail
