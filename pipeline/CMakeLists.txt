@@ -17,6 +17,7 @@ semanticmesh_module(pipeline
   src/run_report.cpp
   src/glb_output.cpp
   src/run_job.cpp
+  src/inputs_meet.cpp
   src/command_run.cpp
   src/blocks.cpp
   src/parts.cpp

@@ -19,6 +19,7 @@
 #include "commands.hpp"
 #include "component_record.hpp"
 #include "glb_output.hpp"
+#include "inputs_meet.hpp"
 #include "journal.hpp"
 #include "parts.hpp"
 #include "progress.hpp"
@@ -360,6 +361,13 @@ bool prepare_inputs(DistrictInputs& job, const RunOptions& o, bool warnings) {
   for (const SkippedFootprint& s : read->skipped) {
     if (!s.id.empty()) job.skipped_footprints.emplace(s.id, s.reason);
   }
+  if (const std::string apart =
+          footprints_meet_tiles(job.input.extents, job.input.unreadable, job.footprints, frame,
+                                o.split.tolerance, o.footprints);
+      !apart.empty()) {
+    std::cerr << apart << "\n";
+    return false;
+  }
 
   Result<PlacementSet> placements = io::read_placements(o.placements);
   note(placements.diagnostics);
@@ -423,6 +431,16 @@ bool prepare_inputs(DistrictInputs& job, const RunOptions& o, bool warnings) {
       job.unassigned.push_back(i);
     else
       job.placements_of[f].push_back(i);
+  }
+  std::vector<Vec3> centres;
+  for (size_t i = 0; i < job.placements.size(); ++i) {
+    if (!job.unread_placements.count(i)) centres.push_back(job.placements[i].centre);
+  }
+  if (const std::string apart = placements_meet_footprints(
+          centres, centres.size() - job.unassigned.size(), job.footprints, frame, o.placements);
+      !apart.empty()) {
+    std::cerr << apart << "\n";
+    return false;
   }
   return true;
 }

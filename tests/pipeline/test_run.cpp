@@ -289,6 +289,55 @@ TEST(Run, RefusesToMixRuns) {
   EXPECT_NE(r.err.find("other inputs"), std::string::npos) << r.err;
 }
 
+// Inputs that cannot meet (issue 21, point 4): footprints 100 km from the tiles, which is
+// what a wrong CRS looks like, and placements none of which lands on a footprint, are an
+// error that names both extents - not a complete run of 0 buildings. Nothing is written.
+TEST(Run, FootprintsAndTilesThatCannotMeetAreAnErrorNamingBothExtents) {
+  TempDir dir;
+  const fs::path far_footprints = dir / "far.geojson";
+  {
+    std::ofstream f(far_footprints);
+    f << R"({"type": "FeatureCollection",
+  "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32650"}},
+  "features": [{"type": "Feature", "properties": {"id": "x"},
+    "geometry": {"type": "Polygon", "coordinates":
+      [[[412000, 3356000], [412020, 3356000], [412020, 3356020], [412000, 3356020], [412000, 3356000]]]}}]})";
+  }
+  auto args = run_args(district(), dir / "out");
+  for (size_t i = 0; i + 1 < args.size(); ++i) {
+    if (args[i] == "--footprints") args[i + 1] = far_footprints.string();
+  }
+  const auto r = run_semanticmesh(args);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("no footprint meets any tile"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the footprints span x 412000.0 .. 412020.0, y 3356000.0 .. 3356020.0"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("the tiles x 5120"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("EPSG:32650"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "report.json"));
+
+  // The district's placements moved 100 km west, without the building they name.
+  json placements = json::parse(read_text(district() / "placements.geojson"));
+  for (json& feature : placements["features"]) {
+    feature["geometry"]["coordinates"][0] =
+        feature["geometry"]["coordinates"][0].get<double>() - 1e5;
+    feature["properties"].erase("building");
+  }
+  const fs::path far_placements = dir / "far_placements.geojson";
+  std::ofstream(far_placements) << placements.dump();
+  args = run_args(district(), dir / "out2");
+  for (size_t i = 0; i + 1 < args.size(); ++i) {
+    if (args[i] == "--placements") args[i + 1] = far_placements.string();
+  }
+  const auto p = run_semanticmesh(args);
+  EXPECT_NE(p.exit_code, 0);
+  EXPECT_NE(p.err.find("placements lands on a footprint: they span x 4120"), std::string::npos)
+      << p.err;
+  EXPECT_NE(p.err.find("the footprints x 5120"), std::string::npos) << p.err;
+  EXPECT_FALSE(fs::exists(dir / "out2" / "report.json"));
+}
+
 TEST(Run, AnUnreadableTileIsIsolated) {
   TempDir dir;
   fs::copy(district(), dir / "d", fs::copy_options::recursive);
