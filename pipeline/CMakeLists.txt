@@ -18,6 +18,7 @@ semanticmesh_module(pipeline
   src/glb_output.cpp
   src/run_job.cpp
   src/inputs_meet.cpp
+  src/out_lock.cpp
   src/command_run.cpp
   src/blocks.cpp
   src/parts.cpp

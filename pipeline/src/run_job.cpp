@@ -21,6 +21,7 @@
 #include "glb_output.hpp"
 #include "inputs_meet.hpp"
 #include "journal.hpp"
+#include "out_lock.hpp"
 #include "parts.hpp"
 #include "progress.hpp"
 #include "run_report.hpp"
@@ -514,6 +515,12 @@ int run_district_job(const RunOptions& o) {
   fs::create_directories(fs::path(o.out), ec);
   if (ec) {
     std::cerr << o.out << ": error: cannot create the output folder: " << ec.message() << "\n";
+    return kExitInputError;
+  }
+  std::string locked;
+  const std::optional<OutLock> lock = OutLock::take(fs::path(o.out), locked);
+  if (!lock) {
+    std::cerr << locked << "\n";
     return kExitInputError;
   }
   DistrictInputs in;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -336,6 +337,32 @@ TEST(Run, FootprintsAndTilesThatCannotMeetAreAnErrorNamingBothExtents) {
       << p.err;
   EXPECT_NE(p.err.find("the footprints x 5120"), std::string::npos) << p.err;
   EXPECT_FALSE(fs::exists(dir / "out2" / "report.json"));
+}
+
+// One --out is used by one run at a time (issue 21, point 5): while another process holds
+// OUT/run.lock, a run there is refused with the holder's pid and touches nothing; once
+// it is free (the holder ended, however), the run goes ahead and leaves no lock behind.
+TEST(Run, ASecondRunOnTheSameOutIsRefusedWithTheHoldersPid) {
+  TempDir dir;
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  const int fd = ::open((out / "run.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  ASSERT_EQ(::write(fd, pid.data(), pid.size()), static_cast<ssize_t>(pid.size()));
+  const auto refused = run_semanticmesh(run_args(district(), out));
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(
+      refused.err.find("another run is using this --out (pid " + std::to_string(::getpid()) + ")"),
+      std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(fs::exists(out / "journal.jsonl"));
+  ::close(fd);  // the holder ends
+  const auto r = run_semanticmesh(run_args(district(), out));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "report.json"));
+  EXPECT_FALSE(fs::exists(out / "run.lock"));
 }
 
 TEST(Run, AnUnreadableTileIsIsolated) {
