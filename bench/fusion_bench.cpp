@@ -261,8 +261,8 @@ void BM_FuseSceauxDense(benchmark::State& state) {
   if (!s.mesh || s.windows.empty()) return state.SkipWithError("../shared/data/sceaux is absent");
   fusion::FuseOptions o;
   o.min_scale = 0.15;  // the Sceaux unit is about a quarter of a metre
-  // Where the time goes: each step's mean share, from the fuser's step hook (the last
-  // step runs until fuse returns).
+  // Where the time goes: each step's mean time per component, from the fuser's step hook
+  // (the last step runs until fuse returns).
   std::map<std::string, double> step_ms;
   std::string current;
   Clock::time_point step_start;

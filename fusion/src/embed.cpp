@@ -491,8 +491,8 @@ std::vector<Crossing> proper_crossings(const std::vector<Vec2>& rim,
 // handles), then ∂q closed - each split at its proper crossings, computed here in
 // doubles and inserted as points of both. Left to the CDT, the crossings would be exact
 // constructions whose every later predicate is degenerate by design (the point lies on
-// both segments): the rational arithmetic that forces took a seventh of the fusion on a
-// dense façade. A rounded crossing bends the two segments by a rounding error; every
+// both segments): the rational arithmetic that forces took 3.8 of 31 ms per window on
+// the dense Sceaux mesh. A rounded crossing bends the two segments by a rounding error; every
 // later step finds it on the rim within its tolerance, as it found the exact one.
 // False when constraints that crossed each other otherwise made a vertex off the rim
 // (only the rim may cross patch edges: the parameterization overlaps there).

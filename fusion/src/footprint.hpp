@@ -19,8 +19,8 @@ namespace semanticmesh::fusion::detail {
 // `pad` whose cells each keep the segments that can be nearest to a point in them, and
 // whether they lie wholly inside or outside the rim. A dense patch asks 10^4 points per
 // component, and the full loop over a rim's segments for each was a seventh of the
-// fusion's time. Answers are those of the full loop, exactly (the same minimum of the
-// same segment distances).
+// fusion's instructions (452 of 3114 M on the 18 dense Sceaux windows). Answers are those of the
+// full loop, exactly (the same minimum of the same segment distances).
 class RimIndex {
  public:
   RimIndex(const std::vector<Vec2>& rim, const Vec2& lo, const Vec2& hi, double pad);

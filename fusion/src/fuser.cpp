@@ -643,7 +643,8 @@ struct Fuser::Impl {
 
   // Whether faces a and b intersect other than along what they share: PMP's test of a
   // pair in self_intersections (a shared edge: only if the two fold onto each other; a
-  // shared vertex: if either's opposite edge meets the other; else any contact).
+  // shared vertex: if either's opposite edge meets the other; else any contact), restated
+  // because CGAL keeps it internal and offers only the whole-range search around it.
   bool faces_intersect(FaceIndex a, FaceIndex b) const {
     const SurfaceMesh& sm = mesh.surface();
     const auto point = [&](VertexIndex v) { return sm.point(v); };

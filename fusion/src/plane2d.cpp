@@ -101,20 +101,7 @@ void Grid2::insert(int32_t id, const Vec2& lo, const Vec2& hi) {
 
 std::vector<int32_t> Grid2::query(const Vec2& lo, const Vec2& hi) const {
   std::vector<int32_t> out;
-  const int64_t x0 = at(lo[0]), y0 = at(lo[1]), x1 = at(hi[0]), y1 = at(hi[1]);
-  if (static_cast<double>(x1 - x0 + 1) * static_cast<double>(y1 - y0 + 1) >
-      static_cast<double>(cells_.size())) {
-    // A box larger than the grid's content: every item may meet it.
-    for (const auto& [k, ids] : cells_)
-      out.insert(out.end(), ids.begin(), ids.end());
-  } else {
-    for (int64_t x = x0; x <= x1; ++x) {
-      for (int64_t y = y0; y <= y1; ++y) {
-        const auto it = cells_.find(key(x, y));
-        if (it != cells_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
-      }
-    }
-  }
+  visit(lo, hi, [&](int32_t id) { out.push_back(id); });
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;

@@ -18,10 +18,6 @@ struct Box {
     hi[0] = std::max(hi[0], x);
     hi[1] = std::max(hi[1], y);
   }
-  bool meets(const Box& o, double tolerance) const {
-    return lo[0] <= o.hi[0] + tolerance && o.lo[0] <= hi[0] + tolerance &&
-           lo[1] <= o.hi[1] + tolerance && o.lo[1] <= hi[1] + tolerance;
-  }
 };
 
 Box box_of(const Footprint& f) {
@@ -56,26 +52,17 @@ Box all_footprints(const std::vector<Footprint>& footprints) {
 
 std::string footprints_meet_tiles(const std::vector<tiling::TileExtent>& tiles,
                                   const std::vector<char>& unreadable,
-                                  const std::vector<Footprint>& footprints, const LocalFrame& frame,
+                                  const std::vector<Footprint>& footprints,
+                                  const tiling::FootprintIndex& index, const LocalFrame& frame,
                                   double tolerance, const std::string& footprints_file) {
-  std::vector<Box> tile_boxes;
   Box all_tiles;
   for (size_t t = 0; t < tiles.size(); ++t) {
     if (t < unreadable.size() && unreadable[t]) continue;
-    Box b;
-    b.add(tiles[t].lo[0], tiles[t].lo[1]);
-    b.add(tiles[t].hi[0], tiles[t].hi[1]);
-    tile_boxes.push_back(b);
-    all_tiles.add(b.lo[0], b.lo[1]);
-    all_tiles.add(b.hi[0], b.hi[1]);
+    if (!index.overlapping(tiles[t].lo, tiles[t].hi, tolerance).empty()) return {};
+    all_tiles.add(tiles[t].lo[0], tiles[t].lo[1]);
+    all_tiles.add(tiles[t].hi[0], tiles[t].hi[1]);
   }
-  if (tile_boxes.empty() || footprints.empty()) return {};
-  for (const Footprint& f : footprints) {
-    const Box b = box_of(f);
-    for (const Box& t : tile_boxes) {
-      if (!b.empty() && b.meets(t, tolerance)) return {};
-    }
-  }
+  if (all_tiles.empty() || footprints.empty()) return {};
   return footprints_file + ": error: no footprint meets any tile: the footprints span " +
          span(all_footprints(footprints), frame) + ", the tiles " + span(all_tiles, frame) +
          " (in the tile set's CRS, " + to_string(frame.crs) +

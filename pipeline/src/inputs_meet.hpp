@@ -9,16 +9,19 @@
 
 #include "semanticmesh/core/footprint.hpp"
 #include "semanticmesh/core/frame.hpp"
+#include "semanticmesh/tiling/footprint_index.hpp"
 #include "semanticmesh/tiling/split.hpp"
 
 namespace semanticmesh::pipeline {
 
 // Empty when some footprint's box comes within `tolerance` of some scannable tile's extent
-// (all in the frame, origin subtracted); else the error, naming `footprints_file`. Tiles
-// marked `unreadable` are left out; without any readable tile nothing is said here.
+// (the split's own test, FootprintIndex::overlapping; all in the frame, origin
+// subtracted); else the error, naming `footprints_file`. Tiles marked `unreadable` are
+// left out; without any readable tile nothing is said here.
 std::string footprints_meet_tiles(const std::vector<tiling::TileExtent>& tiles,
                                   const std::vector<char>& unreadable,
-                                  const std::vector<Footprint>& footprints, const LocalFrame& frame,
+                                  const std::vector<Footprint>& footprints,
+                                  const tiling::FootprintIndex& index, const LocalFrame& frame,
                                   double tolerance, const std::string& footprints_file);
 
 // Empty when some of the readable placements landed on a footprint, or there are none;

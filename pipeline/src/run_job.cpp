@@ -362,9 +362,10 @@ bool prepare_inputs(DistrictInputs& job, const RunOptions& o, bool warnings) {
   for (const SkippedFootprint& s : read->skipped) {
     if (!s.id.empty()) job.skipped_footprints.emplace(s.id, s.reason);
   }
+  const tiling::FootprintIndex index(job.footprints);
   if (const std::string apart =
-          footprints_meet_tiles(job.input.extents, job.input.unreadable, job.footprints, frame,
-                                o.split.tolerance, o.footprints);
+          footprints_meet_tiles(job.input.extents, job.input.unreadable, job.footprints, index,
+                                frame, o.split.tolerance, o.footprints);
       !apart.empty()) {
     std::cerr << apart << "\n";
     return false;
@@ -416,7 +417,6 @@ bool prepare_inputs(DistrictInputs& job, const RunOptions& o, bool warnings) {
   }
 
   job.placements_of.resize(job.footprints.size());
-  const tiling::FootprintIndex index(job.footprints);
   for (size_t i = 0; i < job.placements.size(); ++i) {
     if (job.unread_placements.count(i)) continue;  // reported with the unassigned ones
     const Placement& p = job.placements[i];
