@@ -3,6 +3,7 @@
 # in the JSON formats' .cpp files, tinygltf in the glb*.cpp files (its implementation in
 # tinygltf_impl.cpp).
 semanticmesh_module(io
+  src/durable_file.cpp
   src/file_bytes.cpp
   src/text_file.cpp
   src/polygon_triangulation.cpp

@@ -12,6 +12,8 @@
 #include <memory>
 #include <system_error>
 
+#include "semanticmesh/io/durable_file.hpp"
+
 namespace semanticmesh::io::detail {
 
 namespace fs = std::filesystem;
@@ -99,36 +101,9 @@ MappedFile::~MappedFile() {
 }
 
 Diagnostics write_file_atomically(const fs::path& path, std::string_view bytes) {
-  Diagnostics diags;
-  const fs::path part = path.string() + ".part";
-  std::FILE* f = std::fopen(part.c_str(), "wb");
-  if (!f) {
-    diags.error(path.string(), 0,
-                std::string("cannot write: ") + std::strerror(errno) +
-                    " (is the folder there and writable?)");
-    return diags;
-  }
-  const size_t wrote = std::fwrite(bytes.data(), 1, bytes.size(), f);
-  const int write_errno = errno;
-  const bool flushed = std::fflush(f) == 0;
-  const bool closed = std::fclose(f) == 0;
-  if (wrote != bytes.size() || !flushed || !closed) {
-    std::error_code ignored;
-    fs::remove(part, ignored);
-    diags.error(path.string(), 0,
-                std::string("write failed after ") + std::to_string(wrote) + " of " +
-                    std::to_string(bytes.size()) +
-                    " bytes: " + std::strerror(write_errno ? write_errno : errno) +
-                    " (disk full?); nothing was left behind");
-    return diags;
-  }
-  std::error_code ec;
-  fs::rename(part, path, ec);
-  if (ec) {
-    fs::remove(part, ec);
-    diags.error(path.string(), 0, "cannot move the finished file into place: " + ec.message());
-  }
-  return diags;
+  AtomicFile file(path);
+  file.write(bytes);
+  return file.commit();
 }
 
 }  // namespace semanticmesh::io::detail

@@ -33,8 +33,9 @@ class MappedFile {
   std::string fallback_;
 };
 
-// Writes to "<path>.part" and renames it over `path` only when every byte is on disk;
-// on failure the partial file is removed and the error says why (disk full, no access).
+// Writes to "<path>.part" and renames it over `path` only when every byte is on disk
+// (fsync of the file, then of its folder: io/durable_file.hpp); on failure the partial
+// file is removed and the error says why (disk full, a file-size limit, no access).
 Diagnostics write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
 
 }  // namespace semanticmesh::io::detail

@@ -17,6 +17,7 @@
 
 #include "gdal_errors.hpp"
 #include "semanticmesh/core/text.hpp"
+#include "semanticmesh/io/durable_file.hpp"
 
 namespace semanticmesh::io {
 namespace {
@@ -489,11 +490,7 @@ Diagnostics write_footprints(const fs::path& gpkg, const FootprintSet& set,
     if (ds->CommitTransaction() != OGRERR_NONE) return fail("cannot commit the GeoPackage");
   }  // closing the data set finishes the file (spatial index, metadata)
   if (errors.any()) return fail("writing the GeoPackage failed");
-  fs::rename(part, gpkg, ec);
-  if (ec) {
-    diags.error(file, 0, "cannot move the finished file into place: " + ec.message());
-    fs::remove(part, ec);
-  }
+  diags.append(move_into_place(part, gpkg));
   return diags;
 }
 

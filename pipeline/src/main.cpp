@@ -1,3 +1,4 @@
+#include <csignal>
 #include <exception>
 #include <iostream>
 #if defined(__GLIBC__)
@@ -15,6 +16,10 @@ int main(int argc, char** argv) {
   mallopt(M_TRIM_THRESHOLD, 1 << 20);
   mallopt(M_ARENA_MAX, 2);
 #endif
+  // A write past the file-size limit (ulimit -f) raises SIGXFSZ, which kills the process
+  // with half a file on disk; ignored, the write fails with EFBIG instead, and the writers
+  // remove the file and name it, as for a full disk.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     return semanticmesh::pipeline::run_cli(argc, argv);
   } catch (const std::bad_alloc&) {

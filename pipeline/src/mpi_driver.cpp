@@ -20,11 +20,15 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
+#include "commands.hpp"
+#include "out_lock.hpp"
 #include "parts.hpp"
 #include "run_job.hpp"
+#include "semanticmesh/io/durable_file.hpp"
 #include "semanticmesh/pipeline/cli.hpp"
 
 namespace semanticmesh::pipeline {
@@ -265,6 +269,32 @@ int coordinate(const MpiSession& mpi, const DistrictInputs& in, const RunOptions
   return merge_parts(parts, out, o.quiet, start, "mpi run");
 }
 
+// Rank 0's hold on OUT: created, locked against other runs, and (without --resume) not
+// holding an earlier run. 1 when the run may go on; 0 after saying why not.
+int take_out(const fs::path& out, bool resume, std::optional<OutLock>& lock) {
+  Diagnostics d = io::create_folders(out);
+  if (d.has_errors()) {
+    print_diagnostics(d);
+    return 0;
+  }
+  std::string refused;
+  std::optional<OutLock> taken = OutLock::take(out, refused);
+  if (!taken) {
+    std::cerr << refused << "\n";
+    return 0;
+  }
+  lock.emplace(std::move(*taken));
+  if (!resume && (fs::exists(out / "journal.jsonl") || fs::exists(out / "parts"))) {
+    std::cerr << out.string()
+              << ": error: the output folder holds an earlier run; add --resume to finish "
+                 "it, or choose a new --out\n";
+    return 0;
+  }
+  d = io::create_folders(out / "parts");
+  print_diagnostics(d);
+  return d.has_errors() ? 0 : 1;
+}
+
 }  // namespace
 
 int run_mpi_job(const RunOptions& o) {
@@ -274,22 +304,12 @@ int run_mpi_job(const RunOptions& o) {
     std::cerr << "error: --mpi: MPI could not start (run under mpirun)\n";
     return kExitInputError;
   }
-  // Rank 0 checks the output folder before any rank writes into it.
+  // Rank 0 takes the output folder (one run at a time, as `run` does) and checks it before
+  // any rank writes into it; the lock is held until rank 0 ends. The parts' runs in
+  // OUT/parts/block-<b>/ take no lock of their own: rank 0 hands each block out once.
   const fs::path out(o.out);
-  int go = 1;
-  if (mpi.rank() == 0) {
-    std::error_code ec;
-    if (!o.resume && (fs::exists(out / "journal.jsonl") || fs::exists(out / "parts"))) {
-      std::cerr << out.string()
-                << ": error: the output folder holds an earlier run; add --resume to finish "
-                   "it, or choose a new --out\n";
-      go = 0;
-    } else if (fs::create_directories(out / "parts", ec); ec) {
-      std::cerr << out.string() << ": error: cannot create the output folders: " << ec.message()
-                << "\n";
-      go = 0;
-    }
-  }
+  std::optional<OutLock> lock;
+  int go = mpi.rank() == 0 ? take_out(out, o.resume, lock) : 1;
   if (MPI_Bcast(&go, 1, MPI_INT, 0, MPI_COMM_WORLD) != MPI_SUCCESS || !go) return kExitInputError;
 
   DistrictInputs in;

@@ -1,7 +1,12 @@
 #include "test_support.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -20,6 +25,34 @@ TempDir::TempDir() {
 TempDir::~TempDir() {
   std::error_code ec;
   fs::remove_all(path_, ec);
+}
+
+FileSizeLimit::FileSizeLimit(uint64_t bytes, bool ignore_signal) : ignored_(ignore_signal) {
+  rlimit limit{};
+  if (::getrlimit(RLIMIT_FSIZE, &limit) != 0) throw std::runtime_error("getrlimit failed");
+  old_soft_ = limit.rlim_cur;
+  limit.rlim_cur = bytes;
+  if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) throw std::runtime_error("setrlimit failed");
+  if (ignored_) old_handler_ = std::signal(SIGXFSZ, SIG_IGN);
+}
+
+FileSizeLimit::~FileSizeLimit() {
+  rlimit limit{};
+  ::getrlimit(RLIMIT_FSIZE, &limit);
+  limit.rlim_cur = old_soft_;
+  ::setrlimit(RLIMIT_FSIZE, &limit);
+  if (ignored_) std::signal(SIGXFSZ, old_handler_);
+}
+
+HeldLock::HeldLock(const fs::path& file) {
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0 || ::flock(fd_, LOCK_EX | LOCK_NB) != 0) return;
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  held_ = ::write(fd_, pid.data(), pid.size()) == static_cast<ssize_t>(pid.size());
+}
+
+HeldLock::~HeldLock() {
+  if (fd_ >= 0) ::close(fd_);
 }
 
 void write_text(const fs::path& path, const std::string& text) {

@@ -1,6 +1,7 @@
 #pragma once
 // Shared by the test programs: generated meshes, temporary folders, running the CLI.
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -46,6 +47,39 @@ MeshSoup tetrahedron_soup();
 MeshSoup non_manifold_edge_soup();
 // Two triangles meeting only at vertex 0 (a bow tie): one pinched vertex, 5 vertices.
 MeshSoup bowtie_soup();
+
+// The process's file-size limit (RLIMIT_FSIZE, what `ulimit -f` sets, here in bytes)
+// lowered to `bytes` while in scope, for it and the commands it starts. With
+// `ignore_signal` SIGXFSZ is ignored too, so a write of this process past the limit fails
+// with EFBIG instead of killing it; leave it false when the write is a command's: an
+// ignored signal stays ignored across exec, which would hide whether it ignores it itself.
+class FileSizeLimit {
+ public:
+  FileSizeLimit(uint64_t bytes, bool ignore_signal);
+  ~FileSizeLimit();
+  FileSizeLimit(const FileSizeLimit&) = delete;
+  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
+
+ private:
+  uint64_t old_soft_ = 0;
+  bool ignored_ = false;
+  void (*old_handler_)(int) = nullptr;
+};
+
+// An exclusive flock on `file` (created) holding the test's pid, as a run holds
+// OUT/run.lock, until the end of scope; held() says whether it was taken.
+class HeldLock {
+ public:
+  explicit HeldLock(const std::filesystem::path& file);
+  ~HeldLock();
+  HeldLock(const HeldLock&) = delete;
+  HeldLock& operator=(const HeldLock&) = delete;
+  bool held() const { return held_; }
+
+ private:
+  int fd_ = -1;
+  bool held_ = false;
+};
 
 // The shared real data folder (../shared/data), or empty when it is absent.
 std::filesystem::path shared_data_dir();
