@@ -34,7 +34,7 @@ semanticmesh_test(test_io
   SOURCES io/test_obj.cpp io/test_mtl.cpp io/test_ply_off.cpp io/test_tileset_metadata.cpp
           io/test_placements.cpp io/test_footprints.cpp io/test_jpeg.cpp
           io/test_component_library.cpp io/test_tileset.cpp
-          io/test_tileset_json.cpp io/test_glb.cpp
+          io/test_tileset_json.cpp io/test_glb.cpp io/test_durable_file.cpp
   LIBS semanticmesh::io)
 target_link_libraries(test_io PRIVATE nlohmann_json::nlohmann_json)
 # test_glb runs scripts/validate_gltf.mjs with the validator scripts/setup puts in tools/.
@@ -43,7 +43,7 @@ target_compile_definitions(test_io PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOUR
 add_subdirectory(fuzz)
 semanticmesh_test(test_tiling
   SOURCES tiling/test_geodesy.cpp tiling/test_footprint_index.cpp tiling/test_split.cpp
-          tiling/test_tile_tree.cpp
+          tiling/test_tile_tree.cpp tiling/test_tile_grid.cpp
   LIBS semanticmesh::tiling)
 target_include_directories(test_tiling PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(test_tiling PRIVATE ${GeographicLib_LIBRARIES})
@@ -89,6 +89,28 @@ if(SEMANTICMESH_SANITIZE)
   set(mpi_env ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::fast_unwind_on_malloc=0")
 endif()
 gtest_discover_tests(test_shards TEST_FILTER "Mpi.*" DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT} LABELS mpi ${mpi_env})
+# test_write_failures: a file-size limit and a full disk through `run` (no partial file,
+# the file named, --resume finishes), and the journal's own writes (its internal
+# journal.hpp).
+semanticmesh_test(test_write_failures
+  SOURCES pipeline/test_write_failures.cpp pipeline/test_journal.cpp
+  LIBS semanticmesh::pipeline semanticmesh::io nlohmann_json::nlohmann_json)
+add_dependencies(test_write_failures semanticmesh)
+target_include_directories(test_write_failures PRIVATE ${CMAKE_SOURCE_DIR}/pipeline/src)
+# test_bad_tiles: every kind of unreadable tile through run, --shard + merge, and --mpi
+# (its *Mpi tests carry the label mpi, as test_shards' do).
+add_executable(test_bad_tiles pipeline/test_bad_tiles.cpp)
+target_link_libraries(test_bad_tiles PRIVATE nlohmann_json::nlohmann_json test_support
+                      GTest::gtest_main)
+semanticmesh_target_defaults(test_bad_tiles)
+add_dependencies(test_bad_tiles semanticmesh)
+if(SEMANTICMESH_WITH_MPI)
+  target_compile_definitions(test_bad_tiles PRIVATE SEMANTICMESH_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+gtest_discover_tests(test_bad_tiles TEST_FILTER "-*Mpi*" DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT})
+gtest_discover_tests(test_bad_tiles TEST_FILTER "*Mpi*" DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT} LABELS mpi ${mpi_env})
 semanticmesh_test(test_synth SOURCES synth/test_district.cpp synth/test_facade_block.cpp
   synth/test_components.cpp synth/test_photogrammetric.cpp LIBS semanticmesh::synth semanticmesh::io)

@@ -8,6 +8,7 @@ semanticmesh_module(tiling
   src/footprint_index.cpp
   src/seam_weld.cpp
   src/split.cpp
+  src/tile_grid.cpp
 )
 target_link_libraries(semanticmesh_tiling
   PUBLIC semanticmesh::core

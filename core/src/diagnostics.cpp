@@ -23,8 +23,8 @@ void Diagnostics::error(std::string file, int64_t line, std::string message) {
   items_.push_back({Severity::Error, std::move(file), line, std::move(message)});
 }
 
-void Diagnostics::warning(std::string file, int64_t line, std::string message) {
-  items_.push_back({Severity::Warning, std::move(file), line, std::move(message)});
+void Diagnostics::warning(std::string file, int64_t line, std::string message, Lost lost) {
+  items_.push_back({Severity::Warning, std::move(file), line, std::move(message), lost});
 }
 
 void Diagnostics::append(const Diagnostics& other) {
@@ -42,6 +42,13 @@ size_t Diagnostics::error_count() const {
 
 size_t Diagnostics::warning_count() const {
   return items_.size() - error_count();
+}
+
+Lost Diagnostics::worst_loss() const {
+  Lost worst = Lost::Nothing;
+  for (const Diagnostic& d : items_)
+    worst = std::max(worst, d.lost);
+  return worst;
 }
 
 }  // namespace semanticmesh

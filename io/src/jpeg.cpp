@@ -91,4 +91,25 @@ Result<ImageRgb> read_image(const fs::path& path) {
   return make_result(std::move(image), std::move(diags));
 }
 
+std::string image_problem(const fs::path& path) {
+  Result<detail::MappedFile> file = detail::MappedFile::open(path);
+  if (!file) return file.diagnostics.items().front().message;
+  const std::string_view bytes = file->bytes();
+  if (bytes.size() > static_cast<size_t>(std::numeric_limits<int>::max()))
+    return "larger than 2 GB: too large for a texture";
+  const bool jpeg = bytes.starts_with("\xFF\xD8"), png = bytes.starts_with("\x89PNG");
+  if (!jpeg && !png) return "not a JPEG or PNG file (textures must be one of the two)";
+  int w = 0, h = 0, channels = 0;
+  if (!stbi_info_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()),
+                             static_cast<int>(bytes.size()), &w, &h, &channels))
+    return std::string("its ") + (jpeg ? "JPEG" : "PNG") + " header cannot be read (corrupt)";
+  // Writers may pad after the end marker; a few bytes of slack allow for it.
+  const std::string_view tail = bytes.substr(bytes.size() - std::min<size_t>(bytes.size(), 64));
+  if (tail.find(jpeg ? std::string_view("\xFF\xD9") : std::string_view("IEND")) ==
+      std::string_view::npos)
+    return std::string("its ") + (jpeg ? "JPEG" : "PNG") +
+           " end marker is missing: the file was cut short";
+  return {};
+}
+
 }  // namespace semanticmesh::io

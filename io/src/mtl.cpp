@@ -4,6 +4,7 @@
 
 #include "file_bytes.hpp"
 #include "semanticmesh/core/text.hpp"
+#include "semanticmesh/io/jpeg.hpp"
 
 namespace semanticmesh::io {
 
@@ -55,6 +56,8 @@ void read_mtl(const fs::path& path, std::vector<Material>& materials, Diagnostic
   if (!bytes) {
     for (Diagnostic d : bytes.diagnostics) {
       d.severity = Severity::Warning;
+      d.message += "; its materials will have no texture";
+      d.lost = Lost::Appearance;
       diags.add(std::move(d));
     }
     return;
@@ -107,7 +110,7 @@ void read_mtl(const fs::path& path, std::vector<Material>& materials, Diagnostic
     } else if (kw == "map_Kd") {
       split_map_statement(rest, current->texture_options, current->texture);
       if (current->texture.empty()) {
-        diags.warning(name, line_no, "map_Kd without a file name");
+        diags.warning(name, line_no, "map_Kd without a file name", Lost::Appearance);
         continue;
       }
       std::string file = current->texture;
@@ -120,7 +123,14 @@ void read_mtl(const fs::path& path, std::vector<Material>& materials, Diagnostic
       if (!fs::exists(current->texture_path, ec)) {
         diags.warning(name, line_no,
                       "texture '" + current->texture + "' of material '" + current->name +
-                          "' not found (looked for " + current->texture_path.string() + ")");
+                          "' not found (looked for " + current->texture_path.string() + ")",
+                      Lost::Appearance);
+      } else if (const std::string problem = image_problem(current->texture_path);
+                 !problem.empty()) {
+        diags.warning(name, line_no,
+                      "texture '" + current->texture + "' of material '" + current->name +
+                          "' cannot be used: " + current->texture_path.string() + ": " + problem,
+                      Lost::Appearance);
       }
     } else {
       current->other_statements.emplace_back(line);

@@ -30,9 +30,11 @@ Result<Bounds> scan_obj_bounds(const std::filesystem::path& obj) {
     const detail::ObjVertex v = detail::read_obj_vertex(p + 1, end);
     ++vertices;
     if (v.status != detail::ObjVertex::Status::Ok) {
-      std::string message = detail::obj_vertex_problem(v, vertices);
-      if (unterminated) message += detail::kObjTruncatedNote;
-      diags.error(name, line, std::move(message));
+      if (unterminated) {  // cut short: read_obj ignores the line and warns
+        --vertices;
+        return;
+      }
+      diags.error(name, line, detail::obj_vertex_problem(v, vertices));
       failed = true;
       return;
     }

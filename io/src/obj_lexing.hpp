@@ -14,10 +14,6 @@
 
 namespace semanticmesh::io::detail {
 
-// Appended to an error on a last line that has no line end.
-inline constexpr const char* kObjTruncatedNote =
-    " (the file ends in the middle of this line: truncated?)";
-
 inline bool is_obj_space(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
 }

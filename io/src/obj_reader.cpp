@@ -39,8 +39,17 @@ class ObjParser {
     detail::for_each_obj_line(text_, [this](const char* p, const char* eol, bool unterminated) {
       ++line_;
       last_line_unterminated_ = unterminated;
+      if (!unterminated) return parse_line(p, eol);
+      const size_t v = soup_.positions.size(), vt = soup_.texcoords.size(),
+                   vn = soup_.normals.size();
       parse_line(p, eol);
+      if (!cut_line_bad_) return;
+      // Nothing of a line the cut spoiled stays (a vertex at 0,0,0 would move the bounds).
+      soup_.positions.resize(v);
+      soup_.texcoords.resize(vt);
+      soup_.normals.resize(vn);
     });
+    if (last_line_unterminated_ && (options_.read_cut_short || error_count_ == 0)) warn_cut_short();
     finish();
     return make_result(std::move(soup_), std::move(diags_));
   }
@@ -59,11 +68,28 @@ class ObjParser {
   }
 
   void error(std::string message) {
-    ++error_count_;
-    if (error_count_ <= options_.max_errors) {
-      if (last_line_unterminated_) message += detail::kObjTruncatedNote;
-      diags_.error(name_, line_, std::move(message));
+    if (last_line_unterminated_ && options_.read_cut_short) {  // see warn_cut_short
+      cut_line_bad_ = true;
+      return;
     }
+    if (last_line_unterminated_)
+      message += " (the file ends in the middle of this line: cut short?)";
+    ++error_count_;
+    if (error_count_ <= options_.max_errors) diags_.error(name_, line_, std::move(message));
+  }
+
+  // A file that does not end with a line end was most likely cut short (an unfinished
+  // transfer): what it holds is read, and the warning says that the rest is missing.
+  void warn_cut_short() {
+    diags_.warning(name_, line_,
+                   cut_line_bad_
+                       ? "the file ends in the middle of this line, which is incomplete: the "
+                         "file was cut short (an unfinished copy?); the line is ignored and "
+                         "whatever followed it is missing"
+                       : "the file does not end with a line end: it was probably cut short "
+                         "after this line, and whatever followed is missing (if the file is "
+                         "whole, end it with a newline)",
+                   Lost::Geometry);
   }
 
   void warn_once(std::string_view keyword, std::string message) {
@@ -266,7 +292,8 @@ class ObjParser {
       if (options_.load_materials) {
         diags_.warning(name_, line_,
                        "material '" + key + "' is not defined in any material library" +
-                           (soup_.material_libraries.empty() ? " (the file names no mtllib)" : ""));
+                           (soup_.material_libraries.empty() ? " (the file names no mtllib)" : ""),
+                       Lost::Appearance);
       }
       Material m;
       m.name = key;
@@ -297,7 +324,7 @@ class ObjParser {
           m += ec.message();
         }
         m += "); its materials will have no texture";
-        diags_.warning(name_, line_, std::move(m));
+        diags_.warning(name_, line_, std::move(m), Lost::Appearance);
         continue;
       }
       const size_t before = soup_.materials.size();
@@ -336,6 +363,7 @@ class ObjParser {
   Diagnostics diags_;
   int64_t line_ = 0;
   bool last_line_unterminated_ = false;
+  bool cut_line_bad_ = false;  // the unterminated last line did not parse
   size_t error_count_ = 0;
   std::unordered_set<std::string> warned_;
 

@@ -143,18 +143,24 @@ Result<TileSetLayout> read_tileset_layout(const fs::path& dir, const TileSetRead
     diags.error(data.string(), 0, "cannot list the tile folders: " + ec.message());
     return make_result(std::move(layout), std::move(diags));
   }
-  size_t folders = 0;
+  size_t folders = 0, usable = 0;
   for (const fs::directory_entry& e : entries) {
     const std::string name = e.path().filename().string();
     if (!name.starts_with(kTilePrefix) || !e.is_directory(ec)) continue;
     ++folders;
+    const size_t warned = diags.items().size();
     std::vector<fs::path> objs = tile_objs(e.path(), name, options, diags);
-    if (!objs.empty()) layout.tiles.push_back({name, std::move(objs)});
+    if (!objs.empty()) {
+      ++usable;
+      layout.tiles.push_back({name, std::move(objs), {}});
+    } else if (diags.items().size() > warned) {
+      layout.tiles.push_back({name, {}, diags.items()[warned].message});
+    }
   }
   if (folders == 0) {
     diags.error(data.string(), 0,
                 std::string("no Tile_* folder: ") + kLayoutHint + " (one folder per tile)");
-  } else if (layout.tiles.empty()) {
+  } else if (usable == 0) {
     std::string m = "none of the " + std::to_string(folders) + " Tile_* folders has ";
     m += options.lod ? "files of level of detail " + std::to_string(*options.lod)
                      : std::string("its root OBJ");
@@ -168,7 +174,7 @@ TileSetLayout single_mesh_tileset(const fs::path& mesh, const LocalFrame& frame)
   TileSetLayout layout;
   layout.frame = frame;
   layout.dir = mesh.parent_path();
-  layout.tiles.push_back({mesh.stem().string(), {mesh}});
+  layout.tiles.push_back({mesh.stem().string(), {mesh}, {}});
   return layout;
 }
 

@@ -99,6 +99,11 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--threads", o.threads,
                   "worker threads (0: all cores); outputs do not depend on it")
       ->capture_default_str();
+  cmd->add_option("--max-building-faces", o.max_building_faces,
+                  "buildings with more faces are written as split, not fused (their "
+                  "placements failed, \"skipped: too large\"); 0: physical memory / threads "
+                  "/ 4 kB")
+      ->capture_default_str();
   cmd->add_flag("--resume", o.resume,
                 "finish an interrupted run in --out: what its journal says is done is kept");
   cmd->add_option("--formats", a->formats,

@@ -38,6 +38,7 @@ int run_split(const SplitArgs& a) {
   Result<TilesetInput> input = open_tileset_input({a.tiles, a.srs, a.origin, a.lod});
   print_diagnostics(input.diagnostics);
   if (!input) return kExitInputError;
+  print_diagnostics(input->tile_errors);
   const io::TileSetLayout* layout = &input->layout;
   io::FootprintReadOptions fo;
   fo.id_field = a.id_field;
@@ -51,7 +52,7 @@ int run_split(const SplitArgs& a) {
 
   std::optional<MeshSoup>& single_mesh = input->single_mesh;
   const std::vector<tiling::TileExtent>& extents = input->extents;
-  const std::vector<char>& unreadable = input->unreadable;
+  const std::vector<std::string>& unreadable = input->unreadable;
   ordered_json failed = ordered_json::array();
   std::error_code ec;
   fs::create_directories(fs::path(a.out) / "buildings", ec);
@@ -87,14 +88,19 @@ int run_split(const SplitArgs& a) {
   for (size_t step = 0; step < order.size(); ++step) {
     const size_t k = order[step];
     const io::TileFiles& tile = layout->tiles[k];
-    Result<MeshSoup> mesh = single_mesh     ? make_result(std::move(*single_mesh), {})
-                            : unreadable[k] ? make_error<MeshSoup>(tile.objs.front().string(), 0,
-                                                                   "skipped: its vertices could "
-                                                                   "not be scanned")
-                                            : read_tile(tile);
+    if (!single_mesh && !unreadable[k].empty()) {  // said above
+      failed.push_back(tile.name);
+      for (const tiling::SplitBuilding& b : splitter.skip_tile(k))
+        write_building(b);
+      continue;
+    }
+    Result<MeshSoup> mesh =
+        single_mesh ? make_result(std::move(*single_mesh), {}) : read_tile(tile);
     print_diagnostics(mesh.diagnostics);
     if (!mesh) {
       failed.push_back(tile.name);
+      for (const tiling::SplitBuilding& b : splitter.skip_tile(k))
+        write_building(b);
       continue;
     }
     tiling::TileOutput out = splitter.add_tile(k, *mesh);

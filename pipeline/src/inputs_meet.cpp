@@ -51,13 +51,13 @@ Box all_footprints(const std::vector<Footprint>& footprints) {
 }  // namespace
 
 std::string footprints_meet_tiles(const std::vector<tiling::TileExtent>& tiles,
-                                  const std::vector<char>& unreadable,
+                                  const std::vector<std::string>& unreadable,
                                   const std::vector<Footprint>& footprints,
                                   const tiling::FootprintIndex& index, const LocalFrame& frame,
                                   double tolerance, const std::string& footprints_file) {
   Box all_tiles;
   for (size_t t = 0; t < tiles.size(); ++t) {
-    if (t < unreadable.size() && unreadable[t]) continue;
+    if (t < unreadable.size() && !unreadable[t].empty()) continue;
     if (!index.overlapping(tiles[t].lo, tiles[t].hi, tolerance).empty()) return {};
     all_tiles.add(tiles[t].lo[0], tiles[t].lo[1]);
     all_tiles.add(tiles[t].hi[0], tiles[t].hi[1]);

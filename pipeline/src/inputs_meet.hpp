@@ -19,7 +19,7 @@ namespace semanticmesh::pipeline {
 // subtracted); else the error, naming `footprints_file`. Tiles marked `unreadable` are
 // left out; without any readable tile nothing is said here.
 std::string footprints_meet_tiles(const std::vector<tiling::TileExtent>& tiles,
-                                  const std::vector<char>& unreadable,
+                                  const std::vector<std::string>& unreadable,
                                   const std::vector<Footprint>& footprints,
                                   const tiling::FootprintIndex& index, const LocalFrame& frame,
                                   double tolerance, const std::string& footprints_file);

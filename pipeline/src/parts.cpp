@@ -8,6 +8,8 @@
 
 #include "commands.hpp"
 #include "journal.hpp"
+#include "semanticmesh/io/durable_file.hpp"
+#include "semanticmesh/io/text_file.hpp"
 #include "semanticmesh/pipeline/cli.hpp"
 #include "semanticmesh/tiling/split.hpp"
 
@@ -70,25 +72,20 @@ std::optional<Shard> read_manifest(const fs::path& dir, std::vector<std::string>
 }
 
 // `to` becomes the same file as `from`: a hard link where the file system allows (no
-// bytes copied, the shard folders stay whole), else a copy; through a .part name.
+// bytes copied, the shard folders stay whole), else a copy; through a .part name, durable
+// (io/durable_file.hpp) before the merged journal claims it.
 bool link_or_copy(const fs::path& from, const fs::path& to) {
   std::error_code ec;
   if (fs::exists(to, ec) && fs::equivalent(from, to, ec)) return true;
-  fs::create_directories(to.parent_path(), ec);
-  const fs::path part = to.string() + ".part";
-  fs::remove(part, ec);
-  fs::create_hard_link(from, part, ec);
-  if (ec) {
-    ec.clear();
-    fs::copy_file(from, part, fs::copy_options::overwrite_existing, ec);
+  Diagnostics d = io::create_folders(to.parent_path());
+  if (!d.has_errors()) {
+    const fs::path part = to.string() + ".part";
+    fs::remove(part, ec);
+    fs::create_hard_link(from, part, ec);
+    d = ec ? io::copy_file_atomically(from, to) : io::move_into_place(part, to);
   }
-  if (!ec) fs::rename(part, to, ec);
-  if (ec) {
-    std::cerr << to.string() << ": error: cannot put " << from.string() << " here: " << ec.message()
-              << "\n";
-    return false;
-  }
-  return true;
+  print_diagnostics(d);
+  return !d.has_errors();
 }
 
 // Does OUT hold something merge must not overwrite: a run (not an earlier merge)?
@@ -106,12 +103,12 @@ bool holds_a_run(const fs::path& out) {
 // its run line, in shard order. Lines a crash cut short are left out, as Journal reads.
 bool merge_journals(const std::vector<Shard>& shards, const fs::path& out,
                     const ordered_json& inputs, size_t count, size_t block_tiles) {
-  const fs::path path = out / "journal.jsonl", part = out / "journal.jsonl.part";
-  std::ofstream o(part, std::ios::binary);
+  const fs::path path = out / "journal.jsonl";
+  io::AtomicFile o(path);
   const ordered_json run = {{"type", "run"},
                             {"inputs", inputs},
                             {"merged", {{"shards", count}, {"block_tiles", block_tiles}}}};
-  o << run.dump(-1, ' ', false, json::error_handler_t::replace) << "\n";
+  o.write(run.dump(-1, ' ', false, json::error_handler_t::replace) + "\n");
   for (const Shard& s : shards) {
     std::ifstream in(s.dir / "journal.jsonl", std::ios::binary);
     std::string line;
@@ -120,18 +117,13 @@ bool merge_journals(const std::vector<Shard>& shards, const fs::path& out,
       const json e = json::parse(line, nullptr, false);
       if (e.is_discarded() || !e.is_object()) break;
       if (e.value("type", "") == "run") continue;
-      o << line << "\n";
+      line += '\n';
+      o.write(line);
     }
   }
-  o.close();
-  std::error_code ec;
-  if (!o.fail()) fs::rename(part, path, ec);
-  if (o.fail() || ec) {
-    std::cerr << path.string() << ": error: cannot write the merged journal\n";
-    fs::remove(part, ec);
-    return false;
-  }
-  return true;
+  const Diagnostics d = o.commit();
+  print_diagnostics(d);
+  return !d.has_errors();
 }
 
 // The merge of one complete set of shards, in shard order.
@@ -150,11 +142,10 @@ int merge_checked(const std::vector<Shard>& shards, const fs::path& out, bool qu
               << ": error: the output folder holds a run; choose a new --out for the merge\n";
     return kExitInputError;
   }
-  fs::create_directories(out / "buildings", ec);
-  if (!ec) fs::create_directories(out / "remainder", ec);
-  if (ec) {
-    std::cerr << out.string() << ": error: cannot create the output folders: " << ec.message()
-              << "\n";
+  Diagnostics folders = io::create_folders(out / "buildings");
+  if (!folders.has_errors()) folders = io::create_folders(out / "remainder");
+  if (folders.has_errors()) {
+    print_diagnostics(folders);
     return kExitInputError;
   }
 
@@ -196,6 +187,8 @@ int merge_checked(const std::vector<Shard>& shards, const fs::path& out, bool qu
       summary.others.push_back(c);
     for (const auto& t : m["failed_tiles"])
       summary.failed_tiles.push_back(t.get<std::string>());
+    for (const auto& t : m.value("tile_problems", ordered_json::array()))
+      summary.tile_problems.push_back(t);
     for (const auto& b : m.value("buildings_not_written", ordered_json::array()))
       summary.unwritten_buildings.push_back(b.get<std::string>());
     for (const auto& t : m.value("tiles_not_written", ordered_json::array()))
@@ -284,6 +277,7 @@ bool write_shard_manifest(const fs::path& out, const Part& part, const DistrictI
       {"extra_tiles", std::move(extra)},
       {"buildings", std::move(buildings)},
       {"failed_tiles", end.failed_tiles},
+      {"tile_problems", end.tile_problems},
       {"lost_buildings", end.lost_buildings},
       {"placements_without_building", end.others},
       {"buildings_not_written", end.unwritten_buildings},
@@ -291,18 +285,10 @@ bool write_shard_manifest(const fs::path& out, const Part& part, const DistrictI
       {"input_warnings", in.input_warnings},
       {"threads", end.threads},
       {"seconds", end.seconds}};
-  const fs::path path = out / kShardManifest, tmp = path.string() + ".part";
-  std::ofstream o(tmp, std::ios::binary);
-  o << manifest.dump(1, ' ', false, json::error_handler_t::replace) << "\n";
-  o.close();
-  std::error_code ec;
-  if (!o.fail()) fs::rename(tmp, path, ec);
-  if (o.fail() || ec) {
-    std::cerr << path.string() << ": error: cannot write the shard manifest\n";
-    fs::remove(tmp, ec);
-    return false;
-  }
-  return true;
+  const Diagnostics d = io::write_text_file(
+      out / kShardManifest, manifest.dump(1, ' ', false, json::error_handler_t::replace) + "\n");
+  print_diagnostics(d);
+  return !d.has_errors();
 }
 
 int merge_parts(const std::vector<fs::path>& dirs, const fs::path& out, bool quiet,

@@ -37,15 +37,17 @@ Part make_part(const BlockPartition& partition, const ShardSpec& shard);
 // What a part found at its end (for the whole district, merge puts these together).
 struct PartEnd {
   bool complete = false;
-  std::vector<std::string> failed_tiles;       // its own, in visit order
-  nlohmann::ordered_json lost_buildings;       // [{"id", "footprint": index}]
-  std::vector<nlohmann::ordered_json> others;  // placements no building took
+  std::vector<std::string> failed_tiles;              // its own, in visit order
+  std::vector<nlohmann::ordered_json> tile_problems;  // the same, with what and why
+  nlohmann::ordered_json lost_buildings;              // [{"id", "footprint": index}]
+  std::vector<nlohmann::ordered_json> others;         // placements no building took
   std::vector<std::string> unwritten_buildings, unwritten_tiles;
   int threads = 0;
   nlohmann::ordered_json seconds;
 };
 
-// OUT/shard.json, through a .part file. False (said on stderr) when it cannot be written.
+// OUT/shard.json, through a .part file, durable. False (said on stderr) when it cannot be
+// written.
 bool write_shard_manifest(const std::filesystem::path& out, const Part& part,
                           const DistrictInputs& in, const std::vector<size_t>& visit_order,
                           const nlohmann::ordered_json& inputs, const PartEnd& end);

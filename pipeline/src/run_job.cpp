@@ -4,6 +4,7 @@
 #include <oneapi/tbb/flow_graph.h>
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/task_arena.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -19,6 +20,7 @@
 #include "commands.hpp"
 #include "component_record.hpp"
 #include "glb_output.hpp"
+#include "injected_failures.hpp"
 #include "inputs_meet.hpp"
 #include "journal.hpp"
 #include "out_lock.hpp"
@@ -29,7 +31,9 @@
 #include "semanticmesh/fusion/fuse_building.hpp"
 #include "semanticmesh/fusion/quality.hpp"
 #include "semanticmesh/io/component_library.hpp"
+#include "semanticmesh/io/durable_file.hpp"
 #include "semanticmesh/io/footprints.hpp"
+#include "semanticmesh/io/jpeg.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "semanticmesh/io/placements.hpp"
 #include "semanticmesh/io/tileset_json.hpp"
@@ -75,7 +79,36 @@ struct LoadedTile {
   std::optional<MeshSoup> mesh;  // absent: skipped, or it could not be read
   Diagnostics diagnostics;
   double seconds = 0;
+  // What reading it lost (Geometry also when nothing could be read) and why.
+  Lost lost = Lost::Nothing;
+  std::string reason;
 };
+
+const char* loss_name(const LoadedTile& t) {
+  return !t.mesh                      ? "everything"
+         : t.lost == Lost::Geometry   ? "geometry"
+         : t.lost == Lost::Appearance ? "appearance"
+                                      : "nothing";
+}
+
+// A tile's reading as a loss: an error loses all of it, a warning what it says.
+void note_loss(LoadedTile& t) {
+  for (const Diagnostic& d : t.diagnostics) {
+    const Lost lost = d.severity == Severity::Error ? Lost::Geometry : d.lost;
+    if (lost > t.lost) {
+      t.lost = lost;
+      t.reason = format(d);
+    }
+  }
+}
+
+// The index of the tile named `name` (layouts are sorted by name).
+size_t tile_index(const io::TileSetLayout& layout, const std::string& name) {
+  const auto it =
+      std::lower_bound(layout.tiles.begin(), layout.tiles.end(), name,
+                       [](const io::TileFiles& t, const std::string& n) { return t.name < n; });
+  return static_cast<size_t>(it - layout.tiles.begin());
+}
 
 // A tile's share of the limiter: returned once every building it released is written.
 struct TileToken {
@@ -94,6 +127,7 @@ struct BuildingDone {
   size_t components = 0;
   bool written = false;
   std::shared_ptr<TileToken> token;
+  std::string internal_error;  // an exception its fusion let out (the run is incomplete)
 };
 
 // Everything the graph's nodes share. Read-only after setup except where a mutex says.
@@ -105,50 +139,74 @@ struct Job {
 
   std::mutex mutex;  // guards everything below
   std::optional<Journal> journal;
-  std::vector<std::string> failed_tiles;  // this run's own tiles that could not be read
-  std::vector<size_t> failed_reads;       // every tile it could not read (own or extra)
-  std::set<std::string> copied;           // textures already in OUT/textures
+  std::vector<std::string> failed_tiles;    // this run's own tiles not read, or not all of them
+  std::vector<ordered_json> tile_problems;  // the same: what was lost and why
+  std::vector<size_t> failed_reads;         // every tile it lost geometry of (own or extra)
+  std::map<std::string, bool> adopted;      // OUT/textures/...: copied, or left out (broken)
   bool write_failed = false;
   // Fused but not written: id -> the building's record with "write_error" (the first).
   std::map<std::string, ordered_json> unwritten;
   std::vector<std::string> unwritten_tiles;  // remainders not written
   Diagnostics diagnostics;
 
+  // Set by the (serial) split node before the buildings on a tile are released, read by
+  // the fuse nodes after: per tile, the appearance it lost ("file: warning: ..."); per
+  // footprint, the first tile that lost geometry under it, with the reason.
+  std::vector<std::string> appearance_lost, geometry_lost;
+  const InjectedFailures failures = InjectedFailures::from_environment();
+  size_t max_building_faces = 0;  // resolved: never 0
+
   Job(const RunOptions& options, const DistrictInputs& inputs, const Selection& s)
-      : o(options), in(inputs), selection(s) {}
+      : o(options),
+        in(inputs),
+        selection(s),
+        appearance_lost(inputs.input.layout.tiles.size()),
+        geometry_lost(inputs.footprints.size()) {}
 
   fs::path out(const std::string& sub) const { return fs::path(o.out) / sub; }
   // The journal is the record of finished work; the report is written from it.
-  void record(const ordered_json& entry) {
+  bool record(const ordered_json& entry) {
     std::lock_guard<std::mutex> lock(mutex);
-    if (!journal->append(entry)) write_failed = true;
+    if (journal->append(entry)) return true;
+    write_failed = true;
+    return false;
   }
   // Textures go into OUT/textures/ (mirroring their place under the tile set folder), so
   // the output folder can be moved; each is copied once, through a .part file.
-  void adopt_textures(MeshSoup& soup) {
+  // A texture that is missing or broken (the tile's appearance loss, already reported) is
+  // left out: the material is written without it. Errors: a copy that failed (the caller
+  // does not write what uses it; a resume copies it again).
+  Diagnostics adopt_textures(MeshSoup& soup) {
+    Diagnostics errors;
     const fs::path root = fs::weakly_canonical(o.tiles.tiles);
     for (Material& m : soup.materials) {
       if (m.texture_path.empty()) continue;
-      const fs::path from = fs::weakly_canonical(m.texture_path);
+      std::error_code ec;
+      const fs::path from = fs::weakly_canonical(m.texture_path, ec);
       fs::path rel = from.lexically_relative(fs::is_directory(root) ? root : root.parent_path());
       if (rel.empty() || *rel.begin() == "..") rel = fs::path("other") / from.filename();
       const fs::path to = out("textures") / rel;
-      m.texture_path = to;
       std::lock_guard<std::mutex> lock(mutex);
-      if (!copied.insert(to.string()).second) continue;
-      std::error_code ec;
-      fs::create_directories(to.parent_path(), ec);
-      const fs::path part = to.string() + ".part";
-      fs::copy_file(from, part, fs::copy_options::overwrite_existing, ec);
-      if (!ec) fs::rename(part, to, ec);
-      if (ec) {
-        Diagnostics d;
-        d.error(from.string(), 0,
-                "cannot copy the texture into " + to.string() + ": " + ec.message());
-        print_diagnostics(d);
-        write_failed = true;
+      auto [it, fresh] = adopted.try_emplace(to.string(), true);
+      if (fresh) {
+        it->second = !ec && fs::exists(from, ec) && io::image_problem(from).empty();
+        // Durable before the journal line of a building that uses it.
+        const Diagnostics d = it->second ? io::copy_file_atomically(from, to) : Diagnostics{};
+        if (d.has_errors()) {
+          adopted.erase(it);
+          errors.append(d);
+          continue;
+        }
+      }
+      if (it->second) {
+        m.texture_path = to;
+      } else {
+        m.texture.clear();
+        m.texture_options.clear();
+        m.texture_path.clear();
       }
     }
+    return errors;
   }
 
   void say(const Diagnostics& d) {
@@ -156,6 +214,15 @@ struct Job {
     print_diagnostics(d);
     diagnostics.append(d);
   }
+  // An exception a node caught: said, and the run is incomplete.
+  void say_internal_error(const std::string& what) {
+    Diagnostics d;
+    d.error("", 0, what);
+    say(d);
+    std::lock_guard<std::mutex> lock(mutex);
+    internal_errors = true;
+  }
+  bool internal_errors = false;  // guarded by mutex
 };
 
 ordered_json component_record(const fusion::ComponentResult& r, const Placement& p, size_t index,
@@ -195,6 +262,27 @@ ordered_json not_tried(const Placement& p, size_t index, const std::string& buil
   return component_record(r, p, index, building);
 }
 
+// A building that could not even be written as split: its placements failed with `why`
+// (reported with the buildings not written; a resume tries it again).
+BuildingDone failed_building(const Job& job, const std::string& id, int32_t f,
+                             const std::vector<std::string>& tiles,
+                             std::shared_ptr<TileToken> token, const std::string& why) {
+  BuildingDone d;
+  d.token = std::move(token);
+  ordered_json comps = ordered_json::array();
+  for (size_t i : job.in.placements_of[f])
+    comps.push_back(not_tried(job.in.placements[i], i, id, "failed", why));
+  d.components = comps.size();
+  d.record = {{"id", id},
+              {"file", "buildings/" + file_stem(id) + (job.o.obj ? ".obj" : ".glb")},
+              {"complete", false},
+              {"tiles", tiles},
+              {"components", std::move(comps)},
+              {"write_error", why},
+              {"seconds", ordered_json::object()}};
+  return d;
+}
+
 // Fusion of one building (runs in parallel with others): every placement it holds, in
 // file order, fused one after another into its mesh.
 BuildingDone fuse_one(const Job& job, BuildingJob in) {
@@ -208,7 +296,22 @@ BuildingDone fuse_one(const Job& job, BuildingJob in) {
   MeshSoup out = std::move(b.mesh);
   size_t library_faces = 0;
   std::string problem;
-  if (!b.complete) problem = "the building is incomplete: a tile under it could not be read";
+  if (!b.complete) {
+    const std::string& why = job.geometry_lost[in.footprint];
+    problem = "the building is incomplete: " +
+              (why.empty() ? std::string("a tile under it could not be read") : why);
+  }
+  // Textures lost cost the look, not the geometry: fusion goes on, the record says so.
+  ordered_json missing = ordered_json::array();
+  for (const std::string& t : b.tiles) {
+    const std::string& why = job.appearance_lost[tile_index(job.in.input.layout, t)];
+    if (!why.empty()) missing.push_back(why);
+  }
+  if (problem.empty() && b.faces > job.max_building_faces) {
+    problem = "skipped: too large: the building has " + std::to_string(b.faces) +
+              " faces, more than --max-building-faces " + std::to_string(job.max_building_faces) +
+              " (raise it where memory allows); written as split";
+  }
   std::optional<Mesh> mesh;
   if (problem.empty()) {
     if (!is_polygon_mesh(out)) repair_soup(out);
@@ -236,22 +339,36 @@ BuildingDone fuse_one(const Job& job, BuildingJob in) {
     fusion::BuildingFuseOptions bo;
     bo.fuse = job.o.fuse;
     bo.building = b.id;
-    const fusion::BuildingFuseResult r = fusion::fuse_building(*mesh, local, job.in.library, bo);
-    library_faces = r.library_faces_fused;
-    std::vector<char> seen(mine.size(), 0);
-    for (size_t k = 0; k < r.components.size(); ++k) {
-      const size_t i = mine[r.placement[k]];
-      seen[r.placement[k]] = 1;
-      comps.push_back(component_record(r.components[k], job.in.placements[i], i, b.id));
+    // Each component's fusion contains its own exceptions (Fuser rolls it back); one that
+    // escapes the building's fusion costs its components: `out` is still the split mesh.
+    try {
+      const fusion::BuildingFuseResult r = fusion::fuse_building(*mesh, local, job.in.library, bo);
+      job.failures.maybe_throw("fuse", b.id);
+      std::vector<char> seen(mine.size(), 0);
+      ordered_json fused_comps = ordered_json::array();
+      for (size_t k = 0; k < r.components.size(); ++k) {
+        const size_t i = mine[r.placement[k]];
+        seen[r.placement[k]] = 1;
+        fused_comps.push_back(component_record(r.components[k], job.in.placements[i], i, b.id));
+      }
+      for (size_t k = 0; k < mine.size(); ++k) {
+        if (!seen[k])
+          fused_comps.push_back(
+              not_tried(job.in.placements[mine[k]], mine[k], b.id, "failed", "not tried"));
+      }
+      MeshSoup fused = to_soup(*mesh);
+      fused.frame = out.frame;
+      out = std::move(fused);
+      comps = std::move(fused_comps);
+      library_faces = r.library_faces_fused;
+    } catch (...) {
+      const std::string why =
+          "internal error while fusing the building: " + current_exception_message() +
+          "; written as split, without it";
+      for (size_t i : mine)
+        comps.push_back(not_tried(job.in.placements[i], i, b.id, "failed", why));
+      done.internal_error = "building " + b.id + ": " + why;
     }
-    for (size_t k = 0; k < mine.size(); ++k) {
-      if (!seen[k])
-        comps.push_back(
-            not_tried(job.in.placements[mine[k]], mine[k], b.id, "failed", "not tried"));
-    }
-    MeshSoup fused = to_soup(*mesh);
-    fused.frame = out.frame;
-    out = std::move(fused);
   }
   fusion::group_surfaces_by_normal(out);
   std::sort(comps.begin(), comps.end(), [](const ordered_json& a, const ordered_json& c) {
@@ -259,7 +376,7 @@ BuildingDone fuse_one(const Job& job, BuildingJob in) {
   });
   done.record = {{"id", b.id},
                  {"file", "buildings/" + file_stem(b.id) + (job.o.obj ? ".obj" : ".glb")},
-                 {"complete", b.complete},
+                 {"complete", b.complete && missing.empty()},
                  {"tiles", b.tiles},
                  {"faces_in", b.faces},
                  {"faces_out", out.face_count()},
@@ -267,6 +384,7 @@ BuildingDone fuse_one(const Job& job, BuildingJob in) {
                  {"seam_vertices_welded", b.seam_vertices_welded},
                  {"components", std::move(comps)},
                  {"seconds", {{"fuse", since(start)}}}};
+  if (!missing.empty()) done.record["appearance_lost"] = std::move(missing);
   done.mesh = std::move(out);
   return done;
 }
@@ -338,6 +456,7 @@ bool prepare_inputs(DistrictInputs& job, const RunOptions& o, bool warnings) {
   note(input.diagnostics);
   if (!input) return false;
   job.input = std::move(*input);
+  note(job.input.tile_errors);  // each costs its own tile's buildings only
   const LocalFrame& frame = job.input.layout.frame;
 
   io::FootprintReadOptions fo;
@@ -489,7 +608,7 @@ void print_summary(const std::string& what, bool complete, const run_report::Tot
   std::cout << what << (complete ? " complete: " : " INCOMPLETE: ") << totals.fused << " of "
             << totals.placements << " placements fused (" << totals.rejected << " rejected, "
             << totals.failed << " failed) on " << totals.buildings << " buildings; "
-            << unreadable_tiles << " tiles unreadable; ";
+            << unreadable_tiles << " tiles not read whole; ";
   if (totals.unwritten_buildings + totals.unwritten_tiles > 0) {
     std::cout << totals.unwritten_buildings << " buildings and " << totals.unwritten_tiles
               << " tiles not written (see the errors above; --resume writes them); ";
@@ -511,10 +630,8 @@ int run_district_job(const RunOptions& o) {
 #endif
   }
   const auto start = Clock::now();
-  std::error_code ec;
-  fs::create_directories(fs::path(o.out), ec);
-  if (ec) {
-    std::cerr << o.out << ": error: cannot create the output folder: " << ec.message() << "\n";
+  if (const Diagnostics made = io::create_folders(fs::path(o.out)); made.has_errors()) {
+    print_diagnostics(made);
     return kExitInputError;
   }
   std::string locked;
@@ -531,17 +648,29 @@ int run_district_job(const RunOptions& o) {
   return run_part(in, o, &part, start);
 }
 
+// Physical memory / threads / 4 kB: fusion holds about 1 kB a face (the CGAL mesh, its
+// search trees and the soups), with room for the tiles in flight.
+size_t default_max_building_faces(int threads) {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return 2'000'000;
+  const double bytes = static_cast<double>(pages) * static_cast<double>(page);
+  return static_cast<size_t>(bytes / std::max(threads, 1) / 4096.0);
+}
+
 int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
              Clock::time_point start) {
   const Selection everything =
       part ? Selection{} : select_all(in.input.layout.tiles.size(), in.footprints.size());
   const Selection& selection = part ? part->selection : everything;
   Job job(o, in, selection);
+  const int threads = o.threads > 0 ? o.threads : oneapi::tbb::info::default_concurrency();
+  job.max_building_faces =
+      o.max_building_faces > 0 ? o.max_building_faces : default_max_building_faces(threads);
   std::error_code ec;
-  fs::create_directories(job.out("buildings"), ec);
-  fs::create_directories(job.out("remainder"), ec);
-  if (ec) {
-    std::cerr << o.out << ": error: cannot create the output folders: " << ec.message() << "\n";
+  Diagnostics folders = io::create_folders(job.out("buildings"));
+  if (!folders.has_errors()) folders = io::create_folders(job.out("remainder"));
+  if (folders.has_errors()) {
+    print_diagnostics(folders);
     return kExitInputError;
   }
   const ordered_json inputs = inputs_json(o);
@@ -585,7 +714,6 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
     placements_total += in.placements_of[f].size();
   }
 
-  const int threads = o.threads > 0 ? o.threads : oneapi::tbb::info::default_concurrency();
   // Tiles in flight (read, split, or with buildings not yet written): the memory bound.
   const size_t in_flight = 2 * static_cast<size_t>(threads) + 2;
   std::optional<Progress> progress;
@@ -616,34 +744,50 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
       return m;
     });
     flow::limiter_node<TileMsg> limiter(g, in_flight);
+    auto load_tile = [&](LoadedTile& t) {
+      if (in.input.single_mesh) {
+        t.mesh = *in.input.single_mesh;
+      } else if (!in.input.unreadable[t.tile].empty()) {  // said when the inputs were read
+        t.lost = Lost::Geometry;
+        t.reason = in.input.unreadable[t.tile];
+      } else {
+        job.failures.maybe_throw("load", layout.tiles[t.tile].name);
+        Result<MeshSoup> r = read_tile(layout.tiles[t.tile]);
+        t.diagnostics = std::move(r.diagnostics);
+        t.mesh = std::move(r.value);
+        note_loss(t);
+      }
+    };
     flow::function_node<TileMsg, LoadedTile> load(g, flow::unlimited, [&](const TileMsg& m) {
       LoadedTile t{m.seq, m.tile, m.skip, std::nullopt, {}, 0};
       if (m.skip) return t;
       const auto t0 = Clock::now();
-      if (in.input.single_mesh) {
-        t.mesh = *in.input.single_mesh;
-      } else if (in.input.unreadable[m.tile]) {
-        t.diagnostics.error(layout.tiles[m.tile].objs.front().string(), 0,
-                            "tile skipped: its vertices could not be read");
-      } else {
-        Result<MeshSoup> r = read_tile(layout.tiles[m.tile]);
-        t.diagnostics = std::move(r.diagnostics);
-        t.mesh = std::move(r.value);
+      try {
+        load_tile(t);
+      } catch (...) {  // costs this tile only, as an unreadable one
+        t.mesh.reset();
+        t.lost = Lost::Geometry;
+        t.reason = layout.tiles[m.tile].name +
+                   ": error: internal error while reading it: " + current_exception_message();
+        t.diagnostics.error(layout.tiles[m.tile].name, 0,
+                            "internal error while reading it: " + current_exception_message());
       }
       t.seconds = since(t0);
       return t;
     });
+
     flow::sequencer_node<LoadedTile> in_order(g, [](const LoadedTile& t) { return t.seq; });
     // A building's files are written where it was fused (in parallel: different files);
     // the journal line, the progress and the limiter's token then go through one node.
     auto write_files = [&](BuildingDone& d) {
       const auto t0 = Clock::now();
+      job.failures.maybe_throw("write", d.record["id"].get<std::string>());
       io::ObjWriteOptions wo;
       wo.comment = "building " + d.record["id"].get<std::string>() + " by semanticmesh run";
-      job.adopt_textures(d.mesh);
       const std::string id = d.record["id"].get<std::string>();
-      Diagnostics w;
-      if (o.obj) w = io::write_obj(d.mesh, job.out(d.record["file"].get<std::string>()), wo);
+      Diagnostics w = job.adopt_textures(d.mesh);
+      if (o.obj && !w.has_errors())
+        w = io::write_obj(d.mesh, job.out(d.record["file"].get<std::string>()), wo);
       if (o.glb && !w.has_errors()) {
         std::map<std::string, std::string> component_of_group;
         for (const auto& c : d.record["components"]) {
@@ -680,68 +824,141 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
       }
       return false;
     };
+    // write_files with its exceptions: nothing half written stays, the error is the record's.
+    auto write_contained = [&](BuildingDone& d) {
+      try {
+        return write_files(d);
+      } catch (...) {
+        const std::string id = d.record["id"].get<std::string>();
+        remove_outputs(job.out("buildings/" + file_stem(id)));
+        d.record["write_error"] = "internal error while writing it: " + current_exception_message();
+        job.say_internal_error("building " + id + ": " +
+                               d.record["write_error"].get<std::string>());
+        d.mesh = MeshSoup();
+        return false;
+      }
+    };
     flow::function_node<BuildingDone, flow::continue_msg> write(
         g, flow::serial, [&](BuildingDone d) {
-          write_seconds += d.record["seconds"]["write"].get<double>();
-          if (d.written) {
-            job.record({{"type", "building"}, {"record", d.record}});
-          } else {
-            std::lock_guard<std::mutex> lock(job.mutex);
-            job.write_failed = true;
-            job.unwritten.emplace(d.record["id"].get<std::string>(), d.record);
+          try {
+            write_seconds += d.record["seconds"].value("write", 0.0);
+            if (d.written && !job.record({{"type", "building"}, {"record", d.record}})) {
+              d.written = false;  // its files are there, but nothing says so: a resume redoes it
+              d.record["write_error"] = job.out("journal.jsonl").string() +
+                                        ": error: the journal line could not be written";
+            }
+            if (!d.written) {
+              std::lock_guard<std::mutex> lock(job.mutex);
+              job.write_failed = true;
+              job.unwritten.emplace(d.record["id"].get<std::string>(), d.record);
+            }
+            if (progress) progress->building_done(d.components);
+          } catch (...) {  // the journal line is not there: a resume does it again
+            job.say_internal_error("recording building " + d.record.value("id", std::string()));
           }
-          if (progress) progress->building_done(d.components);
+          // Always: the tile's token holds the limiter.
           if (--d.token->pending == 0) limiter.decrementer().try_put(flow::continue_msg());
           return flow::continue_msg();
         });
     flow::function_node<BuildingJob, BuildingDone> fuse(g, flow::unlimited, [&](BuildingJob b) {
-      BuildingDone d = fuse_one(job, std::move(b));
-      d.written = write_files(d);
-      return d;
+      const std::string id = b.building.id;
+      const int32_t f = b.footprint;
+      const std::shared_ptr<TileToken> token = b.token;
+      const std::vector<std::string> tiles = b.building.tiles;
+      try {
+        BuildingDone d = fuse_one(job, std::move(b));
+        if (!d.internal_error.empty()) job.say_internal_error(d.internal_error);
+        d.written = write_contained(d);
+        return d;
+      } catch (...) {  // even the split mesh could not be written: listed as failed
+        return failed_building(job, id, f, tiles, token,
+                               "internal error: " + current_exception_message());
+      }
     });
+    // A tile's loss costs the buildings on it only: noted before any of them is released.
+    auto note_tile_loss = [&](const LoadedTile& t) {
+      const std::string& name = layout.tiles[t.tile].name;
+      std::lock_guard<std::mutex> lock(job.mutex);
+      if (t.lost == Lost::Appearance) {
+        job.appearance_lost[t.tile] = name + ": " + t.reason;
+      } else {
+        job.failed_reads.push_back(t.tile);
+        for (int32_t f : splitter.footprints_of_tile(t.tile)) {
+          if (job.geometry_lost[f].empty())
+            job.geometry_lost[f] =
+                "tile " + name + " could not be read" + (t.mesh ? " whole: " : ": ") + t.reason;
+        }
+        if (t.mesh) splitter.mark_incomplete(t.tile);
+      }
+      if (selection.own_tile[t.tile]) {
+        job.failed_tiles.push_back(name);
+        job.tile_problems.push_back({{"tile", name}, {"lost", loss_name(t)}, {"reason", t.reason}});
+      }
+    };
+    // Splits a read tile and writes its remainder; the buildings it completes come back.
+    auto split_tile = [&](LoadedTile& t, Clock::time_point t0) {
+      const std::string& name = layout.tiles[t.tile].name;
+      job.failures.maybe_throw("split", name);
+      job.say(t.diagnostics);
+      tiling::TileOutput out = splitter.add_tile(t.tile, *t.mesh);
+      t.mesh.reset();
+      if (selection.own_tile[t.tile] && !job.done_tiles.count(name)) {
+        out.remainder.frame = layout.frame;
+        Diagnostics w = job.adopt_textures(out.remainder);
+        if (o.obj && !w.has_errors())
+          w = io::write_obj(out.remainder, job.out("remainder/" + file_stem(name) + ".obj"));
+        ordered_json rec = run_report::account_json(out.account);
+        if (o.glb && out.remainder.face_count() > 0 && !w.has_errors()) {
+          const Bounds box = bounds(out.remainder);
+          const Vec3 anchor{(box.min[0] + box.max[0]) / 2, (box.min[1] + box.max[1]) / 2,
+                            box.min[2]};
+          Result<ordered_json> glb =
+              write_glb_content(*globe_for_remainders, layout.frame, out.remainder, anchor,
+                                job.out(""), "remainder/" + file_stem(name) + ".glb", name, {});
+          w.append(glb.diagnostics);
+          if (glb) rec["glb"] = std::move(*glb);
+        }
+        job.say(w);
+        rec["seconds"] = {{"load", t.seconds}, {"split", since(t0)}};
+        // Not recorded (not written, or the journal line failed): a resume writes it again.
+        if (w.has_errors() || !job.record({{"type", "tile"}, {"record", rec}})) {
+          if (w.has_errors()) remove_outputs(job.out("remainder/" + file_stem(name)));
+          std::lock_guard<std::mutex> lock(job.mutex);
+          job.write_failed = true;
+          job.unwritten_tiles.push_back(name);
+        }
+      }
+      return std::move(out.released);
+    };
     flow::function_node<LoadedTile, flow::continue_msg> split(g, flow::serial, [&](LoadedTile t) {
       const auto t0 = Clock::now();
       const std::string& name = layout.tiles[t.tile].name;
       std::vector<tiling::SplitBuilding> released;
+      if (!t.skip && t.lost != Lost::Nothing) note_tile_loss(t);
       if (!t.mesh) {
-        if (!t.skip) {
-          job.say(t.diagnostics);
-          std::lock_guard<std::mutex> lock(job.mutex);
-          job.failed_reads.push_back(t.tile);
-          if (selection.own_tile[t.tile]) job.failed_tiles.push_back(name);
-        }
+        if (!t.skip) job.say(t.diagnostics);
         released = splitter.skip_tile(t.tile);
       } else {
-        job.say(t.diagnostics);
-        tiling::TileOutput out = splitter.add_tile(t.tile, *t.mesh);
-        t.mesh.reset();
-        released = std::move(out.released);
-        if (selection.own_tile[t.tile] && !job.done_tiles.count(name)) {
-          out.remainder.frame = layout.frame;
-          job.adopt_textures(out.remainder);
-          Diagnostics w;
-          if (o.obj)
-            w = io::write_obj(out.remainder, job.out("remainder/" + file_stem(name) + ".obj"));
-          ordered_json rec = run_report::account_json(out.account);
-          if (o.glb && out.remainder.face_count() > 0 && !w.has_errors()) {
-            const Bounds box = bounds(out.remainder);
-            const Vec3 anchor{(box.min[0] + box.max[0]) / 2, (box.min[1] + box.max[1]) / 2,
-                              box.min[2]};
-            Result<ordered_json> glb =
-                write_glb_content(*globe_for_remainders, layout.frame, out.remainder, anchor,
-                                  job.out(""), "remainder/" + file_stem(name) + ".glb", name, {});
-            w.append(glb.diagnostics);
-            if (glb) rec["glb"] = std::move(*glb);
-          }
-          job.say(w);
-          rec["seconds"] = {{"load", t.seconds}, {"split", since(t0)}};
-          if (!w.has_errors()) {
-            job.record({{"type", "tile"}, {"record", rec}});
-          } else {
-            remove_outputs(job.out("remainder/" + file_stem(name)));
+        try {
+          released = split_tile(t, t0);
+        } catch (...) {  // the tile's buildings are incomplete, as for an unreadable one
+          const std::string why =
+              "internal error while splitting it: " + current_exception_message();
+          job.say_internal_error("tile " + name + ": " + why);
+          remove_outputs(job.out("remainder/" + file_stem(name)));
+          if (t.lost != Lost::Nothing && selection.own_tile[t.tile]) {  // listed once
             std::lock_guard<std::mutex> lock(job.mutex);
-            job.write_failed = true;
-            job.unwritten_tiles.push_back(name);
+            job.failed_tiles.pop_back();
+            job.tile_problems.pop_back();
+          }
+          t.mesh.reset();
+          t.lost = Lost::Geometry;
+          t.reason = name + ": error: " + why;
+          note_tile_loss(t);
+          try {
+            released = splitter.skip_tile(t.tile);
+          } catch (...) {
+            job.say_internal_error("tile " + name + ": " + current_exception_message());
           }
         }
       }
@@ -768,7 +985,11 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
     flow::make_edge(in_order, split);
     flow::make_edge(fuse, write);
     source.activate();
-    g.wait_for_all();
+    try {
+      g.wait_for_all();
+    } catch (...) {  // every node contains its own; this is the last line of defence
+      job.say_internal_error("the flow graph stopped: " + current_exception_message());
+    }
   });
   progress.reset();
 
@@ -843,6 +1064,7 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
   else
     summary.others = std::move(others);
   summary.failed_tiles = job.failed_tiles;
+  summary.tile_problems = job.tile_problems;
   summary.lost_buildings = lost_buildings;
   for (const auto& [id, record] : job.unwritten)
     summary.unwritten_buildings.push_back(id);
@@ -857,12 +1079,13 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
                      {"write", write_seconds}};
   const run_report::Totals totals = run_report::write(fs::path(o.out), summary);
   const bool complete = job.failed_tiles.empty() && !job.write_failed && totals.written &&
-                        !tileset_failed && totals.incomplete_buildings == 0 &&
-                        lost_buildings.empty();
+                        !job.internal_errors && !tileset_failed &&
+                        totals.incomplete_buildings == 0 && lost_buildings.empty();
   if (part) {
     // The manifest last: what merge needs of this part, and the sign that it finished.
     PartEnd end{complete,
                 job.failed_tiles,
+                job.tile_problems,
                 std::move(lost_footprints),
                 std::move(others),
                 summary.unwritten_buildings,

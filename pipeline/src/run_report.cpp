@@ -4,9 +4,11 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <string_view>
 
 #include "journal.hpp"
 #include "semanticmesh/core/text.hpp"
+#include "semanticmesh/io/durable_file.hpp"
 
 namespace semanticmesh::pipeline::run_report {
 namespace {
@@ -68,29 +70,24 @@ struct Counts {
   }
 };
 
-// Streams to "<path>.part"; commit() renames it into place.
+// Streams to "<path>.part"; commit() puts it in place, durable, or says on stderr why not
+// (the file named, nothing of it left).
 class PartFile {
  public:
-  explicit PartFile(std::filesystem::path path)
-      : path_(std::move(path)), part_(path_.string() + ".part"), out_(part_, std::ios::binary) {}
-  std::ofstream& stream() { return out_; }
+  explicit PartFile(const std::filesystem::path& path) : file_(path) {}
+  PartFile& operator<<(std::string_view text) {
+    file_.write(text);
+    return *this;
+  }
   bool commit() {
-    out_.close();
-    std::error_code ec;
-    if (out_.fail()) {
-      std::filesystem::remove(part_, ec);
-      std::cerr << path_.string() << ": error: cannot write (disk full?)\n";
-      return false;
-    }
-    std::filesystem::rename(part_, path_, ec);
-    if (ec)
-      std::cerr << path_.string() << ": error: cannot move into place: " << ec.message() << "\n";
-    return !ec;
+    const Diagnostics d = file_.commit();
+    for (const Diagnostic& e : d)
+      std::cerr << format(e) << "\n";
+    return !d.has_errors();
   }
 
  private:
-  std::filesystem::path path_, part_;
-  std::ofstream out_;
+  io::AtomicFile file_;
 };
 
 }  // namespace
@@ -159,6 +156,7 @@ Totals write(const std::filesystem::path& out, const Summary& s) {
       {"tiles_not_written", s.unwritten_tiles}};
   head["seconds"] = seconds;
   head["failed_tiles"] = s.failed_tiles;
+  head["tile_problems"] = s.tile_problems;
   head["input_warnings"] = s.input_warnings;
   std::vector<ordered_json> others = s.others;
   std::sort(others.begin(), others.end(), [](const ordered_json& a, const ordered_json& b) {
@@ -175,21 +173,20 @@ Totals write(const std::filesystem::path& out, const Summary& s) {
   text.pop_back();  // the closing brace: the buildings go in before it
   while (!text.empty() && text.back() == '\n')
     text.pop_back();
-  report.stream() << text << ",\n \"buildings\": [";
-  csv.stream() << "placement,building,component,status,reason,group,frames,texture,rim_noise,"
-                  "faces_removed,faces_added,alpha,expect,fuse_seconds\n";
+  report << text << ",\n \"buildings\": [";
+  csv << "placement,building,component,status,reason,group,frames,texture,rim_noise,"
+         "faces_removed,faces_added,alpha,expect,fuse_seconds\n";
   bool first = true;
   for (const auto& [id, offset] : building_at) {
     const json b = building(offset);
-    report.stream() << (first ? "\n  " : ",\n  ")
-                    << b.dump(-1, ' ', false, json::error_handler_t::replace);
+    report << (first ? "\n  " : ",\n  ") << b.dump(-1, ' ', false, json::error_handler_t::replace);
     first = false;
     for (const json& c : b["components"])
-      csv.stream() << csv_line(c);
+      csv << csv_line(c);
   }
-  report.stream() << "\n ]\n}\n";
+  report << "\n ]\n}\n";
   for (const ordered_json& c : others)
-    csv.stream() << csv_line(json(c));
+    csv << csv_line(json(c));
   const bool a = report.commit();
   const bool b = csv.commit();
   n.t.written = a && b;

@@ -7,6 +7,7 @@
 #include "semanticmesh/core/soup_edit.hpp"
 #include "semanticmesh/io/mesh_file.hpp"
 #include "semanticmesh/io/obj.hpp"
+#include "semanticmesh/tiling/tile_grid.hpp"
 
 namespace semanticmesh::pipeline {
 namespace {
@@ -56,7 +57,9 @@ Result<MeshSoup> read_tile(const io::TileFiles& tile) {
   MeshSoup soup;
   Diagnostics d;
   for (const fs::path& path : tile.objs) {
-    Result<MeshSoup> part = io::read_mesh(path);
+    io::ObjReadOptions options;
+    options.read_cut_short = true;  // what a cut-short tile holds is still its buildings'
+    Result<MeshSoup> part = io::read_mesh(path, options);
     d.append(part.diagnostics);
     if (!part) return {std::nullopt, std::move(d)};
     append_soup(soup, *part);
@@ -67,12 +70,21 @@ Result<MeshSoup> read_tile(const io::TileFiles& tile) {
 Result<TilesetInput> open_tileset_input(const TilesetArgs& args) {
   Result<io::TileSetLayout> layout = open_layout(args);
   if (!layout) return {std::nullopt, std::move(layout.diagnostics)};
-  Diagnostics d = std::move(layout.diagnostics);
   TilesetInput in;
   in.layout = std::move(*layout);
-  in.unreadable.assign(in.layout.tiles.size(), 0);
+  // A tile folder's warning is that tile's error here (in tile_errors), not said twice.
+  Diagnostics d;
+  for (const Diagnostic& w : layout.diagnostics) {
+    const bool of_a_tile =
+        std::any_of(in.layout.tiles.begin(), in.layout.tiles.end(),
+                    [&](const io::TileFiles& t) { return t.problem == w.message; });
+    if (!of_a_tile) d.add(w);
+  }
+  const size_t n = in.layout.tiles.size();
+  in.unreadable.assign(n, {});
+  std::vector<char> scanned(n, 0);
   const bool single = fs::is_regular_file(args.tiles);
-  for (size_t k = 0; k < in.layout.tiles.size(); ++k) {
+  for (size_t k = 0; k < n; ++k) {
     const io::TileFiles& tile = in.layout.tiles[k];
     Bounds box;
     if (single) {  // read once, here: a PLY has no cheap vertex scan
@@ -81,14 +93,19 @@ Result<TilesetInput> open_tileset_input(const TilesetArgs& args) {
       if (!m) return {std::nullopt, std::move(d)};
       box = bounds(*m);
       in.single_mesh = std::move(*m);
+    } else if (!tile.problem.empty()) {
+      // The layout has warned; here it is the tile's error.
+      in.tile_errors.error((in.layout.dir / "Data" / tile.name).string(), 0, tile.problem);
     } else {
       for (const fs::path& obj : tile.objs) {
         Result<Bounds> b = io::scan_obj_bounds(obj);
-        d.append(b.diagnostics);
         if (!b) {
-          in.unreadable[k] = 1;
+          in.tile_errors.append(b.diagnostics);
+          if (b.diagnostics.empty()) in.tile_errors.error(obj.string(), 0, "cannot be scanned");
+          box.empty = true;
           break;
         }
+        d.append(b.diagnostics);
         for (int i = 0; i < 3; ++i) {
           box.min[i] = box.empty ? b->min[i] : std::min(box.min[i], b->min[i]);
           box.max[i] = box.empty ? b->max[i] : std::max(box.max[i], b->max[i]);
@@ -96,8 +113,16 @@ Result<TilesetInput> open_tileset_input(const TilesetArgs& args) {
         box.empty = false;
       }
     }
+    if (!box.empty) {
+      scanned[k] = 1;
+    } else if (!in.tile_errors.empty()) {
+      in.unreadable[k] = format(in.tile_errors.items().back());
+    } else {
+      in.unreadable[k] = tile.name + ": error: has no vertices";
+    }
     in.extents.push_back({tile.name, {box.min[0], box.min[1]}, {box.max[0], box.max[1]}});
   }
+  in.extents = tiling::estimate_unknown_extents(std::move(in.extents), scanned);
   return make_result(std::move(in), std::move(d));
 }
 

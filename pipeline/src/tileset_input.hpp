@@ -16,13 +16,19 @@ namespace semanticmesh::pipeline {
 
 struct TilesetInput {
   io::TileSetLayout layout;
-  std::vector<tiling::TileExtent> extents;  // per tile
-  std::vector<char> unreadable;             // per tile: its vertices could not be scanned
-  std::optional<MeshSoup> single_mesh;      // a one-file tile set, already read
+  // Per tile: its extent; for a tile that cannot be scanned, the cell its name gives in
+  // the tile grid (tiling::estimate_unknown_extents), so its buildings are known.
+  std::vector<tiling::TileExtent> extents;
+  // Per tile: why nothing of it can be read (its folder has no OBJ, an OBJ cannot be
+  // opened or scanned), as "file: error: ..."; empty for a tile that can be read.
+  std::vector<std::string> unreadable;
+  Diagnostics tile_errors;              // the same, as diagnostics, for printing
+  std::optional<MeshSoup> single_mesh;  // a one-file tile set, already read
 };
 
 // Errors: the layout's, a single mesh without --srs or unreadable, --srs/--origin given
-// for a folder. Tiles that cannot be scanned are marked, with their diagnostics.
+// for a folder. A tile of a folder that cannot be read is not an error of the whole: it is
+// marked in `unreadable` (a district job goes on without it).
 Result<TilesetInput> open_tileset_input(const TilesetArgs& args);
 
 // A tile's faces: its OBJ files (the root, or a level of detail's children) together.

@@ -119,5 +119,22 @@ TEST(Jpeg, ReadErrors) {
                                "again from the source image)"});
 }
 
+// The cheap check a tile's textures get: a whole file passes, a cut one does not.
+TEST(Image, ProblemIsFoundWithoutDecoding) {
+  TempDir dir;
+  ASSERT_TRUE(write_jpeg(dir / "t.jpg", two_colour()).empty());
+  EXPECT_EQ(image_problem(dir / "t.jpg"), "");
+  const std::string jpg = read_text(dir / "t.jpg");
+  write_text(dir / "half.jpg", jpg.substr(0, jpg.size() / 2));
+  EXPECT_EQ(image_problem(dir / "half.jpg"),
+            "its JPEG end marker is missing: the file was cut short");
+  write_text(dir / "head.jpg", jpg.substr(0, 20));
+  EXPECT_EQ(image_problem(dir / "head.jpg"), "its JPEG header cannot be read (corrupt)");
+  write_text(dir / "t.bmp", "BM not an image");
+  EXPECT_EQ(image_problem(dir / "t.bmp"),
+            "not a JPEG or PNG file (textures must be one of the two)");
+  EXPECT_NE(image_problem(dir / "none.jpg"), "");
+}
+
 }  // namespace
 }  // namespace semanticmesh::io

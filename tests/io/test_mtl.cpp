@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "semanticmesh/io/jpeg.hpp"
 #include "semanticmesh/io/mtl.hpp"
 #include "test_support.hpp"
 
@@ -11,7 +12,7 @@ using testing::write_text;
 
 TEST(Mtl, ReadsColourTextureWithOptionsAndKeepsTheRest) {
   TempDir dir;
-  write_text(dir / "tex file.jpg", "x");
+  ASSERT_TRUE(write_jpeg(dir / "tex file.jpg", ImageRgb(2, 2)).empty());
   write_text(
       dir / "a.mtl",
       "# comment\nnewmtl brick\nNs 10\nKd 0.5 0.25 1\nmap_Kd -s 1 1 1 -clamp on tex file.jpg\n"
@@ -57,7 +58,7 @@ TEST(Mtl, EmptyOutDirIsTheCurrentDirectory) {
 TEST(Mtl, ShortOptionsAndWindowsPaths) {
   TempDir dir;
   std::filesystem::create_directories(dir / "maps");
-  write_text(dir / "maps/t.jpg", "x");
+  ASSERT_TRUE(write_jpeg(dir / "maps/t.jpg", ImageRgb(2, 2)).empty());
   write_text(dir / "a.mtl", "newmtl a\nmap_Kd -s 2 maps\\t.jpg\n");
   std::vector<Material> m;
   Diagnostics d;

@@ -2,8 +2,9 @@
 
 #include <cmath>
 
-#include "semanticmesh/io/obj.hpp"
 #include "io_test_helpers.hpp"
+#include "semanticmesh/io/jpeg.hpp"
+#include "semanticmesh/io/obj.hpp"
 #include "test_support.hpp"
 
 namespace semanticmesh::io {
@@ -73,7 +74,7 @@ void expect_same_mesh(const MeshSoup& a, const MeshSoup& b) {
 
 TEST(Obj, RoundTripKeepsEverythingBitExact) {
   TempDir dir;
-  write_text(dir / "facade.jpg", "not really a jpeg");
+  ASSERT_TRUE(write_jpeg(dir / "facade.jpg", ImageRgb(2, 2)).empty());  // a whole one
   const MeshSoup original = rich_soup();
   ASSERT_TRUE(write_obj(original, dir / "a.obj").empty());
   Result<MeshSoup> back = read_obj(dir / "a.obj");
@@ -97,7 +98,7 @@ TEST(Obj, WritesTexturePathsRelativeToTheOutput) {
   TempDir dir;
   std::filesystem::create_directories(dir / "in/tex");
   std::filesystem::create_directories(dir / "out/deep");
-  write_text(dir / "in/tex/facade.jpg", "x");
+  ASSERT_TRUE(write_jpeg(dir / "in/tex/facade.jpg", ImageRgb(2, 2)).empty());
   write_text(dir / "in/m.mtl", "newmtl facade\nmap_Kd tex/facade.jpg\n");
   write_text(dir / "in/m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl facade\nf 1 2 3\n");
   Result<MeshSoup> in = read_obj(dir / "in/m.obj");
@@ -170,14 +171,26 @@ TEST(Obj, RejectsIndexZeroNonFiniteAndMalformedNumbers) {
                        "texture coordinate index 2 is out of range"));
 }
 
-TEST(Obj, TruncatedLastLineIsCalledTruncated) {
-  Result<MeshSoup> s = parse("v 0 0 0\nv 1 0 0\nv 0 1");
-  ASSERT_FALSE(s.ok());
-  const Diagnostic e = first(s.diagnostics, Severity::Error);
-  EXPECT_EQ(e.line, 3);
-  EXPECT_NE(e.message.find("truncated"), std::string::npos);
-  // A complete last line without a newline is fine.
-  EXPECT_TRUE(parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3").ok());
+// A file cut short: what it holds is read, the spoiled last line is not, and the warning
+// says geometry is missing (so a district job marks the buildings on it incomplete).
+TEST(Obj, ACutShortLastLineIsAnErrorOrIgnoredWithAWarning) {
+  const Result<MeshSoup> refused = parse("v 0 0 0\nv 1 0 0\nv 0 1");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(first(refused.diagnostics, Severity::Error).line, 3);
+  EXPECT_NE(first(refused.diagnostics, Severity::Error).message.find("cut short"),
+            std::string::npos);
+  Result<MeshSoup> s = parse_obj("v 0 0 0\nv 1 0 0\nv 0 1", "t.obj", ".", {.read_cut_short = true});
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ(s->positions.size(), 2u);
+  const Diagnostic w = first(s.diagnostics, Severity::Warning);
+  EXPECT_EQ(w.line, 3);
+  EXPECT_EQ(w.lost, Lost::Geometry);
+  EXPECT_NE(w.message.find("cut short"), std::string::npos);
+  // A whole last line without a newline is kept, with the same warning.
+  Result<MeshSoup> kept = parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3");
+  ASSERT_TRUE(kept.ok());
+  EXPECT_EQ(kept->face_count(), 1u);
+  EXPECT_EQ(kept.diagnostics.worst_loss(), Lost::Geometry);
 }
 
 TEST(Obj, CapsTheListOfErrors) {
@@ -244,6 +257,9 @@ TEST(Obj, MissingMaterialLibraryAndTextureAreWarningsWithLines) {
   EXPECT_NE(w[2].message.find("'ghost' is not defined"), std::string::npos);
   EXPECT_EQ(s->face_material, (std::vector<int32_t>{0, 1}));
   EXPECT_EQ(s->materials[1].name, "ghost");
+  // Each says that appearance was lost, so a tile's reader can mark what it cost.
+  for (const Diagnostic& d : w)
+    EXPECT_EQ(d.lost, Lost::Appearance) << d.message;
 }
 
 TEST(Obj, ReadsTheFrameComments) {

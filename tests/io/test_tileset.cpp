@@ -49,10 +49,12 @@ void make_district(const fs::path& dir) {
                     });
 }
 
+// The tiles there is something to read of.
 std::vector<std::string> tile_names(const TileSetLayout& layout) {
   std::vector<std::string> names;
-  for (const TileFiles& t : layout.tiles)
-    names.push_back(t.name);
+  for (const TileFiles& t : layout.tiles) {
+    if (t.problem.empty()) names.push_back(t.name);
+  }
   return names;
 }
 
@@ -130,6 +132,13 @@ TEST(TileSet, TileWithoutRootObjWarnsAndIsSkipped) {
                 "it level-of-detail files)",
                 "no root OBJ Tile_+003_+000.obj in this tile folder; the tile is skipped (nor has "
                 "it level-of-detail files)"}));
+  // The others stay in the layout, empty, with the reason: their buildings are not whole.
+  ASSERT_EQ(r->tiles.size(), 4u);
+  for (size_t k = 1; k < 4; ++k) {
+    EXPECT_TRUE(r->tiles[k].objs.empty());
+    EXPECT_EQ(r->tiles[k].problem, r.diagnostics.items()[k - 1].message);
+  }
+  EXPECT_EQ(r->tiles[3].name, "Tile_+003_+000");
 }
 
 TEST(TileSet, NoUsableTileIsAnErrorThatKeepsTheWarnings) {
@@ -262,9 +271,6 @@ TEST(ObjBounds, BadVertexLineNamesFileAndLine) {
       {"v 0 0 0\n# x\nv 1 2\nv 1 x 3\n", 3, "vertex has 2 coordinates, expected 3"},
       {"v 0 0 0\r\nv 1 x 3\r\n", 2, "malformed number in vertex ('v x y z')"},
       {"v 0 0 0\nvt 0 0\nv 1 nan 3\n", 3, "vertex 2 has a non-finite coordinate (NaN or infinity)"},
-      {"v 0 0 0\nv 1 2", 2,
-       "vertex has 2 coordinates, expected 3 (the file ends in the middle of this line: "
-       "truncated?)"},
   };
   TempDir dir;
   for (const Case& c : cases) {
@@ -283,6 +289,39 @@ TEST(ObjBounds, BadVertexLineNamesFileAndLine) {
     EXPECT_EQ(full.diagnostics.items().at(0).line, c.line);
     EXPECT_EQ(full.diagnostics.items().at(0).message, c.message);
   }
+}
+
+// A file cut short in the middle of its last line (an unfinished copy): the scan and
+// (when asked, as for a district's tiles) the read ignore the spoiled line, and the read
+// says that the rest is missing.
+TEST(ObjBounds, ACutShortLastLineIsIgnoredAndTheReadSaysGeometryIsMissing) {
+  TempDir dir;
+  write_text(dir / "cut.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nv 50 -3");
+  const Result<Bounds> b = scan_obj_bounds(dir / "cut.obj");
+  ASSERT_TRUE(b.ok());
+  EXPECT_EQ(b->max, (Vec3{1, 1, 0}));
+  EXPECT_EQ(b->min, (Vec3{0, 0, 0}));
+  EXPECT_FALSE(read_obj(dir / "cut.obj").ok());  // by default, an error
+  const Result<MeshSoup> m = read_obj(dir / "cut.obj", {.read_cut_short = true});
+  ASSERT_TRUE(m.ok());
+  EXPECT_EQ(m->positions.size(), 3u);
+  EXPECT_EQ(m->face_count(), 1u);
+  ASSERT_EQ(m.diagnostics.items().size(), 1u);
+  const Diagnostic& d = m.diagnostics.items()[0];
+  EXPECT_EQ(d.severity, Severity::Warning);
+  EXPECT_EQ(d.line, 5);
+  EXPECT_EQ(d.lost, Lost::Geometry);
+  EXPECT_NE(d.message.find("cut short"), std::string::npos) << d.message;
+
+  // A last line that parses is kept, but the file is still said to be cut short.
+  write_text(dir / "no_newline.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3");
+  const Result<MeshSoup> kept = read_obj(dir / "no_newline.obj");
+  ASSERT_TRUE(kept.ok());
+  EXPECT_EQ(kept->face_count(), 1u);
+  EXPECT_EQ(kept.diagnostics.worst_loss(), Lost::Geometry);
+  // Whole files lose nothing.
+  write_text(dir / "whole.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_EQ(read_obj(dir / "whole.obj").diagnostics.worst_loss(), Lost::Nothing);
 }
 
 TEST(ObjBounds, NoVerticesOrNoFileIsAnError) {

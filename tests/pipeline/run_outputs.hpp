@@ -16,6 +16,14 @@
 
 namespace semanticmesh::testing {
 
+// The district of 9 buildings on 16 tiles of 40 m (buildings cross tile and block
+// borders) that the shard and bad-tile tests share, written to `d`.
+inline void synth_nine_buildings(const std::filesystem::path& d) {
+  const auto r = run_semanticmesh({"synth", "--out", d.string(), "--buildings", "9", "--tile-size",
+                                   "40", "--bad-placements", "0.1"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
 // `run` on the district `synth --out d` wrote, into `out`, then `more`.
 inline std::vector<std::string> district_run_args(const std::filesystem::path& d,
                                                   const std::filesystem::path& out,
@@ -69,15 +77,21 @@ inline void expect_same_text(const std::string& a, const std::string& b, const s
 }
 
 // Everything the run writes but its journal: the same files with the same bytes, and the
-// same report and CSV once their timings are left out.
+// same report and CSV once their timings are left out. A shard's shard.json and an MPI
+// run's parts/ are not compared.
 inline void expect_same_outputs(const std::filesystem::path& a, const std::filesystem::path& b) {
   // Every file but the journal and the two reports (compared below without timings).
   auto files = [](const std::filesystem::path& root) {
     std::set<std::string> names;
-    for (const auto& e : std::filesystem::recursive_directory_iterator(root)) {
-      const std::string rel = std::filesystem::relative(e.path(), root).generic_string();
-      if (e.is_regular_file() && rel != "journal.jsonl" && rel != "report.json" &&
-          rel != "components.csv")
+    for (auto it = std::filesystem::recursive_directory_iterator(root);
+         it != std::filesystem::recursive_directory_iterator(); ++it) {
+      const std::string rel = std::filesystem::relative(it->path(), root).generic_string();
+      if (rel == "parts") {
+        it.disable_recursion_pending();
+        continue;
+      }
+      if (it->is_regular_file() && rel != "journal.jsonl" && rel != "report.json" &&
+          rel != "components.csv" && rel != "shard.json")
         names.insert(rel);
     }
     return names;
@@ -87,7 +101,7 @@ inline void expect_same_outputs(const std::filesystem::path& a, const std::files
   EXPECT_TRUE(names_a.count("metadata.xml"));
   for (const std::string& n : names_a) {
     if (names_b.count(n)) {
-      EXPECT_EQ(read_text(a / n), read_text(b / n)) << n;
+      EXPECT_TRUE(read_text(a / n) == read_text(b / n)) << n << " differs";
     }
   }
   expect_same_text(without_timings(nlohmann::json::parse(read_text(a / "report.json"))).dump(1),

@@ -501,8 +501,8 @@ TEST(BadRunInputs, AnOutputFolderThatCannotBeMadeIsAnError) {
   write_text(dir / "file", "not a folder\n");
   const CommandResult r = run(Inputs{}, dir / "file" / "out");
   EXPECT_EQ(r.exit_code, 1);
-  expect_says(r, (dir / "file" / "out").string() +
-                     ": error: cannot create the output folder: Not a directory");
+  expect_says(r, (dir / "file").string() +
+                     ": error: cannot create the folder: a file of that name is there");
 }
 
 // A file system of our own (a tmpfs in a user and mount namespace: no root needed, and
@@ -529,7 +529,7 @@ TEST(BadRunInputs, AReadOnlyOutputFolderIsAnError) {
                            testing::shell_quote((dir / "ro").string()) + " && " + run_cmd));
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   expect_says(r, (dir / "ro" / "out").string() +
-                     ": error: cannot create the output folder: Read-only file system");
+                     ": error: cannot create the folder: Read-only file system");
 }
 
 // The disk fills up mid-run: the files that are there are whole (byte for byte the ones

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gltf_validator.hpp"
+#include "semanticmesh/io/jpeg.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "test_support.hpp"
 
@@ -88,7 +89,7 @@ TEST(Cli, InfoOnAMissingFileExitsOne) {
 
 TEST(Cli, ConvertKeepsGroupsAndTextureCoordinatesUnchanged) {
   TempDir dir;
-  write_text(dir / "facade.jpg", "x");
+  ASSERT_TRUE(io::write_jpeg(dir / "facade.jpg", ImageRgb(2, 2)).empty());
   const MeshSoup original = testing::grid_soup(6, 4, true, true);
   ASSERT_TRUE(io::write_obj(original, dir / "in.obj").empty());
   const auto r =

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -170,9 +171,7 @@ const fs::path& district() {
   static TempDir dir;
   static const fs::path d = [] {
     const fs::path p = dir / "d";
-    const auto r = run_semanticmesh({"synth", "--out", p.string(), "--buildings", "9",
-                                     "--tile-size", "40", "--bad-placements", "0.1"});
-    EXPECT_EQ(r.exit_code, 0) << r.err;
+    testing::synth_nine_buildings(p);
     return p;
   }();
   return d;
@@ -187,35 +186,8 @@ std::vector<std::string> run_args(const fs::path& out, std::vector<std::string> 
 // timings; the journal's lines come in another order). `b` may hold more: a shard's
 // shard.json, an MPI run's parts/.
 void expect_same_outputs(const fs::path& a, const fs::path& b) {
-  auto files = [](const fs::path& root) {
-    std::set<std::string> names;
-    for (auto it = fs::recursive_directory_iterator(root); it != fs::recursive_directory_iterator();
-         ++it) {
-      const std::string rel = fs::relative(it->path(), root).generic_string();
-      if (rel == "parts") {
-        it.disable_recursion_pending();
-        continue;
-      }
-      if (it->is_regular_file() && rel != "journal.jsonl" && rel != "report.json" &&
-          rel != "components.csv" && rel != "shard.json")
-        names.insert(rel);
-    }
-    return names;
-  };
-  const std::set<std::string> names_a = files(a), names_b = files(b);
-  EXPECT_EQ(names_a, names_b);
-  EXPECT_TRUE(names_a.count("metadata.xml"));
-  EXPECT_TRUE(names_a.count("tileset.json"));
-  for (const std::string& n : names_a) {
-    if (names_b.count(n)) {
-      EXPECT_TRUE(read_text(a / n) == read_text(b / n)) << n << " differs";
-    }
-  }
-  expect_same_text(without_timings(json::parse(read_text(a / "report.json"))).dump(1),
-                   without_timings(json::parse(read_text(b / "report.json"))).dump(1),
-                   "report.json");
-  expect_same_text(csv_without_timings(a / "components.csv"),
-                   csv_without_timings(b / "components.csv"), "components.csv");
+  testing::expect_same_outputs(a, b);
+  EXPECT_TRUE(fs::exists(a / "tileset.json"));
   // The journals hold the same lines.
   auto lines = [](const fs::path& journal) {
     std::multiset<std::string> out;
@@ -448,9 +420,13 @@ TEST(Shards, AnUnreadableTileGivesTheOneProcessReport) {
 // mpirun (ctest label mpi).
 
 #ifdef SEMANTICMESH_MPIEXEC
-testing::CommandResult mpirun(int ranks, const std::vector<std::string>& args) {
-  // As run_semanticmesh, with mpirun in front (the arguments hold no quote).
-  std::string cmd = SEMANTICMESH_MPIEXEC;
+testing::CommandResult mpirun(int ranks, const std::vector<std::string>& args,
+                              int timeout_seconds = 0) {
+  // As run_semanticmesh, with mpirun in front (the arguments hold no quote); with a
+  // timeout, a job that hangs is killed (exit 124) rather than the test.
+  std::string cmd;
+  if (timeout_seconds > 0) cmd = "timeout -k 10 " + std::to_string(timeout_seconds) + " ";
+  cmd += SEMANTICMESH_MPIEXEC;
   cmd += " -np ";
   cmd += std::to_string(ranks);
   cmd += " --oversubscribe --allow-run-as-root ";
@@ -498,6 +474,27 @@ TEST(Mpi, TwoRanksGiveTheOneProcessBytes) {
   const auto refused = mpirun(2, args);
   EXPECT_EQ(refused.exit_code, 1);
   EXPECT_NE(refused.err.find("--resume"), std::string::npos) << refused.err;
+}
+
+// Rank 0 takes OUT's lock as `run` does: while another run holds it, --mpi is refused with
+// the holder's pid before anything is written, and every rank ends.
+TEST(Mpi, AHeldOutIsRefusedWithTheHoldersPid) {
+  TempDir dir;
+  const fs::path out = dir / "mpi";
+  fs::create_directories(out);
+  testing::CommandResult refused;
+  {
+    const testing::HeldLock holder(out / "run.lock");
+    ASSERT_TRUE(holder.held());
+    refused = mpirun(2, run_args(out, {"--mpi", "--block-tiles", "2"}), 120);
+  }
+  EXPECT_EQ(refused.exit_code, 1) << refused.out << refused.err;  // 124: it hung
+  EXPECT_NE(
+      refused.err.find("another run is using this --out (pid " + std::to_string(::getpid()) + ")"),
+      std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(fs::exists(out / "parts"));
+  EXPECT_FALSE(fs::exists(out / "journal.jsonl"));
 }
 #else
 TEST(Mpi, TwoRanksGiveTheOneProcessBytes) {

@@ -270,6 +270,11 @@ std::vector<SplitBuilding> Splitter::skip_tile(size_t tile) {
   return out;
 }
 
+void Splitter::mark_incomplete(size_t tile) {
+  for (int32_t b : impl_->footprints_of_tile[tile])
+    impl_->incomplete[b] = 1;
+}
+
 const std::vector<int32_t>& Splitter::footprints_of_tile(size_t tile) const {
   return impl_->footprints_of_tile[tile];
 }

@@ -13,11 +13,17 @@ namespace semanticmesh {
 
 enum class Severity { Warning, Error };
 
+// What a warning says was left out of what was read, so a caller can tell "read as it
+// is" from "read, but not all of it" without searching the text (an error loses the
+// whole value anyway).
+enum class Lost { Nothing, Appearance, Geometry };  // Appearance: materials or textures
+
 struct Diagnostic {
   Severity severity = Severity::Error;
   std::string file;  // empty when the problem is not tied to a file
   int64_t line = 0;  // 1-based; 0 when not tied to a line
   std::string message;
+  Lost lost = Lost::Nothing;
 };
 
 // "file:line: error: message" (the shape compilers use, so editors can jump to it).
@@ -27,12 +33,13 @@ class Diagnostics {
  public:
   void add(Diagnostic d) { items_.push_back(std::move(d)); }
   void error(std::string file, int64_t line, std::string message);
-  void warning(std::string file, int64_t line, std::string message);
+  void warning(std::string file, int64_t line, std::string message, Lost lost = Lost::Nothing);
   void append(const Diagnostics& other);
 
   bool has_errors() const;
   size_t error_count() const;
   size_t warning_count() const;
+  Lost worst_loss() const;  // the most a warning says was lost
   bool empty() const { return items_.empty(); }
   const std::vector<Diagnostic>& items() const { return items_; }
   auto begin() const { return items_.begin(); }

@@ -5,6 +5,7 @@
 // Thread safety: free functions over their arguments; safe to call concurrently.
 
 #include <filesystem>
+#include <string>
 
 #include "semanticmesh/core/diagnostics.hpp"
 #include "semanticmesh/core/image.hpp"
@@ -19,5 +20,10 @@ Diagnostics write_jpeg(const std::filesystem::path& path, const ImageRgb& image,
 // JPEG or PNG (any bit depth; grey is expanded to RGB). An alpha channel is dropped with
 // a warning. Errors: missing file, another format, a corrupt or truncated file.
 Result<ImageRgb> read_image(const std::filesystem::path& path);
+
+// Whether `path` looks like a whole JPEG or PNG without decoding it (a tile's texture
+// may be 8k x 8k): its header parses and its end marker is there (JPEG EOI, PNG IEND),
+// which is what a cut-short transfer loses. Empty when it does; else what is wrong.
+std::string image_problem(const std::filesystem::path& path);
 
 }  // namespace semanticmesh::io

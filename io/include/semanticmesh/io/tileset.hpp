@@ -25,6 +25,7 @@ namespace semanticmesh::io {
 struct TileFiles {
   std::string name;                         // the folder name, "Tile_+001_-002"
   std::vector<std::filesystem::path> objs;  // the OBJs that make up the tile, sorted
+  std::string problem;  // why the folder has nothing to read (objs empty), else empty
 };
 
 struct TileSetLayout {
@@ -40,9 +41,10 @@ struct TileSetReadOptions {
 };
 
 // Errors: DIR missing or not a folder, no DIR/metadata.xml, the metadata's own errors,
-// no DIR/Data folder, a negative lod, no usable tile at all. Warnings (in the result's
-// diagnostics; the tile is skipped): a Tile_* folder without its root OBJ, or without
-// files of the requested level of detail (the warning lists the levels it has).
+// no DIR/Data folder, a negative lod, no usable tile at all. A Tile_* folder without its
+// root OBJ, or without files of the requested level of detail, is a tile with `problem`
+// set (the buildings on it must be known to be incomplete) and the same text as a
+// warning (it lists the levels the folder has).
 Result<TileSetLayout> read_tileset_layout(const std::filesystem::path& dir,
                                           const TileSetReadOptions& options = {});
 

@@ -33,6 +33,10 @@ struct RunOptions {
   // Metres: a placement without a building id goes to the footprint its centre lies in or
   // this close to.
   double placement_tolerance = 2.0;
+  // A building with more faces is not fused (its fusion would hold about 1 kB a face on
+  // every thread): it is written as split, its placements failed "skipped: too large".
+  // 0: sized for the machine (physical memory / threads / 4 kB).
+  size_t max_building_faces = 0;
   // Runs on many machines (blocks.hpp): `shard` processes shard K of N of the district's
   // blocks of `block_tiles` tiles into `out`, with a shard.json for `merge`; `mpi` (under
   // mpirun) has rank 0 hand out blocks to every rank and merge their parts into `out`.

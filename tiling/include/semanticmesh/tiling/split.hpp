@@ -84,6 +84,9 @@ class Splitter {
   // A tile not read (a resumed run that needs nothing from it, or one that failed to
   // load): buildings that waited only for it are released, marked incomplete.
   std::vector<SplitBuilding> skip_tile(size_t tile);
+  // A tile that will be added but was read only in part (its file cut short): every
+  // building on it is released marked incomplete. Before add_tile.
+  void mark_incomplete(size_t tile);
   // Releases the buildings still waiting (tiles never added), marked incomplete.
   std::vector<SplitBuilding> finish();
 
