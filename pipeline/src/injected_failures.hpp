@@ -1,10 +1,12 @@
 #pragma once
 // A debugging aid (internal to pipeline): SEMANTICMESH_FAIL=stage:name[,stage:name...]
 // makes that part of a district run throw where it runs - load:<tile>, split:<tile>,
-// fuse:<building>, write:<building> - so that what each flow-graph node does with an
-// exception (a CGAL precondition, std::bad_alloc) can be tested and seen. Unset: nothing.
+// fuse:<building>, write:<building>; with ":oom" after it, std::bad_alloc - so that what
+// each flow-graph node does with an exception (a CGAL precondition, running out of memory)
+// can be tested and seen. Unset: nothing.
 
 #include <cstdlib>
+#include <new>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -25,8 +27,12 @@ class InjectedFailures {
     return f;
   }
 
+  // Throws std::runtime_error for "stage:name", std::bad_alloc for "stage:name:oom".
   void maybe_throw(const char* stage, const std::string& name) const {
-    if (at_.empty() || !at_.count(std::string(stage) + ":" + name)) return;
+    if (at_.empty()) return;
+    const std::string key = std::string(stage) + ":" + name;
+    if (at_.count(key + ":oom")) throw std::bad_alloc();
+    if (!at_.count(key)) return;
     throw std::runtime_error(std::string("injected failure (SEMANTICMESH_FAIL) in ") + stage +
                              " of " + name);
   }

@@ -370,6 +370,30 @@ TEST(Faults, ABuildingWhoseWritingThrowsIsWrittenByTheResume) {
             without_timings(*building(intact_report(), "b0004")));
 }
 
+// Running out of memory in one building fails that building only.
+TEST(Faults, OutOfMemoryInOneBuildingFailsThatBuildingOnly) {
+  TempDir dir;
+  const fs::path out = dir / "out";
+  const auto r = testing::run_shell(with_failures("fuse:b0002:oom", run_args(district(), out)));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("building b0002: internal error while fusing the building: out of memory "
+                       "(std::bad_alloc)"),
+            std::string::npos)
+      << r.err;
+  const json report = json::parse(read_text(out / "report.json"));
+  for (const auto& was : intact_report()["buildings"]) {
+    const json* now = building(report, was["id"].get<std::string>());
+    ASSERT_NE(now, nullptr);
+    if (was["id"] != "b0002") {
+      EXPECT_EQ(without_timings(*now), without_timings(was));
+      continue;
+    }
+    EXPECT_EQ((*now)["faces_out"], was["faces_in"]);  // written as split
+    for (const auto& c : (*now)["components"])
+      EXPECT_EQ(c["status"], "failed");
+  }
+}
+
 // A tile whose reading or splitting throws costs its buildings, as an unreadable one.
 TEST(Faults, ATileWhoseLoadOrSplitThrowsIsAFailedTile) {
   for (const std::string stage : {"load", "split"}) {
