@@ -81,21 +81,21 @@ std::vector<TileExtent> estimate_unknown_extents(std::vector<TileExtent> extents
     all_lo = {-big, -big};
     all_hi = {big, big};
   }
-  const std::optional<AxisFit> fx = xs.empty() ? std::nullopt : std::optional(fit_axis(xs));
-  const std::optional<AxisFit> fy = ys.empty() ? std::nullopt : std::optional(fit_axis(ys));
+  const bool grid = !xs.empty();  // xs and ys hold the same tiles
+  const AxisFit fx = grid ? fit_axis(xs) : AxisFit{}, fy = grid ? fit_axis(ys) : AxisFit{};
   for (size_t k = 0; k < extents.size(); ++k) {
     if (known[k]) continue;
     TileExtent& e = extents[k];
     const auto cell = tile_cell(e.name);
-    if (!cell || !fx || !fy) {
+    if (!cell || !grid) {
       e.lo = all_lo;
       e.hi = all_hi;
       continue;
     }
-    const double cx = fx->offset + fx->pitch * (*cell)[0];
-    const double cy = fy->offset + fy->pitch * (*cell)[1];
-    e.lo = {cx - fx->half, cy - fy->half};
-    e.hi = {cx + fx->half, cy + fy->half};
+    const double cx = fx.offset + fx.pitch * (*cell)[0];
+    const double cy = fy.offset + fy.pitch * (*cell)[1];
+    e.lo = {cx - fx.half, cy - fy.half};
+    e.hi = {cx + fx.half, cy + fy.half};
   }
   return extents;
 }
