@@ -437,7 +437,12 @@ bool open_journal(Job& job, const ordered_json& inputs, const ordered_json& shar
   if (!job.o.resume || !fs::exists(path) || fs::file_size(path) == 0) {
     ordered_json run = {{"type", "run"}, {"inputs", inputs}};
     if (!shard.is_null()) run["shard"] = shard;
-    job.journal->append(run);
+    if (!job.journal->append(run)) {  // nothing could be recorded: no run to speak of
+      std::cerr << path.string()
+                << ": error: cannot write the run journal (a full disk or a file-size limit?); "
+                   "nothing was run\n";
+      return false;
+    }
   }
   return true;
 }

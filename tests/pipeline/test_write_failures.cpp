@@ -159,6 +159,26 @@ TEST(WriteFailures, AFileSizeLimitLeavesNoPartialFileAndResumeFinishes) {
   expect_same_outputs(d.reference, out);
 }
 
+// A journal whose first line cannot be written: nothing is run (no building could be
+// recorded), and the error says so.
+TEST(WriteFailures, AJournalThatCannotBeStartedRunsNothing) {
+  const District& d = two_buildings();
+  TempDir dir;
+  const fs::path out = dir / "out";
+  testing::CommandResult r;
+  {
+    // The lock's pid and the error (the test reads it from a file) fit; the run line not.
+    const FileSizeLimit fsize(300, false);
+    r = run_semanticmesh(district_run_args(d.dir, out));
+  }
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find((out / "journal.jsonl").string() + ": error: cannot write the run journal"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out / "report.json"));
+  EXPECT_TRUE(fs::is_empty(out / "buildings"));
+}
+
 TEST(WriteFailures, AFullDiskLeavesNoPartialFileAndResumeFinishes) {
   if (testing::run_shell("unshare -rm true").exit_code != 0)
     GTEST_SKIP() << "no user and mount namespaces here (unshare -rm): no small disk to fill";
