@@ -69,27 +69,31 @@ semanticmesh_test(test_bad_inputs SOURCES pipeline/test_bad_inputs.cpp pipeline/
   LIBS semanticmesh::io nlohmann_json::nlohmann_json)
 add_dependencies(test_bad_inputs semanticmesh)
 target_compile_definitions(test_bad_inputs PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-# test_shards: the block partition, `run --shard` + `merge`, and `run --mpi` under mpirun
-# (its Mpi.* tests carry the label mpi; without MPI in the build they check that --mpi says
-# so, and skip).
-add_executable(test_shards pipeline/test_shards.cpp)
-target_link_libraries(test_shards PRIVATE semanticmesh::pipeline semanticmesh::tiling
-                      nlohmann_json::nlohmann_json test_support GTest::gtest_main)
-semanticmesh_target_defaults(test_shards)
-add_dependencies(test_shards semanticmesh)
-if(SEMANTICMESH_WITH_MPI)
-  target_compile_definitions(test_shards PRIVATE SEMANTICMESH_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-endif()
-gtest_discover_tests(test_shards TEST_FILTER "-Mpi.*" DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT})
-# Under the sanitizers the ranks record full malloc stacks (slower), so that
-# tests/sanitize/lsan.supp can tell Open MPI's own leaks by its library frames.
-set(mpi_env "")
-if(SEMANTICMESH_SANITIZE)
-  set(mpi_env ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::fast_unwind_on_malloc=0")
-endif()
-gtest_discover_tests(test_shards TEST_FILTER "Mpi.*" DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT} LABELS mpi ${mpi_env})
+# A command-line test program whose tests matching `mpi_filter` run under mpirun (label
+# mpi; without MPI in the build they check that --mpi says so, and skip). Under the
+# sanitizers the ranks record full malloc stacks (slower), so that tests/sanitize/lsan.supp
+# can tell Open MPI's own leaks by its library frames.
+function(semanticmesh_mpi_test target source mpi_filter)
+  add_executable(${target} ${source})
+  target_link_libraries(${target} PRIVATE ${ARGN} nlohmann_json::nlohmann_json test_support
+                        GTest::gtest_main)
+  semanticmesh_target_defaults(${target})
+  add_dependencies(${target} semanticmesh)
+  if(SEMANTICMESH_WITH_MPI)
+    target_compile_definitions(${target} PRIVATE SEMANTICMESH_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
+  set(mpi_env "")
+  if(SEMANTICMESH_SANITIZE)
+    set(mpi_env ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::fast_unwind_on_malloc=0")
+  endif()
+  gtest_discover_tests(${target} TEST_FILTER "-${mpi_filter}" DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT})
+  gtest_discover_tests(${target} TEST_FILTER "${mpi_filter}" DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT} LABELS mpi ${mpi_env})
+endfunction()
+# test_shards: the block partition, `run --shard` + `merge`, and `run --mpi` (Mpi.*).
+semanticmesh_mpi_test(test_shards pipeline/test_shards.cpp "Mpi.*" semanticmesh::pipeline
+                      semanticmesh::tiling)
 # test_write_failures: a file-size limit and a full disk through `run` (no partial file,
 # the file named, --resume finishes), and the journal's own writes (its internal
 # journal.hpp).
@@ -99,19 +103,8 @@ semanticmesh_test(test_write_failures
 add_dependencies(test_write_failures semanticmesh)
 target_include_directories(test_write_failures PRIVATE ${CMAKE_SOURCE_DIR}/pipeline/src)
 # test_bad_tiles: every kind of unreadable tile through run, --shard + merge, and --mpi
-# (its *Mpi tests carry the label mpi, as test_shards' do).
-add_executable(test_bad_tiles pipeline/test_bad_tiles.cpp)
-target_link_libraries(test_bad_tiles PRIVATE nlohmann_json::nlohmann_json test_support
-                      GTest::gtest_main)
-semanticmesh_target_defaults(test_bad_tiles)
-add_dependencies(test_bad_tiles semanticmesh)
-if(SEMANTICMESH_WITH_MPI)
-  target_compile_definitions(test_bad_tiles PRIVATE SEMANTICMESH_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-endif()
-gtest_discover_tests(test_bad_tiles TEST_FILTER "-*Mpi*" DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT})
-gtest_discover_tests(test_bad_tiles TEST_FILTER "*Mpi*" DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT} LABELS mpi ${mpi_env})
+# (its *Mpi* tests), and exceptions injected in each flow-graph node.
+semanticmesh_mpi_test(test_bad_tiles pipeline/test_bad_tiles.cpp "*Mpi*")
 semanticmesh_test(test_synth SOURCES synth/test_district.cpp synth/test_facade_block.cpp
   synth/test_components.cpp synth/test_photogrammetric.cpp LIBS semanticmesh::synth semanticmesh::io)
 semanticmesh_test(test_fuser SOURCES fusion/test_fuser.cpp fusion/test_fuse_district.cpp
