@@ -764,7 +764,10 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
       }
     };
     flow::function_node<TileMsg, LoadedTile> load(g, flow::unlimited, [&](const TileMsg& m) {
-      LoadedTile t{m.seq, m.tile, m.skip, std::nullopt, {}, 0};
+      LoadedTile t;
+      t.seq = m.seq;
+      t.tile = m.tile;
+      t.skip = m.skip;
       if (m.skip) return t;
       const auto t0 = Clock::now();
       try {
