@@ -20,6 +20,7 @@
 
 #include "semanticmesh/core/mesh.hpp"
 #include "semanticmesh/core/semantic.hpp"
+#include "semanticmesh/core/stopwatch.hpp"
 #include "semanticmesh/core/vec_math.hpp"
 
 namespace semanticmesh::baselines {
@@ -38,10 +39,6 @@ using Clock = std::chrono::steady_clock;
 constexpr int32_t kCut = -1;
 int32_t component_origin(size_t record) {
   return -2 - static_cast<int32_t>(record);
-}
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
 // Carries face origins through corefinement: a split face's pieces and a face copied from

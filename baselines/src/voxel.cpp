@@ -16,17 +16,13 @@
 
 #include "semanticmesh/core/geometry.hpp"
 #include "semanticmesh/core/semantic.hpp"
+#include "semanticmesh/core/stopwatch.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/fusion/fuse_building.hpp"
 
 namespace semanticmesh::baselines {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 struct VdbMesh {
   std::vector<openvdb::Vec3s> points;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <numbers>
 
 #include "plane2d.hpp"
 #include "semanticmesh/core/vec_math.hpp"
@@ -13,7 +14,6 @@ namespace semanticmesh::fusion::detail {
 namespace {
 
 constexpr double kEps = 1e-9;
-constexpr double kPi = 3.141592653589793;
 
 // Edges of `faces` that only one of them has: where the remeshed region meets the rest.
 std::vector<Segment> region_outline(const std::vector<Tri>& tris, const std::vector<Vec2>& u,
@@ -134,8 +134,8 @@ void snap_corners_to_creases(const PatchInU& in, const std::vector<bool>& corner
     double best = hair;
     Vec2 to = q;
     for (const auto& [ab, faces] : faces_of_edge) {
-      if (faces.size() != 2 ||
-          semanticmesh::dot(unit_normal(faces[0]), unit_normal(faces[1])) > std::cos(kPi / 6))
+      if (faces.size() != 2 || semanticmesh::dot(unit_normal(faces[0]), unit_normal(faces[1])) >
+                                   std::cos(std::numbers::pi / 6))
         continue;
       const Vec2 &a = in.u[ab.first], &b = in.u[ab.second];
       const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;

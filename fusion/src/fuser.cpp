@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <optional>
 #include <set>
 #include <unordered_map>
@@ -40,7 +41,6 @@ using TriangleList = std::vector<Kernel::Triangle_3>;
 using Primitive = CGAL::AABB_triangle_primitive<Kernel, TriangleList::const_iterator>;
 using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
 
-constexpr double kPi = 3.141592653589793;
 // Faces turned more than 60 degrees from the wall (ground, roof, the next wall round a
 // corner) are left out of the frames' smoothing; the sharp-edge test sees them all.
 constexpr double kWallCos = 0.5;
@@ -50,7 +50,7 @@ constexpr const char* kCrossesCrease =
     "follow it; one bent over the edge (the library's cornice) can";
 
 double angle_deg(const Vec3& a, const Vec3& b) {
-  return std::acos(std::clamp(dot(a, b) / (norm(a) * norm(b)), -1.0, 1.0)) * 180 / kPi;
+  return std::acos(std::clamp(dot(a, b) / (norm(a) * norm(b)), -1.0, 1.0)) * 180 / std::numbers::pi;
 }
 Vec3 to_vec(const Point3& p) {
   return {p.x(), p.y(), p.z()};
@@ -217,7 +217,8 @@ std::vector<bool> rim_corners(const MeshSoup& c, const std::vector<int32_t>& rim
     const Vec3& q = c.positions[rim[k]];
     const Vec3& r = c.positions[rim[(k + 1) % n]];
     const Vec3 a = sub(q, p), b = sub(r, q);
-    out[k] = norm(a) > 0 && norm(b) > 0 && dot(a, b) < std::cos(kPi / 180) * norm(a) * norm(b);
+    out[k] = norm(a) > 0 && norm(b) > 0 &&
+             dot(a, b) < std::cos(std::numbers::pi / 180) * norm(a) * norm(b);
   }
   return out;
 }

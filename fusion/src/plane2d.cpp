@@ -43,21 +43,6 @@ double rim_parameter(const std::vector<Vec2>& rim, const Vec2& p) {
   return -1;
 }
 
-double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
-  const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
-  const double t =
-      l2 > 0 ? std::clamp(((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2, 0.0, 1.0) : 0.0;
-  return std::hypot(p[0] - a[0] - t * dx, p[1] - a[1] - t * dy);
-}
-
-double segment_distance_squared(const Vec2& p, const Vec2& a, const Vec2& b) {
-  const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
-  const double t =
-      l2 > 0 ? std::clamp(((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2, 0.0, 1.0) : 0.0;
-  const double ex = p[0] - a[0] - t * dx, ey = p[1] - a[1] - t * dy;
-  return ex * ex + ey * ey;
-}
-
 double mean_edge(const std::vector<Vec2>& polygon) {
   double perimeter = 0;
   for (size_t k = 0; k < polygon.size(); ++k) {

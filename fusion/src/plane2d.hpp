@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "semanticmesh/core/vec.hpp"
+#include "semanticmesh/core/vec_math.hpp"  // segment_distance
 
 namespace semanticmesh::fusion::detail {
 
@@ -24,9 +25,6 @@ bool inside_polygon(const std::vector<Vec2>& poly, const Vec2& p);
 // Position of p along the closed polyline `rim` as k + t when it lies on edge k (within
 // 1e-9 relative), or -1.
 double rim_parameter(const std::vector<Vec2>& rim, const Vec2& p);
-double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b);
-// The same, squared (no square root: for the nearest of many segments).
-double segment_distance_squared(const Vec2& p, const Vec2& a, const Vec2& b);
 // Mean edge length of a closed polygon.
 double mean_edge(const std::vector<Vec2>& polygon);
 // The upper median of `values` (by selection, reordering them), or `if_empty`.

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "glb_buffer.hpp"
+#include "semanticmesh/core/vec_math.hpp"
 
 namespace semanticmesh::io::detail {
 
@@ -21,16 +22,8 @@ Vec3 y_up(const Vec3& enu) {
   return {enu[0], enu[2], -enu[1]};
 }
 
-Vec3 sub(const Vec3& a, const Vec3& b) {
-  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-}
-
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-
 // Unit length, or empty for a zero or non-finite vector.
-std::optional<Vec3> normalized(const Vec3& v) {
+std::optional<Vec3> unit_or_none(const Vec3& v) {
   const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
   if (!(len > 0) || !std::isfinite(len)) return std::nullopt;
   return Vec3{v[0] / len, v[1] / len, v[2] / len};
@@ -145,10 +138,10 @@ std::vector<GlbPrimitive> build_primitives(const MeshSoup& soup,
         prim.positions.push_back(static_cast<float>(x));
 
       std::optional<Vec3> n;
-      if (c.normal != kNone) n = normalized(transform.normal(soup.normals[c.normal]));
+      if (c.normal != kNone) n = unit_or_none(transform.normal(soup.normals[c.normal]));
       // No usable normal of its own: the smooth one of its group; up when even that is
       // zero (a vertex of degenerate faces only), since glTF requires unit normals.
-      if (!n) n = normalized(transform.normal(smooth.at(pair_key(prim.feature, c.position))));
+      if (!n) n = unit_or_none(transform.normal(smooth.at(pair_key(prim.feature, c.position))));
       for (double x : n.value_or(Vec3{0, 1, 0}))
         prim.normals.push_back(static_cast<float>(x));
 

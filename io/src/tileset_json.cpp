@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "json_file.hpp"
 #include "semanticmesh/io/text_file.hpp"
@@ -10,8 +11,6 @@ namespace semanticmesh::io {
 namespace {
 
 using nlohmann::ordered_json;
-
-constexpr double kPi = 3.14159265358979323846;
 
 template <size_t N>
 bool all_finite(const std::array<double, N>& values) {
@@ -44,8 +43,9 @@ void check_tile(const TilesetNode& tile, const std::string& where, const std::st
     return;
   }
   // West above east is allowed: the region crosses the antimeridian.
-  if (std::abs(r[0]) > kPi || std::abs(r[2]) > kPi) problem("region longitude outside [-pi, pi]");
-  if (std::abs(r[1]) > kPi / 2 || std::abs(r[3]) > kPi / 2) {
+  if (std::abs(r[0]) > std::numbers::pi || std::abs(r[2]) > std::numbers::pi)
+    problem("region longitude outside [-pi, pi]");
+  if (std::abs(r[1]) > std::numbers::pi / 2 || std::abs(r[3]) > std::numbers::pi / 2) {
     problem("region latitude outside [-pi/2, pi/2]");
   }
   if (r[1] > r[3]) problem("region south above north");

@@ -10,6 +10,7 @@
 #include "semanticmesh/baselines/boolean.hpp"
 #include "semanticmesh/baselines/voxel.hpp"
 #include "semanticmesh/core/geometry.hpp"
+#include "semanticmesh/core/stopwatch.hpp"
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/core/vec_math.hpp"
@@ -19,11 +20,6 @@
 
 namespace semanticmesh::pipeline {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 constexpr const char* kClosingGroup = "closing";
 // Sample spacings of β, as `fuse` measures it: per component and for the building.

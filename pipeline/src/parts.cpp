@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "journal.hpp"
+#include "semanticmesh/core/stopwatch.hpp"
 #include "semanticmesh/io/durable_file.hpp"
 #include "semanticmesh/io/text_file.hpp"
 #include "semanticmesh/pipeline/cli.hpp"
@@ -19,10 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using nlohmann::ordered_json;
-
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 struct Shard {
   fs::path dir;
@@ -211,7 +208,7 @@ int merge_checked(const std::vector<Shard>& shards, const fs::path& out, bool qu
   for (const auto& w : first.value("input_warnings", ordered_json::array()))
     summary.input_warnings.push_back(w.get<std::string>());
   summary.tiles_total = first.value("tiles_total", size_t{0});
-  summary.seconds = {{"wall", since(start)},
+  summary.seconds = {{"wall", seconds_since(start)},
                      {"load", load},
                      {"split", split},
                      {"write", write},

@@ -28,6 +28,7 @@
 #include "progress.hpp"
 #include "run_report.hpp"
 #include "semanticmesh/core/repair.hpp"
+#include "semanticmesh/core/stopwatch.hpp"
 #include "semanticmesh/fusion/fuse_building.hpp"
 #include "semanticmesh/fusion/quality.hpp"
 #include "semanticmesh/io/component_library.hpp"
@@ -53,10 +54,6 @@ namespace {
 namespace fs = std::filesystem;
 namespace flow = oneapi::tbb::flow;
 using nlohmann::ordered_json;
-
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 // A building's or a remainder's files (stem.obj, .mtl, .glb and their .part files), after
 // one of them could not be written.
@@ -383,7 +380,7 @@ BuildingDone fuse_one(const Job& job, BuildingJob in) {
                  {"gamma", fusion::face_count_ratio(out.face_count(), b.faces, library_faces)},
                  {"seam_vertices_welded", b.seam_vertices_welded},
                  {"components", std::move(comps)},
-                 {"seconds", {{"fuse", since(start)}}}};
+                 {"seconds", {{"fuse", seconds_since(start)}}}};
   if (!missing.empty()) done.record["appearance_lost"] = std::move(missing);
   done.mesh = std::move(out);
   return done;
@@ -780,7 +777,7 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
         t.diagnostics.error(layout.tiles[m.tile].name, 0,
                             "internal error while reading it: " + current_exception_message());
       }
-      t.seconds = since(t0);
+      t.seconds = seconds_since(t0);
       return t;
     });
 
@@ -819,7 +816,7 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
         }
       }
       job.say(w);
-      d.record["seconds"]["write"] = since(t0);
+      d.record["seconds"]["write"] = seconds_since(t0);
       d.mesh = MeshSoup();  // written: nothing more to hold
       if (!w.has_errors()) return true;
       // Not half a building: what of it was written goes (a resume writes it whole).
@@ -927,7 +924,7 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
           if (glb) rec["glb"] = std::move(*glb);
         }
         job.say(w);
-        rec["seconds"] = {{"load", t.seconds}, {"split", since(t0)}};
+        rec["seconds"] = {{"load", t.seconds}, {"split", seconds_since(t0)}};
         // Not recorded (not written, or the journal line failed): a resume writes it again.
         if (w.has_errors() || !job.record({{"type", "tile"}, {"record", rec}})) {
           if (w.has_errors()) remove_outputs(job.out("remainder/" + file_stem(name)));
@@ -971,7 +968,7 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
         }
       }
       load_seconds += t.seconds;
-      split_seconds += since(t0);
+      split_seconds += seconds_since(t0);
       auto token = std::make_shared<TileToken>();
       std::vector<BuildingJob> jobs;
       for (tiling::SplitBuilding& b : released) {
@@ -1081,7 +1078,7 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
   summary.input_warnings = in.input_warnings;
   summary.tiles_total = selection.own_tiles;
   summary.threads = threads;
-  summary.seconds = {{"wall", since(start)},
+  summary.seconds = {{"wall", seconds_since(start)},
                      {"load", load_seconds},
                      {"split", split_seconds},
                      {"write", write_seconds}};

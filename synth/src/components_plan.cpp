@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "random.hpp"
+#include "semanticmesh/core/vec_math.hpp"
 
 namespace semanticmesh::synth::detail {
 namespace {
@@ -11,7 +12,9 @@ namespace {
 constexpr double kBay = 3.0;
 constexpr double kWallMargin = 1.0;
 
-Vec3 normalized(const Vec3& v) {
+// v / |v| by division, not core's multiplication by the reciprocal: the synthetic
+// districts' bytes (and the results measured on them) depend on the rounding.
+Vec3 unit_by_division(const Vec3& v) {
   const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
   return {v[0] / n, v[1] / n, v[2] / n};
 }
@@ -27,14 +30,10 @@ void add_pose_noise(Placement& p, Rng& rng) {
   Vec3 n = p.normal;
   for (double& c : n)
     c += 0.025 * rng.normal();
-  p.normal = normalized(n);
+  p.normal = unit_by_division(n);
   const double d = p.up[0] * p.normal[0] + p.up[1] * p.normal[1] + p.up[2] * p.normal[2];
-  p.up =
-      normalized({p.up[0] - d * p.normal[0], p.up[1] - d * p.normal[1], p.up[2] - d * p.normal[2]});
-}
-
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  p.up = unit_by_division(
+      {p.up[0] - d * p.normal[0], p.up[1] - d * p.normal[1], p.up[2] - d * p.normal[2]});
 }
 
 // Rodrigues: v turned by `angle` about the unit `axis`.
@@ -60,8 +59,8 @@ void add_detection_error(Placement& p, Rng& rng) {
   const double xy = std::sqrt(1 - z * z);
   const Vec3 axis{xy * std::cos(phi), xy * std::sin(phi), z};
   const double angle = rng.uniform(0, 3.0) * 3.141592653589793 / 180;
-  p.normal = normalized(rotated(n, axis, angle));
-  p.up = normalized(rotated(u, axis, angle));
+  p.normal = unit_by_division(rotated(n, axis, angle));
+  p.up = unit_by_division(rotated(u, axis, angle));
   p.width *= rng.uniform(0.9, 1.1);
   p.height *= rng.uniform(0.9, 1.1);
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "random.hpp"
 
@@ -11,7 +12,6 @@ namespace {
 
 constexpr double kLot = 32.0;    // lot pitch: 26 m of building room and a 6 m street
 constexpr double kStart = 23.0;  // first lot corner: tile borders cut through buildings
-constexpr double kPi = 3.141592653589793;
 
 int columns(int buildings) {
   return std::max(1, static_cast<int>(std::ceil(std::sqrt(buildings))));
@@ -67,7 +67,7 @@ void make_shape(BuildingPlan& p, Rng& rng) {
     }
     case Shape::Cylinder: {
       const double r = rng.uniform(6, 11);
-      p.rings = {{WallCurve::arc({cx, cy}, r, -kPi / 2, 2 * kPi)}};
+      p.rings = {{WallCurve::arc({cx, cy}, r, -std::numbers::pi / 2, 2 * std::numbers::pi)}};
       break;
     }
   }

@@ -5,6 +5,8 @@
 #include <boost/geometry/index/rtree.hpp>
 #include <cmath>
 
+#include "semanticmesh/core/vec_math.hpp"
+#include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/tiling/geodesy.hpp"
 
 namespace semanticmesh::tiling {
@@ -15,13 +17,6 @@ namespace bgi = boost::geometry::index;
 using BoxPoint = bg::model::point<double, 2, bg::cs::cartesian>;
 using Box = bg::model::box<BoxPoint>;
 using Entry = std::pair<Box, int32_t>;  // a polygon's box, its entry in Impl::entries
-
-double segment_distance(const Point2& p, const Point2& a, const Point2& b) {
-  const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
-  const double t =
-      l2 > 0 ? std::clamp(((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2, 0.0, 1.0) : 0.0;
-  return std::hypot(p[0] - a[0] - t * dx, p[1] - a[1] - t * dy);
-}
 
 // Distance to the ring's edges and whether p is inside it.
 std::pair<double, bool> ring_distance(const Ring& ring, const Point2& p) {
