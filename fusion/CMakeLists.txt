@@ -11,6 +11,7 @@ semanticmesh_module(fusion
   src/surface_scale.cpp
   src/footprint.cpp
   src/plane2d.cpp
+  src/option_names.cpp
   src/embed.cpp
   src/split_rim.cpp
   src/rigid_fit.cpp

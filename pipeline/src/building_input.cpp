@@ -5,6 +5,8 @@
 
 #include "commands.hpp"
 #include "semanticmesh/core/topology.hpp"
+#include "semanticmesh/fusion/option_names.hpp"
+#include "semanticmesh/fusion/option_names.hpp"
 #include "semanticmesh/io/component_library.hpp"
 #include "semanticmesh/io/mesh_file.hpp"
 #include "semanticmesh/io/placements.hpp"
@@ -26,6 +28,7 @@ void add_building_input_options(CLI::App& cmd, BuildingInputArgs& a) {
                  "component library folder (default: ../components beside the mesh's folder)");
   cmd.add_option("--frames", a.frames,
                  "deformation frames: auto (from rim roughness), surface or component")
+      ->check(CLI::IsMember(fusion::frames_names()))
       ->capture_default_str();
   cmd.add_option("--origin", a.origin, "override the frame origin X,Y,Z of the mesh");
   cmd.add_option("--max-distance", a.max_distance,
@@ -34,16 +37,12 @@ void add_building_input_options(CLI::App& cmd, BuildingInputArgs& a) {
 }
 
 int load_building_input(const BuildingInputArgs& a, BuildingInput& in) {
-  if (a.frames == "auto") {
-    in.frames = fusion::FuseOptions::Frames::Auto;
-  } else if (a.frames == "surface") {
-    in.frames = fusion::FuseOptions::Frames::Surface;
-  } else if (a.frames == "component") {
-    in.frames = fusion::FuseOptions::Frames::Component;
-  } else {
+  const std::optional<fusion::FuseOptions::Frames> frames = fusion::parse_frames(a.frames);
+  if (!frames) {  // --frames checks its value; this is for callers that fill args themselves
     std::cerr << "error: --frames must be auto, surface or component\n";
     return kExitUsageError;
   }
+  in.frames = *frames;
   Result<MeshSoup> read = io::read_mesh(a.mesh);
   print_diagnostics(read.diagnostics);
   if (!read) return kExitInputError;

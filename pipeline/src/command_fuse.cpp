@@ -122,7 +122,7 @@ int run_fuse(const FuseArgs& args) {
                       {"building", a.building},
                       {"origin", {in.origin[0], in.origin[1], in.origin[2]}},
                       {"frames", a.frames},
-                      {"component_texture", texture_name(args.texture)}};
+                      {"component_texture", fusion::texture_name(args.texture)}};
   report["input_mesh"] = {
       {"faces", input_faces}, {"border_loops", in.input_loops}, {"repair", in.repair.summary()}};
   report["output_mesh"] = {{"file", out_path},

@@ -19,16 +19,12 @@ struct RunArgs {
 };
 
 int run_run(RunArgs a) {
-  if (a.frames == "auto")
-    a.options.fuse.frames = fusion::FuseOptions::Frames::Auto;
-  else if (a.frames == "surface")
-    a.options.fuse.frames = fusion::FuseOptions::Frames::Surface;
-  else if (a.frames == "component")
-    a.options.fuse.frames = fusion::FuseOptions::Frames::Component;
-  else {
+  const std::optional<fusion::FuseOptions::Frames> frames = fusion::parse_frames(a.frames);
+  if (!frames) {
     std::cerr << "error: --frames must be auto, surface or component\n";
     return kExitUsageError;
   }
+  a.options.fuse.frames = *frames;
   a.options.obj = a.options.glb = a.options.tiles3d = false;
   for (std::string_view f : split(a.formats, ",")) {
     if (f == "obj")
@@ -111,6 +107,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
                   "feature metadata), 3dtiles (tileset.json over the GLBs; implies glb)")
       ->capture_default_str();
   cmd->add_option("--frames", a->frames, "deformation frames: auto, surface or component")
+      ->check(CLI::IsMember(fusion::frames_names()))
       ->capture_default_str();
   add_component_texture_option(*cmd, o.fuse.texture);
   cmd->add_option("--id-field", o.id_field, "the footprints' id field")->capture_default_str();

@@ -586,10 +586,8 @@ ordered_json inputs_json(const RunOptions& o) {
           {"library", o.library.empty() ? "(shipped)" : o.library},
           {"tolerance", o.split.tolerance},
           {"weld_tolerance", o.split.weld_tolerance},
-          {"frames", o.fuse.frames == fusion::FuseOptions::Frames::Auto      ? "auto"
-                     : o.fuse.frames == fusion::FuseOptions::Frames::Surface ? "surface"
-                                                                             : "component"},
-          {"component_texture", texture_name(o.fuse.texture)}};
+          {"frames", fusion::frames_name(o.fuse.frames)},
+          {"component_texture", fusion::texture_name(o.fuse.texture)}};
 }
 
 bool write_tileset_from_journal(const fs::path& out) {

@@ -4,7 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "semanticmesh/fusion/fuser.hpp"
+#include "semanticmesh/fusion/option_names.hpp"
 
 namespace semanticmesh::pipeline {
 
@@ -12,18 +12,13 @@ inline void add_component_texture_option(CLI::App& cmd, fusion::FuseOptions::Tex
   cmd.add_option_function<std::string>(
          "--component-texture",
          [&texture](const std::string& name) {
-           texture = name == "photo" ? fusion::FuseOptions::Texture::Photo
-                                     : fusion::FuseOptions::Texture::Library;
+           texture = fusion::parse_texture(name).value_or(fusion::FuseOptions::Texture::Photo);
          },
          "how fused components are textured: photo (the facade's own texture under each, "
          "where the mesh has one; else as library) or library (the component's material); a "
          "placement's \"texture\" property wins")
-      ->check(CLI::IsMember({"photo", "library"}))
+      ->check(CLI::IsMember(fusion::texture_names()))
       ->default_str("photo");
-}
-
-inline const char* texture_name(fusion::FuseOptions::Texture t) {
-  return t == fusion::FuseOptions::Texture::Photo ? "photo" : "library";
 }
 
 }  // namespace semanticmesh::pipeline
