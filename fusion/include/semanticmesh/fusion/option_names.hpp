@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "semanticmesh/fusion/fuser.hpp"
+#include "semanticmesh/fusion/fuse_options.hpp"
 
 namespace semanticmesh::fusion {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "semanticmesh/fusion/fuser.hpp"
+#include "semanticmesh/fusion/fuse_options.hpp"
 #include "semanticmesh/pipeline/blocks.hpp"
 #include "semanticmesh/tiling/split.hpp"
 
