@@ -109,11 +109,11 @@ semanticmesh_test(test_synth SOURCES synth/test_district.cpp synth/test_facade_b
   synth/test_components.cpp synth/test_photogrammetric.cpp LIBS semanticmesh::synth semanticmesh::io)
 semanticmesh_test(test_fuser SOURCES fusion/test_fuser.cpp fusion/test_fuse_district.cpp
   fusion/test_photo_texture.cpp fusion/test_sceaux.cpp fusion/test_cornice.cpp
-  fusion/test_option_names.cpp
+  fusion/test_option_names.cpp fusion/test_fuse_variants.cpp
   LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
 target_compile_definitions(test_fuser PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-# `compare`: the fusion's ablations (re-triangulation, planar projection) and the command.
-semanticmesh_test(test_compare SOURCES fusion/test_fuse_variants.cpp pipeline/test_compare.cpp
+# `compare`, the command (the fusion's ablations it runs are tested in test_fuser).
+semanticmesh_test(test_compare SOURCES pipeline/test_compare.cpp
   LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
 add_dependencies(test_compare semanticmesh)
 
