@@ -6,7 +6,6 @@
 #include "commands.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/fusion/option_names.hpp"
-#include "semanticmesh/fusion/option_names.hpp"
 #include "semanticmesh/io/component_library.hpp"
 #include "semanticmesh/io/mesh_file.hpp"
 #include "semanticmesh/io/placements.hpp"

@@ -6,7 +6,6 @@
 #include <cmath>
 
 #include "semanticmesh/core/vec_math.hpp"
-#include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/tiling/geodesy.hpp"
 
 namespace semanticmesh::tiling {
