@@ -59,7 +59,7 @@ std::optional<Shard> read_manifest(const fs::path& dir, std::vector<std::string>
                       m["shard"]["count"].is_number_unsigned() &&
                       m["shard"]["index"].get<size_t>() < m["shard"]["count"].get<size_t>() &&
                       m.contains("inputs") && m.contains("placements_without_building") &&
-                      m.contains("failed_tiles") && m.contains("lost_buildings");
+                      m.contains("tile_problems") && m.contains("lost_buildings");
   if (!shaped) {
     problems.push_back(path.string() + ": not a shard manifest of this version of semanticmesh");
     return std::nullopt;
@@ -182,9 +182,7 @@ int merge_checked(const std::vector<Shard>& shards, const fs::path& out, bool qu
     const ordered_json& m = s.manifest;
     for (const auto& c : m["placements_without_building"])
       summary.others.push_back(c);
-    for (const auto& t : m["failed_tiles"])
-      summary.failed_tiles.push_back(t.get<std::string>());
-    for (const auto& t : m.value("tile_problems", ordered_json::array()))
+    for (const auto& t : m["tile_problems"])
       summary.tile_problems.push_back(t);
     for (const auto& b : m.value("buildings_not_written", ordered_json::array()))
       summary.unwritten_buildings.push_back(b.get<std::string>());
@@ -218,10 +216,10 @@ int merge_checked(const std::vector<Shard>& shards, const fs::path& out, bool qu
   const bool tileset_failed =
       formats.find("3dtiles") != std::string::npos && !write_tileset_from_journal(out);
   const run_report::Totals totals = run_report::write(out, summary);
-  const bool complete = summary.failed_tiles.empty() && !write_failed && totals.written &&
+  const bool complete = summary.tile_problems.empty() && !write_failed && totals.written &&
                         !tileset_failed && totals.incomplete_buildings == 0 &&
                         summary.lost_buildings.empty();
-  if (!quiet) print_summary(what, complete, totals, summary.failed_tiles.size(), out);
+  if (!quiet) print_summary(what, complete, totals, summary.tile_problems.size(), out);
   return complete ? kExitOk : kExitInputError;
 }
 
@@ -273,7 +271,6 @@ bool write_shard_manifest(const fs::path& out, const Part& part, const DistrictI
       {"tiles", std::move(tiles)},
       {"extra_tiles", std::move(extra)},
       {"buildings", std::move(buildings)},
-      {"failed_tiles", end.failed_tiles},
       {"tile_problems", end.tile_problems},
       {"lost_buildings", end.lost_buildings},
       {"placements_without_building", end.others},

@@ -19,7 +19,7 @@
 namespace semanticmesh::pipeline {
 
 inline constexpr const char* kShardManifest = "shard.json";
-inline constexpr int kShardFormat = 1;
+inline constexpr int kShardFormat = 2;  // 2: tile_problems in place of failed_tiles
 
 // The district's blocks of o.block_tiles tiles, from the Splitter's visit order.
 BlockPartition make_partition(const DistrictInputs& in, const RunOptions& o);
@@ -37,8 +37,7 @@ Part make_part(const BlockPartition& partition, const ShardSpec& shard);
 // What a part found at its end (for the whole district, merge puts these together).
 struct PartEnd {
   bool complete = false;
-  std::vector<std::string> failed_tiles;              // its own, in visit order
-  std::vector<nlohmann::ordered_json> tile_problems;  // the same, with what and why
+  std::vector<nlohmann::ordered_json> tile_problems;  // its own, in visit order
   nlohmann::ordered_json lost_buildings;              // [{"id", "footprint": index}]
   std::vector<nlohmann::ordered_json> others;         // placements no building took
   std::vector<std::string> unwritten_buildings, unwritten_tiles;

@@ -136,10 +136,10 @@ struct Job {
 
   std::mutex mutex;  // guards everything below
   std::optional<Journal> journal;
-  std::vector<std::string> failed_tiles;    // this run's own tiles not read, or not all of them
-  std::vector<ordered_json> tile_problems;  // the same: what was lost and why
-  std::vector<size_t> failed_reads;         // every tile it lost geometry of (own or extra)
-  std::map<std::string, bool> adopted;      // OUT/textures/...: copied, or left out (broken)
+  // This run's own tiles not read, or not all of them: {"tile", "lost", "reason"}.
+  std::vector<ordered_json> tile_problems;
+  std::vector<size_t> failed_reads;     // every tile it lost geometry of (own or extra)
+  std::map<std::string, bool> adopted;  // OUT/textures/...: copied, or left out (broken)
   bool write_failed = false;
   // Fused but not written: id -> the building's record with "write_error" (the first).
   std::map<std::string, ordered_json> unwritten;
@@ -649,7 +649,8 @@ int run_district_job(const RunOptions& o) {
 }
 
 // Physical memory / threads / 4 kB: fusion holds about 1 kB a face (the CGAL mesh, its
-// search trees and the soups), with room for the tiles in flight.
+// search trees and the soups; measured: the dense Sceaux test, 175k faces, peaks at
+// 188 MB in all), with room for the tiles in flight.
 size_t default_max_building_faces(int threads) {
   const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
   if (pages <= 0 || page <= 0) return 2'000'000;
@@ -769,11 +770,10 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
         load_tile(t);
       } catch (...) {  // costs this tile only, as an unreadable one
         t.mesh.reset();
-        t.lost = Lost::Geometry;
-        t.reason = layout.tiles[m.tile].name +
-                   ": error: internal error while reading it: " + current_exception_message();
         t.diagnostics.error(layout.tiles[m.tile].name, 0,
                             "internal error while reading it: " + current_exception_message());
+        t.lost = Lost::Geometry;
+        t.reason = format(t.diagnostics.items().back());
       }
       t.seconds = seconds_since(t0);
       return t;
@@ -894,7 +894,6 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
         if (t.mesh) splitter.mark_incomplete(t.tile);
       }
       if (selection.own_tile[t.tile]) {
-        job.failed_tiles.push_back(name);
         job.tile_problems.push_back({{"tile", name}, {"lost", loss_name(t)}, {"reason", t.reason}});
       }
     };
@@ -951,7 +950,6 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
           remove_outputs(job.out("remainder/" + file_stem(name)));
           if (t.lost != Lost::Nothing && selection.own_tile[t.tile]) {  // listed once
             std::lock_guard<std::mutex> lock(job.mutex);
-            job.failed_tiles.pop_back();
             job.tile_problems.pop_back();
           }
           t.mesh.reset();
@@ -1066,7 +1064,6 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
     summary.others = others;  // and to its manifest, below
   else
     summary.others = std::move(others);
-  summary.failed_tiles = job.failed_tiles;
   summary.tile_problems = job.tile_problems;
   summary.lost_buildings = lost_buildings;
   for (const auto& [id, record] : job.unwritten)
@@ -1081,13 +1078,12 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
                      {"split", split_seconds},
                      {"write", write_seconds}};
   const run_report::Totals totals = run_report::write(fs::path(o.out), summary);
-  const bool complete = job.failed_tiles.empty() && !job.write_failed && totals.written &&
+  const bool complete = job.tile_problems.empty() && !job.write_failed && totals.written &&
                         !job.internal_errors && !tileset_failed &&
                         totals.incomplete_buildings == 0 && lost_buildings.empty();
   if (part) {
     // The manifest last: what merge needs of this part, and the sign that it finished.
     PartEnd end{complete,
-                job.failed_tiles,
                 job.tile_problems,
                 std::move(lost_footprints),
                 std::move(others),
@@ -1101,7 +1097,7 @@ int run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
   if (!o.quiet) {
     std::string what = part ? "shard " : "run";
     if (part) what += to_string(part->shard);
-    print_summary(what, complete, totals, job.failed_tiles.size(), fs::path(o.out));
+    print_summary(what, complete, totals, job.tile_problems.size(), fs::path(o.out));
   }
   return complete ? kExitOk : kExitInputError;
 }

@@ -150,12 +150,14 @@ Totals write(const std::filesystem::path& out, const Summary& s) {
       {"buildings", n.t.buildings},
       {"incomplete_buildings", n.t.incomplete_buildings + s.lost_buildings.size()},
       {"tiles", s.tiles_total},
-      {"tiles_unreadable", s.failed_tiles.size()},
+      {"tiles_unreadable", s.tile_problems.size()},
       {"buildings_lost_with_their_tiles", s.lost_buildings},
       {"buildings_not_written", s.unwritten_buildings},
       {"tiles_not_written", s.unwritten_tiles}};
   head["seconds"] = seconds;
-  head["failed_tiles"] = s.failed_tiles;
+  head["failed_tiles"] = ordered_json::array();
+  for (const ordered_json& t : s.tile_problems)
+    head["failed_tiles"].push_back(t["tile"]);
   head["tile_problems"] = s.tile_problems;
   head["input_warnings"] = s.input_warnings;
   std::vector<ordered_json> others = s.others;

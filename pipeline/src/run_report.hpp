@@ -20,8 +20,8 @@ struct Summary {
   nlohmann::ordered_json inputs;
   std::filesystem::path journal;
   std::vector<nlohmann::ordered_json> others;  // placements no building took
-  std::vector<std::string> failed_tiles;       // not read, or not all of them: their names
-  // The same tiles: {"tile", "lost": "everything" | "geometry" | "appearance", "reason"}.
+  // Tiles not read, or not all of them (report.json's failed_tiles: their names): {"tile", "lost":
+  // "everything" | "geometry" | "appearance", "reason"}.
   std::vector<nlohmann::ordered_json> tile_problems;
   std::vector<std::string> lost_buildings;  // only on unreadable tiles: nothing of them read
   std::vector<std::string> unwritten_buildings, unwritten_tiles;  // sorted

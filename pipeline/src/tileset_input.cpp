@@ -99,9 +99,8 @@ Result<TilesetInput> open_tileset_input(const TilesetArgs& args) {
     } else {
       for (const fs::path& obj : tile.objs) {
         Result<Bounds> b = io::scan_obj_bounds(obj);
-        if (!b) {
+        if (!b) {  // its errors say why
           in.tile_errors.append(b.diagnostics);
-          if (b.diagnostics.empty()) in.tile_errors.error(obj.string(), 0, "cannot be scanned");
           box.empty = true;
           break;
         }
@@ -113,13 +112,10 @@ Result<TilesetInput> open_tileset_input(const TilesetArgs& args) {
         box.empty = false;
       }
     }
-    if (!box.empty) {
+    if (!box.empty)
       scanned[k] = 1;
-    } else if (!in.tile_errors.empty()) {
+    else  // the error just added
       in.unreadable[k] = format(in.tile_errors.items().back());
-    } else {
-      in.unreadable[k] = tile.name + ": error: has no vertices";
-    }
     in.extents.push_back({tile.name, {box.min[0], box.min[1]}, {box.max[0], box.max[1]}});
   }
   in.extents = tiling::estimate_unknown_extents(std::move(in.extents), scanned);
