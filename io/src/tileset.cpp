@@ -55,14 +55,13 @@ std::string list_levels(const std::set<int>& levels) {
   return s;
 }
 
-// The OBJs of one tile folder, or empty with a warning saying why the tile is skipped.
+// The OBJs of one tile folder, or empty with `problem` saying why the tile is skipped.
 std::vector<fs::path> tile_objs(const fs::path& folder, const std::string& name,
-                                const TileSetReadOptions& options, Diagnostics& diags) {
+                                const TileSetReadOptions& options, std::string& problem) {
   std::error_code ec;
   const std::vector<fs::directory_entry> entries = sorted_entries(folder, ec);
   if (ec) {
-    diags.warning(folder.string(), 0,
-                  "cannot list this tile folder (" + ec.message() + "); the tile is skipped");
+    problem = "cannot list this tile folder (" + ec.message() + "); the tile is skipped";
     return {};
   }
   std::vector<fs::path> root, chosen;
@@ -82,7 +81,7 @@ std::vector<fs::path> tile_objs(const fs::path& folder, const std::string& name,
       m += levels.empty() ? std::string(" (nor has it level-of-detail files)")
                           : " (it has levels of detail " + list_levels(levels) +
                                 ": read one of those instead)";
-      diags.warning(folder.string(), 0, std::move(m));
+      problem = std::move(m);
     }
     return root;
   }
@@ -92,7 +91,7 @@ std::vector<fs::path> tile_objs(const fs::path& folder, const std::string& name,
     m += "_*.obj); the tile is skipped";
     m += levels.empty() ? std::string(" (it has no level-of-detail files)")
                         : " (levels there: " + list_levels(levels) + ")";
-    diags.warning(folder.string(), 0, std::move(m));
+    problem = std::move(m);
   }
   return chosen;
 }
@@ -148,19 +147,17 @@ Result<TileSetLayout> read_tileset_layout(const fs::path& dir, const TileSetRead
     const std::string name = e.path().filename().string();
     if (!name.starts_with(kTilePrefix) || !e.is_directory(ec)) continue;
     ++folders;
-    const size_t warned = diags.items().size();
-    std::vector<fs::path> objs = tile_objs(e.path(), name, options, diags);
-    if (!objs.empty()) {
-      ++usable;
-      layout.tiles.push_back({name, std::move(objs), {}});
-    } else if (diags.items().size() > warned) {
-      layout.tiles.push_back({name, {}, diags.items()[warned].message});
-    }
+    std::string problem;
+    std::vector<fs::path> objs = tile_objs(e.path(), name, options, problem);
+    usable += !objs.empty();
+    layout.tiles.push_back({name, std::move(objs), std::move(problem)});
   }
   if (folders == 0) {
     diags.error(data.string(), 0,
                 std::string("no Tile_* folder: ") + kLayoutHint + " (one folder per tile)");
   } else if (usable == 0) {
+    for (const TileFiles& t : layout.tiles)  // why each is unusable, for the error below
+      diags.warning((data / t.name).string(), 0, t.problem);
     std::string m = "none of the " + std::to_string(folders) + " Tile_* folders has ";
     m += options.lod ? "files of level of detail " + std::to_string(*options.lod)
                      : std::string("its root OBJ");

@@ -72,14 +72,7 @@ Result<TilesetInput> open_tileset_input(const TilesetArgs& args) {
   if (!layout) return {std::nullopt, std::move(layout.diagnostics)};
   TilesetInput in;
   in.layout = std::move(*layout);
-  // A tile folder's warning is that tile's error here (in tile_errors), not said twice.
-  Diagnostics d;
-  for (const Diagnostic& w : layout.diagnostics) {
-    const bool of_a_tile =
-        std::any_of(in.layout.tiles.begin(), in.layout.tiles.end(),
-                    [&](const io::TileFiles& t) { return t.problem == w.message; });
-    if (!of_a_tile) d.add(w);
-  }
+  Diagnostics d = std::move(layout.diagnostics);
   const size_t n = in.layout.tiles.size();
   in.unreadable.assign(n, {});
   std::vector<char> scanned(n, 0);
@@ -94,7 +87,6 @@ Result<TilesetInput> open_tileset_input(const TilesetArgs& args) {
       box = bounds(*m);
       in.single_mesh = std::move(*m);
     } else if (!tile.problem.empty()) {
-      // The layout has warned; here it is the tile's error.
       in.tile_errors.error((in.layout.dir / "Data" / tile.name).string(), 0, tile.problem);
     } else {
       for (const fs::path& obj : tile.objs) {

@@ -49,6 +49,15 @@ void make_district(const fs::path& dir) {
                     });
 }
 
+// The problems of the tiles that have one, in tile order.
+std::vector<std::string> problems(const TileSetLayout& layout) {
+  std::vector<std::string> out;
+  for (const TileFiles& t : layout.tiles) {
+    if (!t.problem.empty()) out.push_back(t.problem);
+  }
+  return out;
+}
+
 // The tiles there is something to read of.
 std::vector<std::string> tile_names(const TileSetLayout& layout) {
   std::vector<std::string> names;
@@ -92,11 +101,10 @@ TEST(TileSet, LodSelectsAllFilesOfThatLevelSortedAndSkipsTilesWithout) {
                                   data / "Tile_+001_+000" / "Tile_+001_+000_L16_0.obj",
                                   data / "Tile_+001_+000" / "Tile_+001_+000_L16_1.obj",
                               }));
-  ASSERT_EQ(r.diagnostics.items().size(), 1u);
-  const Diagnostic& w = r.diagnostics.items()[0];
-  EXPECT_EQ(w.severity, Severity::Warning);
-  EXPECT_EQ(w.file, (data / "Tile_-001_+000").string());
-  EXPECT_EQ(w.message,
+  EXPECT_TRUE(r.diagnostics.empty());  // the tile without the level says why itself
+  ASSERT_EQ(r->tiles.size(), 3u);
+  EXPECT_EQ(r->tiles[2].name, "Tile_-001_+000");
+  EXPECT_EQ(r->tiles[2].problem,
             "no files of level of detail 16 (Tile_-001_+000_L16_*.obj); the tile is skipped (it "
             "has no level-of-detail files)");
 
@@ -105,7 +113,7 @@ TEST(TileSet, LodSelectsAllFilesOfThatLevelSortedAndSkipsTilesWithout) {
   ASSERT_EQ(tile_names(*l15), std::vector<std::string>{"Tile_+000_+000"});
   EXPECT_EQ(l15->tiles[0].objs,
             std::vector<fs::path>{data / "Tile_+000_+000" / "Tile_+000_+000_L15_0.obj"});
-  EXPECT_EQ(messages(l15.diagnostics),
+  EXPECT_EQ(problems(*l15),
             (std::vector<std::string>{
                 "no files of level of detail 15 (Tile_+001_+000_L15_*.obj); the tile is skipped "
                 "(levels there: 16)",
@@ -113,7 +121,7 @@ TEST(TileSet, LodSelectsAllFilesOfThatLevelSortedAndSkipsTilesWithout) {
                 "(it has no level-of-detail files)"}));
 }
 
-TEST(TileSet, TileWithoutRootObjWarnsAndIsSkipped) {
+TEST(TileSet, TileWithoutRootObjIsKeptWithItsProblem) {
   TempDir dir;
   make_tileset(dir.path(),
                {"Tile_+000_+000/Tile_+000_+000.obj", "Tile_+001_+000/Tile_+001_+000_L15_0.obj",
@@ -122,9 +130,8 @@ TEST(TileSet, TileWithoutRootObjWarnsAndIsSkipped) {
   const Result<TileSetLayout> r = read_tileset_layout(dir.path());
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(tile_names(*r), std::vector<std::string>{"Tile_+000_+000"});
-  ASSERT_EQ(r.diagnostics.warning_count(), 3u);
-  EXPECT_EQ(r.diagnostics.items()[0].file, (dir / "Data" / "Tile_+001_+000").string());
-  EXPECT_EQ(messages(r.diagnostics),
+  EXPECT_TRUE(r.diagnostics.empty());
+  EXPECT_EQ(problems(*r),
             (std::vector<std::string>{
                 "no root OBJ Tile_+001_+000.obj in this tile folder; the tile is skipped (it has "
                 "levels of detail 15, 17: read one of those instead)",
@@ -132,12 +139,10 @@ TEST(TileSet, TileWithoutRootObjWarnsAndIsSkipped) {
                 "it level-of-detail files)",
                 "no root OBJ Tile_+003_+000.obj in this tile folder; the tile is skipped (nor has "
                 "it level-of-detail files)"}));
-  // The others stay in the layout, empty, with the reason: their buildings are not whole.
+  // The others stay in the layout, empty: their buildings are not whole.
   ASSERT_EQ(r->tiles.size(), 4u);
-  for (size_t k = 1; k < 4; ++k) {
+  for (size_t k = 1; k < 4; ++k)
     EXPECT_TRUE(r->tiles[k].objs.empty());
-    EXPECT_EQ(r->tiles[k].problem, r.diagnostics.items()[k - 1].message);
-  }
   EXPECT_EQ(r->tiles[3].name, "Tile_+003_+000");
 }
 

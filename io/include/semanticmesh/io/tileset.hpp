@@ -41,10 +41,10 @@ struct TileSetReadOptions {
 };
 
 // Errors: DIR missing or not a folder, no DIR/metadata.xml, the metadata's own errors,
-// no DIR/Data folder, a negative lod, no usable tile at all. A Tile_* folder without its
-// root OBJ, or without files of the requested level of detail, is a tile with `problem`
-// set (the buildings on it must be known to be incomplete) and the same text as a
-// warning (it lists the levels the folder has).
+// no DIR/Data folder, a negative lod, no usable tile at all (with each folder's problem as
+// a warning). A Tile_* folder without its root OBJ, or without files of the requested
+// level of detail, is a tile with `problem` set (it lists the levels the folder has): not
+// a warning here, since the buildings on it are the caller's to report as incomplete.
 Result<TileSetLayout> read_tileset_layout(const std::filesystem::path& dir,
                                           const TileSetReadOptions& options = {});
 
