@@ -12,6 +12,9 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(SEMANTICMESH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SEMANTICMESH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# The evaluation harness (eval/: `compare` and the peer baselines, which need OpenVDB).
+# OFF builds the program, its tests and benchmarks without it (no `compare`, no peers).
+option(SEMANTICMESH_EVAL "Build eval/ (`compare`, the baselines; needs OpenVDB)" ON)
 # AddressSanitizer + UndefinedBehaviorSanitizer on everything of ours (modules, tests, the
 # program); `scripts/test --sanitize` builds this into build-sanitize/. Any UB is fatal.
 option(SEMANTICMESH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
@@ -83,12 +86,16 @@ if(SEMANTICMESH_FUZZ)
 endif()
 add_subdirectory(tiling)
 add_subdirectory(fusion)
-add_subdirectory(baselines)
 add_subdirectory(synth)
+add_subdirectory(pipeline)
+if(SEMANTICMESH_EVAL)
+  add_subdirectory(eval)
+endif()
 # cpp-httplib (`semanticmesh view`'s server): Debian ships it as a library with a .pc file.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-add_subdirectory(pipeline)
+add_subdirectory(viewer)
+add_subdirectory(app)
 
 if(SEMANTICMESH_BUILD_TESTS)
   find_package(GTest REQUIRED)

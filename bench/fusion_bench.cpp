@@ -31,8 +31,10 @@
 #include <vector>
 
 #include "patch.hpp"  // fusion/src: step 3 is internal to fusion, timed here alone
+#ifdef SEMANTICMESH_HAVE_EVAL
 #include "semanticmesh/baselines/boolean.hpp"
 #include "semanticmesh/baselines/voxel.hpp"
+#endif
 #include "semanticmesh/core/mesh.hpp"
 #include "semanticmesh/core/soup_edit.hpp"
 #include "semanticmesh/core/topology.hpp"
@@ -464,7 +466,8 @@ void BM_Deform(benchmark::State& state, bool surface_frames) {
   state.counters["component_vertices"] = static_cast<double>(d.rest.size());
 }
 
-// ---- peers --------------------------------------------------------------------------
+// ---- peers (eval/baselines/; not in a build without eval/) ----------------------------
+#ifdef SEMANTICMESH_HAVE_EVAL
 
 // `Peer` is baselines::BooleanFuser or VoxelFuser: the same windows as ours at that size,
 // fused one after another, a fresh building for each pass.
@@ -499,6 +502,8 @@ void BM_Peer(benchmark::State& state, size_t faces, Options options, size_t coun
   state.counters["faces"] = static_cast<double>(b.soup.face_count());
   state.counters["failed"] = static_cast<double>(failed);
 }
+
+#endif  // SEMANTICMESH_HAVE_EVAL
 
 void register_all() {
   for (size_t faces : {10000u, 100000u, 1000000u}) {
@@ -539,6 +544,7 @@ void register_all() {
   benchmark::RegisterBenchmark("BM_Deform/surface_frames", BM_Deform, true)
       ->Unit(benchmark::kMicrosecond);
 
+#ifdef SEMANTICMESH_HAVE_EVAL
   // The peers cost seconds per component on big buildings: a few components each.
   for (size_t faces : {10000u, 100000u, 1000000u}) {
     const size_t count = faces == 10000 ? 8 : faces == 100000 ? 3 : 2;
@@ -562,6 +568,7 @@ void register_all() {
           ->UseRealTime();
     }
   }
+#endif
 }
 
 // DIR/fusion_series.json: the per-component times of every series that ran.

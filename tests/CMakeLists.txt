@@ -52,8 +52,10 @@ semanticmesh_test(test_split SOURCES tiling/test_split_district.cpp
 semanticmesh_test(test_fusion SOURCES fusion/test_quality.cpp fusion/test_deform.cpp fusion/test_parameterize.cpp fusion/test_hausdorff.cpp fusion/test_footprint.cpp LIBS semanticmesh::fusion)
 # test_footprint reads fusion's internal, CGAL-free footprint.hpp.
 target_include_directories(test_fusion PRIVATE ${CMAKE_SOURCE_DIR}/fusion/src)
-semanticmesh_test(test_baselines SOURCES baselines/test_baselines.cpp
-  LIBS semanticmesh::baselines semanticmesh::synth)
+if(SEMANTICMESH_EVAL)
+  semanticmesh_test(test_baselines SOURCES baselines/test_baselines.cpp
+    LIBS semanticmesh::baselines semanticmesh::synth)
+endif()
 semanticmesh_test(test_cli SOURCES pipeline/test_cli.cpp pipeline/test_view.cpp
   LIBS semanticmesh::io nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
 add_dependencies(test_cli semanticmesh)
@@ -113,9 +115,11 @@ semanticmesh_test(test_fuser SOURCES fusion/test_fuser.cpp fusion/test_fuse_dist
   LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
 target_compile_definitions(test_fuser PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # `compare`, the command (the fusion's ablations it runs are tested in test_fuser).
-semanticmesh_test(test_compare SOURCES pipeline/test_compare.cpp
-  LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
-add_dependencies(test_compare semanticmesh)
+if(SEMANTICMESH_EVAL)
+  semanticmesh_test(test_compare SOURCES pipeline/test_compare.cpp
+    LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
+  add_dependencies(test_compare semanticmesh)
+endif()
 
 # scripts/bench-report on the fixture runs in tests/bench_report (Debian's python3 with
 # matplotlib, as the script's shebang): slow-downs flagged, Table 3, targets, figure 15.

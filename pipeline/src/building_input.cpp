@@ -1,96 +1,83 @@
-#include "building_input.hpp"
+#include "semanticmesh/pipeline/building_input.hpp"
 
 #include <filesystem>
-#include <iostream>
 
-#include "commands.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/fusion/option_names.hpp"
 #include "semanticmesh/io/component_library.hpp"
 #include "semanticmesh/io/mesh_file.hpp"
 #include "semanticmesh/io/placements.hpp"
-#include "semanticmesh/pipeline/cli.hpp"
 
 namespace semanticmesh::pipeline {
 
 namespace fs = std::filesystem;
 
-void add_building_input_options(CLI::App& cmd, BuildingInputArgs& a) {
-  cmd.add_option("--mesh", a.mesh,
-                 "the building's mesh (.obj, .ply, .off); its frame comes from the file")
-      ->required();
-  cmd.add_option("--placements", a.placements, "placements (GeoJSON, in the frame's CRS)")
-      ->required();
-  cmd.add_option("--building", a.building,
-                 "use the placements of this building id (default: those on the mesh)");
-  cmd.add_option("--library", a.library,
-                 "component library folder (default: ../components beside the mesh's folder)");
-  cmd.add_option("--frames", a.frames,
-                 "deformation frames: auto (from rim roughness), surface or component")
-      ->check(CLI::IsMember(fusion::frames_names()))
-      ->capture_default_str();
-  cmd.add_option("--origin", a.origin, "override the frame origin X,Y,Z of the mesh");
-  cmd.add_option("--max-distance", a.max_distance,
-                 "without --building: placements within this many metres of the mesh are used")
-      ->capture_default_str();
+namespace {
+
+// Takes what `r` said; true when it holds a value.
+template <class T>
+bool take(BuildingInputRead& out, Result<T>& r) {
+  out.diagnostics.append(r.diagnostics);
+  return r.ok();
 }
 
-int load_building_input(const BuildingInputArgs& a, BuildingInput& in) {
+BuildingInputRead bad_arguments(BuildingInputRead out, std::string message) {
+  out.diagnostics.error("", 0, std::move(message));
+  out.bad_arguments = true;
+  return out;
+}
+
+}  // namespace
+
+BuildingInputRead read_building_input(const BuildingInputArgs& a) {
+  BuildingInputRead out;
+  BuildingInput in;
   const std::optional<fusion::FuseOptions::Frames> frames = fusion::parse_frames(a.frames);
-  if (!frames) {  // --frames checks its value; this is for callers that fill args themselves
-    std::cerr << "error: --frames must be auto, surface or component\n";
-    return kExitUsageError;
-  }
+  if (!frames) return bad_arguments(std::move(out), "--frames must be auto, surface or component");
   in.frames = *frames;
   Result<MeshSoup> read = io::read_mesh(a.mesh);
-  print_diagnostics(read.diagnostics);
-  if (!read) return kExitInputError;
+  if (!take(out, read)) return out;
   in.soup = std::move(*read);
   MeshSoup& soup = in.soup;
   if (!a.origin.empty()) {
     Result<Vec3> o = parse_origin(a.origin);
-    if (!o) {
-      print_diagnostics(o.diagnostics);
-      return kExitUsageError;
+    if (!take(out, o)) {
+      out.bad_arguments = true;
+      return out;
     }
     in.origin = *o;
     if (soup.frame) soup.frame->origin = in.origin;
   } else if (soup.frame) {
     in.origin = soup.frame->origin;
   } else {
-    std::cerr << a.mesh
-              << ": warning: no frame in the file (# SRS / # SRSOrigin) and no --origin: "
-                 "placements are taken in the mesh's own coordinates\n";
+    out.diagnostics.warning(a.mesh, 0,
+                            "no frame in the file (# SRS / # SRSOrigin) and no --origin: "
+                            "placements are taken in the mesh's own coordinates");
   }
   in.input_faces = soup.face_count();
   in.input_loops = analyze_topology(soup).border_loops;
   if (!is_polygon_mesh(soup)) in.repair = repair_soup(soup);
   Result<Mesh> built = build_mesh(soup);
-  print_diagnostics(built.diagnostics);
-  if (!built) return kExitInputError;
+  if (!take(out, built)) return out;
   in.mesh = std::move(*built);
 
   Result<PlacementSet> placements = io::read_placements(a.placements);
-  print_diagnostics(placements.diagnostics);
-  if (!placements) return kExitInputError;
+  if (!take(out, placements)) return out;
   in.placements = std::move(*placements);
   in.library_dir = a.library;
   if (in.library_dir.empty()) {
     const fs::path guess = fs::path(a.mesh).parent_path().parent_path() / "components";
-    if (!fs::exists(guess / "manifest.json")) {
-      std::cerr << "error: no --library given and no components/ beside the mesh's folder\n";
-      return kExitUsageError;
-    }
+    if (!fs::exists(guess / "manifest.json"))
+      return bad_arguments(std::move(out),
+                           "no --library given and no components/ beside the mesh's folder");
     in.library_dir = guess.string();
   }
   Result<std::vector<Component>> library = io::read_component_library(in.library_dir);
-  print_diagnostics(library.diagnostics);
-  if (!library) return kExitInputError;
+  if (!take(out, library)) return out;
   in.library = std::move(*library);
   if (!a.reference.empty()) {
     Result<MeshSoup> ref = io::read_mesh(a.reference);
-    print_diagnostics(ref.diagnostics);
-    if (!ref) return kExitInputError;
+    if (!take(out, ref)) return out;
     in.reference = std::move(*ref);
   }
   in.local = in.placements.placements;
@@ -98,7 +85,8 @@ int load_building_input(const BuildingInputArgs& a, BuildingInput& in) {
     for (int k = 0; k < 3; ++k)
       p.centre[k] -= in.origin[k];
   }
-  return kExitOk;
+  out.input = std::move(in);
+  return out;
 }
 
 }  // namespace semanticmesh::pipeline

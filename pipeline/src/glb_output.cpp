@@ -1,4 +1,4 @@
-#include "glb_output.hpp"
+#include "semanticmesh/pipeline/glb_output.hpp"
 
 #include "semanticmesh/io/glb.hpp"
 #include "semanticmesh/tiling/enu_anchor.hpp"

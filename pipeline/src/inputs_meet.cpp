@@ -50,11 +50,12 @@ Box all_footprints(const std::vector<Footprint>& footprints) {
 
 }  // namespace
 
-std::string footprints_meet_tiles(const std::vector<tiling::TileExtent>& tiles,
-                                  const std::vector<std::string>& unreadable,
-                                  const std::vector<Footprint>& footprints,
-                                  const tiling::FootprintIndex& index, const LocalFrame& frame,
-                                  double tolerance, const std::string& footprints_file) {
+std::optional<Diagnostic> footprints_meet_tiles(const std::vector<tiling::TileExtent>& tiles,
+                                                const std::vector<std::string>& unreadable,
+                                                const std::vector<Footprint>& footprints,
+                                                const tiling::FootprintIndex& index,
+                                                const LocalFrame& frame, double tolerance,
+                                                const std::string& footprints_file) {
   Box all_tiles;
   for (size_t t = 0; t < tiles.size(); ++t) {
     if (t < unreadable.size() && !unreadable[t].empty()) continue;
@@ -63,28 +64,33 @@ std::string footprints_meet_tiles(const std::vector<tiling::TileExtent>& tiles,
     all_tiles.add(tiles[t].hi[0], tiles[t].hi[1]);
   }
   if (all_tiles.empty() || footprints.empty()) return {};
-  return footprints_file + ": error: no footprint meets any tile: the footprints span " +
-         span(all_footprints(footprints), frame) + ", the tiles " + span(all_tiles, frame) +
-         " (in the tile set's CRS, " + to_string(frame.crs) +
-         "). A wrong CRS (the footprints' own, or the tiles' --srs / metadata.xml) or a "
-         "missing <SRSOrigin> in metadata.xml looks like this; check both, or pass the "
-         "footprints of these tiles";
+  return Diagnostic{
+      Severity::Error, footprints_file, 0,
+      "no footprint meets any tile: the footprints span " +
+          span(all_footprints(footprints), frame) + ", the tiles " + span(all_tiles, frame) +
+          " (in the tile set's CRS, " + to_string(frame.crs) +
+          "). A wrong CRS (the footprints' own, or the tiles' --srs / metadata.xml) or a "
+          "missing <SRSOrigin> in metadata.xml looks like this; check both, or pass the "
+          "footprints of these tiles"};
 }
 
-std::string placements_meet_footprints(const std::vector<Vec3>& centres, size_t assigned,
-                                       const std::vector<Footprint>& footprints,
-                                       const LocalFrame& frame,
-                                       const std::string& placements_file) {
+std::optional<Diagnostic> placements_meet_footprints(const std::vector<Vec3>& centres,
+                                                     size_t assigned,
+                                                     const std::vector<Footprint>& footprints,
+                                                     const LocalFrame& frame,
+                                                     const std::string& placements_file) {
   if (centres.empty() || assigned > 0) return {};
   Box placed;
   for (const Vec3& c : centres)
     placed.add(c[0] - frame.origin[0], c[1] - frame.origin[1]);
-  return placements_file + ": error: none of its " + std::to_string(centres.size()) +
-         " placements lands on a footprint: they span " + span(placed, frame) +
-         ", the footprints " + span(all_footprints(footprints), frame) +
-         " (in the tile set's CRS, " + to_string(frame.crs) +
-         "). A wrong CRS for the placements, or `building` ids that name no footprint "
-         "(--id-field picks the footprints' id), looks like this";
+  return Diagnostic{
+      Severity::Error, placements_file, 0,
+      "none of its " + std::to_string(centres.size()) +
+          " placements lands on a footprint: they span " + span(placed, frame) +
+          ", the footprints " + span(all_footprints(footprints), frame) +
+          " (in the tile set's CRS, " + to_string(frame.crs) +
+          "). A wrong CRS for the placements, or `building` ids that name no footprint "
+          "(--id-field picks the footprints' id), looks like this"};
 }
 
 }  // namespace semanticmesh::pipeline

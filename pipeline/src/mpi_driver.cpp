@@ -18,24 +18,31 @@
 #include <atomic>
 #include <chrono>
 #include <fstream>
-#include <iostream>
 #include <mutex>
 #include <optional>
 #include <sstream>
 #include <thread>
 
-#include "commands.hpp"
 #include "out_lock.hpp"
 #include "parts.hpp"
 #include "run_job.hpp"
 #include "semanticmesh/io/durable_file.hpp"
-#include "semanticmesh/pipeline/cli.hpp"
 
 namespace semanticmesh::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
+
+// A block's result as the ranks tell each other.
+constexpr int kBlockComplete = 0, kBlockIncomplete = 1;
+
+// What an MPI rank other than 0 returns: rank 0 sums the run up.
+JobSummary worker_end(bool ok) {
+  JobSummary s = stopped(ok ? JobStatus::Complete : JobStatus::NotRun);
+  s.final = false;
+  return s;
+}
 
 // worker -> 0: {block finished or -1, its exit status} asks for the next block;
 // {kAlive, block} says the worker is still on it (no answer).
@@ -110,15 +117,16 @@ int run_block(const DistrictInputs& in, const RunOptions& o, const BlockPartitio
               size_t block) {
   RunOptions po = o;
   po.out = part_dir(o.out, block).string();
-  po.quiet = true;
+  po.events.on_progress = nullptr;  // the blocks' own: rank 0 says which are done
   po.mpi = false;
   po.shard = ShardSpec{block, p.blocks};
   const Part part = make_part(p, *po.shard);
-  return run_part(in, po, &part, Clock::now());
+  return run_part(in, po, &part, Clock::now()).status == JobStatus::Complete ? kBlockComplete
+                                                                             : kBlockIncomplete;
 }
 
-int work(const MpiSession& mpi, const DistrictInputs& in, const RunOptions& o,
-         const BlockPartition& p) {
+JobSummary work(const MpiSession& mpi, const DistrictInputs& in, const RunOptions& o,
+                const BlockPartition& p) {
   int64_t report[2] = {-1, 0};
   const auto beat = std::chrono::duration<double>(o.mpi_timeout / 10);
   for (;;) {
@@ -131,14 +139,15 @@ int work(const MpiSession& mpi, const DistrictInputs& in, const RunOptions& o,
       if (rc == MPI_SUCCESS) rc = wait(request, status);
     }
     if (rc != MPI_SUCCESS) {
-      std::cerr << "error: mpi rank " << mpi.rank() << ": lost rank 0: " << mpi_error(rc) << "\n";
-      return kExitInputError;
+      o.events.error("",
+                     "mpi rank " + std::to_string(mpi.rank()) + ": lost rank 0: " + mpi_error(rc));
+      return worker_end(false);
     }
-    if (block < 0) return kExitOk;
+    if (block < 0) return worker_end(true);
     // The block in a thread of its own; this one, the only one that calls MPI, tells rank 0
     // now and then that the rank is alive.
     std::atomic<bool> finished{false};
-    int exit = kExitOk;
+    int exit = kBlockComplete;
     std::thread worker([&] {
       exit = run_block(in, o, p, static_cast<size_t>(block));
       finished = true;
@@ -157,23 +166,25 @@ int work(const MpiSession& mpi, const DistrictInputs& in, const RunOptions& o,
   }
 }
 
-int coordinate(const MpiSession& mpi, const DistrictInputs& in, const RunOptions& o,
-               const BlockPartition& p, Clock::time_point start) {
+JobSummary coordinate(const MpiSession& mpi, const DistrictInputs& in, const RunOptions& o,
+                      const BlockPartition& p, Clock::time_point start) {
   const fs::path out(o.out);
   const ordered_json inputs = inputs_json(o);
   std::vector<size_t> todo;
   std::vector<int> status(p.blocks, -1), owner(p.blocks, -1);  // status -1: no result yet
   for (size_t b = 0; b < p.blocks; ++b) {
     if (o.resume && part_finished(part_dir(out, b), inputs, p, b))
-      status[b] = kExitOk;
+      status[b] = kBlockComplete;
     else
       todo.push_back(b);
   }
-  if (!o.quiet) {
-    std::cerr << "mpi: " << p.blocks << " blocks of " << p.block_tiles << " tiles on " << mpi.size()
-              << " ranks";
-    if (todo.size() < p.blocks) std::cerr << "; " << p.blocks - todo.size() << " kept from before";
-    std::cerr << "\n";
+  {
+    std::string line = "mpi: " + std::to_string(p.blocks) + " blocks of " +
+                       std::to_string(p.block_tiles) + " tiles on " + std::to_string(mpi.size()) +
+                       " ranks";
+    if (todo.size() < p.blocks)
+      line += "; " + std::to_string(p.blocks - todo.size()) + " kept from before";
+    o.events.note(line);
   }
   std::mutex mutex;
   size_t next = 0;
@@ -187,10 +198,9 @@ int coordinate(const MpiSession& mpi, const DistrictInputs& in, const RunOptions
   auto done = [&](size_t b, int exit, int rank) {
     std::lock_guard<std::mutex> lock(mutex);
     status[b] = exit;
-    if (!o.quiet) {
-      std::cerr << "mpi: block " << b << "/" << p.blocks << " done on rank " << rank
-                << (exit == kExitOk ? "" : " (INCOMPLETE)") << "\n";
-    }
+    o.events.note("mpi: block " + std::to_string(b) + "/" + std::to_string(p.blocks) +
+                  " done on rank " + std::to_string(rank) +
+                  (exit == kBlockComplete ? "" : " (INCOMPLETE)"));
   };
   // Rank 0 works too, in a thread of its own: this one answers the other ranks.
   std::thread local([&] {
@@ -222,8 +232,10 @@ int coordinate(const MpiSession& mpi, const DistrictInputs& in, const RunOptions
           continue;
         active[r] = 0;
         --waiting_for;
-        std::cerr << "error: mpi: rank " << r << " has said nothing for " << o.mpi_timeout
-                  << " s: taken for dead\n";
+        std::ostringstream why;
+        why << "mpi: rank " << r << " has said nothing for " << o.mpi_timeout
+            << " s: taken for dead";
+        o.events.error("", why.str());
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
       continue;
@@ -238,15 +250,16 @@ int coordinate(const MpiSession& mpi, const DistrictInputs& in, const RunOptions
     const int64_t b = active[rank] ? take(rank) : -1;
     const int sent = MPI_Send(&b, 1, MPI_INT64_T, rank, kTagBlock, MPI_COMM_WORLD);
     if (sent != MPI_SUCCESS)
-      std::cerr << "error: mpi: rank " << rank << " cannot be reached: " << mpi_error(sent) << "\n";
+      o.events.error(
+          "", "mpi: rank " + std::to_string(rank) + " cannot be reached: " + mpi_error(sent));
     if (active[rank] && (b < 0 || sent != MPI_SUCCESS)) {
       active[rank] = 0;
       --waiting_for;
     }
   }
   if (rc != MPI_SUCCESS) {
-    std::cerr << "error: mpi: receiving from the other ranks failed (" << mpi_error(rc)
-              << "); rank 0 does the blocks left alone\n";
+    o.events.error("", "mpi: receiving from the other ranks failed (" + mpi_error(rc) +
+                           "); rank 0 does the blocks left alone");
   }
   if (waiting_for == 0 && ranks > 1 && rc == MPI_SUCCESS) {
     MPI_Cancel(&request);  // the receive posted for a message that will not come
@@ -258,59 +271,62 @@ int coordinate(const MpiSession& mpi, const DistrictInputs& in, const RunOptions
   for (size_t b = 0; b < p.blocks; ++b) {
     if (status[b] >= 0) continue;
     missing = true;
-    std::cerr << "error: mpi: block " << b << " has no result: rank " << owner[b]
-              << " stopped before reporting it; run the same command with --resume to redo "
-                 "it (finished blocks are kept)\n";
+    o.events.error("", "mpi: block " + std::to_string(b) + " has no result: rank " +
+                           std::to_string(owner[b]) +
+                           " stopped before reporting it; run the same command with --resume "
+                           "to redo it (finished blocks are kept)");
   }
-  if (missing) return kExitInputError;
+  if (missing) return stopped(JobStatus::Incomplete);
   std::vector<fs::path> parts;
   for (size_t b = 0; b < p.blocks; ++b)
     parts.push_back(part_dir(out, b));
-  return merge_parts(parts, out, o.quiet, start, "mpi run");
+  return merge_parts(parts, out, o.events, start, "mpi run");
 }
 
 // Rank 0's hold on OUT: created, locked against other runs, and (without --resume) not
 // holding an earlier run. 1 when the run may go on; 0 after saying why not.
-int take_out(const fs::path& out, bool resume, std::optional<OutLock>& lock) {
+int take_out(const fs::path& out, bool resume, std::optional<OutLock>& lock,
+             const JobEvents& events) {
   Diagnostics d = io::create_folders(out);
   if (d.has_errors()) {
-    print_diagnostics(d);
+    events.say(d);
     return 0;
   }
-  std::string refused;
+  Diagnostics refused;
   std::optional<OutLock> taken = OutLock::take(out, refused);
   if (!taken) {
-    std::cerr << refused << "\n";
+    events.say(refused);
     return 0;
   }
   lock.emplace(std::move(*taken));
   if (!resume && (fs::exists(out / "journal.jsonl") || fs::exists(out / "parts"))) {
-    std::cerr << out.string()
-              << ": error: the output folder holds an earlier run; add --resume to finish "
-                 "it, or choose a new --out\n";
+    events.error(out.string(),
+                 "the output folder holds an earlier run; add --resume to finish it, or "
+                 "choose a new --out");
     return 0;
   }
   d = io::create_folders(out / "parts");
-  print_diagnostics(d);
+  events.say(d);
   return d.has_errors() ? 0 : 1;
 }
 
 }  // namespace
 
-int run_mpi_job(const RunOptions& o) {
+JobSummary run_mpi_job(const RunOptions& o) {
   const auto start = Clock::now();
   MpiSession mpi;
   if (!mpi.ok()) {
-    std::cerr << "error: --mpi: MPI could not start (run under mpirun)\n";
-    return kExitInputError;
+    o.events.error("", "--mpi: MPI could not start (run under mpirun)");
+    return stopped(JobStatus::NotRun);
   }
   // Rank 0 takes the output folder (one run at a time, as `run` does) and checks it before
   // any rank writes into it; the lock is held until rank 0 ends. The parts' runs in
   // OUT/parts/block-<b>/ take no lock of their own: rank 0 hands each block out once.
   const fs::path out(o.out);
   std::optional<OutLock> lock;
-  int go = mpi.rank() == 0 ? take_out(out, o.resume, lock) : 1;
-  if (MPI_Bcast(&go, 1, MPI_INT, 0, MPI_COMM_WORLD) != MPI_SUCCESS || !go) return kExitInputError;
+  int go = mpi.rank() == 0 ? take_out(out, o.resume, lock, o.events) : 1;
+  if (MPI_Bcast(&go, 1, MPI_INT, 0, MPI_COMM_WORLD) != MPI_SUCCESS || !go)
+    return stopped(JobStatus::NotRun);
 
   DistrictInputs in;
   const int ready = prepare_inputs(in, o, mpi.rank() == 0) ? 1 : 0;
@@ -318,8 +334,8 @@ int run_mpi_job(const RunOptions& o) {
   if (MPI_Allreduce(&ready, &all_ready, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD) != MPI_SUCCESS ||
       !all_ready) {
     if (mpi.rank() == 0 && ready)
-      std::cerr << "error: mpi: another rank could not read the inputs (its messages above)\n";
-    return kExitInputError;
+      o.events.error("", "mpi: another rank could not read the inputs (its messages above)");
+    return stopped(JobStatus::NotRun);
   }
   const BlockPartition partition = make_partition(in, o);
   // Every rank must see the same district (the same files on every node).
@@ -329,9 +345,10 @@ int run_mpi_job(const RunOptions& o) {
   MPI_Allreduce(&blocks, &highest, 1, MPI_INT64_T, MPI_MAX, MPI_COMM_WORLD);
   if (lowest != highest) {
     if (mpi.rank() == 0)
-      std::cerr << "error: mpi: the ranks see different tile sets (" << lowest << " to " << highest
-                << " blocks); every node needs the same input files\n";
-    return kExitInputError;
+      o.events.error("", "mpi: the ranks see different tile sets (" + std::to_string(lowest) +
+                             " to " + std::to_string(highest) +
+                             " blocks); every node needs the same input files");
+    return stopped(JobStatus::NotRun);
   }
   return mpi.rank() == 0 ? coordinate(mpi, in, o, partition, start) : work(mpi, in, o, partition);
 }

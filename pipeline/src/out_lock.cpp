@@ -10,11 +10,12 @@
 
 namespace semanticmesh::pipeline {
 
-std::optional<OutLock> OutLock::take(const std::filesystem::path& out, std::string& error) {
+std::optional<OutLock> OutLock::take(const std::filesystem::path& out, Diagnostics& error) {
   const std::filesystem::path file = out / "run.lock";
   const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) {
-    error = file.string() + ": error: cannot open the run's lock file: " + std::strerror(errno);
+    error.error(file.string(), 0,
+                std::string("cannot open the run's lock file: ") + std::strerror(errno));
     return std::nullopt;
   }
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
@@ -23,9 +24,10 @@ std::optional<OutLock> OutLock::take(const std::filesystem::path& out, std::stri
     std::string holder = n > 0 ? std::string(pid, static_cast<size_t>(n)) : std::string();
     while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' '))
       holder.pop_back();
-    error = out.string() + ": error: another run is using this --out" +
-            (holder.empty() ? std::string() : " (pid " + holder + ")") +
-            "; wait for it to end, or choose another --out";
+    error.error(out.string(), 0,
+                "another run is using this --out" +
+                    (holder.empty() ? std::string() : " (pid " + holder + ")") +
+                    "; wait for it to end, or choose another --out");
     ::close(fd);
     return std::nullopt;
   }

@@ -8,12 +8,14 @@
 #include <optional>
 #include <string>
 
+#include "semanticmesh/core/diagnostics.hpp"
+
 namespace semanticmesh::pipeline {
 
 class OutLock {
  public:
   // The lock on `out`, or nothing and `error` says why (another run's pid, or the file).
-  static std::optional<OutLock> take(const std::filesystem::path& out, std::string& error);
+  static std::optional<OutLock> take(const std::filesystem::path& out, Diagnostics& error);
   OutLock(OutLock&& other) noexcept;
   OutLock& operator=(OutLock&&) = delete;
   OutLock(const OutLock&) = delete;

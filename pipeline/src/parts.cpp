@@ -2,16 +2,14 @@
 
 #include <algorithm>
 #include <fstream>
-#include <iostream>
 #include <sstream>
 #include <tuple>
 
-#include "commands.hpp"
 #include "journal.hpp"
+#include "run_job.hpp"
 #include "semanticmesh/core/stopwatch.hpp"
 #include "semanticmesh/io/durable_file.hpp"
 #include "semanticmesh/io/text_file.hpp"
-#include "semanticmesh/pipeline/cli.hpp"
 #include "semanticmesh/tiling/split.hpp"
 
 namespace semanticmesh::pipeline {
@@ -71,7 +69,7 @@ std::optional<Shard> read_manifest(const fs::path& dir, std::vector<std::string>
 // `to` becomes the same file as `from`: a hard link where the file system allows (no
 // bytes copied, the shard folders stay whole), else a copy; through a .part name, durable
 // (io/durable_file.hpp) before the merged journal claims it.
-bool link_or_copy(const fs::path& from, const fs::path& to) {
+bool link_or_copy(const fs::path& from, const fs::path& to, const JobEvents& events) {
   std::error_code ec;
   if (fs::exists(to, ec) && fs::equivalent(from, to, ec)) return true;
   Diagnostics d = io::create_folders(to.parent_path());
@@ -81,7 +79,7 @@ bool link_or_copy(const fs::path& from, const fs::path& to) {
     fs::create_hard_link(from, part, ec);
     d = ec ? io::copy_file_atomically(from, to) : io::move_into_place(part, to);
   }
-  print_diagnostics(d);
+  events.say(d);
   return !d.has_errors();
 }
 
@@ -99,7 +97,8 @@ bool holds_a_run(const fs::path& out) {
 // The journal a one-process run would have: one run line, then every part's lines but
 // its run line, in shard order. Lines a crash cut short are left out, as Journal reads.
 bool merge_journals(const std::vector<Shard>& shards, const fs::path& out,
-                    const ordered_json& inputs, size_t count, size_t block_tiles) {
+                    const ordered_json& inputs, size_t count, size_t block_tiles,
+                    const JobEvents& events) {
   const fs::path path = out / "journal.jsonl";
   io::AtomicFile o(path);
   const ordered_json run = {{"type", "run"},
@@ -119,31 +118,31 @@ bool merge_journals(const std::vector<Shard>& shards, const fs::path& out,
     }
   }
   const Diagnostics d = o.commit();
-  print_diagnostics(d);
+  events.say(d);
   return !d.has_errors();
 }
 
 // The merge of one complete set of shards, in shard order.
-int merge_checked(const std::vector<Shard>& shards, const fs::path& out, bool quiet,
-                  Clock::time_point start, const std::string& what) {
+JobSummary merge_checked(const std::vector<Shard>& shards, const fs::path& out,
+                         const JobEvents& events, Clock::time_point start,
+                         const std::string& what) {
   const size_t count = shards.size();
   std::error_code ec;
   for (const Shard& s : shards) {
     if (fs::exists(out, ec) && fs::equivalent(out, s.dir, ec)) {
-      std::cerr << out.string() << ": error: --out is one of the shards; choose a new folder\n";
-      return kExitUsageError;
+      events.error(out.string(), "--out is one of the shards; choose a new folder");
+      return stopped(JobStatus::BadRequest);
     }
   }
   if (holds_a_run(out)) {
-    std::cerr << out.string()
-              << ": error: the output folder holds a run; choose a new --out for the merge\n";
-    return kExitInputError;
+    events.error(out.string(), "the output folder holds a run; choose a new --out for the merge");
+    return stopped(JobStatus::NotRun);
   }
   Diagnostics folders = io::create_folders(out / "buildings");
   if (!folders.has_errors()) folders = io::create_folders(out / "remainder");
   if (folders.has_errors()) {
-    print_diagnostics(folders);
-    return kExitInputError;
+    events.say(folders);
+    return stopped(JobStatus::NotRun);
   }
 
   // The files: buildings, remainders and textures of every shard (textures several shards
@@ -156,20 +155,20 @@ int merge_checked(const std::vector<Shard>& shards, const fs::path& out, bool qu
            it.increment(ec)) {
         if (!it->is_regular_file(ec) || it->path().extension() == ".part") continue;
         const fs::path rel = it->path().lexically_relative(s.dir);
-        write_failed = !link_or_copy(it->path(), out / rel) || write_failed;
+        write_failed = !link_or_copy(it->path(), out / rel, events) || write_failed;
       }
       if (ec) {
-        std::cerr << (s.dir / sub).string() << ": error: cannot list: " << ec.message() << "\n";
+        events.error((s.dir / sub).string(), "cannot list: " + ec.message());
         write_failed = true;
         ec.clear();
       }
     }
   }
-  write_failed =
-      !link_or_copy(shards.front().dir / "metadata.xml", out / "metadata.xml") || write_failed;
+  write_failed = !link_or_copy(shards.front().dir / "metadata.xml", out / "metadata.xml", events) ||
+                 write_failed;
   const ordered_json& first = shards.front().manifest;
-  if (!merge_journals(shards, out, first["inputs"], count, first.value("block_tiles", 0)))
-    return kExitInputError;
+  if (!merge_journals(shards, out, first["inputs"], count, first.value("block_tiles", 0), events))
+    return stopped(JobStatus::NotRun);
 
   // What each shard found at its end, in the order a one-process run finds it: tiles in
   // visit order (shards hold consecutive blocks of it), lost buildings by footprint.
@@ -214,13 +213,12 @@ int merge_checked(const std::vector<Shard>& shards, const fs::path& out, bool qu
 
   const std::string formats = first["inputs"].value("formats", "");
   const bool tileset_failed =
-      formats.find("3dtiles") != std::string::npos && !write_tileset_from_journal(out);
-  const run_report::Totals totals = run_report::write(out, summary);
+      formats.find("3dtiles") != std::string::npos && !write_tileset_from_journal(out, events);
+  const run_report::Totals totals = run_report::write(out, summary, events);
   const bool complete = summary.tile_problems.empty() && !write_failed && totals.written &&
                         !tileset_failed && totals.incomplete_buildings == 0 &&
                         summary.lost_buildings.empty();
-  if (!quiet) print_summary(what, complete, totals, summary.tile_problems.size(), out);
-  return complete ? kExitOk : kExitInputError;
+  return ran(what, complete, totals, summary.tile_problems.size(), out);
 }
 
 }  // namespace
@@ -245,7 +243,7 @@ Part make_part(const BlockPartition& partition, const ShardSpec& shard) {
 
 bool write_shard_manifest(const fs::path& out, const Part& part, const DistrictInputs& in,
                           const std::vector<size_t>& visit_order, const ordered_json& inputs,
-                          const PartEnd& end) {
+                          const PartEnd& end, const JobEvents& events) {
   const Selection& s = part.selection;
   const io::TileSetLayout& layout = in.input.layout;
   ordered_json tiles = ordered_json::array(), extra = ordered_json::array();
@@ -281,12 +279,12 @@ bool write_shard_manifest(const fs::path& out, const Part& part, const DistrictI
       {"seconds", end.seconds}};
   const Diagnostics d = io::write_text_file(
       out / kShardManifest, manifest.dump(1, ' ', false, json::error_handler_t::replace) + "\n");
-  print_diagnostics(d);
+  events.say(d);
   return !d.has_errors();
 }
 
-int merge_parts(const std::vector<fs::path>& dirs, const fs::path& out, bool quiet,
-                Clock::time_point start, const std::string& what) {
+JobSummary merge_parts(const std::vector<fs::path>& dirs, const fs::path& out,
+                       const JobEvents& events, Clock::time_point start, const std::string& what) {
   // The shards: one finished set of one run, each once.
   std::vector<std::string> problems;
   std::vector<Shard> loaded;
@@ -344,8 +342,8 @@ int merge_parts(const std::vector<fs::path>& dirs, const fs::path& out, bool qui
   }
   if (!problems.empty()) {
     for (const std::string& p : problems)
-      std::cerr << "error: " << p << "\n";
-    return kExitUsageError;
+      events.error("", p);
+    return stopped(JobStatus::BadRequest);
   }
   std::vector<Shard> shards;  // in shard order
   for (size_t k = 0; k < count; ++k)
@@ -354,18 +352,19 @@ int merge_parts(const std::vector<fs::path>& dirs, const fs::path& out, bool qui
   // A manifest that parses but holds values of the wrong kinds (edited by hand, of another
   // version) is bad input like any other.
   try {
-    return merge_checked(shards, out, quiet, start, what);
+    return merge_checked(shards, out, events, start, what);
   } catch (const nlohmann::json::exception& e) {
-    std::cerr << "error: a shard manifest or journal holds what merge cannot read (" << e.what()
-              << "); run that shard again\n";
-    return kExitUsageError;
+    events.error("", std::string("a shard manifest or journal holds what merge cannot read (") +
+                         e.what() + "); run that shard again");
+    return stopped(JobStatus::BadRequest);
   }
 }
 
-int merge_shards(const std::vector<std::string>& shards, const std::string& out, bool quiet) {
+JobSummary merge_shards(const std::vector<std::string>& shards, const std::string& out,
+                        const JobEvents& events) {
   const auto start = Clock::now();
   std::vector<fs::path> dirs(shards.begin(), shards.end());
-  return merge_parts(dirs, fs::path(out), quiet, start);
+  return merge_parts(dirs, fs::path(out), events, start);
 }
 
 }  // namespace semanticmesh::pipeline

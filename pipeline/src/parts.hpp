@@ -45,17 +45,18 @@ struct PartEnd {
   nlohmann::ordered_json seconds;
 };
 
-// OUT/shard.json, through a .part file, durable. False (said on stderr) when it cannot be
-// written.
+// OUT/shard.json, through a .part file, durable. False (said to `events`) when it cannot
+// be written.
 bool write_shard_manifest(const std::filesystem::path& out, const Part& part,
                           const DistrictInputs& in, const std::vector<size_t>& visit_order,
-                          const nlohmann::ordered_json& inputs, const PartEnd& end);
+                          const nlohmann::ordered_json& inputs, const PartEnd& end,
+                          const JobEvents& events);
 
-// Merges the folders of shards 0/N .. N-1/N (in any order) into `out`; `what` starts the
-// closing line ("merge", "mpi run"). Exit status: 0 complete, 1 the merged run is
-// incomplete or a file could not be written, 2 the shards are not one complete set
+// Merges the folders of shards 0/N .. N-1/N (in any order) into `out`; `what` names it in
+// the summary ("merge", "mpi run"). BadRequest when the shards are not one complete set
 // (missing, twice, unfinished, of another run: each named).
-int merge_parts(const std::vector<std::filesystem::path>& parts, const std::filesystem::path& out,
-                bool quiet, Clock::time_point start, const std::string& what = "merge");
+JobSummary merge_parts(const std::vector<std::filesystem::path>& parts,
+                       const std::filesystem::path& out, const JobEvents& events,
+                       Clock::time_point start, const std::string& what = "merge");
 
 }  // namespace semanticmesh::pipeline

@@ -1,6 +1,7 @@
 #pragma once
-// Progress of a long job on stderr (internal to pipeline): on a terminal one live line,
-// redrawn a few times a second; otherwise (a log file, CI) a line every few seconds.
+// Progress of a long job (internal to pipeline): counters the job's nodes bump, and a
+// thread that hands their state to JobEvents::on_progress every progress_period and once
+// more at the end. Nothing runs without an on_progress.
 
 #include <atomic>
 #include <chrono>
@@ -9,12 +10,15 @@
 #include <string>
 #include <thread>
 
+#include "semanticmesh/pipeline/job_events.hpp"
+
 namespace semanticmesh::pipeline {
 
 class Progress {
  public:
-  Progress(std::string label, size_t tiles, size_t buildings, size_t components);
-  ~Progress();  // stops the reporter and prints the last state on its own line
+  Progress(const JobEvents& events, std::string label, size_t tiles, size_t buildings,
+           size_t components);
+  ~Progress();  // stops the reporter and reports the last state
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
 
@@ -25,14 +29,14 @@ class Progress {
   }
 
  private:
-  std::string line() const;
+  ProgressState state() const;
   void loop();
 
+  const JobEvents& events_;
   std::string label_;
   size_t tiles_, buildings_, components_;
   std::atomic<size_t> tiles_done_{0}, buildings_done_{0}, components_done_{0};
   std::chrono::steady_clock::time_point start_;
-  bool live_;
   std::mutex mutex_;
   std::condition_variable wake_;
   bool stop_ = false;

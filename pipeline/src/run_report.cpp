@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <fstream>
-#include <iostream>
 #include <map>
 #include <string_view>
 
@@ -70,7 +69,7 @@ struct Counts {
   }
 };
 
-// Streams to "<path>.part"; commit() puts it in place, durable, or says on stderr why not
+// Streams to "<path>.part"; commit() puts it in place, durable, or says to `events` why not
 // (the file named, nothing of it left).
 class PartFile {
  public:
@@ -79,10 +78,9 @@ class PartFile {
     file_.write(text);
     return *this;
   }
-  bool commit() {
+  bool commit(const JobEvents& events) {
     const Diagnostics d = file_.commit();
-    for (const Diagnostic& e : d)
-      std::cerr << format(e) << "\n";
+    events.say(d);
     return !d.has_errors();
   }
 
@@ -104,7 +102,7 @@ ordered_json account_json(const tiling::TileAccount& t) {
           {"pieces_split_face_by_face", t.pieces_split}};
 }
 
-Totals write(const std::filesystem::path& out, const Summary& s) {
+Totals write(const std::filesystem::path& out, const Summary& s, const JobEvents& events) {
   // What the journal holds: the last line per building (their offsets) and per tile.
   std::map<std::string, uint64_t> building_at;
   std::map<std::string, json> tiles;
@@ -189,8 +187,8 @@ Totals write(const std::filesystem::path& out, const Summary& s) {
   report << "\n ]\n}\n";
   for (const ordered_json& c : others)
     csv << csv_line(json(c));
-  const bool a = report.commit();
-  const bool b = csv.commit();
+  const bool a = report.commit(events);
+  const bool b = csv.commit(events);
   n.t.written = a && b;
   n.t.incomplete_buildings += s.lost_buildings.size();
   n.t.unwritten_buildings = s.unwritten_buildings.size();

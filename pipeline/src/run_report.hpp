@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "semanticmesh/pipeline/job_events.hpp"
 #include "semanticmesh/tiling/split.hpp"
 
 namespace semanticmesh::pipeline::run_report {
@@ -39,7 +40,8 @@ struct Totals {
 
 // Writes OUT/report.json (buildings sorted by id, one per line; tiles by name) and
 // OUT/components.csv (by building, then input order; placements no building took last),
-// each to a .part file renamed when complete.
-Totals write(const std::filesystem::path& out, const Summary& summary);
+// each to a .part file renamed when complete; a file that cannot be written is said to
+// `events`.
+Totals write(const std::filesystem::path& out, const Summary& summary, const JobEvents& events);
 
 }  // namespace semanticmesh::pipeline::run_report

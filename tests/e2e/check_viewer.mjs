@@ -1,5 +1,5 @@
 #!/usr/bin/env node
-// End-to-end check of `semanticmesh view`: the viewer page (pipeline/viewer/) served by the
+// End-to-end check of `semanticmesh view`: the viewer page (viewer/page/) served by the
 // binary, in headless Chromium (playwright-core, WebGL through SwiftShader).
 //
 //   node tests/e2e/check_viewer.mjs OUT --binary PATH --screenshot-dir DIR [options]

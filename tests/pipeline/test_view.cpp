@@ -99,7 +99,7 @@ TEST(View, ServesTheBuiltInPageCesiumAndTheOutputFolder) {
   ViewServer server(site.args());
   ASSERT_GT(server.port(), 0) << "printed: " << server.line();
   httplib::Client client("127.0.0.1", server.port());
-  const fs::path page = fs::path(SEMANTICMESH_SOURCE_DIR) / "pipeline/viewer";
+  const fs::path page = fs::path(SEMANTICMESH_SOURCE_DIR) / "viewer/page";
   auto expect_body = [&](const std::string& path, int status, const std::string& type,
                          const std::string& body) {
     SCOPED_TRACE(path);

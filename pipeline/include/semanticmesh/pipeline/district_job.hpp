@@ -1,14 +1,17 @@
 #pragma once
 // The district job (`semanticmesh run`) as a function, for the command line and the
 // benchmarks: tiles -> split -> buildings -> fusion -> outputs, as a TBB flow graph with
-// bounded memory, a journal for resuming, and a report of every placement.
+// bounded memory, a journal for resuming, and a report of every placement. It prints
+// nothing: what it says goes to RunOptions::events, what it did comes back as a JobSummary.
 
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "semanticmesh/fusion/fuse_options.hpp"
 #include "semanticmesh/pipeline/blocks.hpp"
+#include "semanticmesh/pipeline/job_events.hpp"
 #include "semanticmesh/tiling/split.hpp"
 
 namespace semanticmesh::pipeline {
@@ -24,7 +27,7 @@ struct RunOptions {
   std::string id_field = "id", layer;
   int threads = 0;  // 0: all cores
   bool resume = false;
-  bool quiet = false;  // no progress on stderr, no summary line on stdout
+  JobEvents events;  // where the job's diagnostics, notes and progress go
   // Outputs: buildings and remainders as OBJ and/or GLB; tileset.json (3D Tiles 1.1) over
   // the GLBs.
   bool obj = true, glb = false, tiles3d = false;
@@ -46,14 +49,34 @@ struct RunOptions {
   double mpi_timeout = 60;  // seconds: a rank that says nothing this long is taken for dead
 };
 
-// Runs the job; returns the exit status (0 complete, 1 inputs prevented parts of it).
-int run_district_job(const RunOptions& options);
+enum class JobStatus {
+  Complete,    // every part of it done and written
+  Incomplete,  // done, but inputs or writes kept parts of it out (the report says which)
+  NotRun,      // the inputs or the output folder could not be used: nothing was run
+  BadRequest,  // what was asked cannot be done as asked (--mpi without MPI; shards that
+               // are not one complete set): the events say why
+};
+
+// What a job did. The totals are set when it ran (Complete or Incomplete).
+struct JobSummary {
+  JobStatus status = JobStatus::NotRun;
+  std::string what;  // "run", "shard 1/3", "merge", "mpi run"
+  size_t placements = 0, fused = 0, rejected = 0, failed = 0, buildings = 0;
+  size_t tiles_not_read_whole = 0, unwritten_buildings = 0, unwritten_tiles = 0;
+  bool report_written = false;
+  std::filesystem::path report;  // OUT/report.json
+  // False for what is not the run's closing word: an MPI rank other than 0, whose blocks
+  // rank 0 merges and sums up.
+  bool final = true;
+};
+
+JobSummary run_district_job(const RunOptions& options);
 
 // Combines the output folders of shards 0/N .. N-1/N of one district into `out`, with the
 // files, journal, report.json, components.csv and tileset.json a one-process run writes.
-// Returns 0 (complete), 1 (the merged run is incomplete, or a file could not be written)
-// or 2 (a shard is missing, given twice, unfinished or of another run: the message names
-// it).
-int merge_shards(const std::vector<std::string>& shards, const std::string& out, bool quiet);
+// BadRequest when a shard is missing, given twice, unfinished or of another run (the
+// events name it); Incomplete when the merged run is, or a file could not be written.
+JobSummary merge_shards(const std::vector<std::string>& shards, const std::string& out,
+                        const JobEvents& events = {});
 
 }  // namespace semanticmesh::pipeline

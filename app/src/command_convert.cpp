@@ -1,0 +1,79 @@
+// `semanticmesh convert IN OUT`: mesh files to OBJ, optionally repaired.
+
+#include <filesystem>
+#include <iostream>
+
+#include "commands.hpp"
+#include "semanticmesh/app/cli.hpp"
+#include "semanticmesh/core/repair.hpp"
+#include "semanticmesh/io/mesh_file.hpp"
+#include "semanticmesh/pipeline/glb_output.hpp"
+
+namespace semanticmesh::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ConvertOptions {
+  std::string input;
+  std::string output;
+  bool repair = false;
+};
+
+int run_convert(const ConvertOptions& opt) {
+  if (io::format_of(opt.output) != io::MeshFormat::Obj &&
+      fs::path(opt.output).extension() != ".glb") {
+    std::cerr << opt.output << ": error: the output must be an .obj or a .glb file\n";
+    return kExitUsageError;
+  }
+  Result<MeshSoup> read = io::read_mesh(opt.input);
+  print_diagnostics(read.diagnostics);
+  if (!read) return kExitInputError;
+  MeshSoup& soup = *read;
+
+  if (opt.repair) {
+    const RepairReport report = repair_soup(soup);
+    std::cerr << opt.input << ": repair: " << report.summary() << '\n';
+  }
+
+  const fs::path out(opt.output);
+  std::error_code ec;
+  if (out.has_parent_path() && !fs::exists(out.parent_path(), ec)) {
+    fs::create_directories(out.parent_path(), ec);
+    if (ec) {
+      std::cerr << out.parent_path().string()
+                << ": error: cannot create the folder: " << ec.message() << '\n';
+      return kExitInputError;
+    }
+  }
+  io::ObjWriteOptions write_options;
+  write_options.comment = "converted from " + fs::path(opt.input).filename().string() +
+                          (opt.repair ? " (repaired)" : "");
+  const Diagnostics written =
+      out.extension() == ".glb"
+          ? pipeline::write_glb_file(soup, out, fs::path(opt.input).stem().string())
+          : io::write_mesh(soup, out, write_options);
+  print_diagnostics(written);
+  return written.has_errors() ? kExitInputError : kExitOk;
+}
+
+}  // namespace
+
+void add_convert_command(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<ConvertOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "convert",
+      "Convert a mesh file (OBJ, PLY, OFF) to OBJ or GLB, keeping texture coordinates, "
+      "normals, groups and materials; --repair makes it an oriented 2-manifold.");
+  cmd->add_option("IN", opt->input, "input mesh (.obj, .ply, .off)")->required();
+  cmd->add_option("OUT", opt->output,
+                  "output mesh: .obj (its .mtl is written beside it) or .glb (with feature "
+                  "metadata per group; georeferenced when the input has a frame)")
+      ->required();
+  cmd->add_flag("--repair", opt->repair,
+                "merge duplicate vertices, remove degenerate and duplicate faces, split "
+                "non-manifold vertices and edges, orient consistently; prints what changed");
+  cmd->callback([opt, &exit_code] { exit_code = run_convert(*opt); });
+}
+
+}  // namespace semanticmesh::app

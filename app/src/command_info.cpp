@@ -1,0 +1,189 @@
+// `semanticmesh info FILE`: what a mesh file holds and what is wrong with it.
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "semanticmesh/app/cli.hpp"
+#include "semanticmesh/core/geometry_checks.hpp"
+#include "semanticmesh/core/text.hpp"
+#include "semanticmesh/core/topology.hpp"
+#include "semanticmesh/fusion/quality.hpp"
+#include "semanticmesh/io/mesh_file.hpp"
+
+namespace semanticmesh::app {
+namespace {
+
+struct InfoOptions {
+  std::string file;
+  bool check = false;  // self-intersections and zero-area faces (slower)
+  bool json = false;
+};
+
+struct GroupCount {
+  std::string name;
+  std::string semantic;
+  int32_t instance;
+  size_t faces;
+};
+
+std::vector<GroupCount> count_groups(const MeshSoup& soup) {
+  std::vector<size_t> faces(soup.groups.size(), 0);
+  size_t ungrouped = 0;
+  for (int32_t g : soup.face_group)
+    (g == kNone ? ungrouped : faces[g])++;
+  std::vector<GroupCount> out;
+  if (ungrouped > 0) out.push_back({"(no group)", "Unclassified", -1, ungrouped});
+  for (size_t i = 0; i < soup.groups.size(); ++i) {
+    const SemanticGroup& g = soup.groups[i];
+    out.push_back({g.name, std::string(cityjson_name(g.semantic)), g.instance, faces[i]});
+  }
+  return out;
+}
+
+nlohmann::json vec_json(const Vec3& v) {
+  return nlohmann::json::array({v[0], v[1], v[2]});
+}
+
+int run_info(const InfoOptions& opt) {
+  Result<MeshSoup> read = io::read_mesh(opt.file);
+  print_diagnostics(read.diagnostics);
+  if (!read) return kExitInputError;
+  const MeshSoup& soup = *read;
+
+  const TopologyReport topo = analyze_topology(soup);
+  const Bounds box = bounds(soup);
+  const fusion::QualityStats quality = fusion::triangle_quality_stats(soup);
+  const auto groups = count_groups(soup);
+  std::vector<size_t> material_faces(soup.materials.size(), 0);
+  for (int32_t m : soup.face_material) {
+    if (m != kNone) ++material_faces[m];
+  }
+  std::optional<SelfIntersectionReport> self;
+  size_t zero_area = 0;
+  if (opt.check) {
+    self = find_self_intersections(soup);
+    zero_area = count_zero_area_faces(soup);
+  }
+
+  nlohmann::ordered_json j;
+  j["file"] = opt.file;
+  j["format"] = io::format_name(io::format_of(opt.file));
+  j["vertices"] = soup.positions.size();
+  j["faces"] = soup.triangles.size();
+  j["texture_coordinates"] = soup.texcoords.size();
+  j["normals"] = soup.normals.size();
+  if (soup.frame) {
+    j["frame"] = {{"srs", to_string(soup.frame->crs)}, {"origin", vec_json(soup.frame->origin)}};
+  }
+  if (!box.empty) {
+    Vec3 size{box.max[0] - box.min[0], box.max[1] - box.min[1], box.max[2] - box.min[2]};
+    j["bounding_box"] = {
+        {"min", vec_json(box.min)}, {"max", vec_json(box.max)}, {"size", vec_json(size)}};
+  }
+  auto& jg = j["groups"] = nlohmann::json::array();
+  for (const auto& g : groups) {
+    jg.push_back(
+        {{"name", g.name}, {"semantic", g.semantic}, {"instance", g.instance}, {"faces", g.faces}});
+  }
+  auto& jm = j["materials"] = nlohmann::json::array();
+  for (size_t i = 0; i < soup.materials.size(); ++i) {
+    const Material& m = soup.materials[i];
+    jm.push_back({{"name", m.name}, {"texture", m.texture}, {"faces", material_faces[i]}});
+  }
+  j["topology"] = {{"edges", topo.edges},
+                   {"border_edges", topo.border_edges},
+                   {"border_loops", topo.border_loops},
+                   {"non_manifold_edges", topo.non_manifold_edges},
+                   {"non_manifold_vertices", topo.non_manifold_vertices},
+                   {"inconsistently_oriented_edges", topo.inconsistent_edges},
+                   {"degenerate_faces", topo.degenerate_faces},
+                   {"duplicate_faces", topo.duplicate_faces},
+                   {"isolated_vertices", topo.isolated_vertices},
+                   {"components", topo.components}};
+  j["triangle_quality"] = {
+      {"mean", quality.mean}, {"min", quality.min}, {"below_0.1", quality.below_0_1}};
+  if (self) {
+    j["checks"] = {{"self_intersecting_pairs", self->face_pairs.size()},
+                   {"faces_in_self_intersections", self->faces_involved},
+                   {"zero_area_faces", zero_area}};
+  }
+  j["warnings"] = read.diagnostics.warning_count();
+
+  if (opt.json) {
+    std::cout << j.dump(2) << '\n';
+    return kExitOk;
+  }
+
+  auto line = [](const char* key, const std::string& value) {
+    std::printf("%-24s %s\n", key, value.c_str());
+  };
+  auto num = [](size_t n) { return std::to_string(n); };
+  auto vec = [](const Vec3& v) {
+    return format_double(v[0]) + " " + format_double(v[1]) + " " + format_double(v[2]);
+  };
+  line("file", opt.file);
+  line("format", std::string(io::format_name(io::format_of(opt.file))));
+  line("vertices", num(soup.positions.size()));
+  line("faces", num(soup.triangles.size()));
+  line("texture coordinates", num(soup.texcoords.size()));
+  line("normals", num(soup.normals.size()));
+  if (soup.frame)
+    line("frame", to_string(soup.frame->crs) + " origin " + to_string(soup.frame->origin));
+  if (!box.empty) {
+    line("bounding box min", vec(box.min));
+    line("bounding box max", vec(box.max));
+    line("bounding box size",
+         vec({box.max[0] - box.min[0], box.max[1] - box.min[1], box.max[2] - box.min[2]}));
+  }
+  line("groups", num(groups.size()));
+  for (const auto& g : groups) {
+    std::printf("  %-22s %-20s %zu faces\n", g.name.c_str(), g.semantic.c_str(), g.faces);
+  }
+  line("materials", num(soup.materials.size()));
+  for (size_t i = 0; i < soup.materials.size(); ++i) {
+    const Material& m = soup.materials[i];
+    std::printf("  %-22s %-20s %zu faces\n", m.name.c_str(),
+                m.texture.empty() ? "(no texture)" : m.texture.c_str(), material_faces[i]);
+  }
+  line("edges", num(topo.edges));
+  line("border loops", num(topo.border_loops) + " (" + num(topo.border_edges) + " border edges)");
+  line("non-manifold edges", num(topo.non_manifold_edges));
+  line("non-manifold vertices", num(topo.non_manifold_vertices));
+  line("inconsistent edges",
+       num(topo.inconsistent_edges) + " (two faces traverse them the same way)");
+  line("degenerate faces", num(topo.degenerate_faces) + " (a repeated vertex)");
+  line("duplicate faces", num(topo.duplicate_faces));
+  line("isolated vertices", num(topo.isolated_vertices));
+  line("components", num(topo.components));
+  line("triangle quality", "mean " + format_double(std::round(quality.mean * 1e4) / 1e4) +
+                               ", min " + format_double(std::round(quality.min * 1e4) / 1e4) +
+                               ", " + num(quality.below_0_1) + " below 0.1");
+  if (self) {
+    line("self-intersections",
+         num(self->face_pairs.size()) + " face pairs (" + num(self->faces_involved) + " faces)");
+    line("zero-area faces", num(zero_area));
+  } else {
+    line("self-intersections", "not checked (use --check)");
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_info_command(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<InfoOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "info",
+      "Describe a mesh file (OBJ, PLY, OFF): counts, groups, materials, bounding "
+      "box, border loops, non-manifold elements; self-intersections with --check.");
+  cmd->add_option("FILE", opt->file, "mesh file (.obj, .ply, .off)")->required();
+  cmd->add_flag("--check", opt->check, "also find self-intersections and zero-area faces (slower)");
+  cmd->add_flag("--json", opt->json, "print the report as JSON on stdout");
+  cmd->callback([opt, &exit_code] { exit_code = run_info(*opt); });
+}
+
+}  // namespace semanticmesh::app

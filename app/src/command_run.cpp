@@ -1,0 +1,145 @@
+// `semanticmesh run`: the district job - tiles in, fused buildings out, every placement
+// accounted for in report.json and components.csv; resumable after a crash.
+
+#include <iostream>
+
+#include "commands.hpp"
+#include "job_printer.hpp"
+#include "semanticmesh/app/cli.hpp"
+#include "semanticmesh/core/text.hpp"
+#include "semanticmesh/pipeline/district_job.hpp"
+#include "texture_option.hpp"
+
+namespace semanticmesh::app {
+namespace {
+
+struct RunArgs {
+  pipeline::RunOptions options;
+  std::string frames = "auto", formats = "obj", shard;
+  int block_tiles = 16;
+};
+
+int run_run(RunArgs a) {
+  const std::optional<fusion::FuseOptions::Frames> frames = fusion::parse_frames(a.frames);
+  if (!frames) {
+    std::cerr << "error: --frames must be auto, surface or component\n";
+    return kExitUsageError;
+  }
+  a.options.fuse.frames = *frames;
+  a.options.obj = a.options.glb = a.options.tiles3d = false;
+  for (std::string_view f : split(a.formats, ",")) {
+    if (f == "obj")
+      a.options.obj = true;
+    else if (f == "glb")
+      a.options.glb = true;
+    else if (f == "3dtiles")
+      a.options.glb = a.options.tiles3d = true;  // tileset.json points at the GLBs
+    else {
+      std::cerr << "error: --formats takes obj, glb and 3dtiles, comma-separated; got '"
+                << std::string(f) << "'\n";
+      return kExitUsageError;
+    }
+  }
+  if (a.options.threads < 0) {
+    std::cerr << "error: --threads must be 0 (all cores) or more\n";
+    return kExitUsageError;
+  }
+  if (a.block_tiles < 1) {
+    std::cerr << "error: --block-tiles must be 1 or more\n";
+    return kExitUsageError;
+  }
+  a.options.block_tiles = static_cast<size_t>(a.block_tiles);
+  if (!(a.options.mpi_timeout > 0)) {
+    std::cerr << "error: --mpi-timeout must be above 0 seconds\n";
+    return kExitUsageError;
+  }
+  if (!a.shard.empty()) {
+    if (a.options.mpi) {
+      std::cerr << "error: --shard and --mpi exclude each other: under mpirun rank 0 hands "
+                   "out the blocks\n";
+      return kExitUsageError;
+    }
+    Result<pipeline::ShardSpec> shard = pipeline::parse_shard(a.shard);
+    if (!shard) {
+      std::cerr << "error: " << shard.diagnostics.items().front().message << "\n";
+      return kExitUsageError;
+    }
+    a.options.shard = *shard;
+  }
+  JobPrinter printer;
+  a.options.events = printer.events(/*quiet=*/false);
+  const pipeline::JobSummary s = pipeline::run_district_job(a.options);
+  if (s.final && !s.what.empty()) print_summary(s);
+  return exit_status(s);
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, int& exit_code) {
+  auto a = std::make_shared<RunArgs>();
+  pipeline::RunOptions& o = a->options;
+  CLI::App* cmd = app.add_subcommand(
+      "run",
+      "The district job: split the tile set by footprints, fuse every placement into its "
+      "building, write the buildings, each tile's remainder, report.json and "
+      "components.csv. Resumable (--resume) after a crash.");
+  cmd->add_option("--tiles", o.tiles.tiles,
+                  "tile set folder (ContextCapture: metadata.xml, Data/Tile_*/), or one mesh "
+                  "file with --srs and --origin")
+      ->required();
+  cmd->add_option("--footprints", o.footprints, "building footprints (any OGR source, any CRS)")
+      ->required();
+  cmd->add_option("--placements", o.placements,
+                  "component placements (GeoJSON; centres in its CRS, default the tile set's)")
+      ->required();
+  cmd->add_option("--library", o.library, "component library folder (default: the shipped one)");
+  cmd->add_option("--out", o.out,
+                  "output folder: buildings/, remainder/, report.json, "
+                  "components.csv, journal.jsonl")
+      ->required();
+  cmd->add_option("--threads", o.threads,
+                  "worker threads (0: all cores); outputs do not depend on it")
+      ->capture_default_str();
+  cmd->add_option("--max-building-faces", o.max_building_faces,
+                  "buildings with more faces are written as split, not fused (their "
+                  "placements failed, \"skipped: too large\"); 0: physical memory / threads "
+                  "/ 4 kB")
+      ->capture_default_str();
+  cmd->add_flag("--resume", o.resume,
+                "finish an interrupted run in --out: what its journal says is done is kept");
+  cmd->add_option("--formats", a->formats,
+                  "outputs, comma-separated: obj, glb (per building and remainder tile, with "
+                  "feature metadata), 3dtiles (tileset.json over the GLBs; implies glb)")
+      ->capture_default_str();
+  cmd->add_option("--frames", a->frames, "deformation frames: auto, surface or component")
+      ->check(CLI::IsMember(fusion::frames_names()))
+      ->capture_default_str();
+  add_component_texture_option(*cmd, o.fuse.texture);
+  cmd->add_option("--id-field", o.id_field, "the footprints' id field")->capture_default_str();
+  cmd->add_option("--layer", o.layer, "the footprints' layer (default: the first)");
+  cmd->add_option("--srs", o.tiles.srs, "a single mesh's CRS: EPSG:n, ENU:lat,lon or WKT");
+  cmd->add_option("--origin", o.tiles.origin, "a single mesh's SRSOrigin X,Y,Z");
+  cmd->add_option("--lod", o.tiles.lod, "read each tile's _L<n>_ children instead of its root OBJ");
+  cmd->add_option("--tolerance", o.split.tolerance,
+                  "metres a face may lie outside its footprint and still belong to it")
+      ->capture_default_str();
+  cmd->add_option("--shard", a->shard,
+                  "process shard K of N (0-based: 0/3, 1/3, 2/3) of the district's blocks "
+                  "into --out, for `semanticmesh merge`; any batch scheduler can run the "
+                  "shards at once (same options for all)");
+  cmd->add_option("--block-tiles", a->block_tiles,
+                  "tiles per block (consecutive in visit order) for --shard and --mpi; the "
+                  "same for every shard")
+      ->capture_default_str();
+  cmd->add_flag("--mpi", o.mpi,
+                "under mpirun: rank 0 hands out blocks to every rank (each runs the flow "
+                "graph with its own --threads into OUT/parts/block-<b>/) and merges them "
+                "into --out; with --resume finished blocks are kept");
+  cmd->add_option("--mpi-timeout", o.mpi_timeout,
+                  "with --mpi: seconds a rank may say nothing (it says it is alive every "
+                  "tenth of this while on a block) before rank 0 takes it for dead")
+      ->capture_default_str();
+  cmd->callback([a, &exit_code] { exit_code = run_run(*a); });
+}
+
+}  // namespace semanticmesh::app
