@@ -178,3 +178,15 @@ if(SEMANTICMESH_NODE)
 else()
   message(STATUS "node not found: the end-to-end tests (label e2e) are not registered")
 endif()
+
+# --- README options tables (issue 22, point 5) ----------------------------------------
+# The options tables in README.md (between <!-- options: CMD --> and <!-- /options -->)
+# are generated from `semanticmesh CMD --help` by cmake/ReadmeOptions.cmake; this test
+# fails, naming the command and the first differing line, when they no longer match.
+# Regenerate: cmake -DPROGRAM=build/bin/semanticmesh -DREADME=README.md -DMODE=update
+#             -P cmake/ReadmeOptions.cmake
+add_test(NAME Readme.OptionsTablesMatchHelp
+  COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:semanticmesh>
+          -DREADME=${CMAKE_SOURCE_DIR}/README.md -DMODE=check
+          -P ${CMAKE_SOURCE_DIR}/cmake/ReadmeOptions.cmake)
+set_tests_properties(Readme.OptionsTablesMatchHelp PROPERTIES LABELS cli)
