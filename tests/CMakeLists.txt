@@ -8,14 +8,37 @@ if(SEMANTICMESH_SANITIZE)
   set(SEMANTICMESH_TEST_TIMEOUT 1800)
 endif()
 
-# semanticmesh_test(NAME SOURCES... LIBS ...): one GoogleTest program per module.
+# Folders the tests share within one ctest run (testing::shared_output): districts and
+# runs made once by the first test that needs them, not once per test process
+# (gtest_discover_tests runs every TEST in a process of its own). The fixture empties the
+# folder before the first test of a run and removes it after the last.
+set(SEMANTICMESH_TEST_SHARED ${CMAKE_CURRENT_BINARY_DIR}/shared)
+add_test(NAME fixtures.shared_outputs_setup
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${SEMANTICMESH_TEST_SHARED})
+add_test(NAME fixtures.shared_outputs_cleanup
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${SEMANTICMESH_TEST_SHARED})
+set_tests_properties(fixtures.shared_outputs_setup PROPERTIES FIXTURES_SETUP shared_outputs)
+set_tests_properties(fixtures.shared_outputs_cleanup PROPERTIES FIXTURES_CLEANUP shared_outputs)
+set(SEMANTICMESH_TEST_PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT}
+    FIXTURES_REQUIRED shared_outputs ENVIRONMENT SEMANTICMESH_TEST_SHARED=${SEMANTICMESH_TEST_SHARED})
+
+# semanticmesh_test(NAME SOURCES... LIBS ... [LABELS ...]): the GoogleTest program of one
+# test folder (tests/<module>/). LABELS cli marks the programs that run the
+# `semanticmesh` binary (they depend on it being built).
 function(semanticmesh_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} test_support GTest::gtest_main)
   semanticmesh_target_defaults(${name})
+  set(labels "")
+  if(T_LABELS)
+    set(labels LABELS ${T_LABELS})
+  endif()
+  if("cli" IN_LIST T_LABELS)
+    add_dependencies(${name} semanticmesh)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT})
+                       PROPERTIES ${SEMANTICMESH_TEST_PROPERTIES} ${labels})
 endfunction()
 
 add_library(test_support STATIC support/test_support.cpp)
@@ -35,91 +58,73 @@ semanticmesh_test(test_io
           io/test_placements.cpp io/test_footprints.cpp io/test_jpeg.cpp
           io/test_component_library.cpp io/test_tileset.cpp
           io/test_tileset_json.cpp io/test_glb.cpp io/test_durable_file.cpp
-  LIBS semanticmesh::io)
-target_link_libraries(test_io PRIVATE nlohmann_json::nlohmann_json)
+  LIBS semanticmesh::io nlohmann_json::nlohmann_json)
 # test_glb runs scripts/validate_gltf.mjs with the validator scripts/setup puts in tools/.
 target_compile_definitions(test_io PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # fuzz.<target>: the fuzz targets' seeds and found cases replayed (tests/fuzz, scripts/fuzz).
 add_subdirectory(fuzz)
+# tiling's own tests, and the split of whole synthetic districts (test_split_district).
 semanticmesh_test(test_tiling
   SOURCES tiling/test_geodesy.cpp tiling/test_footprint_index.cpp tiling/test_split.cpp
-          tiling/test_tile_tree.cpp tiling/test_tile_grid.cpp
-  LIBS semanticmesh::tiling)
+          tiling/test_tile_tree.cpp tiling/test_tile_grid.cpp tiling/test_split_district.cpp
+  LIBS semanticmesh::tiling semanticmesh::io semanticmesh::synth semanticmesh::fusion)
 target_include_directories(test_tiling PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(test_tiling PRIVATE ${GeographicLib_LIBRARIES})
-semanticmesh_test(test_split SOURCES tiling/test_split_district.cpp
-  LIBS semanticmesh::tiling semanticmesh::io semanticmesh::synth semanticmesh::fusion)
-semanticmesh_test(test_fusion SOURCES fusion/test_quality.cpp fusion/test_deform.cpp fusion/test_parameterize.cpp fusion/test_hausdorff.cpp fusion/test_footprint.cpp LIBS semanticmesh::fusion)
+# fusion: its steps alone, the Fuser, whole districts, the Sceaux real data, the ablations.
+semanticmesh_test(test_fusion
+  SOURCES fusion/test_quality.cpp fusion/test_deform.cpp fusion/test_parameterize.cpp
+          fusion/test_hausdorff.cpp fusion/test_footprint.cpp fusion/test_fuser.cpp
+          fusion/test_fuse_district.cpp fusion/test_photo_texture.cpp fusion/test_sceaux.cpp
+          fusion/test_cornice.cpp fusion/test_option_names.cpp fusion/test_fuse_variants.cpp
+  LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
 # test_footprint reads fusion's internal, CGAL-free footprint.hpp.
 target_include_directories(test_fusion PRIVATE ${CMAKE_SOURCE_DIR}/fusion/src)
-if(SEMANTICMESH_EVAL)
-  semanticmesh_test(test_baselines SOURCES baselines/test_baselines.cpp
-    LIBS semanticmesh::baselines semanticmesh::synth)
-endif()
-semanticmesh_test(test_cli SOURCES pipeline/test_cli.cpp pipeline/test_view.cpp
-  LIBS semanticmesh::io nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
-add_dependencies(test_cli semanticmesh)
-target_include_directories(test_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)  # gltf_validator.hpp
-target_compile_definitions(test_cli PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-semanticmesh_test(test_run SOURCES pipeline/test_run.cpp
-  LIBS semanticmesh::io semanticmesh::tiling nlohmann_json::nlohmann_json)
-add_dependencies(test_run semanticmesh)
-target_include_directories(test_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)  # gltf_validator.hpp
-target_compile_definitions(test_run PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-# The broken-input corpus tests/bad_inputs/ through the command line.
-semanticmesh_test(test_bad_inputs SOURCES pipeline/test_bad_inputs.cpp pipeline/test_bad_run_inputs.cpp
-  LIBS semanticmesh::io nlohmann_json::nlohmann_json)
-add_dependencies(test_bad_inputs semanticmesh)
-target_compile_definitions(test_bad_inputs PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-# A command-line test program whose tests matching `mpi_filter` run under mpirun (label
-# mpi; without MPI in the build they check that --mpi says so, and skip). Under the
-# sanitizers the ranks record full malloc stacks (slower), so that tests/sanitize/lsan.supp
-# can tell Open MPI's own leaks by its library frames.
-function(semanticmesh_mpi_test target source mpi_filter)
-  add_executable(${target} ${source})
-  target_link_libraries(${target} PRIVATE ${ARGN} nlohmann_json::nlohmann_json test_support
-                        GTest::gtest_main)
-  semanticmesh_target_defaults(${target})
-  add_dependencies(${target} semanticmesh)
-  if(SEMANTICMESH_WITH_MPI)
-    target_compile_definitions(${target} PRIVATE SEMANTICMESH_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-  endif()
-  set(mpi_env "")
-  if(SEMANTICMESH_SANITIZE)
-    set(mpi_env ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::fast_unwind_on_malloc=0")
-  endif()
-  gtest_discover_tests(${target} TEST_FILTER "-${mpi_filter}" DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT})
-  gtest_discover_tests(${target} TEST_FILTER "${mpi_filter}" DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT ${SEMANTICMESH_TEST_TIMEOUT} LABELS mpi ${mpi_env})
-endfunction()
-# test_shards: the block partition, `run --shard` + `merge`, and `run --mpi` (Mpi.*).
-semanticmesh_mpi_test(test_shards pipeline/test_shards.cpp "Mpi.*" semanticmesh::pipeline
-                      semanticmesh::tiling)
-# test_write_failures: a file-size limit and a full disk through `run` (no partial file,
-# the file named, --resume finishes), and the journal's own writes (its internal
-# journal.hpp).
-semanticmesh_test(test_write_failures
-  SOURCES pipeline/test_write_failures.cpp pipeline/test_journal.cpp
-  LIBS semanticmesh::pipeline semanticmesh::io nlohmann_json::nlohmann_json)
-add_dependencies(test_write_failures semanticmesh)
-target_include_directories(test_write_failures PRIVATE ${CMAKE_SOURCE_DIR}/pipeline/src)
-# test_bad_tiles: every kind of unreadable tile through run, --shard + merge, and --mpi
-# (its *Mpi* tests), and exceptions injected in each flow-graph node.
-semanticmesh_mpi_test(test_bad_tiles pipeline/test_bad_tiles.cpp "*Mpi*")
+target_compile_definitions(test_fusion PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 semanticmesh_test(test_synth SOURCES synth/test_district.cpp synth/test_facade_block.cpp
   synth/test_components.cpp synth/test_photogrammetric.cpp LIBS semanticmesh::synth semanticmesh::io)
-semanticmesh_test(test_fuser SOURCES fusion/test_fuser.cpp fusion/test_fuse_district.cpp
-  fusion/test_photo_texture.cpp fusion/test_sceaux.cpp fusion/test_cornice.cpp
-  fusion/test_option_names.cpp fusion/test_fuse_variants.cpp
-  LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
-target_compile_definitions(test_fuser PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-# `compare`, the command (the fusion's ablations it runs are tested in test_fuser).
+# The command line: its commands, and the broken-input corpus tests/bad_inputs/ through it.
+semanticmesh_test(test_app SOURCES app/test_cli.cpp app/test_bad_inputs.cpp
+  LIBS semanticmesh::io nlohmann_json::nlohmann_json LABELS cli)
+target_include_directories(test_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)  # gltf_validator.hpp
+target_compile_definitions(test_app PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# `view`: the server, run as the binary, and what it serves.
+semanticmesh_test(test_viewer SOURCES viewer/test_view.cpp
+  LIBS semanticmesh::io PkgConfig::HTTPLIB LABELS cli)
+target_compile_definitions(test_viewer PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# eval: the baselines, and `compare` through the binary.
 if(SEMANTICMESH_EVAL)
-  semanticmesh_test(test_compare SOURCES pipeline/test_compare.cpp
-    LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
-  add_dependencies(test_compare semanticmesh)
+  semanticmesh_test(test_eval SOURCES eval/test_baselines.cpp eval/test_compare.cpp
+    LIBS semanticmesh::baselines semanticmesh::fusion semanticmesh::synth semanticmesh::io
+    LABELS cli)
 endif()
+# pipeline: the district job through `run` - its outputs, bad inputs and bad tiles, write
+# failures and the journal (its internal journal.hpp), shards + merge, and `run --mpi`:
+# the tests matching *Mpi* run under mpirun (label mpi, not cli: gtest_discover_tests
+# cannot give a test two labels; without MPI in the build they
+# check that --mpi says so, and skip). Under the sanitizers the ranks record full malloc
+# stacks (slower), so that tests/sanitize/lsan.supp can tell Open MPI's own leaks by its
+# library frames.
+add_executable(test_pipeline
+  pipeline/test_run.cpp pipeline/test_bad_run_inputs.cpp pipeline/test_bad_tiles.cpp
+  pipeline/test_write_failures.cpp pipeline/test_journal.cpp pipeline/test_shards.cpp)
+target_link_libraries(test_pipeline PRIVATE semanticmesh::pipeline semanticmesh::tiling
+  semanticmesh::io nlohmann_json::nlohmann_json test_support GTest::gtest_main)
+target_include_directories(test_pipeline PRIVATE ${CMAKE_SOURCE_DIR}/pipeline/src
+                                                 ${CMAKE_CURRENT_SOURCE_DIR}/io)
+target_compile_definitions(test_pipeline PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+semanticmesh_target_defaults(test_pipeline)
+add_dependencies(test_pipeline semanticmesh)
+if(SEMANTICMESH_WITH_MPI)
+  target_compile_definitions(test_pipeline PRIVATE SEMANTICMESH_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+set(mpi_env "")
+if(SEMANTICMESH_SANITIZE)
+  set(mpi_env ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::fast_unwind_on_malloc=0")
+endif()
+gtest_discover_tests(test_pipeline TEST_FILTER "-*Mpi*" DISCOVERY_TIMEOUT 60
+                     PROPERTIES ${SEMANTICMESH_TEST_PROPERTIES} LABELS cli)
+gtest_discover_tests(test_pipeline TEST_FILTER "*Mpi*" DISCOVERY_TIMEOUT 60
+                     PROPERTIES ${SEMANTICMESH_TEST_PROPERTIES} LABELS mpi ${mpi_env})
 
 # scripts/bench-report on the fixture runs in tests/bench_report (Debian's python3 with
 # matplotlib, as the script's shebang): slow-downs flagged, Table 3, targets, figure 15.
@@ -194,3 +199,7 @@ add_test(NAME Readme.OptionsTablesMatchHelp
           -DREADME=${CMAKE_SOURCE_DIR}/README.md -DMODE=check
           -P ${CMAKE_SOURCE_DIR}/cmake/ReadmeOptions.cmake)
 set_tests_properties(Readme.OptionsTablesMatchHelp PROPERTIES LABELS cli)
+
+# Every relative link (and #anchor) of README.md and docs/*.md points to a file and heading
+# that exist (scripts/check-doc-links).
+add_test(NAME Docs.RelativeLinksResolve COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-doc-links)

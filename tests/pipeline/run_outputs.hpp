@@ -18,10 +18,20 @@ namespace semanticmesh::testing {
 
 // The district of 9 buildings on 16 tiles of 40 m (buildings cross tile and block
 // borders) that the shard and bad-tile tests share, written to `d`.
+inline const std::vector<std::string>& nine_buildings_args() {
+  static const std::vector<std::string> args = {"--buildings",      "9",  "--tile-size", "40",
+                                                "--bad-placements", "0.1"};
+  return args;
+}
 inline void synth_nine_buildings(const std::filesystem::path& d) {
-  const auto r = run_semanticmesh({"synth", "--out", d.string(), "--buildings", "9", "--tile-size",
-                                   "40", "--bad-placements", "0.1"});
+  std::vector<std::string> args = {"synth", "--out", d.string()};
+  args.insert(args.end(), nine_buildings_args().begin(), nine_buildings_args().end());
+  const auto r = run_semanticmesh(args);
   EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+// The nine-building district, made once per ctest run (testing::shared_output).
+inline const std::filesystem::path& nine_buildings() {
+  return shared_district("nine_buildings", nine_buildings_args());
 }
 
 // `run` on the district `synth --out d` wrote, into `out`, then `more`.

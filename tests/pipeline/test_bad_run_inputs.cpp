@@ -31,17 +31,9 @@ using testing::TempDir;
 using testing::write_text;
 
 // Four buildings on 40 m tiles: three of them lie across a tile seam (x = 512040 or
-// y = 3456040). Made once: synth takes under a second.
+// y = 3456040). Made once per ctest run (testing::shared_output).
 const fs::path& district() {
-  static TempDir dir;
-  static const fs::path d = [] {
-    const fs::path p = dir / "d";
-    const auto r =
-        run_semanticmesh({"synth", "--out", p.string(), "--buildings", "4", "--tile-size", "40"});
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    return p;
-  }();
-  return d;
+  return testing::shared_district("four_buildings", {"--buildings", "4", "--tile-size", "40"});
 }
 
 struct Inputs {

@@ -32,9 +32,7 @@ constexpr const char* kTile = "Tile_+002_+001";
 
 // The district, with every third placement (the runs stay short; all kinds are kept).
 const fs::path& district() {
-  static TempDir dir;
-  static const fs::path d = [] {
-    const fs::path p = dir / "d";
+  return testing::shared_output("nine_buildings_third_placements", [](const fs::path& p) {
     testing::synth_nine_buildings(p);
     json placements = json::parse(read_text(p / "placements.geojson"));
     json kept = json::array();
@@ -42,11 +40,8 @@ const fs::path& district() {
       kept.push_back(placements["features"][i]);
     placements["features"] = kept;
     write_text(p / "placements.geojson", placements.dump());
-    // Readable by another user, for the permission case run as nobody.
-    fs::permissions(dir.path(), fs::perms::all, fs::perm_options::add);
-    return p;
-  }();
-  return d;
+    return true;
+  });
 }
 
 std::vector<std::string> run_args(const fs::path& d, const fs::path& out,
@@ -55,10 +50,13 @@ std::vector<std::string> run_args(const fs::path& d, const fs::path& out,
 }
 
 const json& intact_report() {
-  static TempDir dir;
   static const json report = [] {
-    const auto r = run_semanticmesh(run_args(district(), dir / "out"));
-    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const fs::path& dir =
+        testing::shared_output("nine_buildings_third_placements_run", [](const fs::path& d) {
+          const auto r = run_semanticmesh(run_args(district(), d / "out"));
+          EXPECT_EQ(r.exit_code, 0) << r.err;
+          return r.exit_code == 0;
+        });
     return json::parse(read_text(dir / "out/report.json"));
   }();
   return report;
@@ -261,7 +259,8 @@ TEST_P(BadTiles, CostOnlyTheBuildingsOnTheTile) {
   // Three shards and merge: the report and files of the one process.
   std::vector<std::string> merge = {"merge"};
   for (int k = 0; k < 3; ++k) {
-    const fs::path part = dir / ("s" + std::to_string(k));
+    fs::path part = dir / "s";
+    part += std::to_string(k);  // not "s" + to_string(k): GCC 12's false -Wrestrict (PR 105329)
     if (c.other_user) open_to_all(part);
     const auto s =
         run_as(c, run_args(d, part, {"--shard", std::to_string(k) + "/3", "--block-tiles", "3"}));

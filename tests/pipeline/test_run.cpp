@@ -40,17 +40,10 @@ using testing::run_semanticmesh;
 using testing::TempDir;
 using testing::without_timings;
 
-// One synthetic district for every test here (made once: synth takes a second or two).
+// One synthetic district for every test here, made once per ctest run (shared_output).
 const fs::path& district() {
-  static TempDir dir;
-  static const fs::path d = [] {
-    const fs::path p = dir / "d";
-    const auto r = run_semanticmesh(
-        {"synth", "--out", p.string(), "--buildings", "6", "--bad-placements", "0.1"});
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    return p;
-  }();
-  return d;
+  return testing::shared_district("buildings_6_bad_0.1",
+                                  {"--buildings", "6", "--bad-placements", "0.1"});
 }
 
 std::vector<std::string> run_args(const fs::path& d, const fs::path& out) {
@@ -59,19 +52,22 @@ std::vector<std::string> run_args(const fs::path& d, const fs::path& out) {
 
 // The uninterrupted two-thread run every other test compares with.
 const fs::path& reference_run() {
-  static TempDir dir;
-  static const fs::path out = [] {
-    const fs::path p = dir / "ref";
-    auto args = run_args(district(), p);
-    args.insert(args.end(), {"--threads", "2"});
-    const auto r = run_semanticmesh(args);
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.out.find("run complete"), std::string::npos) << r.out;
-    // Not a terminal: progress lines, the last one with everything done.
-    EXPECT_NE(r.err.find("run: tiles 4/4, buildings 6/6"), std::string::npos) << r.err;
-    return p;
-  }();
-  return out;
+  static const fs::path ref =
+      testing::shared_output(
+          "six_buildings_run",
+          [](const fs::path& dir) {
+            const fs::path p = dir / "ref";
+            auto args = run_args(district(), p);
+            args.insert(args.end(), {"--threads", "2"});
+            const auto r = run_semanticmesh(args);
+            EXPECT_EQ(r.exit_code, 0) << r.err;
+            EXPECT_NE(r.out.find("run complete"), std::string::npos) << r.out;
+            // Not a terminal: progress lines, the last one with everything done.
+            EXPECT_NE(r.err.find("run: tiles 4/4, buildings 6/6"), std::string::npos) << r.err;
+            return r.exit_code == 0;
+          }) /
+      "ref";
+  return ref;
 }
 
 TEST(Run, ReportsEveryPlacementOnceWithAStatus) {

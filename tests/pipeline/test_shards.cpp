@@ -168,13 +168,7 @@ TEST(Blocks, ShardsAreKOfNCountedFromZero) {
 // block borders.
 
 const fs::path& district() {
-  static TempDir dir;
-  static const fs::path d = [] {
-    const fs::path p = dir / "d";
-    testing::synth_nine_buildings(p);
-    return p;
-  }();
-  return d;
+  return testing::nine_buildings();
 }
 
 std::vector<std::string> run_args(const fs::path& out, std::vector<std::string> more = {}) {
@@ -203,13 +197,15 @@ void expect_same_outputs(const fs::path& a, const fs::path& b) {
 }
 
 const fs::path& one_process_run() {
-  static TempDir dir;
-  static const fs::path out = [] {
-    const fs::path p = dir / "one";
-    const auto r = run_semanticmesh(run_args(p, {"--threads", "2"}));
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    return p;
-  }();
+  static const fs::path out =
+      testing::shared_output(
+          "nine_buildings_run",
+          [](const fs::path& d) {
+            const auto r = run_semanticmesh(run_args(d / "one", {"--threads", "2"}));
+            EXPECT_EQ(r.exit_code, 0) << r.err;
+            return r.exit_code == 0;
+          }) /
+      "one";
   return out;
 }
 

@@ -37,25 +37,26 @@ struct District {
   fs::path dir, reference;
 };
 
-District make_district(const TempDir& root, int buildings) {
-  const District d{root / "d", root / "ref"};
-  const auto s = run_semanticmesh({"synth", "--out", d.dir.string(), "--buildings",
-                                   std::to_string(buildings), "--bad-placements", "0.1"});
-  EXPECT_EQ(s.exit_code, 0) << s.err;
-  const auto r = run_semanticmesh(district_run_args(d.dir, d.reference));
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return d;
+// Made once per ctest run (testing::shared_output; test_run shares the six buildings).
+District make_district(int buildings) {
+  const std::string n = std::to_string(buildings);
+  const fs::path& d = testing::shared_district("buildings_" + n + "_bad_0.1",
+                                               {"--buildings", n, "--bad-placements", "0.1"});
+  const fs::path& ref = testing::shared_output("buildings_" + n + "_run", [&](const fs::path& dir) {
+    const auto r = run_semanticmesh(district_run_args(d, dir / "ref"));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0;
+  });
+  return {d, ref / "ref"};
 }
 
 const District& six_buildings() {
-  static TempDir root;
-  static const District d = make_district(root, 6);
+  static const District d = make_district(6);
   return d;
 }
 
 const District& two_buildings() {
-  static TempDir root;
-  static const District d = make_district(root, 2);
+  static const District d = make_district(2);
   return d;
 }
 

@@ -1,6 +1,7 @@
 #include "test_support.hpp"
 
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/file.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -9,6 +10,8 @@
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -53,6 +56,43 @@ HeldLock::HeldLock(const fs::path& file) {
 
 HeldLock::~HeldLock() {
   if (fd_ >= 0) ::close(fd_);
+}
+
+const fs::path& shared_output(const std::string& name,
+                              const std::function<bool(const fs::path&)>& make) {
+  static std::recursive_mutex mutex;            // a make may ask for another shared folder
+  static std::map<std::string, fs::path> made;  // this process's, by name
+  static TempDir own;                           // without ctest's fixture
+  std::lock_guard<std::recursive_mutex> guard(mutex);
+  if (const auto it = made.find(name); it != made.end()) return it->second;
+  const char* env = std::getenv("SEMANTICMESH_TEST_SHARED");
+  const fs::path root = env && *env ? fs::path(env) : own.path();
+  fs::create_directories(root);
+  // Readable and writable by every user: some tests run the program as nobody.
+  fs::permissions(root, fs::perms::all, fs::perm_options::add);
+  const fs::path dir = root / name, done = root / (name + ".done");
+  const int fd = ::open((root / (name + ".lock")).c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd < 0 || ::flock(fd, LOCK_EX) != 0) throw std::runtime_error("cannot lock " + dir.string());
+  if (!fs::exists(done)) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    fs::permissions(dir, fs::perms::all, fs::perm_options::add);
+    if (make(dir)) write_text(done, "");
+  }
+  const bool ok = fs::exists(done);
+  ::close(fd);
+  if (!ok) throw std::runtime_error("could not make the shared test folder " + dir.string());
+  return made.emplace(name, dir).first->second;
+}
+
+const fs::path& shared_district(const std::string& name, const std::vector<std::string>& args) {
+  return shared_output(name, [&](const fs::path& dir) {
+    std::vector<std::string> command = {"synth", "--out", dir.string()};
+    command.insert(command.end(), args.begin(), args.end());
+    const CommandResult r = run_semanticmesh(command);
+    if (r.exit_code != 0) ADD_FAILURE() << "synth " << dir.string() << ": " << r.err;
+    return r.exit_code == 0;
+  });
 }
 
 void write_text(const fs::path& path, const std::string& text) {

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,20 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// A folder made once per ctest run and shared by every test (and test process) that asks
+// for it by `name`: under $SEMANTICMESH_TEST_SHARED, which ctest's fixture
+// `shared_outputs` empties before the first test that needs it (tests/CMakeLists.txt);
+// without it (a test program run by hand) under a temporary folder of this process.
+// `make` fills the folder and says whether it could; processes asking at once wait for
+// the one making it (an flock), and a failed make is tried again by the next asker. What
+// is shared must be read only: a test that changes it copies it first.
+const std::filesystem::path& shared_output(
+    const std::string& name, const std::function<bool(const std::filesystem::path&)>& make);
+
+// `semanticmesh synth --out <shared folder> args...`, shared as above under `name`.
+const std::filesystem::path& shared_district(const std::string& name,
+                                             const std::vector<std::string>& args);
 
 void write_text(const std::filesystem::path& path, const std::string& text);
 std::string read_text(const std::filesystem::path& path);

@@ -30,16 +30,10 @@ SynthOptions small(int buildings = 12) {
   return o;
 }
 
-// One district for the read-only tests, made once.
+// One district for the read-only tests, made once per ctest run (testing::shared_output).
 const fs::path& district() {
-  static TempDir dir;
-  static const bool made = [] {
-    Result<SynthSummary> r = write_district(dir / "d", small());
-    return r.ok();
-  }();
-  EXPECT_TRUE(made);
-  static const fs::path p = dir / "d";
-  return p;
+  return testing::shared_output("synth_small",
+                                [](const fs::path& d) { return write_district(d, small()).ok(); });
 }
 
 std::map<std::string, std::string> all_files(const fs::path& root) {

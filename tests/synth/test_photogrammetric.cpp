@@ -35,12 +35,11 @@ SynthOptions photogrammetric(int buildings) {
   return o;
 }
 
+// Made once per ctest run (testing::shared_output).
 const fs::path& district() {
-  static TempDir dir;
-  static const bool made = write_district(dir / "d", photogrammetric(4)).ok();
-  EXPECT_TRUE(made);
-  static const fs::path p = dir / "d";
-  return p;
+  return testing::shared_output("synth_photogrammetric_4", [](const fs::path& d) {
+    return write_district(d, photogrammetric(4)).ok();
+  });
 }
 
 double dot(const Vec3& a, const Vec3& b) {
