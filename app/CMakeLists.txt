@@ -2,12 +2,10 @@
 # (CLI11), printing what the libraries return and turning it into exit codes.
 semanticmesh_module(app
   src/cli.cpp
-  src/building_options.cpp
   src/command_info.cpp
   src/command_convert.cpp
   src/command_synth.cpp
   src/command_split.cpp
-  src/command_fuse.cpp
   src/command_run.cpp
   src/command_merge.cpp
   src/command_view.cpp
@@ -17,11 +15,15 @@ target_link_libraries(semanticmesh_app
   PRIVATE semanticmesh::core semanticmesh::io semanticmesh::tiling semanticmesh::fusion
           semanticmesh::synth semanticmesh::pipeline semanticmesh::viewer
           CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The commands that hold a building's CGAL mesh (building_input.hpp).
+set(app_cgal_units src/building_options.cpp src/command_fuse.cpp)
 if(SEMANTICMESH_EVAL)
-  target_sources(semanticmesh_app PRIVATE src/command_compare.cpp)
+  list(APPEND app_cgal_units src/command_compare.cpp)
   target_link_libraries(semanticmesh_app PRIVATE semanticmesh::eval)
   target_compile_definitions(semanticmesh_app PRIVATE SEMANTICMESH_HAVE_EVAL)
 endif()
+semanticmesh_cgal_units(semanticmesh_app ${app_cgal_units})
+semanticmesh_mesh_headers(semanticmesh_app)  # info's checks, convert's repair
 
 set(SEMANTICMESH_CESIUM_DIR ${CMAKE_SOURCE_DIR}/tools/node_modules/cesium/Build/Cesium
     CACHE PATH "The CesiumJS build `semanticmesh view` serves (default: scripts/setup's)")

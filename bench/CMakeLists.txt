@@ -21,7 +21,8 @@ semanticmesh_target_defaults(bench_run)
 # fusion/src is on the include path for patch.hpp only: step 3 is internal to fusion.
 add_executable(bench_fusion fusion_bench.cpp)
 target_link_libraries(bench_fusion PRIVATE
-  semanticmesh::fusion semanticmesh::synth semanticmesh::io benchmark::benchmark)
+  semanticmesh::fusion semanticmesh::mesh semanticmesh::synth semanticmesh::io
+  benchmark::benchmark)
 if(SEMANTICMESH_EVAL)  # the peers' benchmarks
   target_link_libraries(bench_fusion PRIVATE semanticmesh::baselines)
   target_compile_definitions(bench_fusion PRIVATE SEMANTICMESH_HAVE_EVAL)

@@ -35,7 +35,6 @@
 #include "semanticmesh/baselines/boolean.hpp"
 #include "semanticmesh/baselines/voxel.hpp"
 #endif
-#include "semanticmesh/core/mesh.hpp"
 #include "semanticmesh/core/soup_edit.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/core/vec_math.hpp"
@@ -47,6 +46,7 @@
 #include "semanticmesh/io/mesh_file.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "semanticmesh/io/placements.hpp"
+#include "semanticmesh/mesh/mesh.hpp"
 #include "semanticmesh/synth/components.hpp"
 #include "semanticmesh/synth/district.hpp"
 #include "semanticmesh/synth/facade_block.hpp"

@@ -19,3 +19,29 @@ function(semanticmesh_module name)
     ${CMAKE_CURRENT_SOURCE_DIR}/src)
   semanticmesh_target_defaults(semanticmesh_${name})
 endfunction()
+
+# semanticmesh_cgal_units(TARGET FILES...): the files of TARGET that include CGAL headers
+# (directly, or through semanticmesh/mesh/*.hpp, fusion/fuser.hpp and the headers that
+# include them), compiled as an object library of their own that links the mesh library:
+# CGAL's flags (-frounding-math, which slows the floating-point code around it) reach these
+# files only, not the target's others. The files see what the target sees (its include
+# directories, definitions and options); the target links what they need.
+# semanticmesh_mesh_headers(TARGET): the mesh library's CGAL-free headers (repair.hpp,
+# geometry_checks.hpp) for a target that calls them but compiles no CGAL itself.
+function(semanticmesh_mesh_headers target)
+  target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR}/core/mesh/include)
+  target_link_libraries(${target} PRIVATE $<LINK_ONLY:semanticmesh::mesh>)
+endfunction()
+
+function(semanticmesh_cgal_units target)
+  set(units ${target}_cgal_units)
+  add_library(${units} OBJECT ${ARGN})
+  target_include_directories(${units} PRIVATE
+    $<TARGET_PROPERTY:${target},INCLUDE_DIRECTORIES>)
+  target_compile_definitions(${units} PRIVATE
+    $<TARGET_PROPERTY:${target},COMPILE_DEFINITIONS>)
+  target_link_libraries(${units} PRIVATE semanticmesh::mesh)
+  semanticmesh_target_defaults(${units})
+  target_sources(${target} PRIVATE $<TARGET_OBJECTS:${units}>)
+  target_link_libraries(${target} PRIVATE $<LINK_ONLY:semanticmesh::mesh>)
+endfunction()

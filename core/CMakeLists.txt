@@ -1,5 +1,5 @@
-# core: the types every module shares. CGAL is compiled only in mesh.cpp, repair.cpp and
-# geometry_checks.cpp; mesh.hpp is the one public header that includes it.
+# core: the types every module shares, CGAL-free; the CGAL mesh is core/mesh/ (the mesh
+# library), so that what needs no CGAL is compiled without its flags.
 semanticmesh_module(core
   src/diagnostics.cpp
   src/semantic.cpp
@@ -10,10 +10,6 @@ semanticmesh_module(core
   src/footprint.cpp
   src/geometry.cpp
   src/topology.cpp
-  src/mesh.cpp
-  src/repair.cpp
-  src/geometry_checks.cpp
 )
-target_link_libraries(semanticmesh_core
-  PUBLIC CGAL::CGAL
-  PRIVATE FastFloat::fast_float)
+target_link_libraries(semanticmesh_core PRIVATE FastFloat::fast_float)
+add_subdirectory(mesh)

@@ -7,4 +7,4 @@ semanticmesh_module(eval
 )
 target_link_libraries(semanticmesh_eval
   PUBLIC semanticmesh::core semanticmesh::pipeline  # compare.hpp: pipeline's BuildingInput
-  PRIVATE semanticmesh::fusion semanticmesh::baselines)
+  PRIVATE semanticmesh::mesh semanticmesh::fusion semanticmesh::baselines)

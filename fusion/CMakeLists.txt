@@ -21,5 +21,7 @@ semanticmesh_module(fusion
   src/fuse_building.cpp
   src/hausdorff.cpp
 )
+# mesh PRIVATE: fusion's own files compile CGAL; a user of fuser.hpp (which includes
+# mesh.hpp) links the mesh library itself, or is a CGAL unit (semanticmesh_cgal_units).
 target_link_libraries(semanticmesh_fusion PUBLIC semanticmesh::core)
-target_link_libraries(semanticmesh_fusion PRIVATE Eigen3::Eigen)
+target_link_libraries(semanticmesh_fusion PRIVATE semanticmesh::mesh Eigen3::Eigen)

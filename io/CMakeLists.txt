@@ -11,7 +11,6 @@ semanticmesh_module(io
   src/obj_bounds.cpp
   src/obj_writer.cpp
   src/mtl.cpp
-  src/ply_off.cpp
   src/mesh_file.cpp
   src/crs_known.cpp
   src/tileset_metadata.cpp
@@ -37,5 +36,6 @@ target_link_libraries(semanticmesh_io
 # macros change tinygltf's class definitions, so every file that includes tiny_gltf.h and
 # links this library (tests reading GLBs back) must see the same ones. Debian's prebuilt
 # TinyGLTF::TinyGLTF is not linked: tinygltf_impl.cpp is the one implementation.
+semanticmesh_cgal_units(semanticmesh_io src/ply_off.cpp)  # OFF through CGAL's reader
 target_compile_definitions(semanticmesh_io PUBLIC
   TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE)

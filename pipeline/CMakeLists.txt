@@ -4,7 +4,6 @@
 # says goes to the caller's JobEvents, what it did comes back as a JobSummary.
 semanticmesh_module(pipeline
   src/tileset_input.cpp
-  src/building_input.cpp
   src/journal.cpp
   src/progress.cpp
   src/run_report.cpp
@@ -12,7 +11,6 @@ semanticmesh_module(pipeline
   src/district_inputs.cpp
   src/building_record.cpp
   src/part_state.cpp
-  src/building_fusion.cpp
   src/part_run.cpp
   src/run_job.cpp
   src/inputs_meet.cpp
@@ -25,6 +23,9 @@ target_link_libraries(semanticmesh_pipeline
   PUBLIC semanticmesh::core semanticmesh::tiling semanticmesh::fusion  # district_job.hpp's options
          nlohmann_json::nlohmann_json  # glb_output.hpp, component_record.hpp
   PRIVATE semanticmesh::io semanticmesh::synth TBB::tbb)
+# The two files that compile CGAL (a building's mesh); building_input.hpp includes
+# mesh.hpp, so its users link the mesh library too.
+semanticmesh_cgal_units(semanticmesh_pipeline src/building_input.cpp src/building_fusion.cpp)
 
 # `run --mpi` (mpi_driver.cpp), when the top level found MPI (SEMANTICMESH_MPI).
 if(SEMANTICMESH_WITH_MPI)

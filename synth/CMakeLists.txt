@@ -6,9 +6,7 @@ semanticmesh_module(synth
   src/layout.cpp
   src/components_plan.cpp
   src/components.cpp
-  src/triangulate_domain.cpp
   src/texture_atlas.cpp
-  src/building_mesh.cpp
   src/facade_kind.cpp
   src/photogrammetric_sizing.cpp
   src/photogrammetric_wall.cpp
@@ -19,3 +17,4 @@ semanticmesh_module(synth
 target_link_libraries(semanticmesh_synth
   PUBLIC semanticmesh::core
   PRIVATE semanticmesh::io semanticmesh::tiling TBB::tbb nlohmann_json::nlohmann_json)
+semanticmesh_cgal_units(semanticmesh_synth src/triangulate_domain.cpp src/building_mesh.cpp)

@@ -52,7 +52,7 @@ semanticmesh_target_defaults(test_support)
 semanticmesh_test(test_core
   SOURCES core/test_semantic.cpp core/test_frame.cpp core/test_topology.cpp
           core/test_mesh.cpp core/test_repair.cpp
-  LIBS semanticmesh::core)
+  LIBS semanticmesh::core semanticmesh::mesh)
 semanticmesh_test(test_io
   SOURCES io/test_obj.cpp io/test_mtl.cpp io/test_ply_off.cpp io/test_tileset_metadata.cpp
           io/test_placements.cpp io/test_footprints.cpp io/test_jpeg.cpp
@@ -76,7 +76,7 @@ semanticmesh_test(test_fusion
           fusion/test_hausdorff.cpp fusion/test_footprint.cpp fusion/test_fuser.cpp
           fusion/test_fuse_district.cpp fusion/test_photo_texture.cpp fusion/test_sceaux.cpp
           fusion/test_cornice.cpp fusion/test_option_names.cpp fusion/test_fuse_variants.cpp
-  LIBS semanticmesh::fusion semanticmesh::synth semanticmesh::io)
+  LIBS semanticmesh::fusion semanticmesh::mesh semanticmesh::synth semanticmesh::io)
 # test_footprint reads fusion's internal, CGAL-free footprint.hpp.
 target_include_directories(test_fusion PRIVATE ${CMAKE_SOURCE_DIR}/fusion/src)
 target_compile_definitions(test_fusion PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

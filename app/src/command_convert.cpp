@@ -5,8 +5,8 @@
 
 #include "commands.hpp"
 #include "semanticmesh/app/cli.hpp"
-#include "semanticmesh/core/repair.hpp"
 #include "semanticmesh/io/mesh_file.hpp"
+#include "semanticmesh/mesh/repair.hpp"
 #include "semanticmesh/pipeline/glb_output.hpp"
 
 namespace semanticmesh::app {

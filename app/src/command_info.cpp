@@ -8,11 +8,11 @@
 
 #include "commands.hpp"
 #include "semanticmesh/app/cli.hpp"
-#include "semanticmesh/core/geometry_checks.hpp"
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/fusion/quality.hpp"
 #include "semanticmesh/io/mesh_file.hpp"
+#include "semanticmesh/mesh/geometry_checks.hpp"
 
 namespace semanticmesh::app {
 namespace {

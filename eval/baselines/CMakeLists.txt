@@ -26,5 +26,5 @@ semanticmesh_module(baselines
   src/voxel.cpp
 )
 target_link_libraries(semanticmesh_baselines
-  PUBLIC semanticmesh::core semanticmesh::fusion
+  PUBLIC semanticmesh::core semanticmesh::mesh semanticmesh::fusion
   PRIVATE OpenVDB::openvdb)

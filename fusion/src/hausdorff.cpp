@@ -28,7 +28,7 @@
 #include <utility>
 #include <vector>
 
-#include "semanticmesh/core/mesh.hpp"
+#include "semanticmesh/mesh/mesh.hpp"
 
 namespace semanticmesh::fusion {
 namespace {

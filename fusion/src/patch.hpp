@@ -6,8 +6,8 @@
 #include <unordered_set>
 #include <vector>
 
-#include "semanticmesh/core/mesh.hpp"
 #include "semanticmesh/fusion/parameterize.hpp"
+#include "semanticmesh/mesh/mesh.hpp"
 
 namespace semanticmesh::fusion::detail {
 

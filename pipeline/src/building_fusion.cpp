@@ -5,10 +5,10 @@
 #include <algorithm>
 
 #include "part_state.hpp"
-#include "semanticmesh/core/repair.hpp"
 #include "semanticmesh/core/stopwatch.hpp"
 #include "semanticmesh/fusion/fuse_building.hpp"
 #include "semanticmesh/fusion/quality.hpp"
+#include "semanticmesh/mesh/repair.hpp"
 #include "tileset_input.hpp"
 
 namespace semanticmesh::pipeline {

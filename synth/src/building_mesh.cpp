@@ -5,8 +5,8 @@
 
 #include "photogrammetric_wall.hpp"
 #include "random.hpp"
-#include "semanticmesh/core/repair.hpp"
 #include "semanticmesh/core/topology.hpp"
+#include "semanticmesh/mesh/repair.hpp"
 #include "texture_atlas.hpp"
 #include "triangulate_domain.hpp"
 

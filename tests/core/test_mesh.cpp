@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "semanticmesh/core/mesh.hpp"
+#include "semanticmesh/mesh/mesh.hpp"
 #include "test_support.hpp"
 
 namespace semanticmesh {

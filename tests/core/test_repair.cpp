@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "semanticmesh/core/mesh.hpp"
-#include "semanticmesh/core/repair.hpp"
 #include "semanticmesh/core/topology.hpp"
+#include "semanticmesh/mesh/mesh.hpp"
+#include "semanticmesh/mesh/repair.hpp"
 #include "test_support.hpp"
 
 namespace semanticmesh {

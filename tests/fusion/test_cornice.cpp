@@ -12,11 +12,11 @@
 #include <random>
 #include <string>
 
-#include "semanticmesh/core/geometry_checks.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/fusion/fuse_building.hpp"
 #include "semanticmesh/fusion/fuser.hpp"
+#include "semanticmesh/mesh/geometry_checks.hpp"
 #include "semanticmesh/synth/components.hpp"
 #include "semanticmesh/synth/facade_block.hpp"
 

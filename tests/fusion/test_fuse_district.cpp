@@ -8,8 +8,6 @@
 #include <map>
 #include <optional>
 
-#include "semanticmesh/core/geometry_checks.hpp"
-#include "semanticmesh/core/repair.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/fusion/fuse_building.hpp"
 #include "semanticmesh/fusion/hausdorff.hpp"
@@ -18,6 +16,8 @@
 #include "semanticmesh/io/footprints.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "semanticmesh/io/placements.hpp"
+#include "semanticmesh/mesh/geometry_checks.hpp"
+#include "semanticmesh/mesh/repair.hpp"
 #include "semanticmesh/synth/district.hpp"
 #include "test_support.hpp"
 

@@ -9,11 +9,11 @@
 #include <map>
 #include <set>
 
-#include "semanticmesh/core/mesh.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/fusion/fuser.hpp"
 #include "semanticmesh/fusion/hausdorff.hpp"
+#include "semanticmesh/mesh/mesh.hpp"
 #include "semanticmesh/synth/components.hpp"
 
 namespace semanticmesh::fusion {

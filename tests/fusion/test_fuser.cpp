@@ -13,12 +13,12 @@
 #include <string>
 
 #include "semanticmesh/core/geometry.hpp"
-#include "semanticmesh/core/geometry_checks.hpp"
-#include "semanticmesh/core/mesh.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/fusion/fuse_building.hpp"
 #include "semanticmesh/fusion/hausdorff.hpp"
 #include "semanticmesh/fusion/quality.hpp"
+#include "semanticmesh/mesh/geometry_checks.hpp"
+#include "semanticmesh/mesh/mesh.hpp"
 #include "semanticmesh/synth/components.hpp"
 #include "semanticmesh/synth/facade_block.hpp"
 #include "test_support.hpp"

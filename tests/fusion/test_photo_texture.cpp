@@ -14,7 +14,6 @@
 #include <cstdio>
 #include <map>
 
-#include "semanticmesh/core/mesh.hpp"
 #include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/fusion/fuse_building.hpp"
 #include "semanticmesh/io/component_library.hpp"
@@ -22,6 +21,7 @@
 #include "semanticmesh/io/jpeg.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "semanticmesh/io/placements.hpp"
+#include "semanticmesh/mesh/mesh.hpp"
 #include "semanticmesh/synth/components.hpp"
 #include "semanticmesh/synth/district.hpp"
 #include "test_support.hpp"

@@ -11,8 +11,6 @@
 #include <map>
 #include <set>
 
-#include "semanticmesh/core/geometry_checks.hpp"
-#include "semanticmesh/core/repair.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/fusion/fuse_building.hpp"
@@ -20,6 +18,8 @@
 #include "semanticmesh/fusion/quality.hpp"
 #include "semanticmesh/io/mesh_file.hpp"
 #include "semanticmesh/io/placements.hpp"
+#include "semanticmesh/mesh/geometry_checks.hpp"
+#include "semanticmesh/mesh/repair.hpp"
 #include "semanticmesh/synth/components.hpp"
 #include "test_support.hpp"
 

@@ -18,10 +18,10 @@
 #include <memory>
 #include <utility>
 
-#include "semanticmesh/core/mesh.hpp"
 #include "semanticmesh/core/semantic.hpp"
 #include "semanticmesh/core/stopwatch.hpp"
 #include "semanticmesh/core/vec_math.hpp"
+#include "semanticmesh/mesh/mesh.hpp"
 
 namespace semanticmesh::baselines {
 namespace {

@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "semanticmesh/core/component.hpp"
-#include "semanticmesh/core/mesh.hpp"
 #include "semanticmesh/core/placement.hpp"
 #include "semanticmesh/fusion/fuse_options.hpp"
+#include "semanticmesh/mesh/mesh.hpp"
 
 namespace semanticmesh::fusion {
 

@@ -9,10 +9,10 @@
 
 #include "semanticmesh/core/component.hpp"
 #include "semanticmesh/core/diagnostics.hpp"
-#include "semanticmesh/core/mesh.hpp"
 #include "semanticmesh/core/placement.hpp"
-#include "semanticmesh/core/repair.hpp"
 #include "semanticmesh/fusion/fuse_options.hpp"
+#include "semanticmesh/mesh/mesh.hpp"
+#include "semanticmesh/mesh/repair.hpp"
 
 namespace semanticmesh::pipeline {
 

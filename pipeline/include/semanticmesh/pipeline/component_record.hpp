@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "semanticmesh/core/placement.hpp"
-#include "semanticmesh/fusion/fuser.hpp"
+#include "semanticmesh/fusion/fuse_options.hpp"
 
 namespace semanticmesh::pipeline {
 

@@ -1,11 +1,11 @@
-#include "semanticmesh/core/geometry_checks.hpp"
+#include "semanticmesh/mesh/geometry_checks.hpp"
 
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 
 #include <algorithm>
 
-#include "semanticmesh/core/mesh.hpp"
-#include "semanticmesh/core/repair.hpp"
+#include "semanticmesh/mesh/mesh.hpp"
+#include "semanticmesh/mesh/repair.hpp"
 
 namespace semanticmesh {
 

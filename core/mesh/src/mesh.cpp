@@ -1,4 +1,4 @@
-#include "semanticmesh/core/mesh.hpp"
+#include "semanticmesh/mesh/mesh.hpp"
 
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 

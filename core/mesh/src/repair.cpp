@@ -1,4 +1,4 @@
-#include "semanticmesh/core/repair.hpp"
+#include "semanticmesh/mesh/repair.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
