@@ -252,6 +252,132 @@ OGRPolygon ogr_polygon(const FootprintPolygon& p) {
   return out;
 }
 
+// The layer `wanted` (empty: the first) of `ds`, or null with `problem` naming the
+// layers there are.
+OGRLayer* find_layer(GDALDataset& ds, const std::string& wanted, std::string& problem) {
+  std::vector<std::string> layer_names;
+  for (int i = 0; i < ds.GetLayerCount(); ++i)
+    layer_names.emplace_back(ds.GetLayer(i)->GetName());
+  OGRLayer* layer = wanted.empty() ? (layer_names.empty() ? nullptr : ds.GetLayer(0))
+                                   : ds.GetLayerByName(wanted.c_str());
+  if (!layer) {
+    problem = wanted.empty() ? "has no layers" : "no layer '" + wanted + "'";
+    problem += " (layers: " + join(layer_names) + ")";
+  }
+  return layer;
+}
+
+// The fields a footprint is read from; -1 for an optional one the layer does not have.
+struct FootprintFields {
+  int id = -1;
+  OGRFieldType id_type = OFTString;
+  int height = -1;
+  int kind = -1;
+};
+
+// The id field's index and type into `fields`, or why the layer's ids cannot be read
+// (the message lists the fields there are).
+std::string find_id_field(const OGRFeatureDefn& defn, const std::string& id_field,
+                          const std::string& layer_name, FootprintFields& fields) {
+  fields.id = defn.GetFieldIndex(id_field.c_str());
+  if (fields.id < 0) {
+    std::vector<std::string> field_names;
+    for (int i = 0; i < defn.GetFieldCount(); ++i)
+      field_names.emplace_back(defn.GetFieldDefn(i)->GetNameRef());
+    std::string m = "layer '" + layer_name + "' has no field '" + id_field + "' (fields: ";
+    m += join(field_names);
+    m += "); name the id field (semanticmesh: --id-field)";
+    return m;
+  }
+  fields.id_type = defn.GetFieldDefn(fields.id)->GetType();
+  if (fields.id_type != OFTString && !is_integer(fields.id_type)) {
+    std::string m = "field '" + id_field + "' of layer '" + layer_name + "' is of type ";
+    m += OGRFieldDefn::GetFieldTypeName(fields.id_type);
+    m += "; ids must be a String or Integer field";
+    return m;
+  }
+  return {};
+}
+
+// The 'height' field's index; -1 when the layer has none, or when it is not a number
+// field (a warning: heights are then left unknown, the footprints are still usable).
+int find_height_field(const OGRFeatureDefn& defn, const std::string& layer_name,
+                      const std::string& file, Diagnostics& diags) {
+  const int index = defn.GetFieldIndex("height");
+  if (index < 0) return index;
+  const OGRFieldType t = defn.GetFieldDefn(index)->GetType();
+  if (t == OFTReal || is_integer(t)) return index;
+  std::string m = "field 'height' of layer '" + layer_name;
+  m += "' is not a number field; heights are left unknown";
+  diags.warning(file, 0, std::move(m));
+  return -1;
+}
+
+// The polygons of `g` into f.polygons, repaired when OGR (GEOS, with `have_geos`) finds
+// `g` invalid, and what the repair did into `repaired`; why `g` is unusable, or empty.
+std::string read_geometry(const OGRGeometry* g, bool swap_xy, bool have_geos, Footprint& f,
+                          std::string& repaired) {
+  std::string problem;
+  f.polygons = polygons_of(g, swap_xy, problem);
+  if (problem.empty() && !have_geos && has_zero_area_ring(f.polygons)) {
+    problem = "a ring has zero area";
+  } else if (problem.empty() && have_geos) {
+    if (std::optional<Repair> r = repair_if_invalid(*g)) {
+      const std::string wrong = "invalid geometry (" + r->reason + ")";
+      const int n = r->parts->getNumGeometries();
+      if (n == 0) {
+        problem = wrong + " and nothing polygonal is left after repairing it with " + r->method +
+                  " (it collapses to lines or points)";
+      } else {
+        f.polygons = polygons_of(r->parts.get(), swap_xy, problem);
+        if (!problem.empty()) problem = wrong + "; its repair is unusable too: " + problem;
+      }
+      repaired = wrong + " repaired with " + r->method + " into " + std::to_string(n) +
+                 (n == 1 ? " polygon" : " polygons");
+    }
+  }
+  return problem;
+}
+
+// The layer's features into `set`: the usable ones as footprints, the others skipped
+// (listed, with a warning each); a repair is reported when its feature is kept.
+void read_features(OGRLayer& layer, const FootprintFields& fields, bool swap_xy, bool have_geos,
+                   const std::string& file, FootprintSet& set, Diagnostics& diags) {
+  std::unordered_set<std::string> seen;
+  layer.ResetReading();
+  for (const OGRFeatureUniquePtr& feature : layer) {
+    Footprint f;
+    std::string problem;
+    std::string repaired;  // what the repair did, reported when the feature is kept
+    if (feature->IsFieldSetAndNotNull(fields.id)) {
+      f.id = is_integer(fields.id_type) ? std::to_string(feature->GetFieldAsInteger64(fields.id))
+                                        : feature->GetFieldAsString(fields.id);
+    }
+    if (f.id.empty()) {
+      problem = "no id";
+    } else {
+      problem = read_geometry(feature->GetGeometryRef(), swap_xy, have_geos, f, repaired);
+      // Only usable features claim their id, so a bad one does not shadow a good one.
+      if (problem.empty() && !seen.insert(f.id).second)
+        problem = "duplicate id (the first usable feature with it is kept)";
+    }
+    if (!problem.empty()) {
+      std::string m = "footprint ";
+      m += f.id.empty() ? "with FID " + std::to_string(feature->GetFID()) : f.id;
+      m += ": skipped: " + problem;
+      diags.warning(file, 0, std::move(m));
+      set.skipped.push_back({f.id, problem});
+      continue;
+    }
+    if (!repaired.empty()) diags.warning(file, 0, "footprint " + f.id + ": " + repaired);
+    if (fields.height >= 0 && feature->IsFieldSetAndNotNull(fields.height))
+      f.height = feature->GetFieldAsDouble(fields.height);
+    if (fields.kind >= 0 && feature->IsFieldSetAndNotNull(fields.kind))
+      f.facade_kind = feature->GetFieldAsString(fields.kind);
+    set.footprints.push_back(std::move(f));
+  }
+}
+
 }  // namespace
 
 Result<FootprintSet> read_footprints(const fs::path& path, const FootprintReadOptions& options) {
@@ -269,53 +395,23 @@ Result<FootprintSet> read_footprints(const fs::path& path, const FootprintReadOp
     m += errors.last("no GDAL driver recognises it");
     return make_error<FootprintSet>(file, 0, std::move(m));
   }
-  std::vector<std::string> layer_names;
-  for (int i = 0; i < ds->GetLayerCount(); ++i)
-    layer_names.emplace_back(ds->GetLayer(i)->GetName());
-  OGRLayer* layer = options.layer.empty() ? (layer_names.empty() ? nullptr : ds->GetLayer(0))
-                                          : ds->GetLayerByName(options.layer.c_str());
-  if (!layer) {
-    std::string m = options.layer.empty() ? "has no layers" : "no layer '" + options.layer + "'";
-    m += " (layers: " + join(layer_names) + ")";
-    return make_error<FootprintSet>(file, 0, std::move(m));
-  }
+  std::string problem;
+  OGRLayer* layer = find_layer(*ds, options.layer, problem);
+  if (!layer) return make_error<FootprintSet>(file, 0, std::move(problem));
   const std::string layer_name = layer->GetName();
-  OGRFeatureDefn* defn = layer->GetLayerDefn();
-  std::vector<std::string> field_names;
-  for (int i = 0; i < defn->GetFieldCount(); ++i)
-    field_names.emplace_back(defn->GetFieldDefn(i)->GetNameRef());
-  const int id_index = defn->GetFieldIndex(options.id_field.c_str());
+  const OGRFeatureDefn& defn = *layer->GetLayerDefn();
   // An empty layer (GeoJSON's has no fields at all) is an empty set, not a missing field.
   if (layer->GetFeatureCount(TRUE) == 0) {
     FootprintSet empty;
     if (const OGRSpatialReference* srs = layer->GetSpatialRef()) empty.crs = crs_of(*srs);
     return make_result(std::move(empty), {});
   }
-  if (id_index < 0) {
-    std::string m = "layer '" + layer_name + "' has no field '" + options.id_field + "' (fields: ";
-    m += join(field_names);
-    m += "); name the id field (semanticmesh: --id-field)";
-    return make_error<FootprintSet>(file, 0, std::move(m));
-  }
-  const OGRFieldType id_type = defn->GetFieldDefn(id_index)->GetType();
-  if (id_type != OFTString && !is_integer(id_type)) {
-    std::string m = "field '" + options.id_field + "' of layer '" + layer_name + "' is of type ";
-    m += OGRFieldDefn::GetFieldTypeName(id_type);
-    m += "; ids must be a String or Integer field";
-    return make_error<FootprintSet>(file, 0, std::move(m));
-  }
+  FootprintFields fields;
+  problem = find_id_field(defn, options.id_field, layer_name, fields);
+  if (!problem.empty()) return make_error<FootprintSet>(file, 0, std::move(problem));
   Diagnostics diags;
-  int height_index = defn->GetFieldIndex("height");
-  if (height_index >= 0) {
-    const OGRFieldType t = defn->GetFieldDefn(height_index)->GetType();
-    if (t != OFTReal && !is_integer(t)) {
-      std::string m = "field 'height' of layer '" + layer_name;
-      m += "' is not a number field; heights are left unknown";
-      diags.warning(file, 0, std::move(m));
-      height_index = -1;
-    }
-  }
-  const int kind_index = defn->GetFieldIndex("facade_kind");
+  fields.height = find_height_field(defn, layer_name, file, diags);
+  fields.kind = defn.GetFieldIndex("facade_kind");
 
   FootprintSet set;
   bool swap_xy = false;
@@ -329,57 +425,7 @@ Result<FootprintSet> read_footprints(const fs::path& path, const FootprintReadOp
                   "this GDAL is built without GEOS: footprints are not checked for validity "
                   "(self-intersections, holes outside their shell) and are used as they are");
   }
-  std::unordered_set<std::string> seen;
-  layer->ResetReading();
-  for (const OGRFeatureUniquePtr& feature : *layer) {
-    Footprint f;
-    std::string problem;
-    std::string repaired;  // what the repair did, reported when the feature is kept
-    if (feature->IsFieldSetAndNotNull(id_index)) {
-      f.id = is_integer(id_type) ? std::to_string(feature->GetFieldAsInteger64(id_index))
-                                 : feature->GetFieldAsString(id_index);
-    }
-    if (f.id.empty()) {
-      problem = "no id";
-    } else {
-      const OGRGeometry* g = feature->GetGeometryRef();
-      f.polygons = polygons_of(g, swap_xy, problem);
-      if (problem.empty() && !have_geos && has_zero_area_ring(f.polygons)) {
-        problem = "a ring has zero area";
-      } else if (problem.empty() && have_geos) {
-        if (std::optional<Repair> r = repair_if_invalid(*g)) {
-          const std::string wrong = "invalid geometry (" + r->reason + ")";
-          const int n = r->parts->getNumGeometries();
-          if (n == 0) {
-            problem = wrong + " and nothing polygonal is left after repairing it with " +
-                      r->method + " (it collapses to lines or points)";
-          } else {
-            f.polygons = polygons_of(r->parts.get(), swap_xy, problem);
-            if (!problem.empty()) problem = wrong + "; its repair is unusable too: " + problem;
-          }
-          repaired = wrong + " repaired with " + r->method + " into " + std::to_string(n) +
-                     (n == 1 ? " polygon" : " polygons");
-        }
-      }
-      // Only usable features claim their id, so a bad one does not shadow a good one.
-      if (problem.empty() && !seen.insert(f.id).second)
-        problem = "duplicate id (the first usable feature with it is kept)";
-    }
-    if (!problem.empty()) {
-      std::string m = "footprint ";
-      m += f.id.empty() ? "with FID " + std::to_string(feature->GetFID()) : f.id;
-      m += ": skipped: " + problem;
-      diags.warning(file, 0, std::move(m));
-      set.skipped.push_back({f.id, problem});
-      continue;
-    }
-    if (!repaired.empty()) diags.warning(file, 0, "footprint " + f.id + ": " + repaired);
-    if (height_index >= 0 && feature->IsFieldSetAndNotNull(height_index))
-      f.height = feature->GetFieldAsDouble(height_index);
-    if (kind_index >= 0 && feature->IsFieldSetAndNotNull(kind_index))
-      f.facade_kind = feature->GetFieldAsString(kind_index);
-    set.footprints.push_back(std::move(f));
-  }
+  read_features(*layer, fields, swap_xy, have_geos, file, set, diags);
   if (errors.any()) {
     diags.error(file, 0, "reading layer '" + layer_name + "' failed: " + errors.last({}));
   }
