@@ -378,6 +378,74 @@ void read_features(OGRLayer& layer, const FootprintFields& fields, bool swap_xy,
   }
 }
 
+// Errors for the footprints that cannot be written: an empty or repeated id, no polygon,
+// a ring too short or not finite.
+void check_writable(const FootprintSet& set, const std::string& file, Diagnostics& diags) {
+  std::unordered_set<std::string_view> ids;
+  for (const Footprint& f : set.footprints) {
+    std::string problem = f.id.empty() ? "has an empty id" : write_problem(f);
+    const bool fresh = ids.insert(f.id).second;
+    if (problem.empty() && !fresh) problem = "is there twice (ids are unique)";
+    if (!problem.empty()) {
+      diags.error(file, 0, "footprint '" + f.id + "' " + problem + "; nothing was written");
+    }
+  }
+}
+
+// `crs` as an OGR spatial reference in `srs`; an error for a CRS GDAL cannot write.
+void import_crs(const Crs& crs, const std::string& file, OGRSpatialReference& srs,
+                Diagnostics& diags) {
+  OGRErr err = OGRERR_NONE;
+  switch (crs.kind) {
+    case Crs::Kind::Epsg:
+      err = srs.importFromEPSG(crs.epsg);
+      break;
+    case Crs::Kind::Wkt:
+      err = srs.importFromWkt(crs.wkt.c_str());
+      break;
+    case Crs::Kind::Enu:
+      diags.error(file, 0,
+                  "footprints in an ENU frame (" + to_string(crs) +
+                      ") are not supported yet: give them in an EPSG or WKT CRS; nothing was "
+                      "written");
+      break;
+  }
+  if (err != OGRERR_NONE) {
+    diags.error(file, 0,
+                "GDAL/PROJ do not know the CRS '" + to_string(crs).substr(0, 80) +
+                    "'; nothing was written");
+  }
+  // Our x is easting / longitude, whatever order the CRS's definition gives its axes.
+  srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+}
+
+// Footprint f as a feature's id, height and facade_kind (null when unknown) and its
+// geometry: a MultiPolygon when the layer's are (`multi`), else its one polygon.
+void fill_feature(OGRFeature& feature, const Footprint& f, bool multi) {
+  feature.SetField(0, f.id.c_str());
+  if (std::isnan(f.height)) {
+    feature.SetFieldNull(1);
+  } else {
+    feature.SetField(1, f.height);
+  }
+  if (f.facade_kind.empty()) {
+    feature.SetFieldNull(2);
+  } else {
+    feature.SetField(2, f.facade_kind.c_str());
+  }
+  if (multi) {
+    OGRMultiPolygon mp;
+    for (const FootprintPolygon& p : f.polygons) {
+      OGRPolygon polygon = ogr_polygon(p);
+      mp.addGeometry(&polygon);
+    }
+    feature.SetGeometry(&mp);
+  } else {
+    OGRPolygon polygon = ogr_polygon(f.polygons.front());
+    feature.SetGeometry(&polygon);
+  }
+}
+
 }  // namespace
 
 Result<FootprintSet> read_footprints(const fs::path& path, const FootprintReadOptions& options) {
@@ -437,43 +505,12 @@ Diagnostics write_footprints(const fs::path& gpkg, const FootprintSet& set,
   register_gdal();
   const std::string file = gpkg.string();
   Diagnostics diags;
-  std::unordered_set<std::string_view> ids;
-  bool multi = false;
-  for (const Footprint& f : set.footprints) {
-    std::string problem = f.id.empty() ? "has an empty id" : write_problem(f);
-    const bool fresh = ids.insert(f.id).second;
-    if (problem.empty() && !fresh) problem = "is there twice (ids are unique)";
-    if (!problem.empty()) {
-      diags.error(file, 0, "footprint '" + f.id + "' " + problem + "; nothing was written");
-    }
-    multi = multi || f.polygons.size() > 1;
-  }
-  detail::GdalErrors errors;
+  check_writable(set, file, diags);
+  const bool multi = std::any_of(set.footprints.begin(), set.footprints.end(),
+                                 [](const Footprint& f) { return f.polygons.size() > 1; });
+  detail::GdalErrors errors;  // before the CRS's import, whose failures count too
   OGRSpatialReference srs;
-  if (set.crs) {
-    OGRErr err = OGRERR_NONE;
-    switch (set.crs->kind) {
-      case Crs::Kind::Epsg:
-        err = srs.importFromEPSG(set.crs->epsg);
-        break;
-      case Crs::Kind::Wkt:
-        err = srs.importFromWkt(set.crs->wkt.c_str());
-        break;
-      case Crs::Kind::Enu:
-        diags.error(file, 0,
-                    "footprints in an ENU frame (" + to_string(*set.crs) +
-                        ") are not supported yet: give them in an EPSG or WKT CRS; nothing was "
-                        "written");
-        break;
-    }
-    if (err != OGRERR_NONE) {
-      diags.error(file, 0,
-                  "GDAL/PROJ do not know the CRS '" + to_string(*set.crs).substr(0, 80) +
-                      "'; nothing was written");
-    }
-    // Our x is easting / longitude, whatever order the CRS's definition gives its axes.
-    srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  }
+  if (set.crs) import_crs(*set.crs, file, srs, diags);
   if (diags.has_errors()) return diags;
 
   // The GeoPackage records the time of writing; a fixed one makes the bytes reproducible.
@@ -508,28 +545,7 @@ Diagnostics write_footprints(const fs::path& gpkg, const FootprintSet& set,
     if (ds->StartTransaction() != OGRERR_NONE) return fail("cannot start a transaction");
     for (const Footprint& f : set.footprints) {
       OGRFeature feature(layer->GetLayerDefn());
-      feature.SetField(0, f.id.c_str());
-      if (std::isnan(f.height)) {
-        feature.SetFieldNull(1);
-      } else {
-        feature.SetField(1, f.height);
-      }
-      if (f.facade_kind.empty()) {
-        feature.SetFieldNull(2);
-      } else {
-        feature.SetField(2, f.facade_kind.c_str());
-      }
-      if (multi) {
-        OGRMultiPolygon mp;
-        for (const FootprintPolygon& p : f.polygons) {
-          OGRPolygon polygon = ogr_polygon(p);
-          mp.addGeometry(&polygon);
-        }
-        feature.SetGeometry(&mp);
-      } else {
-        OGRPolygon polygon = ogr_polygon(f.polygons.front());
-        feature.SetGeometry(&polygon);
-      }
+      fill_feature(feature, f, multi);
       if (layer->CreateFeature(&feature) != OGRERR_NONE)
         return fail("cannot write footprint '" + f.id + "'");
     }
