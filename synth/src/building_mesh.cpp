@@ -5,8 +5,10 @@
 
 #include "photogrammetric_wall.hpp"
 #include "random.hpp"
+#include "semanticmesh/core/footprint.hpp"
 #include "semanticmesh/core/repair.hpp"
 #include "semanticmesh/core/topology.hpp"
+#include "semanticmesh/core/vec_math.hpp"
 #include "texture_atlas.hpp"
 #include "triangulate_domain.hpp"
 
@@ -109,84 +111,100 @@ Vec3 apex_of(const BuildingPlan& p, const WallCurve& end_wall) {
   return {m[0], m[1], p.eave_z + p.ridge_rise};
 }
 
-// Roof and gable ends of a building whose walls are already in `m`: `top_ids[r][w]` are
-// the vertex ids of each wall's top row (in s order), `top_s` their s values.
-void add_roof(MeshSoup& m, const BuildingPlan& p,
-              const std::vector<std::vector<std::vector<int32_t>>>& top_ids,
-              const std::vector<std::vector<std::vector<double>>>& top_s, const TextureAtlas* atlas,
-              int32_t material, int32_t roof_group, int32_t wall_group, Rng* rng, double noise) {
-  auto roof_uv = [&](const Vec3& q) -> int32_t {
-    if (!atlas) return kNone;
-    m.texcoords.push_back(atlas->roof_uv(q[0], q[1]));
-    return static_cast<int32_t>(m.texcoords.size() - 1);
-  };
-  if (p.roof == Roof::Gable) {
-    const Gable g = gable_walls(p);
-    const auto& walls = p.rings[0];
-    const Vec3 a0 = apex_of(p, walls[g.end0]), a1 = apex_of(p, walls[g.end1]);
-    // Ridge points at the fractions of eave0's top row.
-    std::vector<double> tr;
-    std::vector<int32_t> ridge, ridge_uv;
-    for (double s : top_s[0][g.eave0]) {
-      const double t = s / walls[g.eave0].length;
-      tr.push_back(t);
-      const Vec3 q = t <= 0 ? a0
-                     : t >= 1
-                         ? a1
-                         : Vec3{a0[0] + (a1[0] - a0[0]) * t, a0[1] + (a1[1] - a0[1]) * t, a0[2]};
-      m.positions.push_back(q);
-      ridge.push_back(static_cast<int32_t>(m.positions.size() - 1));
-      ridge_uv.push_back(roof_uv(q));
-    }
-    for (int e : {g.eave0, g.eave1}) {
-      std::vector<double> tb;
-      std::vector<int32_t> uvb;
-      for (double s : top_s[0][e])
-        tb.push_back(e == g.eave0 ? s / walls[e].length : 1 - s / walls[e].length);
-      for (int32_t v : top_ids[0][e])
-        uvb.push_back(roof_uv(m.positions[v]));
-      if (e == g.eave0) {
-        zipper(m, tb, top_ids[0][e], tr, ridge, uvb, ridge_uv, material, roof_group);
-      } else {  // the far slope runs the other way along the ridge
-        std::vector<double> trr(tr.rbegin(), tr.rend());
-        for (double& t : trr)
-          t = 1 - t;
-        std::vector<double> tbb = tb;
-        for (double& t : tbb)
-          t = 1 - t;
-        zipper(m, tbb, top_ids[0][e], trr, std::vector<int32_t>(ridge.rbegin(), ridge.rend()), uvb,
-               std::vector<int32_t>(ridge_uv.rbegin(), ridge_uv.rend()), material, roof_group);
-      }
-    }
-    // Gable ends: fans from the apex, textured like their wall.
-    for (int e : {g.end0, g.end1}) {
-      const Vec3 apex = e == g.end0 ? a0 : a1;
-      m.positions.push_back(apex);
-      const auto apex_id = static_cast<int32_t>(m.positions.size() - 1);
-      int32_t apex_uv = kNone;
-      std::vector<int32_t> uvs;
-      if (atlas) {
-        m.texcoords.push_back(atlas->wall_uv(0, e, walls[e].length / 2, apex[2]));
-        apex_uv = static_cast<int32_t>(m.texcoords.size() - 1);
-        for (double s : top_s[0][e]) {
-          m.texcoords.push_back(atlas->wall_uv(0, e, s, p.eave_z));
-          uvs.push_back(static_cast<int32_t>(m.texcoords.size() - 1));
-        }
-      } else {
-        uvs.assign(top_s[0][e].size(), kNone);
-      }
-      const auto& ids = top_ids[0][e];
-      for (size_t i = 0; i + 1 < ids.size(); ++i) {
-        m.add_triangle({ids[i], ids[i + 1], apex_id}, material, wall_group,
-                       {uvs[i], uvs[i + 1], apex_uv});
-      }
-    }
-    return;
-  }
+// Per ring, per wall: one row of values (the walls' top rows, in s order).
+template <typename T>
+using WallRows = std::vector<std::vector<std::vector<T>>>;
 
-  // Flat roof: the walls' top rows as rings, a sparse jittered grid inside.
+// A roof vertex's texture coordinate, from its plan position; kNone without an atlas.
+int32_t add_roof_uv(MeshSoup& m, const TextureAtlas* atlas, const Vec3& q) {
+  if (!atlas) return kNone;
+  m.texcoords.push_back(atlas->roof_uv(q[0], q[1]));
+  return static_cast<int32_t>(m.texcoords.size() - 1);
+}
+
+// A gable roof's ridge: its points at the fractions t of the eave's top row (s values
+// `eave_s`), from apex a0 (t = 0) to apex a1, with their vertex and texture ids.
+struct Ridge {
+  std::vector<double> t;
+  std::vector<int32_t> ids, uvs;
+};
+Ridge add_ridge(MeshSoup& m, const WallCurve& eave, const std::vector<double>& eave_s,
+                const Vec3& a0, const Vec3& a1, const TextureAtlas* atlas) {
+  Ridge ridge;
+  for (double s : eave_s) {
+    const double t = s / eave.length;
+    ridge.t.push_back(t);
+    const Vec3 q = t <= 0   ? a0
+                   : t >= 1 ? a1
+                            : Vec3{a0[0] + (a1[0] - a0[0]) * t, a0[1] + (a1[1] - a0[1]) * t, a0[2]};
+    m.positions.push_back(q);
+    ridge.ids.push_back(static_cast<int32_t>(m.positions.size() - 1));
+    ridge.uvs.push_back(add_roof_uv(m, atlas, q));
+  }
+  return ridge;
+}
+
+// The two slopes of a gable roof: each eave's top row zipped to the ridge.
+void add_slopes(MeshSoup& m, const BuildingPlan& p, const Gable& g, const Ridge& ridge,
+                const WallRows<int32_t>& top_ids, const WallRows<double>& top_s,
+                const TextureAtlas* atlas, int32_t material, int32_t roof_group) {
+  const auto& walls = p.rings[0];
+  for (int e : {g.eave0, g.eave1}) {
+    std::vector<double> tb;
+    std::vector<int32_t> uvb;
+    for (double s : top_s[0][e])
+      tb.push_back(e == g.eave0 ? s / walls[e].length : 1 - s / walls[e].length);
+    for (int32_t v : top_ids[0][e])
+      uvb.push_back(add_roof_uv(m, atlas, m.positions[v]));
+    if (e == g.eave0) {
+      zipper(m, tb, top_ids[0][e], ridge.t, ridge.ids, uvb, ridge.uvs, material, roof_group);
+    } else {  // the far slope runs the other way along the ridge
+      std::vector<double> trr(ridge.t.rbegin(), ridge.t.rend());
+      for (double& t : trr)
+        t = 1 - t;
+      std::vector<double> tbb = tb;
+      for (double& t : tbb)
+        t = 1 - t;
+      zipper(m, tbb, top_ids[0][e], trr, std::vector<int32_t>(ridge.ids.rbegin(), ridge.ids.rend()),
+             uvb, std::vector<int32_t>(ridge.uvs.rbegin(), ridge.uvs.rend()), material, roof_group);
+    }
+  }
+}
+
+// The gable ends: fans from the apex (a0 over end0, a1 over end1), textured like their wall.
+void add_gable_ends(MeshSoup& m, const BuildingPlan& p, const Gable& g, const Vec3& a0,
+                    const Vec3& a1, const WallRows<int32_t>& top_ids, const WallRows<double>& top_s,
+                    const TextureAtlas* atlas, int32_t material, int32_t wall_group) {
+  const auto& walls = p.rings[0];
+  for (int e : {g.end0, g.end1}) {
+    const Vec3 apex = e == g.end0 ? a0 : a1;
+    m.positions.push_back(apex);
+    const auto apex_id = static_cast<int32_t>(m.positions.size() - 1);
+    int32_t apex_uv = kNone;
+    std::vector<int32_t> uvs;
+    if (atlas) {
+      m.texcoords.push_back(atlas->wall_uv(0, e, walls[e].length / 2, apex[2]));
+      apex_uv = static_cast<int32_t>(m.texcoords.size() - 1);
+      for (double s : top_s[0][e]) {
+        m.texcoords.push_back(atlas->wall_uv(0, e, s, p.eave_z));
+        uvs.push_back(static_cast<int32_t>(m.texcoords.size() - 1));
+      }
+    } else {
+      uvs.assign(top_s[0][e].size(), kNone);
+    }
+    const auto& ids = top_ids[0][e];
+    for (size_t i = 0; i + 1 < ids.size(); ++i) {
+      m.add_triangle({ids[i], ids[i + 1], apex_id}, material, wall_group,
+                     {uvs[i], uvs[i + 1], apex_uv});
+    }
+  }
+}
+
+// A flat roof's boundary: the walls' top rows as rings, and their vertex ids in ring order
+// appended to `ids`.
+std::vector<Ring> roof_rings(const MeshSoup& m, const BuildingPlan& p,
+                             const WallRows<int32_t>& top_ids, std::vector<int32_t>& ids) {
   std::vector<Ring> rings;
-  std::vector<int32_t> ids;
   for (size_t r = 0; r < p.rings.size(); ++r) {
     Ring ring;
     for (size_t w = 0; w < p.rings[r].size(); ++w) {
@@ -198,34 +216,45 @@ void add_roof(MeshSoup& m, const BuildingPlan& p,
     }
     rings.push_back(std::move(ring));
   }
+  return rings;
+}
+
+// Whether q is inside the outer ring (rings[0]), outside the courtyards and at least
+// `clearance` from every wall.
+bool clear_of_walls(const std::vector<Ring>& rings, const Point2& q, double clearance) {
+  for (size_t r = 0; r < rings.size(); ++r) {
+    const Ring& ring = rings[r];
+    for (size_t i = 0, k = ring.size() - 1; i < ring.size(); k = i++) {
+      if (segment_distance(q, ring[i], ring[k]) < clearance) return false;
+    }
+    if (ring_contains(ring, q) != (r == 0)) return false;
+  }
+  return true;
+}
+
+// A sparse jittered grid inside the roof, clear of its walls; denser on a noisy
+// building, whose roof is then as noisy.
+std::vector<Point2> roof_grid(const BuildingPlan& p, const std::vector<Ring>& rings, Rng& rng,
+                              double noise) {
   std::vector<Point2> inner;
-  if (rng) {
-    const double step = noise > 0.02 ? 2.5 : 6.0;
-    for (double y = p.min_y + step / 2; y < p.max_y; y += step) {
-      for (double x = p.min_x + step / 2; x < p.max_x; x += step) {
-        const Point2 q{x + rng->uniform(-0.3, 0.3) * step, y + rng->uniform(-0.3, 0.3) * step};
-        // Inside the outer ring, outside courtyards, not too close to any wall.
-        bool ok = true;
-        for (size_t r = 0; r < rings.size() && ok; ++r) {
-          const Ring& ring = rings[r];
-          bool inside = false;
-          for (size_t i = 0, k = ring.size() - 1; i < ring.size(); k = i++) {
-            const Point2 &u = ring[i], &v = ring[k];
-            if ((u[1] > q[1]) != (v[1] > q[1]) &&
-                q[0] < (v[0] - u[0]) * (q[1] - u[1]) / (v[1] - u[1]) + u[0])
-              inside = !inside;
-            // distance to segment
-            const double dx = v[0] - u[0], dy = v[1] - u[1];
-            const double t = std::clamp(
-                ((q[0] - u[0]) * dx + (q[1] - u[1]) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
-            if (std::hypot(q[0] - u[0] - t * dx, q[1] - u[1] - t * dy) < 0.4 * step) ok = false;
-          }
-          ok = ok && (r == 0 ? inside : !inside);
-        }
-        if (ok) inner.push_back(q);
-      }
+  const double step = noise > 0.02 ? 2.5 : 6.0;
+  for (double y = p.min_y + step / 2; y < p.max_y; y += step) {
+    for (double x = p.min_x + step / 2; x < p.max_x; x += step) {
+      const Point2 q{x + rng.uniform(-0.3, 0.3) * step, y + rng.uniform(-0.3, 0.3) * step};
+      if (clear_of_walls(rings, q, 0.4 * step)) inner.push_back(q);
     }
   }
+  return inner;
+}
+
+// Flat roof: the walls' top rows as rings and, with `rng`, a grid inside at the eaves'
+// height plus `noise`, triangulated.
+void add_flat_roof(MeshSoup& m, const BuildingPlan& p, const WallRows<int32_t>& top_ids,
+                   const TextureAtlas* atlas, int32_t material, int32_t roof_group, Rng* rng,
+                   double noise) {
+  std::vector<int32_t> ids;
+  const std::vector<Ring> rings = roof_rings(m, p, top_ids, ids);
+  const std::vector<Point2> inner = rng ? roof_grid(p, rings, *rng, noise) : std::vector<Point2>{};
   const std::vector<std::array<int32_t, 3>> tris = triangulate_domain(rings, inner);
   for (const Point2& q : inner) {
     const double z = p.eave_z + (rng ? noise * rng->normal() : 0.0);
@@ -234,11 +263,28 @@ void add_roof(MeshSoup& m, const BuildingPlan& p,
   }
   std::vector<int32_t> uv_of(ids.size(), kNone);
   for (size_t i = 0; i < ids.size(); ++i)
-    uv_of[i] = roof_uv(m.positions[ids[i]]);
+    uv_of[i] = add_roof_uv(m, atlas, m.positions[ids[i]]);
   for (const auto& t : tris) {
     m.add_triangle({ids[t[0]], ids[t[1]], ids[t[2]]}, material, roof_group,
                    {uv_of[t[0]], uv_of[t[1]], uv_of[t[2]]});
   }
+}
+
+// Roof and gable ends of a building whose walls are already in `m`: `top_ids[r][w]` are
+// the vertex ids of each wall's top row (in s order), `top_s` their s values.
+void add_roof(MeshSoup& m, const BuildingPlan& p, const WallRows<int32_t>& top_ids,
+              const WallRows<double>& top_s, const TextureAtlas* atlas, int32_t material,
+              int32_t roof_group, int32_t wall_group, Rng* rng, double noise) {
+  if (p.roof != Roof::Gable) {
+    add_flat_roof(m, p, top_ids, atlas, material, roof_group, rng, noise);
+    return;
+  }
+  const Gable g = gable_walls(p);
+  const auto& walls = p.rings[0];
+  const Vec3 a0 = apex_of(p, walls[g.end0]), a1 = apex_of(p, walls[g.end1]);
+  const Ridge ridge = add_ridge(m, walls[g.eave0], top_s[0][g.eave0], a0, a1, atlas);
+  add_slopes(m, p, g, ridge, top_ids, top_s, atlas, material, roof_group);
+  add_gable_ends(m, p, g, a0, a1, top_ids, top_s, atlas, material, wall_group);
 }
 
 void weld(MeshSoup& m) {
@@ -273,8 +319,8 @@ PhotoBuilding make_photogrammetric(const BuildingPlan& p,
 
   const Spacing zs = spacing_for(p.facade, p.rings[0][0]);
   const std::vector<double> z_breaks = random_breaks(p.base_z, p.eave_z, zs.z_min, zs.z_max, rng);
-  std::vector<std::vector<std::vector<int32_t>>> top_ids(p.rings.size());
-  std::vector<std::vector<std::vector<double>>> top_s(p.rings.size());
+  WallRows<int32_t> top_ids(p.rings.size());
+  WallRows<double> top_s(p.rings.size());
   for (size_t r = 0; r < p.rings.size(); ++r) {
     top_ids[r].resize(p.rings[r].size());
     top_s[r].resize(p.rings[r].size());
@@ -365,8 +411,8 @@ MeshSoup make_reference(const BuildingPlan& p, const std::vector<PlannedComponen
   const int32_t wall_group = m.group_index(group_name(SemanticClass::WallSurface));
   const int32_t roof_group = m.group_index(group_name(SemanticClass::RoofSurface));
   std::vector<double> z_breaks = even_breaks(p.base_z, p.eave_z, 1.0);
-  std::vector<std::vector<std::vector<int32_t>>> top_ids(p.rings.size());
-  std::vector<std::vector<std::vector<double>>> top_s(p.rings.size());
+  WallRows<int32_t> top_ids(p.rings.size());
+  WallRows<double> top_s(p.rings.size());
   auto find_component = [&](const std::string& name) -> const Component* {
     for (const Component& c : library) {
       if (c.spec.name == name) return &c;
