@@ -147,6 +147,59 @@ struct Candidate {
   double weight;
 };
 
+// The candidate for vertex k (at pk, frame fk) through its upper neighbour i (at pi,
+// frame fi, already at ui turned by theta_i); its weight is still alpha beta of eq. 5.
+Candidate candidate_through(const Vec3& pi, const Frame& fi, const Vec2& ui, double theta_i,
+                            const Vec3& pk, const Frame& fk, const ParameterizeOptions& options) {
+  const Vec3 e = sub(pk, pi);
+  const Vec3 proj = reject(e, fi.n);
+  const double plen = norm(proj);
+  // An edge along the normal has no tangent direction: it contributes nothing.
+  const double stretch = plen > 0 ? std::min(norm(e) / plen, options.max_stretch) : 0.0;
+  const Vec3 v3 = scale(proj, stretch);
+  const double vx = dot(v3, fi.t), vy = dot(v3, fi.b);
+  const double c = std::cos(theta_i), s = std::sin(theta_i);
+  const Vec2 cand{ui[0] + c * vx - s * vy, ui[1] + s * vx + c * vy};
+  const Vec3 tk = rotate_minimal(fk.n, fi.n, fk.t, e);
+  const double rho = std::atan2(dot(tk, fi.b), dot(tk, fi.t));
+  const double alpha = std::hypot(cand[0], cand[1]);
+  const double beta = 1.0 + options.curvature_weight * (1.0 - dot(fi.n, fk.n));
+  return {cand, theta_i + rho, alpha * beta};  // weight: its inverse, in blend
+}
+
+// A vertex's place in F_1 and the angle of its R_{1,k}.
+struct Placed {
+  Vec2 u;
+  double theta;
+};
+
+// Eq. 4 and the blend of R_{1,k}: the candidates weighted by their inverse alpha beta,
+// normalised (their weights are overwritten so).
+Placed blend(std::vector<Candidate>& cands) {
+  // Candidates at the seed itself (alpha = 0) would take all the weight; a floor far
+  // below any real length keeps the weights finite and equal if all are at the seed.
+  double max_ab = 0.0;
+  for (const Candidate& c : cands)
+    max_ab = std::max(max_ab, c.weight);
+  const double floor_ab = max_ab > 0 ? 1e-12 * max_ab : 1.0;
+  double sum = 0.0;
+  size_t best = 0;
+  for (size_t j = 0; j < cands.size(); ++j) {
+    cands[j].weight = 1.0 / std::max(cands[j].weight, floor_ab);
+    sum += cands[j].weight;
+    if (cands[j].weight > cands[best].weight) best = j;
+  }
+  Vec2 uk{0, 0};
+  double turn = 0.0;
+  for (const Candidate& c : cands) {
+    const double w = c.weight / sum;
+    uk[0] += w * c.u[0];
+    uk[1] += w * c.u[1];
+    turn += w * wrap_angle(c.angle - cands[best].angle);
+  }
+  return {uk, cands[best].angle + turn};
+}
+
 }  // namespace
 
 std::vector<Vec3> vertex_normals(const PatchGeometry& patch) {
@@ -218,21 +271,7 @@ std::vector<Vec2> parameterize_geodesic_vectors(const PatchGeometry& patch,
     const Frame& fk = frame[k];
     cands.clear();
     auto consider = [&](int32_t i) {
-      const Frame& fi = frame[i];
-      const Vec3 e = sub(p[k], p[i]);
-      const Vec3 proj = reject(e, fi.n);
-      const double plen = norm(proj);
-      // An edge along the normal has no tangent direction: it contributes nothing.
-      const double stretch = plen > 0 ? std::min(norm(e) / plen, options.max_stretch) : 0.0;
-      const Vec3 v3 = scale(proj, stretch);
-      const double vx = dot(v3, fi.t), vy = dot(v3, fi.b);
-      const double c = std::cos(theta[i]), s = std::sin(theta[i]);
-      const Vec2 cand{u[i][0] + c * vx - s * vy, u[i][1] + s * vx + c * vy};
-      const Vec3 tk = rotate_minimal(fk.n, fi.n, fk.t, e);
-      const double rho = std::atan2(dot(tk, fi.b), dot(tk, fi.t));
-      const double alpha = std::hypot(cand[0], cand[1]);
-      const double beta = 1.0 + options.curvature_weight * (1.0 - dot(fi.n, fk.n));
-      cands.push_back({cand, theta[i] + rho, alpha * beta});  // weight: its inverse, below
+      cands.push_back(candidate_through(p[i], frame[i], u[i], theta[i], p[k], fk, options));
     };
     if (multi) {
       for (int32_t a = g.first[k]; a < g.first[k + 1]; ++a) {
@@ -241,29 +280,9 @@ std::vector<Vec2> parameterize_geodesic_vectors(const PatchGeometry& patch,
     } else {
       consider(pred[k]);
     }
-    // Candidates at the seed itself (alpha = 0) would take all the weight; a floor far
-    // below any real length keeps the weights finite and equal if all are at the seed.
-    double max_ab = 0.0;
-    for (const Candidate& c : cands)
-      max_ab = std::max(max_ab, c.weight);
-    const double floor_ab = max_ab > 0 ? 1e-12 * max_ab : 1.0;
-    double sum = 0.0;
-    size_t best = 0;
-    for (size_t j = 0; j < cands.size(); ++j) {
-      cands[j].weight = 1.0 / std::max(cands[j].weight, floor_ab);
-      sum += cands[j].weight;
-      if (cands[j].weight > cands[best].weight) best = j;
-    }
-    Vec2 uk{0, 0};
-    double turn = 0.0;
-    for (const Candidate& c : cands) {
-      const double w = c.weight / sum;
-      uk[0] += w * c.u[0];
-      uk[1] += w * c.u[1];
-      turn += w * wrap_angle(c.angle - cands[best].angle);
-    }
-    u[k] = uk;
-    theta[k] = cands[best].angle + turn;
+    const Placed placed = blend(cands);
+    u[k] = placed.u;
+    theta[k] = placed.theta;
   };
 
   // Dijkstra over edge lengths with a binary heap (lazy deletion): the visiting order of
