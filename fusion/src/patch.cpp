@@ -46,15 +46,17 @@ double quadric_residual(const std::vector<Vec3>& points, const Vec3& origin, con
   return std::sqrt((a * coef - h).squaredNorm() / static_cast<double>(points.size()));
 }
 
-Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point,
-                   const Vec3& centre, double radius,
-                   const std::unordered_set<uint32_t>* excluded) {
-  const SurfaceMesh& sm = mesh.surface();
-  Patch patch;
-  // Faces whose closest point to the seed is within the radius, grown across edges from
-  // the seed face. Photogrammetric façades mix tiny and huge triangles: selecting faces
-  // by their vertices' (Dijkstra) distance would miss a huge triangle under the seed.
-  // Over a patch this small the straight distance stands in for the geodesic one.
+namespace {
+
+// The faces within `radius` of `centre`, grown across edges from `seed_face`, leaving out
+// those in `excluded`: in ascending order, and as bits in `taken` (one per mesh face).
+std::vector<uint32_t> grow_faces(const SurfaceMesh& sm, FaceIndex seed_face, const Vec3& centre,
+                                 double radius, const std::unordered_set<uint32_t>* excluded,
+                                 std::vector<bool>& taken) {
+  // A face counts by its closest point to the centre. Photogrammetric façades mix tiny
+  // and huge triangles: selecting faces by their vertices' (Dijkstra) distance would miss
+  // a huge triangle under the seed. Over a patch this small the straight distance stands
+  // in for the geodesic one.
   auto face_distance = [&](FaceIndex f) {
     const HalfedgeIndex h = sm.halfedge(f);
     const Vec3 a = to_vec(sm.point(sm.source(h))), b = to_vec(sm.point(sm.target(h))),
@@ -64,7 +66,8 @@ Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point
   // One bit per face of the mesh, for the faces taken and those asked about (a face
   // beyond the radius is asked from each neighbour in the patch): a dense patch holds
   // 10^4 faces, and the bits of a million-face building are 125 kB to clear.
-  std::vector<bool> taken(sm.num_faces(), false), asked(sm.num_faces(), false);
+  taken.assign(sm.num_faces(), false);
+  std::vector<bool> asked(sm.num_faces(), false);
   std::vector<uint32_t> sorted{seed_face.idx()};
   taken[seed_face.idx()] = asked[seed_face.idx()] = true;
   std::vector<FaceIndex> stack{seed_face};
@@ -82,32 +85,17 @@ Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point
       stack.push_back(n);
     }
   }
-  std::sort(sorted.begin(), sorted.end());  // the patch's faces in ascending order
-  patch.local.reserve(2 * sorted.size());
-  for (uint32_t fi : sorted) {
-    const FaceIndex f(fi);
-    patch.faces.push_back(f);
-    Tri t{};
-    int k = 0;
-    std::array<Vec2, 3> uv{};
-    for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
-      const VertexIndex v = sm.target(h);
-      auto [it, fresh] =
-          patch.local.try_emplace(v.idx(), static_cast<int32_t>(patch.vertices.size()));
-      if (fresh) {
-        patch.vertices.push_back(v);
-        patch.geometry.positions.push_back(to_vec(sm.point(v)));
-      }
-      uv[k] = mesh.uv()[h];
-      t[k++] = it->second;
-    }
-    patch.geometry.triangles.push_back(t);
-    patch.face_uv.push_back(uv);
-  }
-  // Boundary loops: halfedges of patch faces whose opposite face is not in the patch,
-  // each followed to the next by turning round its target through patch faces. Where the
-  // faces under a component left out touch the rest at a single vertex, a loop passes
-  // that vertex twice: the topology is counted as if the vertex were split there.
+  std::sort(sorted.begin(), sorted.end());
+  return sorted;
+}
+
+// The patch's boundary loops and whether it is a disk with holes. Its border: halfedges
+// of patch faces whose opposite face is not in the patch, each followed to the next by
+// turning round its target through patch faces. Where the faces under a component left
+// out touch the rest at a single vertex, a loop passes that vertex twice: the topology is
+// counted as if the vertex were split there.
+void count_boundary(const SurfaceMesh& sm, const std::vector<uint32_t>& sorted,
+                    const std::vector<bool>& taken, Patch& patch) {
   auto in_patch = [&](HalfedgeIndex h) {
     const FaceIndex f = sm.face(h);
     return f != SurfaceMesh::null_face() && taken[f.idx()];
@@ -145,6 +133,40 @@ Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point
              E = (3 * F + static_cast<long>(border.size())) / 2;
   const long chi = V + split_vertices - E + F;
   patch.is_planar = chi == 2 - patch.boundary_loops;
+}
+
+}  // namespace
+
+Patch select_patch(const Mesh& mesh, FaceIndex seed_face, const Vec3& seed_point,
+                   const Vec3& centre, double radius,
+                   const std::unordered_set<uint32_t>* excluded) {
+  const SurfaceMesh& sm = mesh.surface();
+  Patch patch;
+  std::vector<bool> taken;
+  const std::vector<uint32_t> sorted = grow_faces(sm, seed_face, centre, radius, excluded, taken);
+  // The local copy, in the faces' ascending order: vertices numbered as first met.
+  patch.local.reserve(2 * sorted.size());
+  for (uint32_t fi : sorted) {
+    const FaceIndex f(fi);
+    patch.faces.push_back(f);
+    Tri t{};
+    int k = 0;
+    std::array<Vec2, 3> uv{};
+    for (HalfedgeIndex h : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
+      const VertexIndex v = sm.target(h);
+      auto [it, fresh] =
+          patch.local.try_emplace(v.idx(), static_cast<int32_t>(patch.vertices.size()));
+      if (fresh) {
+        patch.vertices.push_back(v);
+        patch.geometry.positions.push_back(to_vec(sm.point(v)));
+      }
+      uv[k] = mesh.uv()[h];
+      t[k++] = it->second;
+    }
+    patch.geometry.triangles.push_back(t);
+    patch.face_uv.push_back(uv);
+  }
+  count_boundary(sm, sorted, taken, patch);
   // The seed vertex: the seed face's corner nearest to the seed point.
   double nearest = 1e300;
   for (VertexIndex v : CGAL::vertices_around_face(sm.halfedge(seed_face), sm)) {
