@@ -166,122 +166,155 @@ JobSummary work(const MpiSession& mpi, const DistrictInputs& in, const RunOption
   }
 }
 
-JobSummary coordinate(const MpiSession& mpi, const DistrictInputs& in, const RunOptions& o,
-                      const BlockPartition& p, Clock::time_point start) {
-  const fs::path out(o.out);
-  const ordered_json inputs = inputs_json(o);
-  std::vector<size_t> todo;
-  std::vector<int> status(p.blocks, -1), owner(p.blocks, -1);  // status -1: no result yet
-  for (size_t b = 0; b < p.blocks; ++b) {
-    if (o.resume && part_finished(part_dir(out, b), inputs, p, b))
-      status[b] = kBlockComplete;
-    else
-      todo.push_back(b);
+// Rank 0: hands out the blocks (to its own worker thread too), keeps their results, and
+// merges the parts once every block has one.
+class Coordinator {
+ public:
+  Coordinator(const MpiSession& mpi, const DistrictInputs& in, const RunOptions& o,
+              const BlockPartition& p)
+      : mpi_(mpi), in_(in), o_(o), p_(p), status_(p.blocks, -1), owner_(p.blocks, -1) {}
+
+  JobSummary run(Clock::time_point start) {
+    plan();
+    // Rank 0 works too, in a thread of its own: this one answers the other ranks.
+    std::thread local([this] {
+      for (int64_t b; (b = take(0)) >= 0;)
+        done(static_cast<size_t>(b), run_block(in_, o_, p_, static_cast<size_t>(b)), 0);
+    });
+    serve_other_ranks();
+    local.join();
+    if (!every_block_done()) return stopped(JobStatus::Incomplete);
+    std::vector<fs::path> parts;
+    for (size_t b = 0; b < p_.blocks; ++b)
+      parts.push_back(part_dir(o_.out, b));
+    return merge_parts(parts, fs::path(o_.out), o_.events, start, "mpi run");
   }
-  {
-    std::string line = "mpi: " + std::to_string(p.blocks) + " blocks of " +
-                       std::to_string(p.block_tiles) + " tiles on " + std::to_string(mpi.size()) +
+
+ private:
+  // The blocks to run: all, or with --resume those without a finished part.
+  void plan() {
+    const ordered_json inputs = inputs_json(o_);
+    for (size_t b = 0; b < p_.blocks; ++b) {
+      if (o_.resume && part_finished(part_dir(o_.out, b), inputs, p_, b))
+        status_[b] = kBlockComplete;
+      else
+        todo_.push_back(b);
+    }
+    std::string line = "mpi: " + std::to_string(p_.blocks) + " blocks of " +
+                       std::to_string(p_.block_tiles) + " tiles on " + std::to_string(mpi_.size()) +
                        " ranks";
-    if (todo.size() < p.blocks)
-      line += "; " + std::to_string(p.blocks - todo.size()) + " kept from before";
-    o.events.note(line);
+    if (todo_.size() < p_.blocks)
+      line += "; " + std::to_string(p_.blocks - todo_.size()) + " kept from before";
+    o_.events.note(line);
   }
-  std::mutex mutex;
-  size_t next = 0;
-  auto take = [&](int rank) -> int64_t {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (next == todo.size()) return -1;
-    const size_t b = todo[next++];
-    owner[b] = rank;
+
+  int64_t take(int rank) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (next_ == todo_.size()) return -1;
+    const size_t b = todo_[next_++];
+    owner_[b] = rank;
     return static_cast<int64_t>(b);
-  };
-  auto done = [&](size_t b, int exit, int rank) {
-    std::lock_guard<std::mutex> lock(mutex);
-    status[b] = exit;
-    o.events.note("mpi: block " + std::to_string(b) + "/" + std::to_string(p.blocks) +
-                  " done on rank " + std::to_string(rank) +
-                  (exit == kBlockComplete ? "" : " (INCOMPLETE)"));
-  };
-  // Rank 0 works too, in a thread of its own: this one answers the other ranks.
-  std::thread local([&] {
-    for (int64_t b; (b = take(0)) >= 0;)
-      done(static_cast<size_t>(b), run_block(in, o, p, static_cast<size_t>(b)), 0);
-  });
+  }
+
+  void done(size_t b, int exit, int rank) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    status_[b] = exit;
+    o_.events.note("mpi: block " + std::to_string(b) + "/" + std::to_string(p_.blocks) +
+                   " done on rank " + std::to_string(rank) +
+                   (exit == kBlockComplete ? "" : " (INCOMPLETE)"));
+  }
+
   // The other ranks: each asks for blocks until none are left, and says it is alive while
   // on one. A rank silent for --mpi-timeout seconds is taken for dead (mpirun without
   // recovery ends the whole job before that); it gets nothing more, and if it comes back
   // it is told to stop.
-  const int ranks = mpi.size();
-  std::vector<char> active(ranks, 1);
-  std::vector<Clock::time_point> heard(ranks, Clock::now());
-  int waiting_for = ranks - 1;
-  int64_t msg[2] = {-1, 0};
-  MPI_Request request;
-  int rc = MPI_SUCCESS;
-  if (waiting_for > 0)
-    rc = MPI_Irecv(msg, 2, MPI_INT64_T, MPI_ANY_SOURCE, kTagRequest, MPI_COMM_WORLD, &request);
-  while (waiting_for > 0 && rc == MPI_SUCCESS) {
-    int arrived = 0;
-    MPI_Status st;
-    rc = MPI_Test(&request, &arrived, &st);
-    if (rc != MPI_SUCCESS) break;
-    if (!arrived) {
-      for (int r = 1; r < ranks; ++r) {
-        if (!active[r] ||
-            std::chrono::duration<double>(Clock::now() - heard[r]).count() < o.mpi_timeout)
-          continue;
-        active[r] = 0;
-        --waiting_for;
-        std::ostringstream why;
-        why << "mpi: rank " << r << " has said nothing for " << o.mpi_timeout
-            << " s: taken for dead";
-        o.events.error("", why.str());
+  void serve_other_ranks() {
+    const int ranks = mpi_.size();
+    std::vector<char> active(ranks, 1);
+    std::vector<Clock::time_point> heard(ranks, Clock::now());
+    int waiting_for = ranks - 1;
+    int64_t msg[2] = {-1, 0};
+    MPI_Request request;
+    int rc = MPI_SUCCESS;
+    if (waiting_for > 0)
+      rc = MPI_Irecv(msg, 2, MPI_INT64_T, MPI_ANY_SOURCE, kTagRequest, MPI_COMM_WORLD, &request);
+    while (waiting_for > 0 && rc == MPI_SUCCESS) {
+      int arrived = 0;
+      MPI_Status st;
+      rc = MPI_Test(&request, &arrived, &st);
+      if (rc != MPI_SUCCESS) break;
+      if (!arrived) {
+        waiting_for -= drop_silent_ranks(active, heard);
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        continue;
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-      continue;
+      const int rank = st.MPI_SOURCE;
+      heard[rank] = Clock::now();
+      const int64_t finished = msg[0], exit = msg[1];
+      rc = MPI_Irecv(msg, 2, MPI_INT64_T, MPI_ANY_SOURCE, kTagRequest, MPI_COMM_WORLD, &request);
+      if (finished == kAlive) continue;
+      if (finished >= 0 && static_cast<size_t>(finished) < p_.blocks)
+        done(static_cast<size_t>(finished), static_cast<int>(exit), rank);
+      const int64_t b = active[rank] ? take(rank) : -1;
+      const int sent = MPI_Send(&b, 1, MPI_INT64_T, rank, kTagBlock, MPI_COMM_WORLD);
+      if (sent != MPI_SUCCESS)
+        o_.events.error(
+            "", "mpi: rank " + std::to_string(rank) + " cannot be reached: " + mpi_error(sent));
+      if (active[rank] && (b < 0 || sent != MPI_SUCCESS)) {
+        active[rank] = 0;
+        --waiting_for;
+      }
     }
-    const int rank = st.MPI_SOURCE;
-    heard[rank] = Clock::now();
-    const int64_t finished = msg[0], exit = msg[1];
-    rc = MPI_Irecv(msg, 2, MPI_INT64_T, MPI_ANY_SOURCE, kTagRequest, MPI_COMM_WORLD, &request);
-    if (finished == kAlive) continue;
-    if (finished >= 0 && static_cast<size_t>(finished) < p.blocks)
-      done(static_cast<size_t>(finished), static_cast<int>(exit), rank);
-    const int64_t b = active[rank] ? take(rank) : -1;
-    const int sent = MPI_Send(&b, 1, MPI_INT64_T, rank, kTagBlock, MPI_COMM_WORLD);
-    if (sent != MPI_SUCCESS)
-      o.events.error(
-          "", "mpi: rank " + std::to_string(rank) + " cannot be reached: " + mpi_error(sent));
-    if (active[rank] && (b < 0 || sent != MPI_SUCCESS)) {
-      active[rank] = 0;
-      --waiting_for;
+    if (rc != MPI_SUCCESS) {
+      o_.events.error("", "mpi: receiving from the other ranks failed (" + mpi_error(rc) +
+                              "); rank 0 does the blocks left alone");
+    }
+    if (waiting_for == 0 && ranks > 1 && rc == MPI_SUCCESS) {
+      MPI_Cancel(&request);  // the receive posted for a message that will not come
+      MPI_Request_free(&request);
     }
   }
-  if (rc != MPI_SUCCESS) {
-    o.events.error("", "mpi: receiving from the other ranks failed (" + mpi_error(rc) +
-                           "); rank 0 does the blocks left alone");
-  }
-  if (waiting_for == 0 && ranks > 1 && rc == MPI_SUCCESS) {
-    MPI_Cancel(&request);  // the receive posted for a message that will not come
-    MPI_Request_free(&request);
-  }
-  local.join();
 
-  bool missing = false;
-  for (size_t b = 0; b < p.blocks; ++b) {
-    if (status[b] >= 0) continue;
-    missing = true;
-    o.events.error("", "mpi: block " + std::to_string(b) + " has no result: rank " +
-                           std::to_string(owner[b]) +
-                           " stopped before reporting it; run the same command with --resume "
-                           "to redo it (finished blocks are kept)");
+  // The active ranks silent for --mpi-timeout, now inactive (said); how many.
+  int drop_silent_ranks(std::vector<char>& active, const std::vector<Clock::time_point>& heard) {
+    int dropped = 0;
+    for (size_t r = 1; r < active.size(); ++r) {
+      if (!active[r] ||
+          std::chrono::duration<double>(Clock::now() - heard[r]).count() < o_.mpi_timeout)
+        continue;
+      active[r] = 0;
+      ++dropped;
+      std::ostringstream why;
+      why << "mpi: rank " << r << " has said nothing for " << o_.mpi_timeout
+          << " s: taken for dead";
+      o_.events.error("", why.str());
+    }
+    return dropped;
   }
-  if (missing) return stopped(JobStatus::Incomplete);
-  std::vector<fs::path> parts;
-  for (size_t b = 0; b < p.blocks; ++b)
-    parts.push_back(part_dir(out, b));
-  return merge_parts(parts, out, o.events, start, "mpi run");
-}
+
+  // Every block has a result; else each without one is named.
+  bool every_block_done() const {
+    bool all = true;
+    for (size_t b = 0; b < p_.blocks; ++b) {
+      if (status_[b] >= 0) continue;
+      all = false;
+      o_.events.error("", "mpi: block " + std::to_string(b) + " has no result: rank " +
+                              std::to_string(owner_[b]) +
+                              " stopped before reporting it; run the same command with "
+                              "--resume to redo it (finished blocks are kept)");
+    }
+    return all;
+  }
+
+  const MpiSession& mpi_;
+  const DistrictInputs& in_;
+  const RunOptions& o_;
+  const BlockPartition& p_;
+  std::mutex mutex_;  // guards what follows
+  std::vector<size_t> todo_;
+  size_t next_ = 0;
+  std::vector<int> status_, owner_;  // per block; status -1: no result yet
+};
 
 // Rank 0's hold on OUT: created, locked against other runs, and (without --resume) not
 // holding an earlier run. 1 when the run may go on; 0 after saying why not.
@@ -350,7 +383,9 @@ JobSummary run_mpi_job(const RunOptions& o) {
                              " blocks); every node needs the same input files");
     return stopped(JobStatus::NotRun);
   }
-  return mpi.rank() == 0 ? coordinate(mpi, in, o, partition, start) : work(mpi, in, o, partition);
+  if (mpi.rank() != 0) return work(mpi, in, o, partition);
+  Coordinator coordinator(mpi, in, o, partition);
+  return coordinator.run(start);
 }
 
 }  // namespace semanticmesh::pipeline

@@ -23,131 +23,170 @@ namespace semanticmesh::pipeline {
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
+namespace {
+
+// The split of one tile set, tile by tile in the Splitter's visit order, each building
+// written as it is completed; split.json at the end.
+class SplitRun {
+ public:
+  SplitRun(const SplitJobOptions& a, TilesetInput& input, const FootprintSet& footprints)
+      : a_(a),
+        input_(input),
+        layout_(input.layout),
+        footprints_(footprints),
+        splitter_(layout_.frame, footprints.footprints, input.extents, a.split) {}
+
+  void run() {
+    const std::vector<size_t> order = splitter_.visit_order();
+    for (size_t step = 0; step < order.size(); ++step) {
+      if (!split_tile(order[step])) continue;
+      a_.events.note("split: " + std::to_string(step + 1) + "/" + std::to_string(order.size()) +
+                     " tiles, " + std::to_string(written_) + " buildings written, " +
+                     std::to_string(splitter_.waiting()) + " waiting");
+    }
+    for (const tiling::SplitBuilding& b : splitter_.finish()) {
+      a_.events.say(
+          Diagnostic{Severity::Warning, "", 0,
+                     "building " + b.id + " is incomplete: a tile under it could not be read"});
+      write_building(b);
+    }
+  }
+
+  // split.json: the inputs, the totals, and every building and tile's account.
+  bool write_report(double seconds) {
+    ordered_json report;
+    const LocalFrame& frame = layout_.frame;
+    report["inputs"] = {{"tiles", a_.tiles.tiles},
+                        {"footprints", a_.footprints},
+                        {"srs", to_string(frame.crs)},
+                        {"srs_origin", {frame.origin[0], frame.origin[1], frame.origin[2]}},
+                        {"tolerance", a_.split.tolerance},
+                        {"piece_share", a_.split.piece_share},
+                        {"weld_tolerance", a_.split.weld_tolerance}};
+    report["totals"] = {{"tiles", layout_.tiles.size()},
+                        {"tiles_failed", failed_.size()},
+                        {"footprints", footprints_.footprints.size()},
+                        {"buildings", written_},
+                        {"footprints_without_faces", splitter_.empty_footprints()},
+                        {"max_buildings_waiting", splitter_.max_waiting()},
+                        {"seconds", seconds}};
+    report["failed_tiles"] = failed_;
+    report["buildings"] = std::move(buildings_);
+    report["tiles"] = std::move(tiles_);
+    const fs::path report_path = fs::path(a_.out) / "split.json";
+    std::ofstream rf(report_path, std::ios::binary);
+    rf << report.dump(2) << '\n';
+    if (!rf) a_.events.error(report_path.string(), "cannot write the report");
+    return static_cast<bool>(rf);
+  }
+
+  SplitJobSummary summary() const {
+    SplitJobSummary s;
+    s.tiles = layout_.tiles.size();
+    s.tiles_read = layout_.tiles.size() - failed_.size();
+    s.buildings = written_;
+    s.footprints_without_faces = splitter_.empty_footprints().size();
+    s.status = failed_.empty() && !write_failed_ ? JobStatus::Complete : JobStatus::Incomplete;
+    return s;
+  }
+
+ private:
+  // A tile: its remainder written and its completed buildings; an unreadable one skipped
+  // (false).
+  bool split_tile(size_t k) {
+    const io::TileFiles& tile = layout_.tiles[k];
+    std::optional<MeshSoup>& single_mesh = input_.single_mesh;
+    if (!single_mesh && !input_.unreadable[k].empty()) {  // said when the input was opened
+      skip(k);
+      return false;
+    }
+    Result<MeshSoup> mesh =
+        single_mesh ? make_result(std::move(*single_mesh), {}) : read_tile(tile);
+    a_.events.say(mesh.diagnostics);
+    if (!mesh) {
+      skip(k);
+      return false;
+    }
+    tiling::TileOutput out = splitter_.add_tile(k, *mesh);
+    out.remainder.frame = layout_.frame;
+    const fs::path rest = fs::path(a_.out) / "remainder" / (file_stem(tile.name) + ".obj");
+    const Diagnostics d = io::write_obj(out.remainder, rest);
+    a_.events.say(d);
+    write_failed_ = write_failed_ || d.has_errors();
+    tiles_.push_back(run_report::account_json(out.account));
+    for (const tiling::SplitBuilding& b : out.released)
+      write_building(b);
+    return true;
+  }
+
+  void skip(size_t k) {
+    failed_.push_back(layout_.tiles[k].name);
+    for (const tiling::SplitBuilding& b : splitter_.skip_tile(k))
+      write_building(b);
+  }
+
+  void write_building(const tiling::SplitBuilding& b) {
+    const fs::path path = fs::path(a_.out) / "buildings" / (file_stem(b.id) + ".obj");
+    io::ObjWriteOptions wo;
+    wo.comment = "building " + b.id + " split from " + a_.tiles.tiles + " by semanticmesh split";
+    const Diagnostics d = io::write_obj(b.mesh, path, wo);
+    a_.events.say(d);
+    write_failed_ = write_failed_ || d.has_errors();
+    ++written_;
+    const Vec3& o = b.mesh.frame->origin;
+    buildings_.push_back({{"id", b.id},
+                          {"file", fs::relative(path, a_.out).generic_string()},
+                          {"complete", b.complete},
+                          {"tiles", b.tiles},
+                          {"faces", b.faces},
+                          {"area", b.area},
+                          {"seam_vertices_welded", b.seam_vertices_welded},
+                          {"faces_collapsed_by_weld", b.faces_collapsed},
+                          {"origin", {o[0], o[1], o[2]}}});
+  }
+
+  const SplitJobOptions& a_;
+  TilesetInput& input_;
+  const io::TileSetLayout& layout_;
+  const FootprintSet& footprints_;
+  tiling::Splitter splitter_;
+  ordered_json failed_ = ordered_json::array(), buildings_ = ordered_json::array(),
+               tiles_ = ordered_json::array();
+  bool write_failed_ = false;
+  size_t written_ = 0;
+};
+
+}  // namespace
+
 SplitJobSummary run_split_job(const SplitJobOptions& a) {
   const JobEvents& events = a.events;
-  SplitJobSummary summary;
   const auto start = std::chrono::steady_clock::now();
   Result<TilesetInput> input = open_tileset_input(a.tiles);
   events.say(input.diagnostics);
-  if (!input) return summary;
+  if (!input) return {};
   events.say(input->tile_errors);
-  const io::TileSetLayout* layout = &input->layout;
   io::FootprintReadOptions fo;
   fo.id_field = a.id_field;
   fo.layer = a.layer;
   Result<FootprintSet> read = io::read_footprints(a.footprints, fo);
   events.say(read.diagnostics);
-  if (!read) return summary;
-  Result<FootprintSet> footprints = tiling::footprints_in_frame(*read, layout->frame);
+  if (!read) return {};
+  Result<FootprintSet> footprints = tiling::footprints_in_frame(*read, input->layout.frame);
   events.say(footprints.diagnostics);
-  if (!footprints) return summary;
-
-  std::optional<MeshSoup>& single_mesh = input->single_mesh;
-  const std::vector<tiling::TileExtent>& extents = input->extents;
-  const std::vector<std::string>& unreadable = input->unreadable;
-  ordered_json failed = ordered_json::array();
+  if (!footprints) return {};
   std::error_code ec;
   fs::create_directories(fs::path(a.out) / "buildings", ec);
   fs::create_directories(fs::path(a.out) / "remainder", ec);
   if (ec) {
     events.error(a.out, "cannot create the output folders: " + ec.message());
-    return summary;
+    return {};
   }
-  tiling::Splitter splitter(layout->frame, footprints->footprints, extents, a.split);
-  ordered_json buildings = ordered_json::array(), tiles = ordered_json::array();
-  bool write_failed = false;
-  size_t written = 0;
-  auto write_building = [&](const tiling::SplitBuilding& b) {
-    const fs::path path = fs::path(a.out) / "buildings" / (file_stem(b.id) + ".obj");
-    io::ObjWriteOptions wo;
-    wo.comment = "building " + b.id + " split from " + a.tiles.tiles + " by semanticmesh split";
-    const Diagnostics d = io::write_obj(b.mesh, path, wo);
-    events.say(d);
-    write_failed = write_failed || d.has_errors();
-    ++written;
-    buildings.push_back(
-        {{"id", b.id},
-         {"file", fs::relative(path, a.out).generic_string()},
-         {"complete", b.complete},
-         {"tiles", b.tiles},
-         {"faces", b.faces},
-         {"area", b.area},
-         {"seam_vertices_welded", b.seam_vertices_welded},
-         {"faces_collapsed_by_weld", b.faces_collapsed},
-         {"origin", {b.mesh.frame->origin[0], b.mesh.frame->origin[1], b.mesh.frame->origin[2]}}});
-  };
-  const std::vector<size_t> order = splitter.visit_order();
-  for (size_t step = 0; step < order.size(); ++step) {
-    const size_t k = order[step];
-    const io::TileFiles& tile = layout->tiles[k];
-    if (!single_mesh && !unreadable[k].empty()) {  // said above
-      failed.push_back(tile.name);
-      for (const tiling::SplitBuilding& b : splitter.skip_tile(k))
-        write_building(b);
-      continue;
-    }
-    Result<MeshSoup> mesh =
-        single_mesh ? make_result(std::move(*single_mesh), {}) : read_tile(tile);
-    events.say(mesh.diagnostics);
-    if (!mesh) {
-      failed.push_back(tile.name);
-      for (const tiling::SplitBuilding& b : splitter.skip_tile(k))
-        write_building(b);
-      continue;
-    }
-    tiling::TileOutput out = splitter.add_tile(k, *mesh);
-    out.remainder.frame = layout->frame;
-    const fs::path rest = fs::path(a.out) / "remainder" / (file_stem(tile.name) + ".obj");
-    const Diagnostics d = io::write_obj(out.remainder, rest);
-    events.say(d);
-    write_failed = write_failed || d.has_errors();
-    tiles.push_back(run_report::account_json(out.account));
-    for (const tiling::SplitBuilding& b : out.released)
-      write_building(b);
-    events.note("split: " + std::to_string(step + 1) + "/" + std::to_string(order.size()) +
-                " tiles, " + std::to_string(written) + " buildings written, " +
-                std::to_string(splitter.waiting()) + " waiting");
-  }
-  for (const tiling::SplitBuilding& b : splitter.finish()) {
-    events.say(
-        Diagnostic{Severity::Warning, "", 0,
-                   "building " + b.id + " is incomplete: a tile under it could not be read"});
-    write_building(b);
-  }
-
-  ordered_json report;
-  report["inputs"] = {
-      {"tiles", a.tiles.tiles},
-      {"footprints", a.footprints},
-      {"srs", to_string(layout->frame.crs)},
-      {"srs_origin", {layout->frame.origin[0], layout->frame.origin[1], layout->frame.origin[2]}},
-      {"tolerance", a.split.tolerance},
-      {"piece_share", a.split.piece_share},
-      {"weld_tolerance", a.split.weld_tolerance}};
-  report["totals"] = {
-      {"tiles", layout->tiles.size()},
-      {"tiles_failed", failed.size()},
-      {"footprints", footprints->footprints.size()},
-      {"buildings", written},
-      {"footprints_without_faces", splitter.empty_footprints()},
-      {"max_buildings_waiting", splitter.max_waiting()},
-      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
-  report["failed_tiles"] = failed;
-  report["buildings"] = std::move(buildings);
-  report["tiles"] = std::move(tiles);
-  const fs::path report_path = fs::path(a.out) / "split.json";
-  std::ofstream rf(report_path, std::ios::binary);
-  rf << report.dump(2) << '\n';
-  if (!rf) {
-    events.error(report_path.string(), "cannot write the report");
-    return summary;
-  }
-  summary.tiles = layout->tiles.size();
-  summary.tiles_read = layout->tiles.size() - failed.size();
-  summary.buildings = written;
-  summary.footprints_without_faces = splitter.empty_footprints().size();
-  summary.status = failed.empty() && !write_failed ? JobStatus::Complete : JobStatus::Incomplete;
-  return summary;
+  SplitRun run(a, *input, *footprints);
+  run.run();
+  if (!run.write_report(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()))
+    return {};
+  return run.summary();
 }
 
 }  // namespace semanticmesh::pipeline
