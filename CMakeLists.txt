@@ -78,6 +78,11 @@ if(SEMANTICMESH_MPI)  # AUTO or ON (AUTO is a true value to CMake)
 endif()
 message(STATUS "run --mpi: ${SEMANTICMESH_WITH_MPI}")
 
+# The modules, each a library of its own, in dependency order (each knows only those above
+# it; docs/architecture.md draws the graph): core (and core/mesh, the CGAL mesh); io (file
+# formats); tiling; fusion (the method; knows no files); synth (the synthetic district);
+# pipeline (the jobs; prints nothing); eval (compare and the baselines; optional); viewer
+# (view's server and page); app (the command line, the only one that prints).
 add_subdirectory(core)
 add_subdirectory(io)
 if(SEMANTICMESH_FUZZ)
