@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "semanticmesh/core/footprint.hpp"
+#include "semanticmesh/core/vec_math.hpp"
 
 namespace semanticmesh::fusion::detail {
 namespace {
@@ -11,7 +12,7 @@ constexpr double kEps = 1e-9;
 }  // namespace
 
 double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
-  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+  return orient2d(o, a, b);
 }
 
 std::array<double, 3> barycentric(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c) {

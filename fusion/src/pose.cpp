@@ -9,12 +9,6 @@
 namespace semanticmesh::fusion {
 namespace {
 
-// Division by the norm (not multiplication by its inverse): the poses must stay
-// bit-identical to the ones fusion computed before this function existed.
-Vec3 unit(const Vec3& a) {
-  const double n = norm(a);
-  return {a[0] / n, a[1] / n, a[2] / n};
-}
 // Three significant digits: sizes read as a person writes them (1.45, 40, 0.02).
 std::string short_number(double x) {
   char buf[32];
@@ -37,13 +31,13 @@ Result<ComponentPose> pose_from_placement(const Placement& pl, const ComponentSp
     return make_error<ComponentPose>("", 0, "the normal or up vector is zero");
   ComponentPose pose;
   pose.centre = pl.centre;
-  pose.normal = unit(pl.normal);
+  pose.normal = unit_by_division(pl.normal);
   const Vec3 up_raw = sub(
       pl.up, {pose.normal[0] * dot(pl.up, pose.normal), pose.normal[1] * dot(pl.up, pose.normal),
               pose.normal[2] * dot(pl.up, pose.normal)});
   if (norm(up_raw) < 1e-6)
     return make_error<ComponentPose>("", 0, "the up vector is parallel to the normal");
-  pose.up = unit(up_raw);
+  pose.up = unit_by_division(up_raw);
   pose.right = cross(pose.up, pose.normal);
   pose.kx = pl.width / spec.width;
   pose.ky = pl.height / spec.height;

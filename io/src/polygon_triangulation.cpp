@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "semanticmesh/core/vec_math.hpp"
+
 namespace semanticmesh::io::detail {
 namespace {
 
@@ -11,14 +13,9 @@ void fan(size_t n, std::vector<std::array<int, 3>>& out) {
     out.push_back({0, static_cast<int>(i), static_cast<int>(i + 1)});
 }
 
-double cross2(const std::array<double, 2>& o, const std::array<double, 2>& a,
-              const std::array<double, 2>& b) {
-  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-}
-
 bool inside_triangle(const std::array<double, 2>& p, const std::array<double, 2>& a,
                      const std::array<double, 2>& b, const std::array<double, 2>& c) {
-  return cross2(a, b, p) >= 0 && cross2(b, c, p) >= 0 && cross2(c, a, p) >= 0;
+  return orient2d(a, b, p) >= 0 && orient2d(b, c, p) >= 0 && orient2d(c, a, p) >= 0;
 }
 
 }  // namespace
@@ -60,7 +57,7 @@ bool triangulate_polygon(std::span<const Vec3> corners, std::vector<std::array<i
 
   bool convex = true;
   for (size_t i = 0; i < n && convex; ++i) {
-    convex = cross2(p[i], p[(i + 1) % n], p[(i + 2) % n]) >= 0;
+    convex = orient2d(p[i], p[(i + 1) % n], p[(i + 2) % n]) >= 0;
   }
   if (convex) {
     fan(n, out);
@@ -78,7 +75,7 @@ bool triangulate_polygon(std::span<const Vec3> corners, std::vector<std::array<i
     for (size_t i = 0; i < idx.size(); ++i) {
       const int a = idx[(i + idx.size() - 1) % idx.size()], b = idx[i],
                 c = idx[(i + 1) % idx.size()];
-      if (cross2(p[a], p[b], p[c]) <= 0) continue;  // reflex or flat corner
+      if (orient2d(p[a], p[b], p[c]) <= 0) continue;  // reflex or flat corner
       bool empty = true;
       for (int q : idx) {
         if (q != a && q != b && q != c && inside_triangle(p[q], p[a], p[b], p[c])) {

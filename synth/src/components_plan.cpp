@@ -12,13 +12,6 @@ namespace {
 constexpr double kBay = 3.0;
 constexpr double kWallMargin = 1.0;
 
-// v / |v| by division, not core's multiplication by the reciprocal: the synthetic
-// districts' bytes (and the results measured on them) depend on the rounding.
-Vec3 unit_by_division(const Vec3& v) {
-  const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  return {v[0] / n, v[1] / n, v[2] / n};
-}
-
 std::string instance_id(const std::string& building, SemanticClass c, int instance) {
   return building + "-" + group_name(c, instance);
 }

@@ -11,10 +11,6 @@
 namespace semanticmesh::baselines {
 namespace {
 
-double cross2(const Vec2& a, const Vec2& b, const Vec2& c) {
-  return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-}
-
 // Ear clipping of a simple polygon (collinear runs allowed: such a vertex is never an
 // ear, it goes once a neighbour's ear is cut). Triangles keep the polygon's own turning
 // sense, so a cap stays consistent with the walls it closes. Empty when it gets stuck.
@@ -33,13 +29,14 @@ std::vector<Tri> triangulate_polygon(const std::vector<Vec2>& poly) {
     bool cut = false;
     for (int k = 0; k < m && !cut; ++k) {
       const int a = left[(k + m - 1) % m], b = left[k], c = left[(k + 1) % m];
-      if (sense * cross2(poly[a], poly[b], poly[c]) <= 0) continue;
+      if (sense * orient2d(poly[a], poly[b], poly[c]) <= 0) continue;
       bool empty = true;
       for (int j : left) {
         if (j == a || j == b || j == c) continue;
         const Vec2& p = poly[j];
-        if (sense * cross2(poly[a], poly[b], p) >= 0 && sense * cross2(poly[b], poly[c], p) >= 0 &&
-            sense * cross2(poly[c], poly[a], p) >= 0) {
+        if (sense * orient2d(poly[a], poly[b], p) >= 0 &&
+            sense * orient2d(poly[b], poly[c], p) >= 0 &&
+            sense * orient2d(poly[c], poly[a], p) >= 0) {
           empty = false;
           break;
         }
@@ -51,7 +48,7 @@ std::vector<Tri> triangulate_polygon(const std::vector<Vec2>& poly) {
     }
     if (!cut) return {};
   }
-  if (sense * cross2(poly[left[0]], poly[left[1]], poly[left[2]]) <= 0) return {};
+  if (sense * orient2d(poly[left[0]], poly[left[1]], poly[left[2]]) <= 0) return {};
   out.push_back({left[0], left[1], left[2]});
   return out;
 }

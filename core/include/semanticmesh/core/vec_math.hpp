@@ -31,6 +31,19 @@ inline Vec3 normalized(const Vec3& a) {
   return scale(a, 1.0 / norm(a));
 }
 
+// a / |a| by division, not multiplication by the reciprocal as normalized(): where results
+// must keep the rounding they were measured with (poses, the synthetic districts' bytes).
+inline Vec3 unit_by_division(const Vec3& a) {
+  const double n = norm(a);
+  return {a[0] / n, a[1] / n, a[2] / n};
+}
+
+// (a - o) x (b - o): twice the signed area of the triangle o, a, b, > 0 when it turns
+// counter-clockwise.
+inline double orient2d(const Vec2& o, const Vec2& a, const Vec2& b) {
+  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+
 // Squared distance from p to the segment ab (a point when a == b), in the plane.
 inline double segment_distance_squared(const Vec2& p, const Vec2& a, const Vec2& b) {
   const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
