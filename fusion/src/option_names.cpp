@@ -15,6 +15,46 @@ constexpr std::array<std::pair<FuseOptions::Texture, const char*>, 2> kTextures 
     {FuseOptions::Texture::Photo, "photo"},
     {FuseOptions::Texture::Library, "library"},
 }};
+constexpr std::array<std::pair<Failure, const char*>, 38> kFailures = {{
+    {Failure::None, "none"},
+    {Failure::UnknownComponent, "unknown_component"},
+    {Failure::NoSingleRim, "no_single_rim"},
+    {Failure::BadPose, "bad_pose"},
+    {Failure::AbsurdSize, "absurd_size"},
+    {Failure::OffTheFacade, "off_the_facade"},
+    {Failure::RimOffTheSurface, "rim_off_the_surface"},
+    {Failure::OverlapsAComponent, "overlaps_a_component"},
+    {Failure::RimWithoutExtent, "rim_without_extent"},
+    {Failure::NormalIntoTheBuilding, "normal_into_the_building"},
+    {Failure::NormalOffTheWall, "normal_off_the_wall"},
+    {Failure::CrossesASharpEdge, "crosses_a_sharp_edge"},
+    {Failure::NoSurfaceBeyondTheRim, "no_surface_beyond_the_rim"},
+    {Failure::PatchHasAHandle, "patch_has_a_handle"},
+    {Failure::ParameterizationOverlaps, "parameterization_overlaps"},
+    {Failure::RimLeavesThePatch, "rim_leaves_the_patch"},
+    {Failure::RimVertexLost, "rim_vertex_lost"},
+    {Failure::DeformationFailed, "deformation_failed"},
+    {Failure::NonManifoldResult, "non_manifold_result"},
+    {Failure::OpensABorder, "opens_a_border"},
+    {Failure::IntersectsTheMesh, "intersects_the_mesh"},
+    {Failure::CutsTheBuilding, "cuts_the_building"},
+    {Failure::InternalError, "internal_error"},
+    {Failure::BadOptions, "bad_options"},
+    {Failure::BuildingNotAVolume, "building_not_a_volume"},
+    {Failure::SolidNotAVolume, "solid_not_a_volume"},
+    {Failure::RimNotSimple, "rim_not_simple"},
+    {Failure::BaselineThrew, "baseline_threw"},
+    {Failure::IncompleteBuilding, "incomplete_building"},
+    {Failure::TooLarge, "too_large"},
+    {Failure::BuildingNotManifold, "building_not_manifold"},
+    {Failure::NotTried, "not_tried"},
+    {Failure::TileUnreadable, "tile_unreadable"},
+    {Failure::NoFacesOfTheBuilding, "no_faces_of_the_building"},
+    {Failure::OnNoFootprint, "on_no_footprint"},
+    {Failure::FootprintLeftOut, "footprint_left_out"},
+    {Failure::UnreadablePlacement, "unreadable_placement"},
+    {Failure::BuildingNotWritten, "building_not_written"},
+}};
 
 template <class Table>
 const char* name_in(const Table& table, typename Table::value_type::first_type value) {
@@ -61,6 +101,16 @@ std::optional<FuseOptions::Texture> parse_texture(std::string_view name) {
 }
 std::vector<std::string> texture_names() {
   return names_in(kTextures);
+}
+
+const char* failure_name(Failure failure) {
+  return name_in(kFailures, failure);
+}
+std::optional<Failure> parse_failure(std::string_view name) {
+  return value_in(kFailures, name);
+}
+std::vector<std::string> failure_names() {
+  return names_in(kFailures);
 }
 
 }  // namespace semanticmesh::fusion

@@ -7,6 +7,8 @@
 #include <functional>
 #include <string>
 
+#include "semanticmesh/fusion/outcome.hpp"
+
 namespace semanticmesh::fusion {
 
 struct FuseOptions {
@@ -77,12 +79,10 @@ struct FuseOptions {
   std::function<void(const char* step)> on_step;
 };
 
-struct ComponentResult {
-  enum class Status { Fused, Rejected, Failed };
+// The outcome (status, failure, reason) and what the fusion measured.
+struct ComponentResult : Outcome {
   std::string id;
   std::string component;
-  Status status = Status::Failed;
-  std::string reason;          // why it was rejected or failed; empty when fused
   std::string group;           // "window_0007" when fused
   std::string frames;          // "surface" or "component"
   std::string texture;         // when fused: "photo" or "library"
@@ -98,7 +98,5 @@ struct ComponentResult {
   bool intact = false;
   double seconds = 0;
 };
-
-const char* status_name(ComponentResult::Status s);
 
 }  // namespace semanticmesh::fusion

@@ -1,7 +1,8 @@
 #pragma once
 // Fusion of components into one building's mesh (method.md steps 1-8), one after another
 // (the editing tree, eq. 1): S_i = (S_{i-1} \ U_i) ∪ V_i. Each placement ends with a
-// status and a reason; a component that cannot be fused leaves the mesh as it was.
+// status, the kind of failure and a reason (outcome.hpp); a component that cannot be
+// fused leaves the mesh as it was.
 // The Fuser keeps what is reused across the components of one building (a search tree
 // over the faces); every step after the seed search is local to the patch.
 // Thread safety: one Fuser per building mesh; different buildings fuse concurrently.
