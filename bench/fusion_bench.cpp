@@ -438,7 +438,8 @@ void BM_Parameterize(benchmark::State& state) {
 void BM_Deform(benchmark::State& state, bool surface_frames) {
   const StepInput& in = step_input();
   const Component window = synth::default_component_library().front();
-  Result<fusion::ComponentPose> pose = fusion::pose_from_placement(in.placement, window.spec);
+  fusion::Attempt<fusion::ComponentPose> pose =
+      fusion::pose_from_placement(in.placement, window.spec);
   const auto loops = border_loops(window.mesh);
   if (!pose || loops.size() != 1) return state.SkipWithError("no pose");
   fusion::DeformInput d;

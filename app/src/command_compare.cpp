@@ -15,6 +15,7 @@
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/eval/compare.hpp"
+#include "semanticmesh/fusion/option_names.hpp"
 #include "semanticmesh/fusion/pose.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "semanticmesh/io/text_file.hpp"
@@ -93,7 +94,7 @@ MeshSoup snapshot(const MeshSoup& out, const Placement& p, const std::vector<Com
   bool posed = false;
   for (const Component& c : library) {
     if (c.spec.name != p.component) continue;
-    Result<fusion::ComponentPose> r = fusion::pose_from_placement(p, c.spec);
+    fusion::Attempt<fusion::ComponentPose> r = fusion::pose_from_placement(p, c.spec);
     if (r) {
       pose = *r;
       posed = true;
@@ -207,7 +208,7 @@ int run_compare(const CompareArgs& a) {
       "component_slivers,seconds_per_component,setup_seconds,seconds_total,note\n";
   std::string components_csv =
       "building,method,placement,component,group,status,intact,group_faces,near_quality,alpha,"
-      "beta,seconds,frames,reason\n";
+      "beta,seconds,frames,reason,failure\n";
   const std::string command = command_line(a);
   std::string md = "# compare: " + building + "\n\n```\n" + command + "\n```\n\n";
   md +=
@@ -250,11 +251,12 @@ int run_compare(const CompareArgs& a) {
       const ComponentOutcome& o = run.components[k];
       const ComponentMetrics& c = m.components[k];
       components_csv += csv_field(building) + "," + csv_field(spec.label) + "," + csv_field(p.id) +
-                        "," + csv_field(p.component) + "," + csv_field(o.group) + "," + o.status +
-                        "," + (c.intact ? "1" : "0") + "," + std::to_string(c.group_faces) + "," +
-                        csv_number(c.near_quality) + "," + csv_number(c.alpha) + "," +
-                        csv_number(c.beta) + "," + csv_number(o.seconds) + "," + o.frames + "," +
-                        csv_field(o.reason) + "\n";
+                        "," + csv_field(p.component) + "," + csv_field(o.group) + "," +
+                        fusion::status_name(o.status) + "," + (c.intact ? "1" : "0") + "," +
+                        std::to_string(c.group_faces) + "," + csv_number(c.near_quality) + "," +
+                        csv_number(c.alpha) + "," + csv_number(c.beta) + "," +
+                        csv_number(o.seconds) + "," + o.frames + "," + csv_field(o.reason) + "," +
+                        fusion::failure_name(o.failure) + "\n";
     }
     md += "| " + spec.label + " | " + std::to_string(m.intact) + " / " +
           std::to_string(m.placements) + " | " + md_number(m.success_rate) + " | " +

@@ -321,9 +321,8 @@ MethodRun run_method(const MethodSpec& spec, const pipeline::BuildingInput& in,
     run.setup_seconds = seconds_since(start);
     for (size_t k = 0; k < sel.placements.size(); ++k) {
       const fusion::ComponentResult r = fuser.fuse(in.local[sel.placements[k]], sel.instances[k]);
-      run.components.push_back({fusion::status_name(r.status), r.reason, r.group, r.frames,
-                                r.seconds,
-                                r.status != fusion::ComponentResult::Status::Fused || r.intact});
+      run.components.push_back({r, r.group, r.frames, r.seconds,
+                                r.status != fusion::Outcome::Status::Fused || r.intact});
     }
     run.out = to_soup(mesh);
     fusion::group_surfaces_by_normal(run.out);
@@ -336,8 +335,7 @@ MethodRun run_method(const MethodSpec& spec, const pipeline::BuildingInput& in,
              std::to_string(closing.faces_added) + " faces, left out of the measures)";
   if (!closing.problem.empty()) run.note += "; " + closing.problem;
   auto record = [&](const baselines::BaselineResult& r) {
-    run.components.push_back(
-        {baselines::status_name(r.status), r.reason, r.group, std::string(), r.seconds});
+    run.components.push_back({r, r.group, std::string(), r.seconds});
   };
   MeshSoup out;
   std::vector<bool> drop;
@@ -400,10 +398,11 @@ MethodMetrics measure(const MethodRun& run, const pipeline::BuildingInput& in,
     const Placement& p = in.local[sel.placements[k]];
     const ComponentOutcome& o = run.components[k];
     ComponentMetrics c;
-    const bool fused = o.status == "fused";
+    using Status = fusion::Outcome::Status;
+    const bool fused = o.status == Status::Fused;
     m.fused += fused;
-    m.rejected += o.status == "rejected";
-    m.failed += o.status == "failed";
+    m.rejected += o.status == Status::Rejected;
+    m.failed += o.status == Status::Failed;
     const double r = radius_of(p);
     double q_sum = 0;
     size_t q_n = 0;

@@ -375,14 +375,15 @@ std::vector<int32_t> touched_faces(const PatchInU& in, const std::vector<Vec2>& 
       continue;
     }
     if (cross(t[0], t[1], t[2]) <= 0) {
-      e.problem = "the parameterization folds over under the component (a flipped triangle)";
+      e.problem = {Failure::ParameterizationOverlaps,
+                   "the parameterization folds over under the component (a flipped triangle)"};
       return {};
     }
     touched.push_back(static_cast<int32_t>(f));
   }
   if (std::find(rim_vertex_placed.begin(), rim_vertex_placed.end(), false) !=
       rim_vertex_placed.end())
-    e.problem = "the component's rim leaves the patch";
+    e.problem = {Failure::RimLeavesThePatch, "the component's rim leaves the patch"};
   return touched;
 }
 
@@ -642,7 +643,7 @@ std::map<Cdt::Vertex_handle, int32_t> strip_vertices(const Cdt& cdt, const Regio
       pos = patch.positions[v->info().id];
     } else {
       if (face == kNone) {
-        e.problem = "a rim point falls outside the patch";
+        e.problem = {Failure::RimLeavesThePatch, "a rim point falls outside the patch"};
         return {};
       }
       const Tri& t = patch.triangles[face];
@@ -810,7 +811,7 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
   const std::vector<Vec2>& rim = cut.points;
 
   const std::vector<int32_t> touched = touched_faces(in, rim, e);
-  if (!e.problem.empty()) return e;
+  if (e.problem) return e;
   e.touched_faces = touched;
   const bool keep_edges = mode == EmbedMode::KeepOriginalEdges;
   std::vector<int32_t> region = keep_edges
@@ -819,13 +820,15 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
   Cdt cdt;
   if (!build_cdt(cdt, in, region, rim, keep_edges)) {
     if (!keep_edges) {
-      e.problem = "the patch's outline crosses itself in u (the parameterization overlaps)";
+      e.problem = {Failure::ParameterizationOverlaps,
+                   "the patch's outline crosses itself in u (the parameterization overlaps)"};
       return e;
     }
     region = touched;  // a neighbour overlaps in u: remesh the touched faces alone
     if (!build_cdt(cdt, in, region, rim, keep_edges)) {
-      e.problem =
-          "patch edges cross each other under the component (the parameterization overlaps)";
+      e.problem = {
+          Failure::ParameterizationOverlaps,
+          "patch edges cross each other under the component (the parameterization overlaps)"};
       return e;
     }
   }
@@ -861,7 +864,7 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
   }
   std::vector<int32_t> same_as;
   const auto strip_id = strip_vertices(cdt, where, cut, e, same_as);
-  if (!e.problem.empty()) return e;
+  if (e.problem) return e;
   strip_triangles(cdt, where, face_uv, strip_id, same_as, keep_edges, e);
   e.replaced_faces = region;
   return e;

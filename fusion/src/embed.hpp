@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "semanticmesh/fusion/outcome.hpp"
 #include "semanticmesh/fusion/parameterize.hpp"
 
 namespace semanticmesh::fusion::detail {
@@ -34,7 +35,7 @@ struct Embedding {
   // from near-crossings, and which entry of `rim` stands for it (kNone: merged away).
   std::vector<double> rim_vertex_place;
   std::vector<int32_t> rim_vertex_entry;
-  std::string problem;  // non-empty: the rim cannot be embedded, and why
+  Problem problem;  // set: the rim cannot be embedded, and why
 };
 
 // How the strip is triangulated. KeepOriginalEdges: the method (above). Retriangulate:

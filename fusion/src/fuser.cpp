@@ -630,8 +630,9 @@ struct Fuser::Impl {
     ComponentResult r;
     r.id = pl.id;
     r.component = pl.component;
-    r.status = ComponentResult::Status::Failed;
-    r.reason = "internal error while fusing: " + what + "; the component was rolled back";
+    r.set(ComponentResult::Status::Failed,
+          {Failure::InternalError,
+           "internal error while fusing: " + what + "; the component was rolled back"});
     try {
       if (const size_t lost = roll_back(edit); lost > 0) r.reason += lost_faces_note(lost);
     } catch (const std::exception& e) {
@@ -782,33 +783,36 @@ struct Fuser::Impl {
 
   // The wall under a flat component's rim: a robust plane through the ring the rim lies
   // in, near the placement's normal; site.footprint is the rim over it.
-  std::string fit_wall(const std::vector<detail::FaceSample>& ring, const ComponentPose& pose,
-                       const std::vector<Vec3>& rim3d, double reach_back, Site& site) const {
+  Problem fit_wall(const std::vector<detail::FaceSample>& ring, const ComponentPose& pose,
+                   const std::vector<Vec3>& rim3d, double reach_back, Site& site) const {
     const detail::PlaneFit fit = detail::fit_plane_robust(ring, pose.normal);
-    if (!fit.ok) return "off the facade: no surface around the component's rim";
-    if (dot(fit.normal, pose.normal) <= 0) return "the normal points into the building";
+    if (!fit.ok)
+      return {Failure::OffTheFacade, "off the facade: no surface around the component's rim"};
+    if (dot(fit.normal, pose.normal) <= 0)
+      return {Failure::NormalIntoTheBuilding, "the normal points into the building"};
     if (const double a = angle_deg(fit.normal, pose.normal); a > options.max_normal_angle_deg) {
-      return "the placement's normal is " + format_double(a) +
-             " degrees off the wall's under the rim (at most " +
-             format_double(options.max_normal_angle_deg) + ")";
+      return {Failure::NormalOffTheWall, "the placement's normal is " + format_double(a) +
+                                             " degrees off the wall's under the rim (at most " +
+                                             format_double(options.max_normal_angle_deg) + ")"};
     }
     site.footprint =
         detail::make_footprint(rim3d, pose.centre, pose.right, fit.origin, fit.normal, reach_back);
     return {};
   }
 
-  // Why a bent rim does not lie on the surface (empty when it does): each of its points
+  // Why a bent rim does not lie on the surface (no problem when it does): each of its points
   // must have the surface within a quarter of the component's smaller side.
-  std::string rim_off_surface(const std::vector<Vec3>& rim3d, const detail::Footprint& fp) {
+  Problem rim_off_surface(const std::vector<Vec3>& rim3d, const detail::Footprint& fp) {
     const double tolerance = options.bent_rim_tolerance_share * fp.min_size;
     double worst = 0;
     for (double d : distances_to_surface(rim3d, 4 * tolerance))
       worst = std::max(worst, std::min(d, 4 * tolerance));
     if (worst <= tolerance) return {};
-    return "the bent component's rim is " + format_double(worst) + " m off the surface (at most " +
-           format_double(tolerance) +
-           "): it is made for an edge of the building, posed with its normal on the bisector "
-           "of the two faces and its centre on the edge";
+    return {Failure::RimOffTheSurface,
+            "the bent component's rim is " + format_double(worst) + " m off the surface (at most " +
+                format_double(tolerance) +
+                "): it is made for an edge of the building, posed with its normal on the "
+                "bisector of the two faces and its centre on the edge"};
   }
 
   // The share of a flat rim's length that lies farther than a quarter of the component's
@@ -833,23 +837,29 @@ struct Fuser::Impl {
     return out;
   }
 
+  // Why a placement cannot go where group `g` (a component's) lies.
+  Problem overlaps(int32_t g) const {
+    return {Failure::OverlapsAComponent, "overlaps " + mesh.groups()[g].name + ", fused before"};
+  }
+
   // Step 2 at the component's scale: fills `site` or says why the placement has no place
   // on the wall: the rim's supporting plane (a robust fit over the ring the rim lies
   // in), the faces under the component (removed whatever they are), and the seed the
   // patch grows from.
-  std::string locate(const Posed& posed, Site& site) {
+  Problem locate(const Posed& posed, Site& site) {
     const ComponentPose& pose = posed.pose;
     const LibraryEntry& entry = *posed.entry;
     const std::vector<Vec3>& rim3d = posed.rim3d;
     // The surface nearest the centre.
     const auto [near_face, near_point] = closest(pose.centre, options.max_seed_distance);
     if (near_face == SurfaceMesh::null_face()) {
-      return "off the facade: no surface within " + format_double(options.max_seed_distance) +
-             " m of the placement's centre";
+      return {Failure::OffTheFacade, "off the facade: no surface within " +
+                                         format_double(options.max_seed_distance) +
+                                         " m of the placement's centre"};
     }
     if (const int32_t g = mesh.group()[near_face];
         g != kNone && is_component_class(mesh.groups()[g].semantic)) {
-      return "overlaps " + mesh.groups()[g].name + ", fused before";
+      return overlaps(g);
     }
     // How far the posed component reaches behind its rim.
     double reach_back = 0;
@@ -860,7 +870,8 @@ struct Fuser::Impl {
     // of the component's smaller side either side of the rim.
     detail::Footprint fp = detail::make_footprint(rim3d, pose.centre, pose.right, pose.centre,
                                                   pose.normal, reach_back);
-    if (!(fp.min_size > 0)) return "the component's rim has no extent on the wall";
+    if (!(fp.min_size > 0))
+      return {Failure::RimWithoutExtent, "the component's rim has no extent on the wall"};
     // The faces that can matter: those near the posed rim's box, within the envelope.
     const double band = 0.25 * fp.min_size;
     const double reach = band + std::max(fp.back, fp.front);
@@ -886,17 +897,16 @@ struct Fuser::Impl {
     if (entry.bent) {
       // A bent component is made for an edge of the building: its own frame is the one
       // that fits both faces (no plane does), and its rim must lie on them.
-      if (std::string off = rim_off_surface(rim3d, fp); !off.empty()) return off;
+      if (Problem off = rim_off_surface(rim3d, fp)) return off;
       site.footprint = fp;
-    } else if (std::string problem = fit_wall(ring, pose, rim3d, reach_back, site);
-               !problem.empty()) {
+    } else if (Problem problem = fit_wall(ring, pose, rim3d, reach_back, site)) {
       return problem;
     } else if (const double off = rim_share_off_surface(rim3d, site.footprint);
                off > options.max_crease_share) {
       char detail[96];
       std::snprintf(detail, sizeof detail, " (%.0f%% of it runs more than %.2f m from any face)",
                     100 * off, options.bent_rim_tolerance_share * site.footprint.min_size);
-      return std::string(kCrossesCrease) + detail;
+      return {Failure::CrossesASharpEdge, kCrossesCrease + std::string(detail)};
     }
     const detail::Footprint& wall = site.footprint;
     // The faces under the component; the seed: the nearest face of the ring that is not.
@@ -907,8 +917,7 @@ struct Fuser::Impl {
       const auto c = corners_of(f);
       if (!detail::under_footprint(wall, c[0], c[1], c[2], margin)) continue;
       const int32_t g = mesh.group()[f];
-      if (g != kNone && is_component_class(mesh.groups()[g].semantic))
-        return "overlaps " + mesh.groups()[g].name + ", fused before";
+      if (g != kNone && is_component_class(mesh.groups()[g].semantic)) return overlaps(g);
       site.under.push_back(f);
       site.under_set.insert(f.idx());
     }
@@ -925,7 +934,8 @@ struct Fuser::Impl {
     }
     if (site.seed_face == SurfaceMesh::null_face()) {
       if (site.under_set.count(near_face.idx()))
-        return "the surface under the component does not reach beyond its rim";
+        return {Failure::NoSurfaceBeyondTheRim,
+                "the surface under the component does not reach beyond its rim"};
       site.seed_face = near_face;
       site.seed_point = near_point;
     }
@@ -934,9 +944,9 @@ struct Fuser::Impl {
 
   // The steps of fuse, in order (defined below it).
   ComponentResult fuse(const Placement& pl, int instance);
-  std::string pose_component(const Placement& pl, Posed& posed);
+  Problem pose_component(const Placement& pl, Posed& posed);
   void seat_on_edge(Posed& posed);
-  std::string fit_patch(const Posed& posed, Site& site, double base_radius, Fit& fit);
+  Problem fit_patch(const Posed& posed, Site& site, double base_radius, Fit& fit);
   void see_at_component_scale(const Posed& posed, const Site& site, Fit& fit) const;
   void parameterize(const Posed& posed, const Site& site, Fit& fit) const;
   std::vector<Vec2> draw_rim(const Posed& posed, const Site& site, Fit& fit) const;
@@ -952,10 +962,10 @@ struct Fuser::Impl {
                      ComponentResult& r) const;
   std::vector<FaceLook> dress(const Placement& pl, LibraryEntry& entry, const Fit& fit,
                               const detail::SplitComponent& split, ComponentResult& r);
-  std::string stitch(const Posed& posed, const Site& site, const Fit& fit,
-                     const detail::SplitComponent& split, const std::vector<Vec3>& deformed,
-                     const std::vector<FaceLook>& looks, int instance, Stitched& out);
-  std::string validate(const Stitched& stitched);
+  Problem stitch(const Posed& posed, const Site& site, const Fit& fit,
+                 const detail::SplitComponent& split, const std::vector<Vec3>& deformed,
+                 const std::vector<FaceLook>& looks, int instance, Stitched& out);
+  Problem validate(const Stitched& stitched);
   void commit(const Posed& posed, const Site& site, const detail::SplitComponent& split,
               const std::vector<Vec3>& deformed, const Stitched& stitched, int instance,
               ComponentResult& r);
@@ -976,8 +986,7 @@ ComponentResult Fuser::fuse(const Placement& placement, int instance) {
   // outside the rim may lie under the component's frame). If none fuses, the first try's
   // reason is the result.
   const auto intersects = [](const ComponentResult& c) {
-    return c.status == ComponentResult::Status::Failed &&
-           c.reason.find("intersects") != std::string::npos;
+    return c.status == ComponentResult::Status::Failed && c.failure == Failure::IntersectsTheMesh;
   };
   Impl& impl = *impl_;
   ComponentResult first = impl.fuse_contained(placement, instance);
@@ -1023,30 +1032,29 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   ComponentResult r;
   r.id = pl.id;
   r.component = pl.component;
-  const auto finish = [&](ComponentResult::Status status, std::string why) {
-    r.status = status;
-    r.reason = std::move(why);
+  const auto finish = [&](ComponentResult::Status status, Problem why) {
+    r.set(status, std::move(why));
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return r;
   };
-  const auto reject = [&](std::string why) {
+  const auto reject = [&](Problem why) {
     return finish(ComponentResult::Status::Rejected, std::move(why));
   };
 
   step("pose");  // 1: the component posed in the mesh frame
   Posed posed;
-  if (std::string problem = pose_component(pl, posed); !problem.empty()) return reject(problem);
+  if (Problem problem = pose_component(pl, posed)) return reject(std::move(problem));
   if (posed.entry->bent) seat_on_edge(posed);
   r.patch_radius = options.radius_factor * 0.5 * std::hypot(pl.width, pl.height);
 
   step("locate");  // 2: where it meets the wall, at its scale; what lies under it
   Site site;
-  if (std::string problem = locate(posed, site); !problem.empty()) return reject(problem);
+  if (Problem problem = locate(posed, site)) return reject(std::move(problem));
 
   step("patch");  // 3-5: patch, parameterization, the rim embedded in it
   Fit fit;
-  if (std::string problem = fit_patch(posed, site, r.patch_radius, fit); !problem.empty())
-    return reject(problem);
+  if (Problem problem = fit_patch(posed, site, r.patch_radius, fit))
+    return reject(std::move(problem));
   r.patch_radius = fit.radius;
   r.rim_noise = rim_noise(posed, fit);
   if (!posed.entry->bent) seat_rim_on_wall(site, fit);
@@ -1056,41 +1064,42 @@ ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
   MeshSoup comp = posed.entry->component.mesh;
   for (Vec3& q : comp.positions)
     q = posed.pose.apply(q);
-  if (std::string problem =
-          detail::split_component_rim(comp, posed.entry->rim, fit.emb, split, zip_bands);
-      !problem.empty())
-    return reject(problem);
+  if (Problem problem =
+          detail::split_component_rim(comp, posed.entry->rim, fit.emb, split, zip_bands))
+    return reject(std::move(problem));
 
   step("deform");  // 6: the component deformed, its rim pinned to the embedded rim
   std::vector<Vec3> deformed;
   if (std::string problem = deform(posed, site, fit, split, deformed, r); !problem.empty())
-    return finish(ComponentResult::Status::Failed, "deformation failed: " + problem);
+    return finish(ComponentResult::Status::Failed,
+                  {Failure::DeformationFailed, "deformation failed: " + problem});
   const std::vector<FaceLook> looks = dress(pl, *posed.entry, fit, split, r);
 
   step("stitch");  // 8: S_i = (S_{i-1} \ U_i) ∪ V_i
   Stitched stitched;
-  std::string problem = stitch(posed, site, fit, split, deformed, looks, instance, stitched);
+  Problem problem = stitch(posed, site, fit, split, deformed, looks, instance, stitched);
 
   step("validate");  // no new border, no self-intersection, nothing cut
-  if (problem.empty()) problem = validate(stitched);
-  if (!problem.empty()) {
-    if (const size_t lost = roll_back(edit); lost > 0) problem += lost_faces_note(lost);
+  if (!problem) problem = validate(stitched);
+  if (problem) {
+    if (const size_t lost = roll_back(edit); lost > 0) problem.message += lost_faces_note(lost);
     r.texture.clear();
     r.texture_reason.clear();
-    return finish(ComponentResult::Status::Failed, problem);
+    return finish(ComponentResult::Status::Failed, std::move(problem));
   }
   commit(posed, site, split, deformed, stitched, instance, r);
   return finish(ComponentResult::Status::Fused, {});
 }
 
-std::string Fuser::Impl::pose_component(const Placement& pl, Posed& posed) {
+Problem Fuser::Impl::pose_component(const Placement& pl, Posed& posed) {
   auto it = library.find(pl.component);
-  if (it == library.end()) return "unknown component '" + pl.component + "' (not in the library)";
+  if (it == library.end()) return unknown_component(pl.component);
   posed.entry = &it->second;
-  if (posed.entry->rim.empty()) return "the library component has no single rim loop";
-  Result<ComponentPose> pose =
+  if (posed.entry->rim.empty())
+    return {Failure::NoSingleRim, "the library component has no single rim loop"};
+  Attempt<ComponentPose> pose =
       pose_from_placement(pl, posed.entry->component.spec, {options.min_scale, options.max_scale});
-  if (!pose) return pose.diagnostics.items().front().message;
+  if (!pose) return pose.problem;
   posed.pose = *pose;
   for (int32_t v : posed.entry->rim)
     posed.rim3d.push_back(posed.pose.apply(posed.entry->component.mesh.positions[v]));
@@ -1133,9 +1142,9 @@ void Fuser::Impl::seat_on_edge(Posed& posed) {
 // Steps 3-5, at the radii to try: the planned one, smaller ones (a patch reaching a
 // saddle vertex, such as an inner corner under the roof, cannot be flattened without
 // overlap), then larger.
-std::string Fuser::Impl::fit_patch(const Posed& posed, Site& site, double base_radius, Fit& fit) {
+Problem Fuser::Impl::fit_patch(const Posed& posed, Site& site, double base_radius, Fit& fit) {
   const std::array<double, 6> factors{1.0, 0.8, 0.68, 1.35, 1.8, 2.4};
-  std::string last_problem;
+  Problem last_problem;
   int releases = 0;
   for (size_t attempt = 0; attempt < factors.size(); ++attempt) {
     fit = Fit{};
@@ -1143,8 +1152,9 @@ std::string Fuser::Impl::fit_patch(const Posed& posed, Site& site, double base_r
     fit.patch = detail::select_patch(mesh, site.seed_face, site.seed_point, site.footprint.origin,
                                      fit.radius, &site.under_set);
     if (!fit.patch.is_planar) {
-      last_problem = "the patch around the component has a handle (" +
-                     std::to_string(fit.patch.boundary_loops) + " boundary loops)";
+      last_problem = {Failure::PatchHasAHandle, "the patch around the component has a handle (" +
+                                                    std::to_string(fit.patch.boundary_loops) +
+                                                    " boundary loops)"};
       continue;
     }
     see_at_component_scale(posed, site, fit);
@@ -1154,28 +1164,27 @@ std::string Fuser::Impl::fit_patch(const Posed& posed, Site& site, double base_r
     // share of the rim; the validation after the stitch answers for what the strip does.
     // A bent component is made for such an edge.
     if (!posed.entry->bent && crosses_crease(posed.rim3d, *fit.crease, site.footprint.normal)) {
-      return kCrossesCrease;
+      return {Failure::CrossesASharpEdge, kCrossesCrease};
     }
     parameterize(posed, site, fit);
     embed(posed, site, draw_rim(posed, site, fit), fit);
     // A face under the component whose neighbour across an edge stays is released into
     // the patch and the step redone at the same radius: its removal would open a border
     // the component does not close.
-    if (fit.emb.problem.empty() && releases < 3 && release_orphans(site, fit)) {
+    if (!fit.emb.problem && releases < 3 && release_orphans(site, fit)) {
       ++releases;
       --attempt;
       continue;
     }
-    if (fit.emb.problem.empty()) break;
+    if (!fit.emb.problem) break;
     last_problem = fit.emb.problem;
   }
-  if (!fit.patch.is_planar || !fit.emb.problem.empty() || !fit.smooth) return last_problem;
+  if (!fit.patch.is_planar || fit.emb.problem || !fit.smooth) return last_problem;
   // Nothing removed may hold a component yet.
   for (const auto* faces : {&fit.emb.touched_faces, &fit.emb.inside_faces}) {
     for (int32_t f : *faces) {
       const int32_t g = mesh.group()[fit.patch.faces[f]];
-      if (g != kNone && is_component_class(mesh.groups()[g].semantic))
-        return "overlaps " + mesh.groups()[g].name + ", fused before";
+      if (g != kNone && is_component_class(mesh.groups()[g].semantic)) return overlaps(g);
     }
   }
   return {};
@@ -1345,7 +1354,7 @@ void Fuser::Impl::embed(const Posed& posed, const Site& site, const std::vector<
                         Fit& fit) const {
   for (const Vec2& q : rim2d) {
     if (!std::isfinite(q[0]) || !std::isfinite(q[1])) {
-      fit.emb.problem = "the component's rim leaves the patch";
+      fit.emb.problem = {Failure::RimLeavesThePatch, "the component's rim leaves the patch"};
       return;
     }
   }
@@ -1377,9 +1386,10 @@ void Fuser::Impl::embed(const Posed& posed, const Site& site, const std::vector<
                                   ? detail::EmbedMode::Retriangulate
                                   : detail::EmbedMode::KeepOriginalEdges,
                               holds_component, posed.entry->corners);
-  if (fit.emb.problem.empty() && overlaps_untouched(patch, fit.emb))
-    fit.emb.problem =
-        "the parameterization overlaps itself around the rim (a saddle vertex nearby)";
+  if (!fit.emb.problem && overlaps_untouched(patch, fit.emb))
+    fit.emb.problem = {
+        Failure::ParameterizationOverlaps,
+        "the parameterization overlaps itself around the rim (a saddle vertex nearby)"};
 }
 
 // Faces under the component whose neighbour across an edge stays (the rim, drawn in u,
@@ -1578,10 +1588,9 @@ std::vector<FaceLook> Fuser::Impl::dress(const Placement& pl, LibraryEntry& entr
 
 // Step 8: the strip's faces, those inside the rim and those under the component go; the
 // strip and the component come. Every change is recorded in `edit`, so it can be undone.
-std::string Fuser::Impl::stitch(const Posed& posed, const Site& site, const Fit& fit,
-                                const detail::SplitComponent& split,
-                                const std::vector<Vec3>& deformed,
-                                const std::vector<FaceLook>& looks, int instance, Stitched& out) {
+Problem Fuser::Impl::stitch(const Posed& posed, const Site& site, const Fit& fit,
+                            const detail::SplitComponent& split, const std::vector<Vec3>& deformed,
+                            const std::vector<FaceLook>& looks, int instance, Stitched& out) {
   SurfaceMesh& sm = mesh.surface();
   const detail::Embedding& emb = fit.emb;
   const detail::Patch& patch = fit.patch;
@@ -1641,7 +1650,8 @@ std::string Fuser::Impl::stitch(const Posed& posed, const Site& site, const Fit&
     if (f != SurfaceMesh::null_face()) edit.new_faces.push_back(f);
     return f;
   };
-  const std::string refused = "validation: the mesh refused a face (non-manifold result)";
+  const Problem refused{Failure::NonManifoldResult,
+                        "validation: the mesh refused a face (non-manifold result)"};
   for (size_t s = 0; s < emb.strip.size(); ++s) {
     const Tri& t = emb.strip[s];
     const FaceIndex f = add(strip_handle(t[0]), strip_handle(t[1]), strip_handle(t[2]));
@@ -1679,7 +1689,7 @@ std::string Fuser::Impl::stitch(const Posed& posed, const Site& site, const Fit&
 // The stitched edit must leave no new border edge anywhere around it (the rim closed on
 // both sides, what was under the component enclosed by the rim), no self-intersection
 // of the new faces with each other or their neighbours, and cut nothing of the building.
-std::string Fuser::Impl::validate(const Stitched& stitched) {
+Problem Fuser::Impl::validate(const Stitched& stitched) {
   SurfaceMesh& sm = mesh.surface();
   const std::vector<FaceIndex>& new_faces = edit.new_faces;
   // Compared by position: a border vertex whose faces were all replaced was dropped by
@@ -1695,7 +1705,8 @@ std::string Fuser::Impl::validate(const Stitched& stitched) {
       for (HalfedgeIndex b : {g, sm.opposite(g)}) {
         if (sm.is_border(b) &&
             !stitched.border_before.count({sm.point(sm.source(b)), sm.point(sm.target(b))}))
-          return "validation: the fused patch would open a new border edge";
+          return {Failure::OpensABorder,
+                  "validation: the fused patch would open a new border edge"};
       }
     }
   }
@@ -1703,8 +1714,10 @@ std::string Fuser::Impl::validate(const Stitched& stitched) {
   // building, not only the faces around them (a balcony's slab reaching the wall across
   // a courtyard, two components at a building's corner, a door sill through the terrain).
   if (const std::optional<Cut> cut = first_cut(new_faces)) {
-    return cut->around ? "validation: the fused patch intersects itself or the surface around it"
-                       : "validation: the component cuts " + cut->hit;
+    if (cut->around)
+      return {Failure::IntersectsTheMesh,
+              "validation: the fused patch intersects itself or the surface around it"};
+    return {Failure::CutsTheBuilding, "validation: the component cuts " + cut->hit};
   }
   return {};
 }

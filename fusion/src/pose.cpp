@@ -28,13 +28,14 @@ bool finite(const Vec3& v) {
 
 }  // namespace
 
-Result<ComponentPose> pose_from_placement(const Placement& pl, const ComponentSpec& spec,
-                                          const PoseLimits& limits) {
+Attempt<ComponentPose> pose_from_placement(const Placement& pl, const ComponentSpec& spec,
+                                           const PoseLimits& limits) {
+  using Posed = Attempt<ComponentPose>;
   if (!finite(pl.centre) || !finite(pl.normal) || !finite(pl.up) || !std::isfinite(pl.width) ||
       !std::isfinite(pl.height))
-    return make_error<ComponentPose>("", 0, "the pose has a non-finite number");
+    return Posed::failed(Failure::BadPose, "the pose has a non-finite number");
   if (norm(pl.normal) < 1e-9 || norm(pl.up) < 1e-9)
-    return make_error<ComponentPose>("", 0, "the normal or up vector is zero");
+    return Posed::failed(Failure::BadPose, "the normal or up vector is zero");
   ComponentPose pose;
   pose.centre = pl.centre;
   pose.normal = unit(pl.normal);
@@ -42,7 +43,7 @@ Result<ComponentPose> pose_from_placement(const Placement& pl, const ComponentSp
       pl.up, {pose.normal[0] * dot(pl.up, pose.normal), pose.normal[1] * dot(pl.up, pose.normal),
               pose.normal[2] * dot(pl.up, pose.normal)});
   if (norm(up_raw) < 1e-6)
-    return make_error<ComponentPose>("", 0, "the up vector is parallel to the normal");
+    return Posed::failed(Failure::BadPose, "the up vector is parallel to the normal");
   pose.up = unit(up_raw);
   pose.right = cross(pose.up, pose.normal);
   pose.kx = pl.width / spec.width;
@@ -59,12 +60,10 @@ Result<ComponentPose> pose_from_placement(const Placement& pl, const ComponentSp
       m += " " + short_number(placed[a]) + " m for a " + spec.name + " of " +
            short_number(library[a]) + " m (a placement may be " + short_number(limits.min_scale) +
            " to " + short_number(limits.max_scale) + " times the library's size)";
-      return make_error<ComponentPose>("", 0, std::move(m));
+      return Posed::failed(Failure::AbsurdSize, std::move(m));
     }
   }
-  Result<ComponentPose> r;
-  r.value = pose;
-  return r;
+  return {pose, {}};
 }
 
 }  // namespace semanticmesh::fusion

@@ -7,8 +7,8 @@
 
 namespace semanticmesh::fusion::detail {
 
-std::string split_component_rim(const MeshSoup& posed, const std::vector<int32_t>& rim,
-                                const Embedding& emb, SplitComponent& out, bool zip_bands) {
+Problem split_component_rim(const MeshSoup& posed, const std::vector<int32_t>& rim,
+                            const Embedding& emb, SplitComponent& out, bool zip_bands) {
   out = {};
   out.posed = posed;
   MeshSoup& comp = out.posed;
@@ -21,7 +21,7 @@ std::string split_component_rim(const MeshSoup& posed, const std::vector<int32_t
   std::vector<int32_t> vertex_of_entry(emb.rim.size(), kNone);
   for (size_t k = 0; k < n_rim; ++k) {
     if (k >= emb.rim_vertex_entry.size() || emb.rim_vertex_entry[k] == kNone)
-      return "a rim vertex was lost in the embedding";
+      return {Failure::RimVertexLost, "a rim vertex was lost in the embedding"};
     vertex_of_entry[emb.rim_vertex_entry[k]] = static_cast<int32_t>(k);
   }
   std::vector<Vec3> posed_rim;

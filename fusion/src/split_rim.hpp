@@ -22,9 +22,9 @@ struct SplitComponent {
 // `posed`: the library component in the mesh frame; `rim`: its rim loop (vertex ids);
 // `emb`: the embedding of that rim. A face with one split rim edge is re-triangulated with
 // its unsplit neighbour (the other half of a band's quad) by a zipper when `zip_bands`,
-// else fanned from its corner opposite that edge. Empty string, or why the split cannot
-// be made.
-std::string split_component_rim(const MeshSoup& posed, const std::vector<int32_t>& rim,
-                                const Embedding& emb, SplitComponent& out, bool zip_bands = true);
+// else fanned from its corner opposite that edge. No problem, or why the split cannot be
+// made.
+Problem split_component_rim(const MeshSoup& posed, const std::vector<int32_t>& rim,
+                            const Embedding& emb, SplitComponent& out, bool zip_bands = true);
 
 }  // namespace semanticmesh::fusion::detail

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "failure_printer.hpp"
 #include "semanticmesh/baselines/boolean.hpp"
 #include "semanticmesh/baselines/solid.hpp"
 #include "semanticmesh/baselines/voxel.hpp"
@@ -126,8 +127,8 @@ void expect_closed(const MeshSoup& m) {
 void expect_whole_window(const MeshSoup& result, const std::string& group, const Placement& p) {
   const MeshSoup faces = fusion::extract_group(result, group);
   ASSERT_GT(faces.face_count(), 0u) << group;
-  Result<PosedSolids> s = posed_solids(window_component(), p);
-  ASSERT_TRUE(s.ok());
+  fusion::Attempt<PosedSolids> s = posed_solids(window_component(), p);
+  ASSERT_TRUE(s);
   EXPECT_NEAR(area(faces), area(s->surface), 1e-9) << group;
   const fusion::HausdorffOptions fine{0.01};
   EXPECT_LT(fusion::hausdorff_distance(faces, s->surface, fine), 1e-9) << group;
@@ -135,8 +136,8 @@ void expect_whole_window(const MeshSoup& result, const std::string& group, const
 
 TEST(Solids, AreClosedOutwardAndGlueAlongTheWallsBehindTheRim) {
   const Placement p = window_on_east(5.1, 4.2);
-  Result<PosedSolids> s = posed_solids(window_component(), p);
-  ASSERT_TRUE(s.ok()) << s.diagnostics.items().front().message;
+  fusion::Attempt<PosedSolids> s = posed_solids(window_component(), p);
+  ASSERT_TRUE(s) << s.problem.message;
   expect_closed(s->closed);
   expect_closed(s->cut);
   EXPECT_NEAR(s->z_min, -0.12, 1e-12);
@@ -152,9 +153,9 @@ TEST(Solids, AreClosedOutwardAndGlueAlongTheWallsBehindTheRim) {
 TEST(Solids, RejectAnAbsurdPoseWithTheFusionsReason) {
   Placement p = window_on_east(5, 4);
   p.width = 100;
-  Result<PosedSolids> s = posed_solids(window_component(), p);
-  ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.diagnostics.items().front().message.find("absurd size"), std::string::npos);
+  fusion::Attempt<PosedSolids> s = posed_solids(window_component(), p);
+  ASSERT_FALSE(s);
+  EXPECT_EQ(s.problem.failure, fusion::Failure::AbsurdSize) << s.problem.message;
 }
 
 TEST(Boolean, FusesAWindowIntoAClosedBoxExactly) {
@@ -213,12 +214,13 @@ TEST(Boolean, EditsAccumulateAndFailuresLeaveTheBuildingAsItWas) {
   unknown.component = "chimney";
   const BaselineResult ru = fuser.fuse(unknown, 2);
   EXPECT_EQ(ru.status, BaselineResult::Status::Failed);
-  EXPECT_NE(ru.reason.find("unknown component"), std::string::npos) << ru.reason;
+  EXPECT_EQ(ru.failure, fusion::Failure::UnknownComponent);
+  EXPECT_EQ(ru.reason, "unknown component 'chimney' (not in the library)");  // the fusion's
   Placement absurd = b;
   absurd.height = 0.01;
   const BaselineResult rs = fuser.fuse(absurd, 2);
   EXPECT_EQ(rs.status, BaselineResult::Status::Failed);
-  EXPECT_NE(rs.reason.find("absurd size"), std::string::npos) << rs.reason;
+  EXPECT_EQ(rs.failure, fusion::Failure::AbsurdSize) << rs.reason;
   EXPECT_EQ(fuser.face_count(), ra.faces_after);
 
   const BaselineResult rb = fuser.fuse(b, 2);
@@ -245,11 +247,12 @@ TEST(Boolean, AnOpenBuildingFailsUntilItsHolesAreClosed) {
   const MeshSoup open = box(false);
   {
     BooleanFuser fuser(open, synth::default_component_library());
-    EXPECT_NE(fuser.problem().find("does not bound a volume"), std::string::npos);
+    EXPECT_NE(fuser.problem(), "");
     const BaselineResult r = fuser.fuse(window_on_east(5.1, 4.2), 1);
     EXPECT_EQ(r.status, BaselineResult::Status::Failed);
+    EXPECT_EQ(r.failure, fusion::Failure::BuildingNotAVolume);
     EXPECT_NE(r.reason.find("it is open (88 border edges in 1 loops"), std::string::npos)
-        << r.reason;
+        << r.reason;  // says how
     EXPECT_EQ(fuser.mesh().face_count(), open.face_count());
   }
   Result<HoleFilling> closed = close_holes(open);
@@ -276,13 +279,19 @@ TEST(Baselines, BadNumbersAreFailuresWithAReason) {
   BooleanFuser boolean(box(), synth::default_component_library());
   const BaselineResult r = boolean.fuse(nan, 1);
   EXPECT_EQ(r.status, BaselineResult::Status::Failed);
-  EXPECT_EQ(r.reason, "the pose has a non-finite number");
-  EXPECT_NE(BooleanFuser(broken, {}).problem().find("non-finite coordinate"), std::string::npos);
+  EXPECT_EQ(r.failure, fusion::Failure::BadPose);
+  EXPECT_EQ(r.reason, "the pose has a non-finite number");  // the fusion's
+  const Placement window = window_on_east(5.1, 4.2);
+  const BaselineResult rb = BooleanFuser(broken, {}).fuse(window, 1);
+  EXPECT_EQ(rb.failure, fusion::Failure::BuildingNotAVolume);
+  EXPECT_NE(rb.reason.find("non-finite coordinate"), std::string::npos) << rb.reason;
   VoxelOptions o;
   o.voxel_size = 0.2;
   VoxelFuser voxel(box(), synth::default_component_library(), o);
-  EXPECT_EQ(voxel.fuse(nan, 1).reason, "the pose has a non-finite number");
-  EXPECT_NE(VoxelFuser(broken, {}, o).problem().find("non-finite coordinate"), std::string::npos);
+  EXPECT_EQ(voxel.fuse(nan, 1).failure, fusion::Failure::BadPose);
+  const BaselineResult rv = VoxelFuser(broken, {}, o).fuse(window, 1);
+  EXPECT_EQ(rv.failure, fusion::Failure::BuildingNotAVolume);
+  EXPECT_NE(rv.reason.find("non-finite coordinate"), std::string::npos) << rv.reason;
 }
 
 TEST(Boolean, CloseHolesRefusesANonManifoldSoup) {
@@ -327,7 +336,7 @@ TEST(Voxel, FusesAWindowWithinAVoxelOfTheExactResult) {
     // The faces told to be the window's lie within a voxel of the posed window.
     const MeshSoup window = fusion::extract_group(result, "window_0001");
     EXPECT_GT(window.face_count(), 10u) << h;
-    Result<PosedSolids> s = posed_solids(window_component(), p);
+    fusion::Attempt<PosedSolids> s = posed_solids(window_component(), p);
     EXPECT_LT(fusion::one_sided_hausdorff(window, s->surface, samples), h) << h;
     faces[h] = result.face_count();
   }
@@ -344,11 +353,13 @@ TEST(Voxel, AnOpenBuildingFailsWithTheReason) {
       << fuser.problem();
   const BaselineResult r = fuser.fuse(window_on_east(5.1, 4.2), 1);
   EXPECT_EQ(r.status, BaselineResult::Status::Failed);
+  EXPECT_EQ(r.failure, fusion::Failure::BuildingNotAVolume);
   EXPECT_EQ(r.reason, fuser.problem());
   EXPECT_EQ(fuser.mesh().face_count(), 0u);
 
   o.voxel_size = -1;
   VoxelFuser bad(box(), synth::default_component_library(), o);
+  EXPECT_EQ(bad.fuse(window_on_east(5.1, 4.2), 1).failure, fusion::Failure::BadOptions);
   EXPECT_NE(bad.problem().find("bad voxel options"), std::string::npos);
 }
 

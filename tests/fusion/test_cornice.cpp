@@ -12,6 +12,7 @@
 #include <random>
 #include <string>
 
+#include "failure_printer.hpp"
 #include "semanticmesh/core/geometry_checks.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/core/vec_math.hpp"
@@ -123,8 +124,8 @@ TEST(Cornice, AFlatComponentAcrossTheEavesIsRefusedWithTheReason) {
   w.height = 1.4;
   const ComponentResult r = fuser.fuse(w, 1);
   EXPECT_EQ(r.status, ComponentResult::Status::Rejected);
-  EXPECT_NE(r.reason.find("the rim crosses a sharp edge"), std::string::npos) << r.reason;
-  EXPECT_NE(r.reason.find("cornice"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.failure, Failure::CrossesASharpEdge) << r.reason;
+  EXPECT_NE(r.reason.find("cornice"), std::string::npos) << r.reason;  // says what would do
 }
 
 TEST(Cornice, ACorniceAwayFromAnEdgeIsRefusedWithTheReason) {
@@ -139,7 +140,7 @@ TEST(Cornice, ACorniceAwayFromAnEdgeIsRefusedWithTheReason) {
     p.up = normal[2] > 0 ? Vec3{-kHalfSqrt2, 0, kHalfSqrt2} : Vec3{0, 0, 1};
     const ComponentResult r = fuser.fuse(p, 1);
     EXPECT_EQ(r.status, ComponentResult::Status::Rejected);
-    EXPECT_NE(r.reason.find("off the surface"), std::string::npos) << r.reason;
+    EXPECT_EQ(r.failure, Failure::RimOffTheSurface) << r.reason;
   }
 }
 
@@ -177,7 +178,7 @@ TEST(Cornice, DetectedCorniceFuseAndTwoHundredDisturbedOnesLeaveTheBoxClosedAndU
   const BuildingFuseResult r =
       fuse_building(*mesh, placements, synth::default_component_library(), options);
   ASSERT_EQ(r.components.size(), placements.size());
-  std::map<std::string, size_t> reasons;
+  std::map<std::string, size_t> failures;
   size_t fused = 0;
   for (const ComponentResult& c : r.components) {
     fused += c.status == ComponentResult::Status::Fused;
@@ -185,13 +186,14 @@ TEST(Cornice, DetectedCorniceFuseAndTwoHundredDisturbedOnesLeaveTheBoxClosedAndU
       EXPECT_EQ(c.status, ComponentResult::Status::Fused) << c.id << ": " << c.reason;
     }
     if (c.status != ComponentResult::Status::Fused) {
+      EXPECT_NE(c.failure, Failure::None) << c.id;
       EXPECT_FALSE(c.reason.empty()) << c.id;
     }
-    ++reasons[c.reason.substr(0, c.reason.find_first_of(":(0123456789"))];
+    ++failures[failure_name(c.failure)];
   }
   std::printf("200 disturbed cornices: %zu fused\n", fused);
-  for (const auto& [why, count] : reasons)
-    std::printf("  %4zu %s\n", count, why.empty() ? "(fused)" : why.c_str());
+  for (const auto& [kind, count] : failures)
+    std::printf("  %4zu %s\n", count, kind.c_str());
   const MeshSoup out = to_soup(*mesh);
   const TopologyReport t = analyze_topology(out);
   EXPECT_EQ(t.border_edges, 0u);

@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 
+#include "failure_printer.hpp"
 #include "semanticmesh/core/geometry_checks.hpp"
 #include "semanticmesh/core/repair.hpp"
 #include "semanticmesh/core/topology.hpp"
@@ -99,6 +100,7 @@ TEST(FuseDistrict, FusesValidPlacementsAndRejectsBadOnesOnEveryFacadeKind) {
         bad_rejected += c.status != ComponentResult::Status::Fused;
         EXPECT_NE(c.status, ComponentResult::Status::Fused)
             << p.id << " (" << p.reason << ") was fused";
+        EXPECT_NE(c.failure, Failure::None) << p.id;
         EXPECT_FALSE(c.reason.empty()) << p.id;
       }
     }
@@ -181,7 +183,7 @@ TEST(FuseDistrict, PhotogrammetricFacades) {
   const Result<FootprintSet>& footprints = d.footprints;
 
   size_t valid = 0, fused = 0, intact = 0, bad = 0, bad_rejected = 0;
-  std::map<std::string, size_t> reasons;  // why valid placements are not intact
+  std::map<std::string, size_t> reasons;  // why valid placements are not intact, by kind
   for (const Footprint& f : footprints->footprints) {
     ASSERT_EQ(f.facade_kind, "photogrammetric");
     const std::optional<FusedBuilding> b = fuse_one(dir.path(), d, f.id);
@@ -194,6 +196,7 @@ TEST(FuseDistrict, PhotogrammetricFacades) {
       if (p.expect != "fuse") {
         ++bad;
         bad_rejected += c.status != ComponentResult::Status::Fused;
+        EXPECT_NE(c.failure, Failure::None) << p.id;
         EXPECT_FALSE(c.reason.empty()) << p.id;
         continue;
       }
@@ -201,10 +204,9 @@ TEST(FuseDistrict, PhotogrammetricFacades) {
       fused += c.status == ComponentResult::Status::Fused;
       intact += c.intact;
       if (!c.intact) {
-        const std::string why = c.status == ComponentResult::Status::Fused
-                                    ? "fused, not intact"
-                                    : std::string(status_name(c.status)) + ": " + c.reason;
-        ++reasons[why.substr(0, why.find(" ("))];  // without the numbers in parentheses
+        ++reasons[c.status == ComponentResult::Status::Fused
+                      ? "fused, not intact"
+                      : std::string(status_name(c.status)) + ": " + failure_name(c.failure)];
       }
     }
     const size_t loops_after = analyze_topology(out).border_loops;

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "failure_printer.hpp"
 #include "semanticmesh/core/geometry.hpp"
 #include "semanticmesh/core/geometry_checks.hpp"
 #include "semanticmesh/core/mesh.hpp"
@@ -226,32 +227,37 @@ TEST(Fuser, RejectsWhatCannotBeFusedAndSaysWhy) {
   Mesh mesh = wall();
   const size_t faces = mesh.surface().number_of_faces();
   Fuser fuser(mesh, synth::default_component_library());
-  auto reason = [&](Placement p) {
+  auto rejected = [&](Placement p) {
     const ComponentResult r = fuser.fuse(p, 1);
     EXPECT_EQ(r.status, ComponentResult::Status::Rejected) << p.id;
-    return r.reason;
+    EXPECT_FALSE(r.reason.empty()) << p.id;
+    return r;
   };
   Placement p = window_at(6, 5, "unknown");
   p.component = "skylight";
-  EXPECT_NE(reason(p).find("unknown component 'skylight'"), std::string::npos);
+  const ComponentResult unknown = rejected(p);
+  EXPECT_EQ(unknown.failure, Failure::UnknownComponent);
+  EXPECT_EQ(unknown.reason, "unknown component 'skylight' (not in the library)");
   p = window_at(6, 5, "far");
   p.centre[2] = 3;
-  EXPECT_NE(reason(p).find("off the facade"), std::string::npos);
+  EXPECT_EQ(rejected(p).failure, Failure::OffTheFacade);
   p = window_at(6, 5, "huge");
   p.width = 40;
-  EXPECT_NE(reason(p).find("absurd size"), std::string::npos);
+  EXPECT_EQ(rejected(p).failure, Failure::AbsurdSize);
   p = window_at(6, 5, "inward");
   p.normal = {0, 0, -1};
-  EXPECT_NE(reason(p).find("points into the building"), std::string::npos);
+  EXPECT_EQ(rejected(p).failure, Failure::NormalIntoTheBuilding);
   p = window_at(6, 5, "nan");
   p.centre[0] = std::nan("");
-  EXPECT_NE(reason(p).find("non-finite"), std::string::npos);
+  EXPECT_EQ(rejected(p).failure, Failure::BadPose);
   p = window_at(6, 5, "edge");
   p.centre = {0.2, 5, 0};  // the rim would leave the wall
-  EXPECT_FALSE(reason(p).empty());
+  EXPECT_NE(rejected(p).failure, Failure::None);
   EXPECT_EQ(mesh.surface().number_of_faces(), faces);  // nothing changed
   ASSERT_EQ(fuser.fuse(window_at(6, 5, "first"), 1).status, ComponentResult::Status::Fused);
-  EXPECT_NE(reason(window_at(6.5, 5.3, "second")).find("overlaps window_0001"), std::string::npos);
+  const ComponentResult second = rejected(window_at(6.5, 5.3, "second"));
+  EXPECT_EQ(second.failure, Failure::OverlapsAComponent);
+  EXPECT_EQ(second.reason, "overlaps window_0001, fused before");  // names the one there
 }
 
 TEST(FuseBuilding, NumbersInstancesPerClassAndGroupsSurfaces) {
@@ -350,7 +356,7 @@ TEST(Fuser, AnExceptionInAnyStepRollsTheComponentBackAndTheBuildingGoesOn) {
     Fuser fuser(mesh, synth::default_component_library(), o);
     const ComponentResult r = fuser.fuse(window_at(6.3, 5.2, "a"), 1);
     EXPECT_EQ(r.status, ComponentResult::Status::Failed);
-    EXPECT_NE(r.reason.find("internal error while fusing"), std::string::npos) << r.reason;
+    EXPECT_EQ(r.failure, Failure::InternalError);
     EXPECT_NE(r.reason.find("rolled back"), std::string::npos) << r.reason;
     EXPECT_EQ(r.reason.find("could not restore"), std::string::npos) << r.reason;
     EXPECT_EQ(surface_of(mesh), before);  // the very same surface, uv included
@@ -393,7 +399,8 @@ TEST(Fuser, AComponentThatWouldCutAnotherPartOfTheBuildingIsRolledBack) {
     const ComponentResult r = fuser.fuse(balcony, 1);
     if (gap < 1.2) {  // the slab reaches 1.2 m out
       EXPECT_EQ(r.status, ComponentResult::Status::Failed);
-      EXPECT_EQ(r.reason, "validation: the component cuts the surface");
+      EXPECT_EQ(r.failure, Failure::CutsTheBuilding);
+      EXPECT_EQ(r.reason, "validation: the component cuts the surface");  // names what
       EXPECT_EQ(surface_of(*mesh), before);
     } else {
       EXPECT_EQ(r.status, ComponentResult::Status::Fused) << r.reason;
@@ -403,7 +410,8 @@ TEST(Fuser, AComponentThatWouldCutAnotherPartOfTheBuildingIsRolledBack) {
 
 // A thousand placements of every kind at random on a closed, noisy building: sizes from
 // 1 cm to 30 m (log-uniform), any normal, any up, centres on, near and off the surface,
-// overlapping at will. Every one is reported with a status (and a reason unless fused);
+// overlapping at will. Every one is reported with a status (and a kind of failure and a
+// reason unless fused);
 // the building stays closed and manifold and gains no self-intersection.
 TEST(FuseBuilding, AThousandRandomPlacementsLeaveTheBuildingClosedAndUncut) {
   const synth::FacadeBlock block = small_facade_block();
@@ -444,18 +452,18 @@ TEST(FuseBuilding, AThousandRandomPlacementsLeaveTheBuildingClosedAndUncut) {
   const BuildingFuseResult r =
       fuse_building(*mesh, placements, synth::default_component_library(), options);
   ASSERT_EQ(r.components.size(), placements.size());
-  std::map<std::string, size_t> status, reasons;
+  std::map<std::string, size_t> status, failures;
   for (const ComponentResult& c : r.components) {
     ++status[status_name(c.status)];
-    ++reasons[c.reason.substr(0, c.reason.find_first_of(":(0123456789"))];
-    if (c.status != ComponentResult::Status::Fused) {
-      EXPECT_FALSE(c.reason.empty()) << c.id;
-    }
+    ++failures[failure_name(c.failure)];
+    const bool fused = c.status == ComponentResult::Status::Fused;
+    EXPECT_EQ(c.failure == Failure::None, fused) << c.id << ": " << c.reason;
+    EXPECT_EQ(c.reason.empty(), fused) << c.id;
   }
   std::printf("1000 random placements: %zu fused, %zu rejected, %zu failed\n", status["fused"],
               status["rejected"], status["failed"]);
-  for (const auto& [why, count] : reasons)
-    std::printf("  %4zu %s\n", count, why.empty() ? "(fused)" : why.c_str());
+  for (const auto& [kind, count] : failures)
+    std::printf("  %4zu %s\n", count, kind.c_str());
   EXPECT_GT(status["fused"], 0u);
   const MeshSoup out = to_soup(*mesh);
   const TopologyReport t = analyze_topology(out);

@@ -116,6 +116,17 @@ TEST(CompareCli, WritesARowPerMethodWithCountsThatAddUp) {
   EXPECT_NE(rows[2].at("note").find("close_holes"), std::string::npos);
   const auto components = read_csv(fs::path(out) / "components.csv");
   EXPECT_EQ(components.size(), 5u * 6u);
+  // The last column, the kind of failure: "none" exactly where fused (the reason before it
+  // may hold quoted commas, so it is read from the end of the line).
+  std::istringstream lines(testing::read_text(fs::path(out) / "components.csv"));
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_TRUE(line.ends_with(",reason,failure")) << line;
+  for (const auto& row : components) {
+    std::getline(lines, line);
+    const std::string failure = line.substr(line.rfind(',') + 1);
+    EXPECT_EQ(failure == "none", row.at("status") == "fused") << line;
+  }
   EXPECT_TRUE(fs::exists(fs::path(out) / "compare.md"));
   EXPECT_NE(r.out.find("| ours | " + rows[0].at("intact") + " / 6 |"), std::string::npos) << r.out;
 }

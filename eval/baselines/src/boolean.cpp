@@ -33,6 +33,7 @@ using EMesh = CGAL::Surface_mesh<EPoint>;
 using EFace = EMesh::Face_index;
 using OriginMap = EMesh::Property_map<EFace, int32_t>;
 using Clock = std::chrono::steady_clock;
+using fusion::Failure;
 
 // Where a face of the exact mesh came from: >= 0 the building soup's face; kCut the cut
 // prism; <= -2 the closed component number -2 - origin.
@@ -198,7 +199,7 @@ struct BooleanFuser::Impl {
   std::map<std::string, Component> library;
   BooleanOptions options;
   EMesh mesh;
-  std::string problem;
+  fusion::Problem problem;  // the building's: then every fuse fails with it
   double setup_seconds = 0;
   std::vector<std::string> component_groups;  // per fused component record
 
@@ -221,9 +222,11 @@ BooleanFuser::BooleanFuser(const MeshSoup& building, std::vector<Component> libr
     std::vector<int32_t> origins;
     std::string why = to_exact_mesh(building, m.mesh, origins);
     if (why.empty()) why = volume_problem(m.mesh);
-    if (!why.empty()) m.problem = "the building does not bound a volume: " + why;
+    if (!why.empty())
+      m.problem = {Failure::BuildingNotAVolume, "the building does not bound a volume: " + why};
   } catch (const std::exception& e) {
-    m.problem = "the building could not be made an exact mesh: " + std::string(e.what());
+    m.problem = {Failure::BaselineThrew,
+                 "the building could not be made an exact mesh: " + std::string(e.what())};
   }
   m.setup_seconds = seconds_since(start);
 }
@@ -231,7 +234,7 @@ BooleanFuser::BooleanFuser(const MeshSoup& building, std::vector<Component> libr
 BooleanFuser::~BooleanFuser() = default;
 
 const std::string& BooleanFuser::problem() const {
-  return impl_->problem;
+  return impl_->problem.message;
 }
 double BooleanFuser::setup_seconds() const {
   return impl_->setup_seconds;
@@ -252,28 +255,30 @@ BaselineResult BooleanFuser::Impl::fuse(const Placement& pl, int instance) {
   r.id = pl.id;
   r.component = pl.component;
   r.faces_before = r.faces_after = mesh.number_of_faces();
-  auto fail = [&](std::string why) {
-    r.status = BaselineResult::Status::Failed;
-    r.reason = std::move(why);
+  auto fail = [&](fusion::Problem why) {
+    r.set(BaselineResult::Status::Failed, std::move(why));
     r.seconds = seconds_since(start);
     return r;
   };
-  if (!problem.empty()) return fail(problem);
+  if (problem) return fail(problem);
   const auto it = library.find(pl.component);
-  if (it == library.end())
-    return fail("unknown component '" + pl.component + "' (not in the library)");
-  Result<PosedSolids> solids = posed_solids(it->second, pl, options.solid);
-  if (!solids) return fail(solids.diagnostics.items().front().message);
+  if (it == library.end()) return fail(fusion::unknown_component(pl.component));
+  fusion::Attempt<PosedSolids> solids = posed_solids(it->second, pl, options.solid);
+  if (!solids) return fail(solids.problem);
 
   try {
     EMesh cut, closed;
     std::vector<int32_t> unused;
     std::string why = to_exact_mesh(solids->cut, cut, unused);
     if (why.empty()) why = volume_problem(cut);
-    if (!why.empty()) return fail("the cut prism does not bound a volume: " + why);
+    if (!why.empty())
+      return fail({Failure::SolidNotAVolume, "the cut prism does not bound a volume: " + why});
     why = to_exact_mesh(solids->closed, closed, unused);
     if (why.empty()) why = volume_problem(closed);
-    if (!why.empty()) return fail("the closed component does not bound a volume: " + why);
+    if (!why.empty()) {
+      return fail(
+          {Failure::SolidNotAVolume, "the closed component does not bound a volume: " + why});
+    }
     const size_t record = component_groups.size();
     OriginMap cut_origin = origin_map(cut), closed_origin = origin_map(closed);
     for (EFace f : cut.faces())
@@ -290,11 +295,13 @@ BaselineResult BooleanFuser::Impl::fuse(const Placement& pl, int instance) {
     visitor.state->maps = {{&work, origin_map(work)}, {&cut, cut_origin}, {&closed, closed_origin}};
     if (!PMP::corefine_and_compute_difference(work, cut, work,
                                               CGAL::parameters::visitor(visitor))) {
-      return fail("the Boolean difference with the cut prism would not be a 2-manifold");
+      return fail({Failure::NonManifoldResult,
+                   "the Boolean difference with the cut prism would not be a 2-manifold"});
     }
     work.collect_garbage();
     if (!PMP::corefine_and_compute_union(work, closed, work, CGAL::parameters::visitor(visitor))) {
-      return fail("the Boolean union with the closed component would not be a 2-manifold");
+      return fail({Failure::NonManifoldResult,
+                   "the Boolean union with the closed component would not be a 2-manifold"});
     }
     work.collect_garbage();
     // Exact coordinates now, so the lazy kernel drops the construction history of every
@@ -305,7 +312,7 @@ BaselineResult BooleanFuser::Impl::fuse(const Placement& pl, int instance) {
     component_groups.push_back(group_name(it->second.spec.semantic, instance));
     r.group = component_groups.back();
   } catch (const std::exception& e) {
-    return fail("the Boolean threw: " + std::string(e.what()));
+    return fail({Failure::BaselineThrew, "the Boolean threw: " + std::string(e.what())});
   }
   r.status = BaselineResult::Status::Fused;
   r.faces_after = mesh.number_of_faces();
@@ -318,7 +325,7 @@ BaselineResult BooleanFuser::Impl::fuse(const Placement& pl, int instance) {
 }
 
 MeshSoup BooleanFuser::Impl::to_soup() const {
-  if (!problem.empty()) return base;  // nothing was fused, and the exact mesh may be partial
+  if (problem) return base;  // nothing was fused, and the exact mesh may be partial
   MeshSoup out;
   out.materials = base.materials;
   out.material_libraries = base.material_libraries;

@@ -65,10 +65,6 @@ Vec3 at(const fusion::ComponentPose& pose, const Vec2& xy, double z) {
 
 }  // namespace
 
-const char* status_name(BaselineResult::Status s) {
-  return s == BaselineResult::Status::Fused ? "fused" : "failed";
-}
-
 double enclosed_volume(const MeshSoup& soup) {
   double v = 0;
   for (const Tri& t : soup.triangles) {
@@ -78,18 +74,16 @@ double enclosed_volume(const MeshSoup& soup) {
   return v / 6;
 }
 
-Result<PosedSolids> posed_solids(const Component& component, const Placement& placement,
-                                 const SolidOptions& options) {
-  Result<fusion::ComponentPose> pose =
+fusion::Attempt<PosedSolids> posed_solids(const Component& component, const Placement& placement,
+                                          const SolidOptions& options) {
+  using Solids = fusion::Attempt<PosedSolids>;
+  using fusion::Failure;
+  fusion::Attempt<fusion::ComponentPose> pose =
       fusion::pose_from_placement(placement, component.spec, options.limits);
-  if (!pose) {
-    Result<PosedSolids> r;
-    r.diagnostics = pose.diagnostics;
-    return r;
-  }
+  if (!pose) return {std::nullopt, pose.problem};
   const auto loops = border_loops(component.mesh);
   if (loops.size() != 1 || loops[0].size() < 3)
-    return make_error<PosedSolids>("", 0, "the library component has no single rim loop");
+    return Solids::failed(Failure::NoSingleRim, "the library component has no single rim loop");
   const std::vector<int32_t>& rim = loops[0];
   const auto n = static_cast<int32_t>(rim.size());
 
@@ -118,7 +112,7 @@ Result<PosedSolids> posed_solids(const Component& component, const Placement& pl
   s.front = options.front_margin;
   const std::vector<Tri> cap = triangulate_polygon(s.rim);
   if (cap.empty())
-    return make_error<PosedSolids>("", 0, "the component's rim is not a simple polygon");
+    return Solids::failed(Failure::RimNotSimple, "the component's rim is not a simple polygon");
 
   // closed: the surface, then the back loop. A border loop runs against its faces, so a
   // wall over rim edge a -> b runs a -> b too; the cap keeps the loop's own sense.
@@ -166,12 +160,11 @@ Result<PosedSolids> posed_solids(const Component& component, const Placement& pl
     s.cut.add_triangle({f0 + t[2], f0 + t[1], f0 + t[0]});
 
   if (!(enclosed_volume(s.closed) > 0) || !(enclosed_volume(s.cut) > 0)) {
-    return make_error<PosedSolids>(
-        "", 0, "the closed component has no positive volume (its faces face into the wall?)");
+    return Solids::failed(
+        Failure::SolidNotAVolume,
+        "the closed component has no positive volume (its faces face into the wall?)");
   }
-  Result<PosedSolids> r;
-  r.value = std::move(s);
-  return r;
+  return {std::move(s), {}};
 }
 
 }  // namespace semanticmesh::baselines

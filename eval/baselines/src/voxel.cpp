@@ -24,6 +24,8 @@
 namespace semanticmesh::baselines {
 namespace {
 
+using fusion::Failure;
+
 struct VdbMesh {
   std::vector<openvdb::Vec3s> points;
   std::vector<openvdb::Vec3I> triangles;
@@ -70,7 +72,7 @@ struct VoxelFuser::Impl {
   openvdb::FloatGrid::Ptr grid;
   VdbMesh last;  // the last mesh, triangles only
   std::vector<Fused> fused;
-  std::string problem;
+  fusion::Problem problem;  // the building's: then every fuse fails with it
   double level_set_seconds = 0, mesh_seconds = 0;
 
   openvdb::FloatGrid::Ptr level_set(const MeshSoup& soup) const {
@@ -111,8 +113,9 @@ VoxelFuser::VoxelFuser(const MeshSoup& building, std::vector<Component> library,
   }
   if (!(options.voxel_size > 0) || !std::isfinite(options.voxel_size) ||
       !(options.half_width >= 1)) {
-    m.problem = "bad voxel options: voxel size " + std::to_string(options.voxel_size) +
-                " m, half width " + std::to_string(options.half_width) + " voxels";
+    m.problem = {Failure::BadOptions, "bad voxel options: voxel size " +
+                                          std::to_string(options.voxel_size) + " m, half width " +
+                                          std::to_string(options.half_width) + " voxels"};
     return;
   }
   // A level set needs an inside: an open building would leak its sign through the holes.
@@ -125,15 +128,17 @@ VoxelFuser::VoxelFuser(const MeshSoup& building, std::vector<Component> library,
     }
   }
   if (building.triangles.empty()) {
-    m.problem = "the building does not bound a volume: it has no faces";
+    m.problem = {Failure::BuildingNotAVolume,
+                 "the building does not bound a volume: it has no faces"};
   } else if (!finite) {
-    m.problem = "the building has a non-finite coordinate";
+    m.problem = {Failure::BuildingNotAVolume, "the building has a non-finite coordinate"};
   } else if (t.border_edges > 0) {
-    m.problem = "the building does not bound a volume: it is open (" +
-                std::to_string(t.border_edges) + " border edges in " +
-                std::to_string(t.border_loops) + " loops; close_holes fills them)";
+    m.problem = {Failure::BuildingNotAVolume,
+                 "the building does not bound a volume: it is open (" +
+                     std::to_string(t.border_edges) + " border edges in " +
+                     std::to_string(t.border_loops) + " loops; close_holes fills them)"};
   }
-  if (!m.problem.empty()) return;
+  if (m.problem) return;
   try {
     m.transform = openvdb::math::Transform::createLinearTransform(options.voxel_size);
     auto start = Clock::now();
@@ -143,7 +148,8 @@ VoxelFuser::VoxelFuser(const MeshSoup& building, std::vector<Component> library,
     m.remesh();
     m.mesh_seconds = seconds_since(start);
   } catch (const std::exception& e) {
-    m.problem = "the building could not be made a level set: " + std::string(e.what());
+    m.problem = {Failure::BaselineThrew,
+                 "the building could not be made a level set: " + std::string(e.what())};
     m.grid.reset();
   }
 }
@@ -151,7 +157,7 @@ VoxelFuser::VoxelFuser(const MeshSoup& building, std::vector<Component> library,
 VoxelFuser::~VoxelFuser() = default;
 
 const std::string& VoxelFuser::problem() const {
-  return impl_->problem;
+  return impl_->problem.message;
 }
 double VoxelFuser::level_set_seconds() const {
   return impl_->level_set_seconds;
@@ -175,18 +181,16 @@ BaselineResult VoxelFuser::Impl::fuse(const Placement& pl, int instance) {
   r.id = pl.id;
   r.component = pl.component;
   r.faces_before = r.faces_after = last.triangles.size();
-  auto fail = [&](std::string why) {
-    r.status = BaselineResult::Status::Failed;
-    r.reason = std::move(why);
+  auto fail = [&](fusion::Problem why) {
+    r.set(BaselineResult::Status::Failed, std::move(why));
     r.seconds = seconds_since(start);
     return r;
   };
-  if (!problem.empty()) return fail(problem);
+  if (problem) return fail(problem);
   const auto it = library.find(pl.component);
-  if (it == library.end())
-    return fail("unknown component '" + pl.component + "' (not in the library)");
-  Result<PosedSolids> solids = posed_solids(it->second, pl, options.solid);
-  if (!solids) return fail(solids.diagnostics.items().front().message);
+  if (it == library.end()) return fail(fusion::unknown_component(pl.component));
+  fusion::Attempt<PosedSolids> solids = posed_solids(it->second, pl, options.solid);
+  if (!solids) return fail(solids.problem);
   try {
     // In place, no copy of the building's grid: what can throw (the conversions, CSG's
     // check of the background values) throws before the grid is touched.
@@ -196,7 +200,7 @@ BaselineResult VoxelFuser::Impl::fuse(const Placement& pl, int instance) {
     openvdb::tools::csgUnion(*grid, *closed);
     remesh();
   } catch (const std::exception& e) {
-    return fail("OpenVDB threw: " + std::string(e.what()));
+    return fail({Failure::BaselineThrew, "OpenVDB threw: " + std::string(e.what())});
   }
 
   Fused f;

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "semanticmesh/core/mesh_soup.hpp"
+#include "semanticmesh/fusion/outcome.hpp"
 #include "semanticmesh/pipeline/building_input.hpp"
 
 namespace semanticmesh::eval {
@@ -46,9 +47,8 @@ struct Selection {
 Selection select_placements(const pipeline::BuildingInput& in, const std::string& building,
                             double max_distance);
 
-struct ComponentOutcome {
-  std::string status;  // "fused", "rejected", "failed"
-  std::string reason;
+// The method's outcome (status, failure, reason) and what every method measures alike.
+struct ComponentOutcome : fusion::Outcome {
   std::string group;   // when fused
   std::string frames;  // our variants only
   double seconds = 0;

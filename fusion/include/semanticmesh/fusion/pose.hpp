@@ -4,9 +4,9 @@
 // Thread safety: plain values and a free function.
 
 #include "semanticmesh/core/component.hpp"
-#include "semanticmesh/core/diagnostics.hpp"
 #include "semanticmesh/core/placement.hpp"
 #include "semanticmesh/core/vec.hpp"
+#include "semanticmesh/fusion/outcome.hpp"
 
 namespace semanticmesh::fusion {
 
@@ -30,9 +30,9 @@ struct PoseLimits {
   double min_scale = 0.25, max_scale = 4.0;
 };
 
-// The pose, or an error whose message says why there is none: a non-finite number, a
-// zero normal or up vector, up parallel to the normal, an absurd size.
-Result<ComponentPose> pose_from_placement(const Placement& placement, const ComponentSpec& spec,
-                                          const PoseLimits& limits = {});
+// The pose, or the problem that left none: BadPose (a non-finite number, a zero normal or
+// up vector, up parallel to the normal) or AbsurdSize.
+Attempt<ComponentPose> pose_from_placement(const Placement& placement, const ComponentSpec& spec,
+                                           const PoseLimits& limits = {});
 
 }  // namespace semanticmesh::fusion

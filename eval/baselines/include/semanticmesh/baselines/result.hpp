@@ -5,14 +5,15 @@
 #include <cstddef>
 #include <string>
 
+#include "semanticmesh/fusion/outcome.hpp"
+
 namespace semanticmesh::baselines {
 
-struct BaselineResult {
-  enum class Status { Fused, Failed };
-  std::string id;         // the placement's
-  std::string component;  // library name
-  Status status = Status::Failed;
-  std::string reason;                        // why it failed; empty when fused
+// The outcome as the fusion's (fused or failed: a peer rejects nothing) and what the peer
+// measured.
+struct BaselineResult : fusion::Outcome {
+  std::string id;                            // the placement's
+  std::string component;                     // library name
   std::string group;                         // "<class>_<instance>" when fused
   double seconds = 0;                        // wall time of this fuse call, everything included
   size_t faces_before = 0, faces_after = 0;  // the building's (the current mesh's) faces
@@ -22,7 +23,5 @@ struct BaselineResult {
   // measure, e.g. its group's area against the posed surface's.
   size_t component_faces = 0;
 };
-
-const char* status_name(BaselineResult::Status s);  // "fused", "failed"
 
 }  // namespace semanticmesh::baselines

@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "semanticmesh/core/component.hpp"
-#include "semanticmesh/core/diagnostics.hpp"
 #include "semanticmesh/core/mesh_soup.hpp"
 #include "semanticmesh/core/placement.hpp"
 #include "semanticmesh/fusion/pose.hpp"
@@ -41,11 +40,12 @@ struct PosedSolids {
   double back = 0, front = 0;   // the back cap's and the front cap's distance from the rim plane
 };
 
-// Poses the component (fusion::pose_from_placement) and builds both solids. Errors: the
-// pose's own, a library component without a single rim loop, a rim that is not a simple
-// polygon, a component whose faces face into the wall.
-Result<PosedSolids> posed_solids(const Component& component, const Placement& placement,
-                                 const SolidOptions& options = {});
+// Poses the component (fusion::pose_from_placement) and builds both solids. Problems: the
+// pose's own, a library component without a single rim loop (NoSingleRim), a rim that is
+// not a simple polygon (RimNotSimple), a component whose faces face into the wall
+// (SolidNotAVolume).
+fusion::Attempt<PosedSolids> posed_solids(const Component& component, const Placement& placement,
+                                          const SolidOptions& options = {});
 
 // The volume a closed, outward soup bounds (divergence theorem; negative when inward).
 double enclosed_volume(const MeshSoup& soup);
