@@ -16,6 +16,8 @@ namespace semanticmesh::pipeline {
 namespace {
 
 using Status = fusion::ComponentResult::Status;
+using fusion::Failure;
+using fusion::Problem;
 
 // The index of the tile named `name` (layouts are sorted by name).
 size_t tile_index(const io::TileSetLayout& layout, const std::string& name) {
@@ -29,18 +31,20 @@ std::string building_file(const PartState& part, const std::string& id) {
   return "buildings/" + file_stem(id) + (part.o.obj ? ".obj" : ".glb");
 }
 
-// Why the building is not fused at all; empty when it may be.
-std::string what_stands_in_the_way(const PartState& part, const tiling::SplitBuilding& b,
-                                   int32_t footprint) {
+// Why the building is not fused at all; no problem when it may be.
+Problem what_stands_in_the_way(const PartState& part, const tiling::SplitBuilding& b,
+                               int32_t footprint) {
   if (!b.complete) {
     const std::string& why = part.geometry_lost[footprint];
-    return "the building is incomplete: " +
-           (why.empty() ? std::string("a tile under it could not be read") : why);
+    return {Failure::IncompleteBuilding,
+            "the building is incomplete: " +
+                (why.empty() ? std::string("a tile under it could not be read") : why)};
   }
   if (b.faces > part.max_building_faces) {
-    return "skipped: too large: the building has " + std::to_string(b.faces) +
-           " faces, more than --max-building-faces " + std::to_string(part.max_building_faces) +
-           " (raise it where memory allows); written as split";
+    return {Failure::TooLarge, "skipped: too large: the building has " + std::to_string(b.faces) +
+                                   " faces, more than --max-building-faces " +
+                                   std::to_string(part.max_building_faces) +
+                                   " (raise it where memory allows); written as split"};
   }
   return {};
 }
@@ -74,7 +78,8 @@ void fuse_placements(const PartState& part, const tiling::SplitBuilding& b, Mesh
       fused.push_back({mine[r.placement[k]], b.id, r.components[k], std::nullopt});
     }
     for (size_t k = 0; k < mine.size(); ++k) {
-      if (!seen[k]) fused.push_back(not_tried(mine[k], b.id, Status::Failed, "not tried"));
+      if (!seen[k])
+        fused.push_back(not_tried(mine[k], b.id, Status::Failed, {Failure::NotTried, "not tried"}));
     }
     MeshSoup result = to_soup(mesh);
     result.frame = out.frame;
@@ -82,12 +87,12 @@ void fuse_placements(const PartState& part, const tiling::SplitBuilding& b, Mesh
     done.record.components = std::move(fused);
     library_faces = r.library_faces_fused;
   } catch (...) {
-    const std::string why =
-        "internal error while fusing the building: " + current_exception_message() +
-        "; written as split, without it";
+    const Problem why{Failure::InternalError,
+                      "internal error while fusing the building: " + current_exception_message() +
+                          "; written as split, without it"};
     for (size_t i : mine)
       done.record.components.push_back(not_tried(i, b.id, Status::Failed, why));
-    done.internal_error = "building " + b.id + ": " + why;
+    done.internal_error = "building " + b.id + ": " + why.message;
   }
 }
 
@@ -108,19 +113,19 @@ BuildingDone fuse_one(const PartState& part, BuildingJob job) {
     const std::string& why = part.appearance_lost[tile_index(part.in.input.layout, t)];
     if (!why.empty()) missing.push_back(why);
   }
-  std::string problem = what_stands_in_the_way(part, b, job.footprint);
+  Problem problem = what_stands_in_the_way(part, b, job.footprint);
   std::optional<Mesh> mesh;
-  if (problem.empty()) {
+  if (!problem) {
     if (!is_polygon_mesh(out)) repair_soup(out);
     Result<Mesh> built = build_mesh(out);
     if (built) {
       mesh = std::move(*built);
     } else {
-      problem = "the building's mesh cannot be made a manifold: " +
-                built.diagnostics.items().front().message;
+      problem = {Failure::BuildingNotManifold, "the building's mesh cannot be made a manifold: " +
+                                                   built.diagnostics.items().front().message};
     }
   }
-  if (!problem.empty()) {
+  if (problem) {
     for (size_t i : mine)
       done.record.components.push_back(not_tried(i, b.id, Status::Failed, problem));
   } else {
@@ -147,7 +152,7 @@ BuildingDone fuse_one(const PartState& part, BuildingJob job) {
 
 BuildingDone failed_building(const PartState& part, const std::string& id, int32_t footprint,
                              const std::vector<std::string>& tiles,
-                             std::shared_ptr<TileToken> token, const std::string& why) {
+                             std::shared_ptr<TileToken> token, const Problem& why) {
   BuildingDone d;
   d.token = std::move(token);
   for (size_t i : part.in.placements_of[footprint])
@@ -156,7 +161,7 @@ BuildingDone failed_building(const PartState& part, const std::string& id, int32
   d.record.id = id;
   d.record.file = building_file(part, id);
   d.record.tiles = tiles;
-  d.record.write_error = why;
+  d.record.write_error = why.message;
   return d;
 }
 

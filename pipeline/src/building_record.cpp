@@ -7,12 +7,11 @@ namespace semanticmesh::pipeline {
 using nlohmann::ordered_json;
 
 ComponentRecord not_tried(size_t index, const std::string& building,
-                          fusion::ComponentResult::Status status, const std::string& reason) {
+                          fusion::ComponentResult::Status status, fusion::Problem why) {
   ComponentRecord c;
   c.index = index;
   c.building = building;
-  c.result.status = status;
-  c.result.reason = reason;
+  c.result.set(status, std::move(why));
   return c;
 }
 

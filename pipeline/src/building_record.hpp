@@ -30,7 +30,7 @@ struct ComponentRecord {
 
 // A placement fusion did not try: `status` Failed or Rejected, and why.
 ComponentRecord not_tried(size_t index, const std::string& building,
-                          fusion::ComponentResult::Status status, const std::string& reason);
+                          fusion::ComponentResult::Status status, fusion::Problem why);
 
 struct BuildingRecord {
   std::string id;

@@ -33,6 +33,7 @@ namespace fs = std::filesystem;
 namespace flow = oneapi::tbb::flow;
 using nlohmann::ordered_json;
 using Status = fusion::ComponentResult::Status;
+using fusion::Failure;
 
 const char* loss_name(const LoadedTile& t) {
   return !t.mesh                      ? "everything"
@@ -477,8 +478,9 @@ BuildingDone PartRun::fuse_and_write(BuildingJob b) {
     d.written = write_building_contained(d);
     return d;
   } catch (...) {  // even the split mesh could not be written: listed as failed
-    return failed_building(state_, id, f, tiles, token,
-                           "internal error: " + current_exception_message());
+    return failed_building(
+        state_, id, f, tiles, token,
+        {fusion::Failure::InternalError, "internal error: " + current_exception_message()});
   }
 }
 
@@ -593,35 +595,41 @@ std::vector<ComponentRecord> PartRun::placements_without_building(
       lost_footprints.push_back({{"id", id}, {"footprint", f}});
     }
     for (size_t i : in_.placements_of[f]) {
-      others.push_back(it != lost.end() ? not_tried(i, id, Status::Failed,
-                                                    "building " + id + " lies on tile " +
-                                                        it->second + ", which could not be read")
-                                        : not_tried(i, id, Status::Rejected,
-                                                    "the tile set has no faces of building " + id));
+      others.push_back(
+          it != lost.end()
+              ? not_tried(i, id, Status::Failed,
+                          {Failure::TileUnreadable, "building " + id + " lies on tile " +
+                                                        it->second + ", which could not be read"})
+              : not_tried(i, id, Status::Rejected,
+                          {Failure::NoFacesOfTheBuilding,
+                           "the tile set has no faces of building " + id}));
     }
   }
   if (selection_.own_unassigned) {
     for (size_t i : in_.unassigned) {
       const Placement& p = in_.placements[i];
-      std::string why = "on no footprint";
+      fusion::Problem why{Failure::OnNoFootprint, "on no footprint"};
       if (!p.building.empty()) {
         const auto skipped = in_.skipped_footprints.find(p.building);
         why = skipped == in_.skipped_footprints.end()
-                  ? "no footprint has the id " + p.building
-                  : "footprint " + p.building + " was left out of " + o_.footprints + ": " +
-                        skipped->second;
+                  ? fusion::Problem{Failure::OnNoFootprint, "no footprint has the id " + p.building}
+                  : fusion::Problem{Failure::FootprintLeftOut,
+                                    "footprint " + p.building + " was left out of " +
+                                        o_.footprints + ": " + skipped->second};
       }
       others.push_back(not_tried(i, p.building, Status::Rejected, why));
     }
     for (const auto& [i, why] : in_.unread_placements) {
-      others.push_back(not_tried(i, in_.placements[i].building, Status::Rejected,
-                                 "unreadable in " + o_.placements + ": " + why));
+      others.push_back(
+          not_tried(i, in_.placements[i].building, Status::Rejected,
+                    {Failure::UnreadablePlacement, "unreadable in " + o_.placements + ": " + why}));
     }
   }
   for (const auto& [id, record] : state_.unwritten) {
     for (const ComponentRecord& c : record.components) {
       others.push_back(not_tried(c.index, id, Status::Failed,
-                                 "building " + id + " was not written: " + record.write_error));
+                                 {Failure::BuildingNotWritten,
+                                  "building " + id + " was not written: " + record.write_error}));
     }
   }
   if (globe_for_remainders_) {

@@ -115,6 +115,6 @@ BuildingDone fuse_one(const PartState& part, BuildingJob job);
 // (reported with the buildings not written; a resume tries it again).
 BuildingDone failed_building(const PartState& part, const std::string& id, int32_t footprint,
                              const std::vector<std::string>& tiles,
-                             std::shared_ptr<TileToken> token, const std::string& why);
+                             std::shared_ptr<TileToken> token, const fusion::Problem& why);
 
 }  // namespace semanticmesh::pipeline

@@ -32,7 +32,7 @@ std::string csv_number(const json& v) {
 std::string csv_line(const json& c) {
   std::string l = csv_field(c["id"].get<std::string>());
   for (const char* key :
-       {"building", "component", "status", "reason", "group", "frames", "texture"}) {
+       {"building", "component", "status", "reason", "failure", "group", "frames", "texture"}) {
     l += ',';
     l += csv_field(c.value(key, ""));
   }
@@ -174,7 +174,7 @@ Totals write(const std::filesystem::path& out, const Summary& s, const JobEvents
   while (!text.empty() && text.back() == '\n')
     text.pop_back();
   report << text << ",\n \"buildings\": [";
-  csv << "placement,building,component,status,reason,group,frames,texture,rim_noise,"
+  csv << "placement,building,component,status,reason,failure,group,frames,texture,rim_noise,"
          "faces_removed,faces_added,alpha,expect,fuse_seconds\n";
   bool first = true;
   for (const auto& [id, offset] : building_at) {

@@ -11,6 +11,7 @@
 #include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <set>
 #include <string>
 #include <vector>
@@ -76,11 +77,21 @@ void expect_says(const CommandResult& r, const std::string& what) {
                                                            << r.out << r.err;
 }
 
-// Every placement of a report: id -> {status, reason}.
-std::map<std::string, std::pair<std::string, std::string>> statuses(const json& report) {
-  std::map<std::string, std::pair<std::string, std::string>> out;
+// What a report says became of a placement.
+struct Outcome {
+  std::string status, failure, reason;
+  bool operator==(const Outcome&) const = default;
+};
+void PrintTo(const Outcome& o, std::ostream* os) {
+  *os << o.status << " (" << o.failure << "): " << o.reason;
+}
+
+// Every placement of a report: id -> its outcome.
+std::map<std::string, Outcome> statuses(const json& report) {
+  std::map<std::string, Outcome> out;
   auto add = [&](const json& c) {
     out[c["id"].get<std::string>()] = {c["status"].get<std::string>(),
+                                       c["failure"].get<std::string>(),
                                        c["reason"].get<std::string>()};
   };
   for (const json& b : report["buildings"]) {
@@ -229,12 +240,12 @@ TEST(BadRunInputs, InvalidFootprintsAreRepairedOrSkippedAndReported) {
   for (const auto& [id, s] : all) {
     const std::string building = id.substr(0, 5);
     if (building == "b0002") {
-      EXPECT_EQ(s.first, "rejected") << id;
-      EXPECT_EQ(s.second, "footprint b0002 was left out of " + file +
-                              ": a ring has 2 distinct points, at least 3 needed")
+      EXPECT_EQ(s, (Outcome{"rejected", "footprint_left_out",
+                            "footprint b0002 was left out of " + file +
+                                ": a ring has 2 distinct points, at least 3 needed"}))
           << id;
     }
-    if (s.first == "fused") ++fused_by_building[building];
+    if (s.status == "fused") ++fused_by_building[building];
   }
   EXPECT_GT(fused_by_building["b0003"], 10u);
   EXPECT_GT(fused_by_building["b0004"], 10u);
@@ -260,7 +271,7 @@ TEST(BadRunInputs, FootprintsInAnotherCrsAreReprojected) {
   EXPECT_EQ(a.size(), b.size());
   size_t same = 0;
   for (const auto& [id, st] : b)
-    same += a.count(id) && a.at(id).first == st.first;
+    same += a.count(id) && a.at(id).status == st.status;
   EXPECT_EQ(same, b.size());
 }
 
@@ -375,26 +386,27 @@ TEST(BadRunInputs, EveryBadPlacementIsRejectedWithItsReasonAndTheRestIsFused) {
   const auto all = statuses(report);
   EXPECT_EQ(all.size(), bad.features);
   EXPECT_EQ(report["totals"]["placements"], bad.features);
-  const std::map<std::string, std::pair<std::string, std::string>> expected = {
-      {"good", {"fused", ""}},
-      {"unknown", {"rejected", "unknown component 'chimney' (not in the library)"}},
+  const std::map<std::string, Outcome> expected = {
+      {"good", {"fused", "none", ""}},
+      {"unknown",
+       {"rejected", "unknown_component", "unknown component 'chimney' (not in the library)"}},
       {"nan",
-       {"rejected",
+       {"rejected", "unreadable_placement",
         "unreadable in " + file + ": normal: expected 3 numbers, element 0 is NaN (not finite)"}},
       {"zero",
-       {"rejected",
+       {"rejected", "absurd_size",
         "absurd size: width 0 m for a window of 1.2 m (a placement may be 0.25 to 4 times the "
         "library's size)"}},
       {"absurd",
-       {"rejected",
+       {"rejected", "absurd_size",
         "absurd size: width 40 m for a window of 1.2 m (a placement may be 0.25 to 4 times the "
         "library's size)"}},
-      {"inward", {"rejected", "the normal points into the building"}},
-      {"outside", {"rejected", "on no footprint"}},
-      {"seam", {"fused", ""}},
+      {"inward", {"rejected", "normal_into_the_building", "the normal points into the building"}},
+      {"outside", {"rejected", "on_no_footprint", "on no footprint"}},
+      {"seam", {"fused", "none", ""}},
 
       {"features[" + std::to_string(bad.features - 1) + "]",
-       {"rejected", "unreadable in " + file + ": no id (a string)"}},
+       {"rejected", "unreadable_placement", "unreadable in " + file + ": no id (a string)"}},
   };
   for (const auto& [id, want] : expected) {
     ASSERT_TRUE(all.count(id)) << id;
@@ -402,14 +414,15 @@ TEST(BadRunInputs, EveryBadPlacementIsRejectedWithItsReasonAndTheRestIsFused) {
   }
   // Past the building's corner a third of the rim runs in the air.
   ASSERT_TRUE(all.count("corner"));
-  EXPECT_EQ(all.at("corner").first, "rejected");
-  EXPECT_TRUE(all.at("corner").second.starts_with(
-      "the rim crosses a sharp edge (a roof edge or a building corner): a flat component "
-      "cannot follow it; one bent over the edge (the library's cornice) can ("))
-      << all.at("corner").second;
+  EXPECT_EQ(all.at("corner").status, "rejected");
+  EXPECT_EQ(all.at("corner").failure, "crosses_a_sharp_edge");
+  EXPECT_TRUE(all.at("corner").reason.ends_with(" m from any face)"))  // says how much
+      << all.at("corner").reason;
   ASSERT_TRUE(all.count("overlap"));
-  EXPECT_EQ(all.at("overlap").first, "rejected");
-  EXPECT_TRUE(all.at("overlap").second.starts_with("overlaps window_")) << all.at("overlap").second;
+  EXPECT_EQ(all.at("overlap").status, "rejected");
+  EXPECT_EQ(all.at("overlap").failure, "overlaps_a_component");
+  EXPECT_TRUE(all.at("overlap").reason.starts_with("overlaps window_"))  // names the one there
+      << all.at("overlap").reason;
   // The seam placement's building lies on two tiles, welded into one mesh.
   for (const json& b : report["buildings"]) {
     if (b["id"] == "b0003") {
@@ -419,7 +432,7 @@ TEST(BadRunInputs, EveryBadPlacementIsRejectedWithItsReasonAndTheRestIsFused) {
   // The rest of the job: the district's own placements fused as without the bad ones.
   size_t fused = 0;
   for (const std::string& id : bad.originals)
-    fused += all.count(id) && all.at(id).first == "fused";
+    fused += all.count(id) && all.at(id).status == "fused";
   EXPECT_GE(static_cast<double>(fused), 0.97 * static_cast<double>(bad.originals.size()));
   EXPECT_EQ(report["totals"]["buildings"], 4);
 }
@@ -485,11 +498,11 @@ TEST(BadRunInputs, BrokenLibraryComponentsAreLeftOutAndTheRestIsFused) {
   size_t fused = 0;
   for (const auto& [id, st] : all) {
     if (renamed.count(id)) {
-      EXPECT_EQ(st, std::make_pair(std::string("rejected"),
-                                   "unknown component '" + renamed[id] + "' (not in the library)"))
+      EXPECT_EQ(st, (Outcome{"rejected", "unknown_component",
+                             "unknown component '" + renamed[id] + "' (not in the library)"}))
           << id;
     }
-    fused += st.first == "fused";
+    fused += st.status == "fused";
   }
   EXPECT_GE(static_cast<double>(fused), 0.97 * static_cast<double>(all.size() - 3));
 }
@@ -589,9 +602,9 @@ TEST(BadRunInputs, ADiskThatFillsUpLosesNothingAndResumeCompletesTheRun) {
     EXPECT_EQ(all.size(), placements_file()["features"].size());
     for (const auto& [id, st] : all) {
       if (id.starts_with("b0002")) {
-        EXPECT_EQ(st.first, "failed") << id;
-        EXPECT_TRUE(st.second.starts_with("building b0002 was not written: ")) << st.second;
-        EXPECT_NE(st.second.find("No space left on device"), std::string::npos) << st.second;
+        EXPECT_EQ(st.status, "failed") << id;
+        EXPECT_EQ(st.failure, "building_not_written") << id;
+        EXPECT_NE(st.reason.find("No space left on device"), std::string::npos) << st.reason;
       }
     }
   } else {

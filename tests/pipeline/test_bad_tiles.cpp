@@ -243,9 +243,9 @@ TEST_P(BadTiles, CostOnlyTheBuildingsOnTheTile) {
     EXPECT_TRUE(c.lost == "geometry" || !alone);
     for (const auto& comp : (*now)["components"]) {
       EXPECT_EQ(comp["status"], "failed");
+      EXPECT_EQ(comp["failure"], "incomplete_building") << comp;
       const std::string why = comp["reason"].get<std::string>();
-      EXPECT_NE(why.find("incomplete"), std::string::npos) << why;
-      EXPECT_NE(why.find(kTile), std::string::npos) << why;
+      EXPECT_NE(why.find(kTile), std::string::npos) << why;  // names the tile
     }
   }
   if (c.lost == "everything") {
@@ -253,6 +253,7 @@ TEST_P(BadTiles, CostOnlyTheBuildingsOnTheTile) {
     for (const auto& p : report["placements_without_building"]) {
       if (p["building"] == "b0006") {
         EXPECT_EQ(p["status"], "failed");
+        EXPECT_EQ(p["failure"], "tile_unreadable") << p;
         EXPECT_NE(p["reason"].get<std::string>().find(kTile), std::string::npos) << p;
       }
     }
@@ -339,8 +340,7 @@ TEST(Faults, GarbageAndUnreadableTilesAndAThrowingBuildingCostOnlyThemselves) {
   EXPECT_TRUE(fs::exists(out / (*thrown)["file"].get<std::string>()));
   for (const auto& c : (*thrown)["components"]) {
     EXPECT_EQ(c["status"], "failed");
-    EXPECT_NE(c["reason"].get<std::string>().find("internal error while fusing the building"),
-              std::string::npos);
+    EXPECT_EQ(c["failure"], "internal_error") << c;
   }
   EXPECT_FALSE(building(report, "b0007")->at("complete").get<bool>());  // on the unreadable tile
   EXPECT_EQ(report["totals"]["buildings_lost_with_their_tiles"], json::array({"b0006"}));
@@ -363,6 +363,14 @@ TEST(Faults, ABuildingWhoseWritingThrowsIsWrittenByTheResume) {
   EXPECT_FALSE(fs::exists(out / "buildings/b0004.obj"));
   const json report = json::parse(read_text(out / "report.json"));
   EXPECT_EQ(report["totals"]["buildings_not_written"], json::array({"b0004"}));
+  size_t not_written = 0;
+  for (const auto& p : report["placements_without_building"]) {
+    if (p["building"] != "b0004") continue;
+    ++not_written;
+    EXPECT_EQ(p["status"], "failed");
+    EXPECT_EQ(p["failure"], "building_not_written") << p;
+  }
+  EXPECT_GT(not_written, 0u);
   const auto again = run_semanticmesh(run_args(district(), out, {"--resume"}));
   EXPECT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.out.find("run complete"), std::string::npos) << again.out;
@@ -389,8 +397,10 @@ TEST(Faults, OutOfMemoryInOneBuildingFailsThatBuildingOnly) {
       continue;
     }
     EXPECT_EQ((*now)["faces_out"], was["faces_in"]);  // written as split
-    for (const auto& c : (*now)["components"])
+    for (const auto& c : (*now)["components"]) {
       EXPECT_EQ(c["status"], "failed");
+      EXPECT_EQ(c["failure"], "internal_error") << c;
+    }
   }
 }
 
@@ -433,6 +443,7 @@ TEST(Faults, ABuildingOverTheFaceLimitIsWrittenAsSplit) {
     EXPECT_EQ((*now)["faces_out"], was["faces_in"]);  // as split
     for (const auto& c : (*now)["components"]) {
       EXPECT_EQ(c["status"], "failed");
+      EXPECT_EQ(c["failure"], "too_large") << c;
       EXPECT_NE(c["reason"].get<std::string>().find("skipped: too large: the building has " +
                                                     std::to_string(was["faces_in"].get<size_t>()) +
                                                     " faces"),

@@ -157,7 +157,9 @@ TEST(Cli, SynthThenFuseABuildingWithItsReference) {
   EXPECT_GT(j["totals"]["expected_reject"].get<int>(), 0);
   EXPECT_LT(j["totals"]["beta_component_max"].get<double>(), 0.25);
   for (const auto& c : j["components"]) {
-    EXPECT_TRUE(c["status"] == "fused" || !c["reason"].get<std::string>().empty()) << c.dump();
+    const bool fused = c["status"] == "fused";
+    EXPECT_EQ(c["reason"].get<std::string>().empty(), fused) << c.dump();
+    EXPECT_EQ(c["failure"] == "none", fused) << c.dump();
   }
   const auto info = nlohmann::json::parse(run_semanticmesh({"info", "--json", out}).out);
   bool has_window = false;

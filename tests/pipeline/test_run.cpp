@@ -79,12 +79,17 @@ TEST(Run, ReportsEveryPlacementOnceWithAStatus) {
   const json placements = json::parse(read_text(district() / "placements.geojson"));
   const json report = json::parse(read_text(out / "report.json"));
   std::multiset<std::string> ids;
+  // A kind of failure, "none" exactly where fused, beside the reason.
+  const auto add = [&](const json& c) {
+    ids.insert(c["id"].get<std::string>());
+    EXPECT_EQ(c["failure"] == "none", c["status"] == "fused") << c.dump();
+  };
   for (const auto& b : report["buildings"]) {
     for (const auto& c : b["components"])
-      ids.insert(c["id"].get<std::string>());
+      add(c);
   }
   for (const auto& c : report["placements_without_building"])
-    ids.insert(c["id"].get<std::string>());
+    add(c);
   std::multiset<std::string> given;
   for (const auto& f : placements["features"])
     given.insert(f["properties"]["id"].get<std::string>());
@@ -101,6 +106,7 @@ TEST(Run, ReportsEveryPlacementOnceWithAStatus) {
   // One CSV line per placement, after the header.
   const std::string csv = read_text(out / "components.csv");
   EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), given.size() + 1);
+  EXPECT_TRUE(csv.starts_with("placement,building,component,status,reason,failure,group,"));
   for (const auto& b : report["buildings"])
     EXPECT_TRUE(fs::exists(out / b["file"].get<std::string>())) << b["id"];
   EXPECT_TRUE(report["seconds"].contains("components_per_second"));
@@ -409,7 +415,7 @@ TEST(Run, AnUnreadableTileIsIsolated) {
       EXPECT_FALSE(b["complete"].get<bool>());
       for (const auto& c : b["components"]) {
         EXPECT_EQ(c["status"], "failed");
-        EXPECT_NE(c["reason"].get<std::string>().find("incomplete"), std::string::npos);
+        EXPECT_EQ(c["failure"], "incomplete_building") << c.dump();
       }
     }
     if (!b["complete"].get<bool>()) ++incomplete;
@@ -422,6 +428,7 @@ TEST(Run, AnUnreadableTileIsIsolated) {
   EXPECT_GT(fused_elsewhere, 0u);  // the rest went on
   for (const auto& c : report["placements_without_building"]) {
     if (c["status"] == "failed") {
+      EXPECT_EQ(c["failure"], "tile_unreadable") << c.dump();
       EXPECT_NE(c["reason"].get<std::string>().find(broken), std::string::npos) << c.dump();
     }
   }

@@ -6,6 +6,7 @@
 
 #include "semanticmesh/core/placement.hpp"
 #include "semanticmesh/fusion/fuser.hpp"
+#include "semanticmesh/fusion/option_names.hpp"
 
 namespace semanticmesh::pipeline {
 
@@ -16,6 +17,7 @@ inline nlohmann::ordered_json component_fields(const fusion::ComponentResult& r,
                               {"component", p.component},
                               {"status", fusion::status_name(r.status)},
                               {"reason", r.reason},
+                              {"failure", fusion::failure_name(r.failure)},
                               {"group", r.group},
                               {"frames", r.frames},
                               {"texture", r.texture},
