@@ -262,7 +262,8 @@ TEST_P(BadTiles, CostOnlyTheBuildingsOnTheTile) {
   // Three shards and merge: the report and files of the one process.
   std::vector<std::string> merge = {"merge"};
   for (int k = 0; k < 3; ++k) {
-    const fs::path part = dir / ("s" + std::to_string(k));
+    fs::path part = dir / "s";
+    part += std::to_string(k);  // not "s" + to_string(k): GCC 12 warns (-Wrestrict) on it
     if (c.other_user) open_to_all(part);
     const auto s =
         run_as(c, run_args(d, part, {"--shard", std::to_string(k) + "/3", "--block-tiles", "3"}));
