@@ -23,16 +23,16 @@ Vec3 point_along(const std::vector<Vec3>& loop, double place) {
 // Each embedded rim point is either a vertex of ∂q (which may have slid along its side,
 // and then takes its rest position there too, so a flat wall keeps the component rigid)
 // or a new point between two of them, added to out.posed and recorded in `inserted`.
-// Empty string, or why the points cannot be placed.
-std::string place_rim_points(const std::vector<int32_t>& rim, const Embedding& emb,
-                             SplitComponent& out, InsertedPoints& inserted) {
+// No problem, or why the points cannot be placed.
+Problem place_rim_points(const std::vector<int32_t>& rim, const Embedding& emb,
+                         SplitComponent& out, InsertedPoints& inserted) {
   MeshSoup& comp = out.posed;
   const size_t n_rim = rim.size();
   out.rim_ids.assign(emb.rim.size(), kNone);
   std::vector<int32_t> vertex_of_entry(emb.rim.size(), kNone);
   for (size_t k = 0; k < n_rim; ++k) {
     if (k >= emb.rim_vertex_entry.size() || emb.rim_vertex_entry[k] == kNone)
-      return "a rim vertex was lost in the embedding";
+      return {Failure::RimVertexLost, "a rim vertex was lost in the embedding"};
     vertex_of_entry[emb.rim_vertex_entry[k]] = static_cast<int32_t>(k);
   }
   std::vector<Vec3> posed_rim;
@@ -192,13 +192,12 @@ void fan_split_face(const Tri& t, int32_t source, const std::vector<int32_t>& ou
 
 }  // namespace
 
-std::string split_component_rim(const MeshSoup& posed, const std::vector<int32_t>& rim,
-                                const Embedding& emb, SplitComponent& out, bool zip_bands) {
+Problem split_component_rim(const MeshSoup& posed, const std::vector<int32_t>& rim,
+                            const Embedding& emb, SplitComponent& out, bool zip_bands) {
   out = {};
   out.posed = posed;
   InsertedPoints inserted;
-  std::string problem = place_rim_points(rim, emb, out, inserted);
-  if (!problem.empty()) return problem;
+  if (Problem problem = place_rim_points(rim, emb, out, inserted)) return problem;
   // Split the component faces on the rim edges that received new vertices.
   const BandPairs pairs = pair_band_halves(out.posed.triangles, inserted, zip_bands);
   const size_t n_faces = out.posed.triangles.size();
