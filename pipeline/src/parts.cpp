@@ -364,7 +364,10 @@ JobSummary merge_shards(const std::vector<std::string>& shards, const std::strin
                         const JobEvents& events) {
   const auto start = Clock::now();
   std::vector<fs::path> dirs(shards.begin(), shards.end());
-  return merge_parts(dirs, fs::path(out), events, start);
+  Diagnostics errors;
+  JobSummary s = merge_parts(dirs, fs::path(out), keeping_errors(events, errors), start);
+  s.errors = std::move(errors);
+  return s;
 }
 
 }  // namespace semanticmesh::pipeline

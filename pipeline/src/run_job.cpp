@@ -4,6 +4,8 @@
 
 #include "run_job.hpp"
 
+#include <memory>
+#include <mutex>
 #include <optional>
 
 #include "journal.hpp"
@@ -48,7 +50,35 @@ JobSummary ran(const std::string& what, bool complete, const run_report::Totals&
   return s;
 }
 
-JobSummary run_district_job(const RunOptions& o) {
+JobEvents keeping_errors(const JobEvents& events, Diagnostics& errors) {
+  JobEvents kept = events;
+  auto mutex = std::make_shared<std::mutex>();
+  kept.on_diagnostic = [said = events.on_diagnostic, &errors, mutex](const Diagnostic& d) {
+    if (d.severity == Severity::Error) {
+      std::lock_guard<std::mutex> lock(*mutex);
+      errors.add(d);
+    }
+    if (said) said(d);
+  };
+  return kept;
+}
+
+namespace {
+JobSummary run_job(const RunOptions& o);
+}  // namespace
+
+JobSummary run_district_job(const RunOptions& options) {
+  Diagnostics errors;
+  RunOptions o = options;
+  o.events = keeping_errors(options.events, errors);
+  JobSummary s = run_job(o);
+  s.errors = std::move(errors);
+  return s;
+}
+
+namespace {
+
+JobSummary run_job(const RunOptions& o) {
   if (o.mpi) {
 #ifdef SEMANTICMESH_HAVE_MPI
     return run_mpi_job(o);
@@ -77,5 +107,7 @@ JobSummary run_district_job(const RunOptions& o) {
   const Part part = make_part(partition, *o.shard);
   return run_part(in, o, &part, start);
 }
+
+}  // namespace
 
 }  // namespace semanticmesh::pipeline

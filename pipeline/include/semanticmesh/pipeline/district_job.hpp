@@ -68,6 +68,9 @@ struct JobSummary {
   // False for what is not the run's closing word: an MPI rank other than 0, whose blocks
   // rank 0 merges and sums up.
   bool final = true;
+  // Every error the job said (also given to JobEvents::on_diagnostic as it happened), so a
+  // caller without events still learns why a job was not run or is incomplete.
+  Diagnostics errors;
 };
 
 JobSummary run_district_job(const RunOptions& options);
