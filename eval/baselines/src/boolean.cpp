@@ -250,21 +250,11 @@ MeshSoup BooleanFuser::mesh() const {
 }
 
 BaselineResult BooleanFuser::Impl::fuse(const Placement& pl, int instance) {
-  const auto start = Clock::now();
-  BaselineResult r;
-  r.id = pl.id;
-  r.component = pl.component;
-  r.faces_before = r.faces_after = mesh.number_of_faces();
-  auto fail = [&](fusion::Problem why) {
-    r.set(BaselineResult::Status::Failed, std::move(why));
-    r.seconds = seconds_since(start);
-    return r;
-  };
-  if (problem) return fail(problem);
-  const auto it = library.find(pl.component);
-  if (it == library.end()) return fail(fusion::unknown_component(pl.component));
-  fusion::Attempt<PosedSolids> solids = posed_solids(it->second, pl, options.solid);
-  if (!solids) return fail(solids.problem);
+  BaselineTry attempt(pl, mesh.number_of_faces());
+  BaselineResult& r = attempt.result();
+  fusion::Attempt<PosedSolids> solids = solids_for(problem, library, pl, options.solid);
+  if (!solids) return attempt.fail(solids.problem);
+  const Component& component = library.at(pl.component);
 
   try {
     EMesh cut, closed;
@@ -272,11 +262,12 @@ BaselineResult BooleanFuser::Impl::fuse(const Placement& pl, int instance) {
     std::string why = to_exact_mesh(solids->cut, cut, unused);
     if (why.empty()) why = volume_problem(cut);
     if (!why.empty())
-      return fail({Failure::SolidNotAVolume, "the cut prism does not bound a volume: " + why});
+      return attempt.fail(
+          {Failure::SolidNotAVolume, "the cut prism does not bound a volume: " + why});
     why = to_exact_mesh(solids->closed, closed, unused);
     if (why.empty()) why = volume_problem(closed);
     if (!why.empty()) {
-      return fail(
+      return attempt.fail(
           {Failure::SolidNotAVolume, "the closed component does not bound a volume: " + why});
     }
     const size_t record = component_groups.size();
@@ -295,13 +286,14 @@ BaselineResult BooleanFuser::Impl::fuse(const Placement& pl, int instance) {
     visitor.state->maps = {{&work, origin_map(work)}, {&cut, cut_origin}, {&closed, closed_origin}};
     if (!PMP::corefine_and_compute_difference(work, cut, work,
                                               CGAL::parameters::visitor(visitor))) {
-      return fail({Failure::NonManifoldResult,
-                   "the Boolean difference with the cut prism would not be a 2-manifold"});
+      return attempt.fail({Failure::NonManifoldResult,
+                           "the Boolean difference with the cut prism would not be a 2-manifold"});
     }
     work.collect_garbage();
     if (!PMP::corefine_and_compute_union(work, closed, work, CGAL::parameters::visitor(visitor))) {
-      return fail({Failure::NonManifoldResult,
-                   "the Boolean union with the closed component would not be a 2-manifold"});
+      return attempt.fail(
+          {Failure::NonManifoldResult,
+           "the Boolean union with the closed component would not be a 2-manifold"});
     }
     work.collect_garbage();
     // Exact coordinates now, so the lazy kernel drops the construction history of every
@@ -309,14 +301,12 @@ BaselineResult BooleanFuser::Impl::fuse(const Placement& pl, int instance) {
     for (auto v : work.vertices())
       (void)CGAL::exact(work.point(v));
     mesh = std::move(work);
-    component_groups.push_back(group_name(it->second.spec.semantic, instance));
+    component_groups.push_back(group_name(component.spec.semantic, instance));
     r.group = component_groups.back();
   } catch (const std::exception& e) {
-    return fail({Failure::BaselineThrew, "the Boolean threw: " + std::string(e.what())});
+    return attempt.fail({Failure::BaselineThrew, "the Boolean threw: " + std::string(e.what())});
   }
-  r.status = BaselineResult::Status::Fused;
-  r.faces_after = mesh.number_of_faces();
-  r.seconds = seconds_since(start);
+  attempt.fused(mesh.number_of_faces(), r.group);
   const auto [origin, found] = mesh.property_map<EFace, int32_t>("f:origin");
   const int32_t mine = component_origin(component_groups.size() - 1);
   for (EFace f : mesh.faces())

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "semanticmesh/baselines/result.hpp"
+#include "semanticmesh/core/stopwatch.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/core/vec_math.hpp"
 
@@ -162,6 +162,34 @@ fusion::Attempt<PosedSolids> posed_solids(const Component& component, const Plac
         "the closed component has no positive volume (its faces face into the wall?)");
   }
   return {std::move(s), {}};
+}
+
+BaselineTry::BaselineTry(const Placement& placement, size_t faces) : start_(Clock::now()) {
+  r_.id = placement.id;
+  r_.component = placement.component;
+  r_.faces_before = r_.faces_after = faces;
+}
+
+BaselineResult BaselineTry::fail(fusion::Problem why) {
+  r_.set(BaselineResult::Status::Failed, std::move(why));
+  r_.seconds = seconds_since(start_);
+  return r_;
+}
+
+void BaselineTry::fused(size_t faces, std::string group) {
+  r_.group = std::move(group);
+  r_.status = BaselineResult::Status::Fused;
+  r_.faces_after = faces;
+  r_.seconds = seconds_since(start_);
+}
+
+fusion::Attempt<PosedSolids> solids_for(const fusion::Problem& setup,
+                                        const std::map<std::string, Component>& library,
+                                        const Placement& placement, const SolidOptions& options) {
+  if (setup) return {std::nullopt, setup};
+  const auto it = library.find(placement.component);
+  if (it == library.end()) return {std::nullopt, fusion::unknown_component(placement.component)};
+  return posed_solids(it->second, placement, options);
 }
 
 }  // namespace semanticmesh::baselines

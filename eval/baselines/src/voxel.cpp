@@ -176,21 +176,11 @@ MeshSoup VoxelFuser::mesh() const {
 }
 
 BaselineResult VoxelFuser::Impl::fuse(const Placement& pl, int instance) {
-  const auto start = Clock::now();
-  BaselineResult r;
-  r.id = pl.id;
-  r.component = pl.component;
-  r.faces_before = r.faces_after = last.triangles.size();
-  auto fail = [&](fusion::Problem why) {
-    r.set(BaselineResult::Status::Failed, std::move(why));
-    r.seconds = seconds_since(start);
-    return r;
-  };
-  if (problem) return fail(problem);
-  const auto it = library.find(pl.component);
-  if (it == library.end()) return fail(fusion::unknown_component(pl.component));
-  fusion::Attempt<PosedSolids> solids = posed_solids(it->second, pl, options.solid);
-  if (!solids) return fail(solids.problem);
+  BaselineTry attempt(pl, last.triangles.size());
+  BaselineResult& r = attempt.result();
+  fusion::Attempt<PosedSolids> solids = solids_for(problem, library, pl, options.solid);
+  if (!solids) return attempt.fail(solids.problem);
+  const Component& component = library.at(pl.component);
   try {
     // In place, no copy of the building's grid: what can throw (the conversions, CSG's
     // check of the background values) throws before the grid is touched.
@@ -200,11 +190,11 @@ BaselineResult VoxelFuser::Impl::fuse(const Placement& pl, int instance) {
     openvdb::tools::csgUnion(*grid, *closed);
     remesh();
   } catch (const std::exception& e) {
-    return fail({Failure::BaselineThrew, "OpenVDB threw: " + std::string(e.what())});
+    return attempt.fail({Failure::BaselineThrew, "OpenVDB threw: " + std::string(e.what())});
   }
 
   Fused f;
-  f.group = group_name(it->second.spec.semantic, instance);
+  f.group = group_name(component.spec.semantic, instance);
   f.pose = solids->pose;
   f.rim = solids->rim;
   f.lo = f.hi = f.rim.front();
@@ -220,9 +210,7 @@ BaselineResult VoxelFuser::Impl::fuse(const Placement& pl, int instance) {
   }
   fused.push_back(std::move(f));
   r.group = fused.back().group;
-  r.status = BaselineResult::Status::Fused;
-  r.faces_after = last.triangles.size();
-  r.seconds = seconds_since(start);
+  attempt.fused(last.triangles.size(), r.group);
   return r;
 }
 
