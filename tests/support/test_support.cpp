@@ -240,4 +240,82 @@ CommandResult run_shell(const std::string& script) {
   return r;
 }
 
+namespace {
+
+// What format() starts a diagnostic of `severity` on `file` and `line` with.
+std::string diagnostic_prefix(Severity severity, const std::string& file, int64_t line) {
+  Diagnostic d;
+  d.severity = severity;
+  d.file = file;
+  d.line = line;
+  return format(d);  // "file:line: error: " and no message
+}
+
+// `failure` followed by every diagnostic of `d`, one a line.
+::testing::AssertionResult listing(::testing::AssertionResult failure, const Diagnostics& d) {
+  for (const Diagnostic& x : d)
+    failure << "\n  " << format(x);
+  return failure;
+}
+
+}  // namespace
+
+::testing::AssertionResult has_diagnostic(const Diagnostics& d, Severity severity,
+                                          const std::string& file, int64_t line,
+                                          const std::string& phrase) {
+  for (const Diagnostic& x : d) {
+    if (x.severity == severity && x.file == file && x.line == line &&
+        x.message.find(phrase) != std::string::npos)
+      return ::testing::AssertionSuccess();
+  }
+  return listing(::testing::AssertionFailure()
+                     << "expected \"" << diagnostic_prefix(severity, file, line) << "..." << phrase
+                     << "...\" among the " << d.items().size() << " diagnostics:",
+                 d);
+}
+
+::testing::AssertionResult each_is(const Diagnostics& d, Severity severity, const std::string& file,
+                                   int64_t line) {
+  const std::string prefix = diagnostic_prefix(severity, file, line);
+  bool all = !d.empty();
+  for (const Diagnostic& x : d)
+    all = all && x.severity == severity && x.file == file && x.line == line;
+  if (all) return ::testing::AssertionSuccess();
+  return listing(::testing::AssertionFailure() << "expected every diagnostic to start \"" << prefix
+                                               << "\", got " << d.items().size() << ":",
+                 d);
+}
+
+::testing::AssertionResult printed(const CommandResult& r, Severity severity,
+                                   const std::string& file, int64_t line,
+                                   const std::string& phrase) {
+  const std::string prefix = diagnostic_prefix(severity, file, line);
+  for (const std::string* text : {&r.err, &r.out}) {
+    std::istringstream lines(*text);
+    for (std::string l; std::getline(lines, l);) {
+      // A progress line is redrawn over with "\r\033[K" (job_printer.cpp) before a message.
+      if (const size_t cr = l.rfind('\r'); cr != std::string::npos) l.erase(0, cr + 1);
+      if (l.rfind("\033[K", 0) == 0) l.erase(0, 3);
+      if (l.rfind(prefix, 0) == 0 && l.find(phrase, prefix.size()) != std::string::npos)
+        return ::testing::AssertionSuccess();
+    }
+  }
+  return ::testing::AssertionFailure() << "expected a line \"" << prefix << "..." << phrase
+                                       << "...\"; exit code " << r.exit_code << ", stderr:\n"
+                                       << r.err << "stdout:\n"
+                                       << r.out;
+}
+
+::testing::AssertionResult failed_with(const CommandResult& r, int exit_code,
+                                       const std::string& file, int64_t line,
+                                       const std::string& phrase) {
+  if (r.exit_code != exit_code) {
+    return ::testing::AssertionFailure()
+           << "exit code " << r.exit_code << ", expected " << exit_code << "; stderr:\n"
+           << r.err << "stdout:\n"
+           << r.out;
+  }
+  return printed(r, Severity::Error, file, line, phrase);
+}
+
 }  // namespace semanticmesh::testing

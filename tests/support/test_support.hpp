@@ -1,12 +1,15 @@
 #pragma once
 // Shared by the test programs: generated meshes, temporary folders, running the CLI.
 
+#include <gtest/gtest.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "semanticmesh/core/diagnostics.hpp"
 #include "semanticmesh/core/mesh_soup.hpp"
 #include "semanticmesh/core/placement.hpp"
 
@@ -112,5 +115,38 @@ std::string semanticmesh_command(const std::vector<std::string>& args);
 CommandResult run_shell(const std::string& script);
 // 's', with any ' in it escaped: one word for the shell.
 std::string shell_quote(const std::string& s);
+
+// --- Which failure: a failure test names the one it expects (issue 22, point 6) ---------
+// Whether `d` holds a diagnostic of `severity` naming `file` and `line` (0: one not tied
+// to a line) whose message contains `phrase`. When not, the failure lists every
+// diagnostic of `d`. Use as EXPECT_TRUE(has_error(r.diagnostics, "a.obj", 7, "not a number")).
+::testing::AssertionResult has_diagnostic(const Diagnostics& d, Severity severity,
+                                          const std::string& file, int64_t line,
+                                          const std::string& phrase);
+inline ::testing::AssertionResult has_error(const Diagnostics& d, const std::string& file,
+                                            int64_t line, const std::string& phrase) {
+  return has_diagnostic(d, Severity::Error, file, line, phrase);
+}
+inline ::testing::AssertionResult has_warning(const Diagnostics& d, const std::string& file,
+                                              int64_t line, const std::string& phrase) {
+  return has_diagnostic(d, Severity::Warning, file, line, phrase);
+}
+
+// Whether `d` holds diagnostics and every one is of `severity` and names `file` and `line`
+// (for a reader that reports all its problems on one file); when not, lists them.
+::testing::AssertionResult each_is(const Diagnostics& d, Severity severity, const std::string& file,
+                                   int64_t line);
+
+// Whether the command printed (on stderr or stdout) a line "file[:line]: error: ..." (the
+// shape of format(), file and line left out when empty or 0) whose message contains
+// `phrase`; `severity` Warning looks for "warning: " instead. When not, the failure shows
+// what it printed.
+::testing::AssertionResult printed(const CommandResult& r, Severity severity,
+                                   const std::string& file, int64_t line,
+                                   const std::string& phrase);
+// Whether the command exited with `exit_code` and printed that error (as `printed`).
+::testing::AssertionResult failed_with(const CommandResult& r, int exit_code,
+                                       const std::string& file, int64_t line,
+                                       const std::string& phrase);
 
 }  // namespace semanticmesh::testing
