@@ -7,6 +7,7 @@
 namespace semanticmesh::io {
 namespace {
 
+using testing::has_warning;
 using testing::TempDir;
 using testing::write_text;
 
@@ -74,14 +75,21 @@ TEST(Mtl, ProblemsAreWarningsWithLines) {
   std::vector<Material> m;
   Diagnostics d;
   read_mtl(dir / "a.mtl", m, d);
+  const std::string file = (dir / "a.mtl").string();
   EXPECT_FALSE(d.has_errors());
   ASSERT_EQ(d.warning_count(), 3u);
   EXPECT_EQ(d.items()[0].line, 1);
   EXPECT_EQ(d.items()[1].line, 3);
   EXPECT_EQ(d.items()[2].line, 4);
+  EXPECT_TRUE(has_warning(d, file, 1, "statement before any newmtl ignored"));
+  EXPECT_TRUE(has_warning(d, file, 3, "Kd expects three finite numbers"));
+  EXPECT_TRUE(has_warning(d, file, 4, "map_Kd without a file name"));
   read_mtl(dir / "missing.mtl", m, d);
   EXPECT_FALSE(d.has_errors());
   EXPECT_EQ(d.warning_count(), 4u);
+  EXPECT_TRUE(has_warning(d, (dir / "missing.mtl").string(), 0,
+                          "cannot open: No such file or directory; its materials will have no "
+                          "texture"));
 }
 
 }  // namespace

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "io_test_helpers.hpp"
 #include "semanticmesh/io/jpeg.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "test_support.hpp"
@@ -10,6 +9,8 @@
 namespace semanticmesh::io {
 namespace {
 
+using testing::has_error;
+using testing::has_warning;
 using testing::TempDir;
 using testing::write_text;
 
@@ -151,24 +152,33 @@ TEST(Obj, TriangulatesPolygonsConvexOrNot) {
 TEST(Obj, OutOfRangeIndexNamesTheLine) {
   Result<MeshSoup> s = parse("# a comment\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n");
   ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.diagnostics.error_count(), 1u);
   const Diagnostic e = first(s.diagnostics, Severity::Error);
   EXPECT_EQ(e.file, "test.obj");
   EXPECT_EQ(e.line, 5);
-  EXPECT_NE(e.message.find("vertex index 7 is out of range"), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("vertex index 7 is out of range (3 defined before this line)"),
+            std::string::npos)
+      << e.message;
   EXPECT_EQ(format(e).substr(0, 22), "test.obj:5: error: ver");
 }
 
 TEST(Obj, RejectsIndexZeroNonFiniteAndMalformedNumbers) {
-  EXPECT_TRUE(mentions(parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n").diagnostics, "index 0"));
+  EXPECT_TRUE(has_error(parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n").diagnostics, "test.obj", 4,
+                        "vertex index 0 is invalid"));
   Result<MeshSoup> nan = parse("v 0 0 0\nv nan 0 0\nv 0 inf 0\n");
   ASSERT_FALSE(nan.ok());
   EXPECT_EQ(nan.diagnostics.error_count(), 2u);
   EXPECT_EQ(first(nan.diagnostics, Severity::Error).line, 2);
-  EXPECT_TRUE(mentions(parse("v 0 0 zero\n").diagnostics, "malformed number"));
-  EXPECT_TRUE(mentions(parse("v 0 0 0\nf 1 1\n").diagnostics, "face has 2 corners"));
-  EXPECT_TRUE(mentions(parse("v 0 0 0\nf 1/x 1 1\n").diagnostics, "malformed"));
-  EXPECT_TRUE(mentions(parse("v 0 0 0\nvt 0 0\nf 1/2 1/1 1/1\n").diagnostics,
-                       "texture coordinate index 2 is out of range"));
+  EXPECT_TRUE(has_error(nan.diagnostics, "test.obj", 2, "vertex 2 has a non-finite coordinate"));
+  EXPECT_TRUE(has_error(nan.diagnostics, "test.obj", 3, "vertex 3 has a non-finite coordinate"));
+  EXPECT_TRUE(
+      has_error(parse("v 0 0 zero\n").diagnostics, "test.obj", 1, "malformed number in vertex"));
+  EXPECT_TRUE(has_error(parse("v 0 0 0\nf 1 1\n").diagnostics, "test.obj", 2,
+                        "face has 2 corners, expected at least 3"));
+  EXPECT_TRUE(has_error(parse("v 0 0 0\nf 1/x 1 1\n").diagnostics, "test.obj", 2,
+                        "malformed texture index in face corner"));
+  EXPECT_TRUE(has_error(parse("v 0 0 0\nvt 0 0\nf 1/2 1/1 1/1\n").diagnostics, "test.obj", 3,
+                        "texture coordinate index 2 is out of range"));
 }
 
 // A file cut short: what it holds is read, the spoiled last line is not, and the warning
@@ -179,6 +189,9 @@ TEST(Obj, ACutShortLastLineIsAnErrorOrIgnoredWithAWarning) {
   EXPECT_EQ(first(refused.diagnostics, Severity::Error).line, 3);
   EXPECT_NE(first(refused.diagnostics, Severity::Error).message.find("cut short"),
             std::string::npos);
+  EXPECT_TRUE(has_error(refused.diagnostics, "test.obj", 3,
+                        "vertex has 2 coordinates, expected 3 (the file ends in the middle of "
+                        "this line: cut short?)"));
   Result<MeshSoup> s = parse_obj("v 0 0 0\nv 1 0 0\nv 0 1", "t.obj", ".", {.read_cut_short = true});
   ASSERT_TRUE(s.ok());
   EXPECT_EQ(s->positions.size(), 2u);
@@ -186,11 +199,15 @@ TEST(Obj, ACutShortLastLineIsAnErrorOrIgnoredWithAWarning) {
   EXPECT_EQ(w.line, 3);
   EXPECT_EQ(w.lost, Lost::Geometry);
   EXPECT_NE(w.message.find("cut short"), std::string::npos);
+  EXPECT_TRUE(has_warning(s.diagnostics, "t.obj", 3,
+                          "the file ends in the middle of this line, which is incomplete"));
   // A whole last line without a newline is kept, with the same warning.
   Result<MeshSoup> kept = parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3");
   ASSERT_TRUE(kept.ok());
   EXPECT_EQ(kept->face_count(), 1u);
   EXPECT_EQ(kept.diagnostics.worst_loss(), Lost::Geometry);
+  EXPECT_TRUE(has_warning(kept.diagnostics, "test.obj", 4,
+                          "the file does not end with a line end: it was probably cut short"));
 }
 
 TEST(Obj, CapsTheListOfErrors) {
@@ -199,7 +216,8 @@ TEST(Obj, CapsTheListOfErrors) {
     text += "v nan 0 0\n";
   Result<MeshSoup> s = parse(text);
   EXPECT_EQ(s.diagnostics.error_count(), 21u);
-  EXPECT_TRUE(mentions(s.diagnostics, "30 more errors not listed"));
+  EXPECT_TRUE(has_error(s.diagnostics, "test.obj", 20, "vertex 20 has a non-finite coordinate"));
+  EXPECT_TRUE(has_error(s.diagnostics, "test.obj", 0, "30 more errors not listed"));
 }
 
 TEST(Obj, UnknownStatementsAreWarnedOnceAndSkipped) {
@@ -207,6 +225,8 @@ TEST(Obj, UnknownStatementsAreWarnedOnceAndSkipped) {
   ASSERT_TRUE(s.ok());
   EXPECT_EQ(s.diagnostics.warning_count(), 2u);
   EXPECT_EQ(first(s.diagnostics, Severity::Warning).line, 4);
+  EXPECT_TRUE(has_warning(s.diagnostics, "test.obj", 4, "unsupported statement 'l' skipped"));
+  EXPECT_TRUE(has_warning(s.diagnostics, "test.obj", 6, "unsupported statement 'curv' skipped"));
   EXPECT_EQ(s->triangles.size(), 1u);
 }
 
@@ -248,11 +268,13 @@ TEST(Obj, MissingMaterialLibraryAndTextureAreWarningsWithLines) {
   EXPECT_EQ(s.diagnostics.error_count(), 0u);
   EXPECT_EQ(s.diagnostics.warning_count(), 3u);
   const auto& w = s.diagnostics.items();
+  EXPECT_EQ(w[0].file, (dir / "m.obj").string());
   EXPECT_EQ(w[0].line, 1);
   EXPECT_NE(w[0].message.find("'nothere.mtl' not found"), std::string::npos);
   EXPECT_EQ(w[1].file, (dir / "m.mtl").string());
   EXPECT_EQ(w[1].line, 3);
   EXPECT_NE(w[1].message.find("texture 'missing.jpg'"), std::string::npos);
+  EXPECT_EQ(w[2].file, (dir / "m.obj").string());
   EXPECT_EQ(w[2].line, 8);
   EXPECT_NE(w[2].message.find("'ghost' is not defined"), std::string::npos);
   EXPECT_EQ(s->face_material, (std::vector<int32_t>{0, 1}));
@@ -271,8 +293,9 @@ TEST(Obj, ReadsTheFrameComments) {
   Result<MeshSoup> half = parse("# SRS: EPSG:32650\nv 0 0 0\n");
   ASSERT_TRUE(half.ok());
   EXPECT_FALSE(half->frame.has_value());
-  EXPECT_TRUE(mentions(half.diagnostics, "SRSOrigin:' is missing"));
-  EXPECT_TRUE(mentions(parse("# SRS: UTM50\n").diagnostics, "unknown SRS"));
+  EXPECT_TRUE(has_warning(half.diagnostics, "test.obj", 1,
+                          "frame comment incomplete: '# SRSOrigin:' is missing"));
+  EXPECT_TRUE(has_warning(parse("# SRS: UTM50\n").diagnostics, "test.obj", 1, "unknown SRS"));
 }
 
 TEST(Obj, ExtraVertexValuesAreWarnedAndIgnored) {
@@ -280,13 +303,16 @@ TEST(Obj, ExtraVertexValuesAreWarnedAndIgnored) {
   ASSERT_TRUE(s.ok());
   EXPECT_EQ(s->positions[1], (Vec3{1, 0, 0}));
   EXPECT_EQ(s.diagnostics.warning_count(), 1u);
+  EXPECT_TRUE(has_warning(s.diagnostics, "test.obj", 1, "extra vertex values (w or colour)"));
 }
 
 TEST(Obj, EmptyAndMissingFilesAreErrors) {
   TempDir dir;
   write_text(dir / "empty.obj", "");
-  EXPECT_TRUE(mentions(read_obj(dir / "empty.obj").diagnostics, "empty (0 bytes)"));
-  EXPECT_TRUE(mentions(read_obj(dir / "none.obj").diagnostics, "cannot open"));
+  EXPECT_TRUE(has_error(read_obj(dir / "empty.obj").diagnostics, (dir / "empty.obj").string(), 0,
+                        "the file is empty (0 bytes)"));
+  EXPECT_TRUE(has_error(read_obj(dir / "none.obj").diagnostics, (dir / "none.obj").string(), 0,
+                        "cannot open: No such file or directory"));
 }
 
 TEST(Obj, AFailedWriteLeavesNothingBehind) {
@@ -294,6 +320,8 @@ TEST(Obj, AFailedWriteLeavesNothingBehind) {
   const Diagnostics d = write_obj(testing::grid_soup(1, 1), dir / "no/such/folder/x.obj");
   ASSERT_TRUE(d.has_errors());
   EXPECT_NE(d.items()[0].message.find("cannot write"), std::string::npos);
+  EXPECT_TRUE(has_error(d, (dir / "no/such/folder/x.obj").string(), 0,
+                        "cannot write: No such file or directory"));
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 

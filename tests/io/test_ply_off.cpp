@@ -2,7 +2,6 @@
 
 #include <cstring>
 
-#include "io_test_helpers.hpp"
 #include "semanticmesh/io/mesh_file.hpp"
 #include "semanticmesh/io/ply_off.hpp"
 #include "test_support.hpp"
@@ -10,6 +9,7 @@
 namespace semanticmesh::io {
 namespace {
 
+using testing::has_error;
 using testing::TempDir;
 using testing::write_text;
 
@@ -50,8 +50,9 @@ TEST(Ply, ReadsBinaryLittleEndian) {
   write_text(dir / "short.ply", bytes.substr(0, bytes.size() - 10));
   Result<MeshSoup> cut = read_ply(dir / "short.ply");
   ASSERT_FALSE(cut.ok());
-  EXPECT_TRUE(mentions(cut.diagnostics, "does not match the header"))
-      << format(cut.diagnostics.items()[0]);
+  EXPECT_TRUE(has_error(cut.diagnostics, (dir / "short.ply").string(), 0,
+                        "the body does not match the header (declares 3 vertices and 1 faces; "
+                        "read 3 and 0)"));
 }
 
 TEST(Ply, HeaderErrorsNameTheirLine) {
@@ -60,14 +61,19 @@ TEST(Ply, HeaderErrorsNameTheirLine) {
   Result<MeshSoup> a = read_ply(dir / "a.ply");
   ASSERT_FALSE(a.ok());
   EXPECT_EQ(a.diagnostics.items()[0].line, 1);
+  EXPECT_TRUE(has_error(a.diagnostics, (dir / "a.ply").string(), 1,
+                        "not a PLY file: the first line must be 'ply'"));
   write_text(dir / "b.ply", "ply\nformat ascii 1.0\nelement vertex many\nend_header\n");
   Result<MeshSoup> b = read_ply(dir / "b.ply");
   ASSERT_FALSE(b.ok());
   EXPECT_EQ(b.diagnostics.items()[0].line, 3);
+  EXPECT_TRUE(has_error(b.diagnostics, (dir / "b.ply").string(), 3, "malformed element line"));
   write_text(dir / "c.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n");
-  EXPECT_TRUE(mentions(read_ply(dir / "c.ply").diagnostics, "no 'end_header'"));
+  EXPECT_TRUE(has_error(read_ply(dir / "c.ply").diagnostics, (dir / "c.ply").string(), 4,
+                        "PLY header never ends (no 'end_header' line)"));
   write_text(dir / "d.ply", "ply\nformat ebcdic 1.0\nend_header\n");
-  EXPECT_TRUE(mentions(read_ply(dir / "d.ply").diagnostics, "unknown PLY format"));
+  EXPECT_TRUE(has_error(read_ply(dir / "d.ply").diagnostics, (dir / "d.ply").string(), 2,
+                        "unknown PLY format line 'format ebcdic 1.0'"));
 }
 
 TEST(Ply, OutOfRangeFaceIndexIsAnError) {
@@ -75,7 +81,9 @@ TEST(Ply, OutOfRangeFaceIndexIsAnError) {
   write_text(dir / "q.ply", std::string(kAsciiHeader) + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 9\n");
   Result<MeshSoup> s = read_ply(dir / "q.ply");
   ASSERT_FALSE(s.ok());
-  EXPECT_TRUE(mentions(s.diagnostics, "uses vertex 9, but there are only 4"));
+  // Line 0: the face's own line (15) is not named (see to_soup in io/src/ply_off.cpp).
+  EXPECT_TRUE(has_error(s.diagnostics, (dir / "q.ply").string(), 0,
+                        "face 0 uses vertex 9, but there are only 4"));
 }
 
 // What CGAL's reader crashed on or silently misread (tests/fuzz): each is an error that
@@ -108,8 +116,7 @@ TEST(Ply, HeaderMistakesAreErrorsWithTheirLine) {
     const Result<MeshSoup> r = parse_ply(text, "h.ply");
     ASSERT_FALSE(r.ok()) << c.header;
     EXPECT_EQ(r.diagnostics.items()[0].line, c.line) << c.header;
-    EXPECT_TRUE(mentions(r.diagnostics, c.says)) << c.header << "\n"
-                                                 << format(r.diagnostics.items()[0]);
+    EXPECT_TRUE(has_error(r.diagnostics, "h.ply", c.line, c.says)) << c.header;
   }
 }
 
@@ -138,10 +145,9 @@ TEST(Ply, ListLengthsAreBoundedByTheFileNotAllocated) {
   std::string bytes = header + std::string(36, '\0') + std::string("\xff\xff\xff\xff", 4);
   const Result<MeshSoup> huge = parse_ply(bytes, "huge.ply");
   ASSERT_FALSE(huge.ok());
-  EXPECT_TRUE(mentions(huge.diagnostics, "does not match the header"));
-  EXPECT_TRUE(mentions(huge.diagnostics,
-                       "face 0: list vertex_indices of length 4294967295, more than the rest"))
-      << format(huge.diagnostics.items()[0]);
+  EXPECT_TRUE(has_error(huge.diagnostics, "huge.ply", 0, "does not match the header"));
+  EXPECT_TRUE(has_error(huge.diagnostics, "huge.ply", 0,
+                        "face 0: list vertex_indices of length 4294967295, more than the rest"));
 
   const Result<MeshSoup> negative = parse_ply(
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
@@ -150,21 +156,23 @@ TEST(Ply, ListLengthsAreBoundedByTheFileNotAllocated) {
       "neg.ply");
   ASSERT_FALSE(negative.ok());
   EXPECT_EQ(negative.diagnostics.items()[0].line, 13);
-  EXPECT_TRUE(
-      mentions(negative.diagnostics, "face 0, property vertex_indices: a list of negative"));
+  EXPECT_TRUE(has_error(negative.diagnostics, "neg.ply", 13,
+                        "face 0, property vertex_indices: a list of negative length -1"));
 }
 
 TEST(Ply, AsciiValueThatIsNotANumberOfItsTypeNamesItsLine) {
   const Result<MeshSoup> r =
       parse_ply(std::string(kAsciiHeader) + "0 0 0\n1 0 0\n1 x 0\n0 1 0\n3 0 1 2\n", "a.ply");
   ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics.items()[0].file, "a.ply");
   EXPECT_EQ(r.diagnostics.items()[0].line, 13);
   EXPECT_EQ(r.diagnostics.items()[0].message,
             "vertex 2, property y: 'x' is not a number of type float");
   const Result<MeshSoup> big =
       parse_ply(std::string(kAsciiHeader) + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n300 0 1 2\n", "b.ply");
   ASSERT_FALSE(big.ok());
-  EXPECT_TRUE(mentions(big.diagnostics, "'300' is not an integer of type uchar"));
+  EXPECT_TRUE(has_error(big.diagnostics, "b.ply", 15,
+                        "face 0, property vertex_indices: '300' is not an integer of type uchar"));
 }
 
 TEST(Off, ReadsAndRejects) {
@@ -177,18 +185,28 @@ TEST(Off, ReadsAndRejects) {
   EXPECT_EQ(s->positions.size(), 4u);
   EXPECT_EQ(s->triangles.size(), 4u);
   write_text(dir / "bad.off", "NOT\n1 2 3\n");
-  EXPECT_FALSE(read_off(dir / "bad.off").ok());
+  const Result<MeshSoup> bad = read_off(dir / "bad.off");
+  EXPECT_FALSE(bad.ok());
+  EXPECT_TRUE(has_error(bad.diagnostics, (dir / "bad.off").string(), 1,
+                        "not an OFF file: the first word must be OFF"));
   write_text(dir / "short.off", "OFF\n4 4 6\n0 0 0\n1 0 0\n");
-  EXPECT_FALSE(read_off(dir / "short.off").ok());
+  const Result<MeshSoup> cut = read_off(dir / "short.off");
+  EXPECT_FALSE(cut.ok());
+  // Line 0: CGAL's reader does not say where the body ends (io/src/ply_off.cpp, read_off).
+  EXPECT_TRUE(has_error(cut.diagnostics, (dir / "short.off").string(), 0,
+                        "malformed or truncated OFF body"));
 }
 
 TEST(MeshFile, DispatchesOnExtensionAndRefusesUnknownOnes) {
   TempDir dir;
   write_text(dir / "x.stl", "solid");
-  EXPECT_TRUE(mentions(read_mesh(dir / "x.stl").diagnostics, "unknown mesh format '.stl'"));
-  EXPECT_TRUE(mentions(read_mesh(dir / "none.obj").diagnostics, "no such file"));
+  EXPECT_TRUE(has_error(read_mesh(dir / "x.stl").diagnostics, (dir / "x.stl").string(), 0,
+                        "unknown mesh format '.stl'"));
+  EXPECT_TRUE(has_error(read_mesh(dir / "none.obj").diagnostics, (dir / "none.obj").string(), 0,
+                        "no such file"));
   EXPECT_EQ(format_of("A.OBJ"), MeshFormat::Obj);
-  EXPECT_TRUE(write_mesh(testing::grid_soup(1, 1), dir / "x.ply").has_errors());
+  EXPECT_TRUE(has_error(write_mesh(testing::grid_soup(1, 1), dir / "x.ply"),
+                        (dir / "x.ply").string(), 0, "can only write OBJ (.obj); got '.ply'"));
 }
 
 TEST(RealData, SceauxCastleMeshHasItsPublishedCounts) {
