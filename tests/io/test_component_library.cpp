@@ -9,6 +9,9 @@ namespace semanticmesh::io {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::each_is;
+using testing::has_error;
+using testing::has_warning;
 using testing::read_text;
 using testing::TempDir;
 using testing::write_text;
@@ -119,10 +122,8 @@ TEST(ComponentLibrary, EveryManifestProblemIsReportedAndOnlyBrokenComponentsAreL
   ASSERT_EQ(r->size(), 1u);
   EXPECT_EQ(r->front().spec.name, "a");
   EXPECT_EQ(r->front().spec.semantic, SemanticClass::Window);
-  for (const Diagnostic& d : r.diagnostics) {
-    EXPECT_EQ(d.file, (dir / "manifest.json").string());
-    EXPECT_EQ(d.severity, Severity::Warning);
-  }
+  // Line 0: an entry is named by its name or index, not its line in manifest.json.
+  EXPECT_TRUE(each_is(r.diagnostics, Severity::Warning, (dir / "manifest.json").string(), 0));
   EXPECT_EQ(
       messages(r.diagnostics),
       (std::vector<std::string>{
@@ -153,22 +154,31 @@ TEST(ComponentLibrary, NoUsableComponentIsAnError) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(messages(r.diagnostics).back(),
             "no component of the library is usable (see the warnings above)");
+  const std::string manifest = (dir / "manifest.json").string();
+  EXPECT_EQ(r.diagnostics.error_count(), 1u);
+  EXPECT_TRUE(has_error(r.diagnostics, manifest, 0, "no component of the library is usable"));
+  EXPECT_TRUE(has_warning(r.diagnostics, manifest, 0,
+                          "component 'e' mesh 'tetra.obj' must have exactly one boundary loop"));
 }
 
 TEST(ComponentLibrary, FileLevelErrors) {
   TempDir dir;
+  const std::string manifest = (dir / "manifest.json").string();
   Result<std::vector<Component>> r = read_component_library(dir.path());
   ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(each_is(r.diagnostics, Severity::Error, manifest, 0));
   EXPECT_EQ(messages(r.diagnostics),
             std::vector<std::string>{
                 "not found: not a component library folder (it needs a manifest.json)"});
   write_text(dir / "manifest.json", "{\"format\": \"other\"}");
   r = read_component_library(dir.path());
+  EXPECT_TRUE(each_is(r.diagnostics, Severity::Error, manifest, 0));
   EXPECT_EQ(messages(r.diagnostics),
             std::vector<std::string>{
                 "not a component manifest: expected \"format\": \"semanticmesh-components\""});
   write_text(dir / "manifest.json", "{\"format\": \"semanticmesh-components\", \"version\": 2}");
   r = read_component_library(dir.path());
+  EXPECT_TRUE(each_is(r.diagnostics, Severity::Error, manifest, 0));
   EXPECT_EQ(
       messages(r.diagnostics),
       std::vector<std::string>{"manifest version 2 is not supported (this build reads version 1)"});
@@ -177,6 +187,7 @@ TEST(ComponentLibrary, FileLevelErrors) {
   r = read_component_library(dir.path());
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.diagnostics.items().at(0).line, 3);
+  EXPECT_TRUE(has_error(r.diagnostics, manifest, 3, "JSON syntax error:"));
 }
 
 TEST(ComponentLibrary, WriteRefusesWhatReadRejects) {
@@ -186,7 +197,9 @@ TEST(ComponentLibrary, WriteRefusesWhatReadRejects) {
   lib[2].spec.width = -1;
   Component shared = flat("window2", SemanticClass::Window, 1, 1, "window.obj");
   lib.push_back(shared);
-  EXPECT_EQ(messages(write_component_library(dir / "lib", lib)),
+  const Diagnostics d = write_component_library(dir / "lib", lib);
+  EXPECT_TRUE(each_is(d, Severity::Error, (dir / "lib/manifest.json").string(), 0));
+  EXPECT_EQ(messages(d),
             (std::vector<std::string>{
                 "component 'door' mesh must have exactly one boundary loop (the rim that meets "
                 "the facade), it has 0; nothing was written",

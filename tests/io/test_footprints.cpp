@@ -13,6 +13,8 @@ namespace semanticmesh::io {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::each_is;
+using testing::has_error;
 using testing::read_text;
 using testing::TempDir;
 using testing::write_text;
@@ -113,6 +115,7 @@ TEST(Footprints, OverwritesAndNamesLayers) {
   options.layer = "nope";
   const Result<FootprintSet> missing = read_footprints(dir / "f.gpkg", options);
   ASSERT_FALSE(missing.ok());
+  EXPECT_TRUE(each_is(missing.diagnostics, Severity::Error, (dir / "f.gpkg").string(), 0));
   EXPECT_EQ(messages(missing.diagnostics),
             std::vector<std::string>{"no layer 'nope' (layers: buildings)"});
 }
@@ -166,6 +169,8 @@ TEST(Footprints, ReadsGeoJsonReorientsRingsAndSkipsBadFeatures) {
                 "footprint 46: skipped: no geometry",
             }));
   EXPECT_EQ(r.diagnostics.warning_count(), 5u);
+  // Line 0: GDAL does not say on which line of the GeoJSON a feature is; the id names it.
+  EXPECT_TRUE(each_is(r.diagnostics, Severity::Warning, (dir / "p.geojson").string(), 0));
 }
 
 // A GeoJSON feature with a Polygon of the given rings (as JSON coordinate arrays).
@@ -229,6 +234,7 @@ TEST(Footprints, InvalidPolygonsAreRepairedOrSkippedWithWarnings) {
   const std::vector<std::string> m = messages(r.diagnostics);
   ASSERT_EQ(m.size(), 3u);
   EXPECT_EQ(r.diagnostics.warning_count(), 3u);
+  EXPECT_TRUE(each_is(r.diagnostics, Severity::Warning, (dir / "p.geojson").string(), 0));
   const std::vector<std::string> repaired = {"bowtie", "even"};
   for (size_t i = 0; i < repaired.size(); ++i) {
     EXPECT_TRUE(m[i].starts_with("footprint " + repaired[i] + ": invalid geometry (")) << m[i];
@@ -277,13 +283,16 @@ TEST(Footprints, MissingIdFieldListsTheFields) {
   const Result<FootprintSet> r = read_footprints(dir / "p.geojson");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.diagnostics.items().at(0).file, (dir / "p.geojson").string());
+  EXPECT_TRUE(each_is(r.diagnostics, Severity::Error, (dir / "p.geojson").string(), 0));
   EXPECT_EQ(messages(r.diagnostics),
             std::vector<std::string>{"layer 'p' has no field 'id' (fields: name, height); name "
                                      "the id field (semanticmesh: --id-field)"});
 
   FootprintReadOptions real_id;
   real_id.id_field = "height";
-  EXPECT_EQ(messages(read_footprints(dir / "p.geojson", real_id).diagnostics),
+  const Result<FootprintSet> real = read_footprints(dir / "p.geojson", real_id);
+  EXPECT_TRUE(each_is(real.diagnostics, Severity::Error, (dir / "p.geojson").string(), 0));
+  EXPECT_EQ(messages(real.diagnostics),
             std::vector<std::string>{"field 'height' of layer 'p' is of type Real; ids must be a "
                                      "String or Integer field"});
 }
@@ -319,24 +328,33 @@ TEST(Footprints, RefusedWritesLeaveNothing) {
   TempDir dir;
   FootprintSet enu = district(false);
   enu.crs = *parse_crs("ENU:48.5,2.25");
-  EXPECT_EQ(messages(write_footprints(dir / "f.gpkg", enu)),
+  const std::string file = (dir / "f.gpkg").string();
+  const Diagnostics refused_enu = write_footprints(dir / "f.gpkg", enu);
+  EXPECT_TRUE(each_is(refused_enu, Severity::Error, file, 0));
+  EXPECT_EQ(messages(refused_enu),
             std::vector<std::string>{"footprints in an ENU frame (ENU:48.5,2.25) are not "
                                      "supported yet: give them in an EPSG or WKT CRS; nothing was "
                                      "written"});
   FootprintSet bad = district(false);
   bad.footprints[1].id = "b1";
   bad.footprints[0].polygons[0].holes[0].resize(2);
-  EXPECT_EQ(messages(write_footprints(dir / "f.gpkg", bad)),
+  const Diagnostics refused_bad = write_footprints(dir / "f.gpkg", bad);
+  EXPECT_TRUE(each_is(refused_bad, Severity::Error, file, 0));
+  EXPECT_EQ(messages(refused_bad),
             (std::vector<std::string>{
                 "footprint 'b1' has a ring with fewer than 3 points; nothing was written",
                 "footprint 'b1' is there twice (ids are unique); nothing was written"}));
   FootprintSet unknown = district(false);
   unknown.crs = *parse_crs("EPSG:999999");
-  EXPECT_EQ(write_footprints(dir / "f.gpkg", unknown).error_count(), 1u);
+  const Diagnostics refused_unknown = write_footprints(dir / "f.gpkg", unknown);
+  EXPECT_EQ(refused_unknown.error_count(), 1u);
+  EXPECT_TRUE(has_error(refused_unknown, file, 0, "GDAL/PROJ do not know the CRS 'EPSG:999999'"));
   EXPECT_TRUE(fs::is_empty(dir.path()));
 
   const Diagnostics no_folder = write_footprints(dir / "none" / "f.gpkg", district(false));
   EXPECT_EQ(no_folder.error_count(), 1u);
+  EXPECT_TRUE(has_error(no_folder, (dir / "none" / "f.gpkg").string(), 0,
+                        "cannot create the GeoPackage (is the folder there and writable?)"));
   EXPECT_TRUE(fs::is_empty(dir.path()));
 }
 
@@ -344,6 +362,7 @@ TEST(Footprints, UnreadableFiles) {
   TempDir dir;
   Result<FootprintSet> r = read_footprints(dir / "none.gpkg");
   ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(each_is(r.diagnostics, Severity::Error, (dir / "none.gpkg").string(), 0));
   EXPECT_EQ(
       messages(r.diagnostics),
       std::vector<std::string>{"not found (expected building footprints: GeoPackage, GeoJSON, "
@@ -351,6 +370,7 @@ TEST(Footprints, UnreadableFiles) {
   write_text(dir / "junk.gpkg", "not a geopackage");
   r = read_footprints(dir / "junk.gpkg");
   ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(each_is(r.diagnostics, Severity::Error, (dir / "junk.gpkg").string(), 0));
   EXPECT_TRUE(r.diagnostics.items().at(0).message.starts_with(
       "cannot open as GIS vector data (GeoPackage, GeoJSON, Shapefile, ...): "))
       << r.diagnostics.items().at(0).message;

@@ -10,6 +10,9 @@
 namespace semanticmesh::io {
 namespace {
 
+using testing::each_is;
+using testing::has_error;
+using testing::has_warning;
 using testing::read_text;
 using testing::TempDir;
 using testing::write_text;
@@ -106,8 +109,10 @@ TEST(Placements, CrsForms) {
   EXPECT_FALSE(crs_of("")->crs.has_value());
   EXPECT_FALSE(crs_of("\"crs\": null, ")->crs.has_value());
 
+  const std::string file = (dir / "p.geojson").string();
   const Result<PlacementSet> bad = crs_of(named("urn:ogc:def:crs:OGC:1.3:CRS84"));
   ASSERT_FALSE(bad.ok());
+  EXPECT_TRUE(each_is(bad.diagnostics, Severity::Error, file, 0));
   EXPECT_EQ(messages(bad.diagnostics),
             std::vector<std::string>{
                 "crs name 'urn:ogc:def:crs:OGC:1.3:CRS84' is not understood: unknown SRS "
@@ -115,6 +120,8 @@ TEST(Placements, CrsForms) {
                 "WKT definition (or urn:ogc:def:crs:EPSG::<code>)"});
   const Result<PlacementSet> link = crs_of("\"crs\": {\"type\": \"link\"}, ");
   ASSERT_FALSE(link.ok());
+  EXPECT_TRUE(has_error(link.diagnostics, file, 0,
+                        "\"crs\" must be {\"type\": \"name\", \"properties\": {\"name\": "));
 
   // ENU and WKT are written as the name itself and read back.
   PlacementSet enu;
@@ -150,10 +157,12 @@ TEST(Placements, FileLevelErrors) {
   r = read_placements(dir / "p.geojson");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.diagnostics.items().at(0).line, 3);
+  EXPECT_TRUE(has_error(r.diagnostics, file, 3, "JSON syntax error: "));
 
   write_text(dir / "p.geojson", "{\"type\": \"Feature\"}");
   r = read_placements(dir / "p.geojson");
   ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(each_is(r.diagnostics, Severity::Error, file, 0));
   EXPECT_EQ(messages(r.diagnostics),
             std::vector<std::string>{"not a GeoJSON FeatureCollection (expected {\"type\": "
                                      "\"FeatureCollection\", \"features\": [...]})"});
@@ -161,6 +170,7 @@ TEST(Placements, FileLevelErrors) {
   write_text(dir / "p.geojson", "{\"type\": \"FeatureCollection\"}");
   r = read_placements(dir / "p.geojson");
   ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(each_is(r.diagnostics, Severity::Error, file, 0));
   EXPECT_EQ(messages(r.diagnostics),
             std::vector<std::string>{"the FeatureCollection has no \"features\" array (write "
                                      "\"features\": [] for none)"});
@@ -170,6 +180,7 @@ TEST(Placements, FileLevelErrors) {
   r = read_placements(dir / "p.geojson");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.diagnostics.items().at(0).line, 3);
+  EXPECT_TRUE(each_is(r.diagnostics, Severity::Error, file, 3));
   EXPECT_EQ(messages(r.diagnostics),
             std::vector<std::string>{"JSON error: number overflow parsing '1e999' (numbers must "
                                      "fit in a double)"});
@@ -177,6 +188,8 @@ TEST(Placements, FileLevelErrors) {
   r = read_placements(dir / "missing.geojson");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.diagnostics.items().at(0).file, (dir / "missing.geojson").string());
+  EXPECT_TRUE(has_error(r.diagnostics, (dir / "missing.geojson").string(), 0,
+                        "cannot open: No such file or directory"));
 }
 
 TEST(Placements, BadFeaturesAreSkippedWithWarnings) {
@@ -248,10 +261,8 @@ TEST(Placements, BadFeaturesAreSkippedWithWarnings) {
           "placement features[10]: skipped: the feature is a number, expected an object",
           "placement features[11]: skipped: id is a number, expected a string",
       }));
-  for (const Diagnostic& d : r.diagnostics) {
-    EXPECT_EQ(d.severity, Severity::Warning);
-    EXPECT_EQ(d.file, (dir / "p.geojson").string());
-  }
+  // Line 0: a skipped feature is named by its id or index, not by its line.
+  EXPECT_TRUE(each_is(r.diagnostics, Severity::Warning, (dir / "p.geojson").string(), 0));
   // Every skipped feature is kept for the report: its index, what was legible, the reason.
   ASSERT_EQ(r->unread.size(), 11u);
   EXPECT_EQ(r->unread[0].feature, 1u);
@@ -295,6 +306,11 @@ TEST(Placements, NanAndInfinityTokensSkipOnlyTheirPlacement) {
                 "finite)",
             }));
   EXPECT_EQ(r.diagnostics.items().front().line, 3);
+  const std::string file = (dir / "p.geojson").string();
+  EXPECT_EQ(r.diagnostics.warning_count(), 4u);
+  EXPECT_TRUE(has_warning(r.diagnostics, file, 3, "NaN or Infinity is not JSON"));
+  for (const std::string id : {"nan", "inf", "NaN"})
+    EXPECT_TRUE(has_warning(r.diagnostics, file, 0, "placement " + id + ": skipped: "));
   ASSERT_EQ(r->unread.size(), 3u);
   EXPECT_EQ(r->unread[2].id, "NaN");
   EXPECT_EQ(r->unread[2].feature, 3u);
@@ -316,6 +332,7 @@ TEST(Placements, WriteRefusesWhatReadWouldSkip) {
                              "facade); nothing was written",
                          }));
   EXPECT_EQ(d.error_count(), 4u);
+  EXPECT_TRUE(each_is(d, Severity::Error, (dir / "p.geojson").string(), 0));
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 

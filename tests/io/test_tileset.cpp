@@ -12,6 +12,9 @@ namespace semanticmesh::io {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::each_is;
+using testing::has_error;
+using testing::has_warning;
 using testing::TempDir;
 using testing::write_text;
 
@@ -156,23 +159,35 @@ TEST(TileSet, NoUsableTileIsAnErrorThatKeepsTheWarnings) {
   EXPECT_EQ(r.diagnostics.items().back().file, (dir / "Data").string());
   EXPECT_EQ(r.diagnostics.items().back().message,
             "none of the 2 Tile_* folders has its root OBJ (see the warnings): no tile to read");
-  EXPECT_EQ(read_tileset_layout(dir.path(), {.lod = 3}).diagnostics.items().back().message,
+  // Each warning names its tile folder.
+  for (const std::string tile : {"Tile_+000_+000", "Tile_+001_+000"}) {
+    EXPECT_TRUE(has_warning(r.diagnostics, (dir / "Data" / tile).string(), 0,
+                            "no root OBJ " + tile + ".obj in this tile folder"));
+  }
+  const Result<TileSetLayout> lod = read_tileset_layout(dir.path(), {.lod = 3});
+  EXPECT_EQ(lod.diagnostics.error_count(), 1u);
+  EXPECT_TRUE(has_error(lod.diagnostics, (dir / "Data").string(), 0,
+                        "none of the 2 Tile_* folders has files of level of detail 3"));
+  EXPECT_EQ(lod.diagnostics.items().back().message,
             "none of the 2 Tile_* folders has files of level of detail 3 (see the warnings): no "
             "tile to read");
 
   TempDir empty;
   make_tileset(empty.path(), {"notes.txt"});
-  EXPECT_EQ(messages(read_tileset_layout(empty.path()).diagnostics),
+  const Result<TileSetLayout> no_tile = read_tileset_layout(empty.path());
+  EXPECT_TRUE(each_is(no_tile.diagnostics, Severity::Error, (empty / "Data").string(), 0));
+  EXPECT_EQ(messages(no_tile.diagnostics),
             std::vector<std::string>{"no Tile_* folder: a ContextCapture tile set folder holds "
                                      "metadata.xml and Data/Tile_<x>_<y>/ (one folder per tile)"});
 }
 
-// The only diagnostic of a failed read: file and message.
+// The only diagnostic of a failed read, an error on no line: file and message.
 std::pair<std::string, std::string> only_error(const Result<TileSetLayout>& r) {
   EXPECT_FALSE(r.ok());
   EXPECT_EQ(r.diagnostics.items().size(), 1u);
   if (r.diagnostics.empty()) return {};
   EXPECT_EQ(r.diagnostics.items()[0].severity, Severity::Error);
+  EXPECT_EQ(r.diagnostics.items()[0].line, 0);
   return {r.diagnostics.items()[0].file, r.diagnostics.items()[0].message};
 }
 
@@ -195,8 +210,10 @@ TEST(TileSet, MissingFolderMetadataOrDataAreErrors) {
                            std::string("not found: a ContextCapture tile set folder holds "
                                        "metadata.xml and Data/Tile_<x>_<y>/; to use one mesh file "
                                        "instead, give its frame with --srs and --origin")));
-  EXPECT_EQ(only_error(read_tileset_layout(dir.path(), {.lod = -1})).second,
-            "level of detail -1 is invalid: levels are numbers >= 0 (the n of Tile_*_L<n>_*.obj)");
+  EXPECT_EQ(only_error(read_tileset_layout(dir.path(), {.lod = -1})),
+            std::make_pair(dir.path().string(),
+                           std::string("level of detail -1 is invalid: levels are numbers >= 0 "
+                                       "(the n of Tile_*_L<n>_*.obj)")));
 
   TempDir no_data;
   ASSERT_TRUE(write_tileset_metadata(no_data / "metadata.xml", kFrame).empty());
@@ -206,9 +223,11 @@ TEST(TileSet, MissingFolderMetadataOrDataAreErrors) {
                                        "metadata.xml and Data/Tile_<x>_<y>/ (the tiles are in "
                                        "Data)")));
   write_text(no_data / "Data", "");
-  EXPECT_EQ(only_error(read_tileset_layout(no_data.path())).second,
-            "is not a folder: a ContextCapture tile set folder holds metadata.xml and "
-            "Data/Tile_<x>_<y>/ (the tiles are in Data)");
+  EXPECT_EQ(only_error(read_tileset_layout(no_data.path())),
+            std::make_pair((no_data / "Data").string(),
+                           std::string("is not a folder: a ContextCapture tile set folder holds "
+                                       "metadata.xml and Data/Tile_<x>_<y>/ (the tiles are in "
+                                       "Data)")));
 }
 
 TEST(TileSet, MetadataErrorsPassThrough) {
@@ -219,6 +238,7 @@ TEST(TileSet, MetadataErrorsPassThrough) {
   ASSERT_FALSE(r.ok());
   ASSERT_EQ(r.diagnostics.items().size(), 1u);
   const Diagnostic& d = r.diagnostics.items()[0];
+  EXPECT_EQ(d.severity, Severity::Error);
   EXPECT_EQ(d.file, (dir / "metadata.xml").string());
   EXPECT_EQ(d.line, 2);
   EXPECT_EQ(d.message,
@@ -285,6 +305,7 @@ TEST(ObjBounds, BadVertexLineNamesFileAndLine) {
     ASSERT_FALSE(r.ok());
     ASSERT_EQ(r.diagnostics.items().size(), 1u);  // the first bad line ends the scan
     const Diagnostic& d = r.diagnostics.items()[0];
+    EXPECT_EQ(d.severity, Severity::Error);
     EXPECT_EQ(d.file, (dir / "bad.obj").string());
     EXPECT_EQ(d.line, c.line);
     EXPECT_EQ(d.message, c.message);
@@ -293,6 +314,7 @@ TEST(ObjBounds, BadVertexLineNamesFileAndLine) {
     ASSERT_FALSE(full.ok());
     EXPECT_EQ(full.diagnostics.items().at(0).line, c.line);
     EXPECT_EQ(full.diagnostics.items().at(0).message, c.message);
+    EXPECT_TRUE(has_error(full.diagnostics, d.file, c.line, c.message));
   }
 }
 
@@ -306,7 +328,12 @@ TEST(ObjBounds, ACutShortLastLineIsIgnoredAndTheReadSaysGeometryIsMissing) {
   ASSERT_TRUE(b.ok());
   EXPECT_EQ(b->max, (Vec3{1, 1, 0}));
   EXPECT_EQ(b->min, (Vec3{0, 0, 0}));
-  EXPECT_FALSE(read_obj(dir / "cut.obj").ok());  // by default, an error
+  const std::string cut = (dir / "cut.obj").string();
+  const Result<MeshSoup> refused = read_obj(dir / "cut.obj");
+  EXPECT_FALSE(refused.ok());  // by default, an error
+  EXPECT_TRUE(has_error(refused.diagnostics, cut, 5,
+                        "vertex has 2 coordinates, expected 3 (the file ends in the middle of "
+                        "this line: cut short?)"));
   const Result<MeshSoup> m = read_obj(dir / "cut.obj", {.read_cut_short = true});
   ASSERT_TRUE(m.ok());
   EXPECT_EQ(m->positions.size(), 3u);
@@ -314,6 +341,7 @@ TEST(ObjBounds, ACutShortLastLineIsIgnoredAndTheReadSaysGeometryIsMissing) {
   ASSERT_EQ(m.diagnostics.items().size(), 1u);
   const Diagnostic& d = m.diagnostics.items()[0];
   EXPECT_EQ(d.severity, Severity::Warning);
+  EXPECT_EQ(d.file, cut);
   EXPECT_EQ(d.line, 5);
   EXPECT_EQ(d.lost, Lost::Geometry);
   EXPECT_NE(d.message.find("cut short"), std::string::npos) << d.message;
@@ -324,6 +352,8 @@ TEST(ObjBounds, ACutShortLastLineIsIgnoredAndTheReadSaysGeometryIsMissing) {
   ASSERT_TRUE(kept.ok());
   EXPECT_EQ(kept->face_count(), 1u);
   EXPECT_EQ(kept.diagnostics.worst_loss(), Lost::Geometry);
+  EXPECT_TRUE(has_warning(kept.diagnostics, (dir / "no_newline.obj").string(), 4,
+                          "the file does not end with a line end"));
   // Whole files lose nothing.
   write_text(dir / "whole.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   EXPECT_EQ(read_obj(dir / "whole.obj").diagnostics.worst_loss(), Lost::Nothing);
@@ -332,15 +362,20 @@ TEST(ObjBounds, ACutShortLastLineIsIgnoredAndTheReadSaysGeometryIsMissing) {
 TEST(ObjBounds, NoVerticesOrNoFileIsAnError) {
   TempDir dir;
   write_text(dir / "none.obj", "# only a comment\nvt 0 0\nvn 0 0 1\n");
-  EXPECT_EQ(messages(scan_obj_bounds(dir / "none.obj").diagnostics),
+  const Result<Bounds> none = scan_obj_bounds(dir / "none.obj");
+  EXPECT_TRUE(each_is(none.diagnostics, Severity::Error, (dir / "none.obj").string(), 0));
+  EXPECT_EQ(messages(none.diagnostics),
             std::vector<std::string>{
                 "has no vertices ('v x y z' lines): not an OBJ mesh, or an empty one"});
   write_text(dir / "empty.obj", "");
-  EXPECT_EQ(messages(scan_obj_bounds(dir / "empty.obj").diagnostics),
-            std::vector<std::string>{"the file is empty (0 bytes)"});
+  const Result<Bounds> empty = scan_obj_bounds(dir / "empty.obj");
+  EXPECT_TRUE(each_is(empty.diagnostics, Severity::Error, (dir / "empty.obj").string(), 0));
+  EXPECT_EQ(messages(empty.diagnostics), std::vector<std::string>{"the file is empty (0 bytes)"});
   const Result<Bounds> missing = scan_obj_bounds(dir / "missing.obj");
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.diagnostics.items().at(0).file, (dir / "missing.obj").string());
+  EXPECT_TRUE(has_error(missing.diagnostics, (dir / "missing.obj").string(), 0,
+                        "cannot open: No such file or directory"));
 }
 
 }  // namespace

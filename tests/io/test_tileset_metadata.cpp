@@ -8,14 +8,17 @@
 namespace semanticmesh::io {
 namespace {
 
+using testing::has_error;
+using testing::has_warning;
 using testing::read_text;
 using testing::TempDir;
 using testing::write_text;
 
-// The only diagnostic of a failed read.
+// The only diagnostic of a failed read, an error.
 Diagnostic only_error(const Result<LocalFrame>& r) {
   EXPECT_FALSE(r.ok());
   EXPECT_EQ(r.diagnostics.items().size(), 1u);
+  EXPECT_EQ(r.diagnostics.error_count(), 1u);
   return r.diagnostics.items().empty() ? Diagnostic{} : r.diagnostics.items()[0];
 }
 
@@ -72,6 +75,8 @@ TEST(TilesetMetadata, AnSrsProjDoesNotKnowIsAnErrorOnItsLine) {
   const Result<LocalFrame> r = read_tileset_metadata(dir / "metadata.xml");
   ASSERT_FALSE(r.ok());
   ASSERT_EQ(r.diagnostics.items().size(), 1u);
+  EXPECT_TRUE(has_error(r.diagnostics, (dir / "metadata.xml").string(), 3,
+                        "<SRS>: PROJ does not know the CRS 'EPSG:999999' ("));
   EXPECT_EQ(r.diagnostics.items()[0].line, 3);
   EXPECT_TRUE(r.diagnostics.items()[0].message.starts_with(
       "<SRS>: PROJ does not know the CRS 'EPSG:999999' ("))
@@ -115,6 +120,8 @@ TEST(TilesetMetadata, TolerantReading) {
   ASSERT_EQ(cdata.diagnostics.warning_count(), 1u);
   EXPECT_EQ(cdata.diagnostics.items()[0].message,
             "second <SRS> ignored (the one at line 1 is used)");
+  EXPECT_TRUE(
+      has_warning(cdata.diagnostics, (dir / "metadata.xml").string(), 1, "second <SRS> ignored"));
 }
 
 // Bounded on purpose: the tree is freed recursively (a depth without bound overflows the
@@ -125,6 +132,7 @@ TEST(TilesetMetadata, DeepNestingIsAnErrorAndRepeatsOneWarning) {
   for (int i = 0; i < 200; ++i)
     deep += "<a>";
   const Diagnostic d = only_error(read_text_as_metadata(dir, deep));
+  EXPECT_EQ(d.file, (dir / "metadata.xml").string());
   EXPECT_EQ(d.line, 2);
   EXPECT_EQ(d.message, "elements nested more than 100 deep (at <a>): not a tile set metadata file");
 
@@ -137,6 +145,8 @@ TEST(TilesetMetadata, DeepNestingIsAnErrorAndRepeatsOneWarning) {
   EXPECT_EQ(r.diagnostics.items()[0].line, 3);
   EXPECT_EQ(r.diagnostics.items()[0].message,
             "second <SRS> ignored (the one at line 2 is used); 3 more after it ignored too");
+  EXPECT_TRUE(has_warning(r.diagnostics, (dir / "metadata.xml").string(), 3,
+                          "second <SRS> ignored (the one at line 2 is used)"));
 }
 
 TEST(TilesetMetadata, MissingFile) {
@@ -194,6 +204,8 @@ TEST(TilesetMetadata, FailedWriteLeavesNothing) {
   const LocalFrame frame{*parse_crs("EPSG:32650"), {1, 2, 3}};
   const Diagnostics d = write_tileset_metadata(dir / "no-such-folder" / "metadata.xml", frame);
   ASSERT_EQ(d.error_count(), 1u);
+  EXPECT_TRUE(has_error(d, (dir / "no-such-folder" / "metadata.xml").string(), 0,
+                        "cannot write: No such file or directory"));
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 
