@@ -16,12 +16,7 @@ inline std::vector<std::string> messages(const Diagnostics& d) {
   return out;
 }
 
-// True when some message of `d` contains `text`.
-inline bool mentions(const Diagnostics& d, const std::string& text) {
-  for (const Diagnostic& x : d) {
-    if (x.message.find(text) != std::string::npos) return true;
-  }
-  return false;
-}
+// A failure test checks which diagnostic it got, not only some words of one:
+// testing::has_error / has_warning / each_is (test_support.hpp).
 
 }  // namespace semanticmesh::io

@@ -72,8 +72,8 @@ TEST(DurableFile, AWriteIntoAMissingFolderNamesTheFile) {
   TempDir dir;
   const fs::path path = dir / "no/such/a.txt";
   const std::string e = first_error(write_text_file(path, "x"));
-  EXPECT_EQ(e.rfind(path.string() + ": error: ", 0), 0u) << e;
-  EXPECT_NE(e.find("No such file or directory"), std::string::npos) << e;
+  EXPECT_EQ(e.rfind(path.string() + ": error: cannot write: No such file or directory", 0), 0u)
+      << e;
   EXPECT_FALSE(fs::exists(dir / "no"));
 }
 
@@ -143,7 +143,7 @@ TEST(DurableFile, AStreamedFileIsWholeOrNothing) {
       f.write(bytes_of(4096));
     e = first_error(f.commit());
   }
-  EXPECT_EQ(e.rfind((dir / "t.csv").string() + ": error: ", 0), 0u) << e;
+  EXPECT_EQ(e.rfind((dir / "t.csv").string() + ": error: write failed after ", 0), 0u) << e;
   EXPECT_NE(e.find("File too large"), std::string::npos) << e;
   EXPECT_FALSE(fs::exists(dir / "t.csv"));
   EXPECT_FALSE(fs::exists(dir / "t.csv.part"));
@@ -156,9 +156,16 @@ TEST(DurableFile, CreateFoldersMakesEveryLevelOrNamesWhatIsInTheWay) {
   EXPECT_TRUE(create_folders(dir / "a/b/c").empty());  // there already
   write_text(dir / "file", "x");
   const std::string e = first_error(create_folders(dir / "file/sub"));
-  EXPECT_EQ(e.rfind((dir / "file").string() + ": error: cannot create the folder", 0), 0u) << e;
+  EXPECT_EQ(e.rfind((dir / "file").string() +
+                        ": error: cannot create the folder: a file of that name is there",
+                    0),
+            0u)
+      << e;
   const std::string s = first_error(sync_folder(dir / "missing"));
-  EXPECT_EQ(s.rfind((dir / "missing").string() + ": error: ", 0), 0u) << s;
+  EXPECT_EQ(
+      s.rfind((dir / "missing").string() + ": error: cannot make the folder durable (fsync): ", 0),
+      0u)
+      << s;
 }
 
 }  // namespace

@@ -18,6 +18,9 @@ namespace semanticmesh::io {
 namespace {
 
 namespace fs = std::filesystem;
+using semanticmesh::testing::each_is;
+using semanticmesh::testing::has_error;
+using semanticmesh::testing::has_warning;
 using semanticmesh::testing::read_text;
 using semanticmesh::testing::TempDir;
 
@@ -507,6 +510,7 @@ TEST_F(GlbTest, EmbedsPngTexturesAsPng) {
 TEST_F(GlbTest, CornersWithoutTextureCoordinatesInATexturedPrimitiveAreAWarning) {
   soup.triangle_texcoords[4][2] = kNone;
   const Diagnostics d = write_glb(soup, out, options);
+  EXPECT_TRUE(each_is(d, Severity::Warning, out.string(), 0));
   EXPECT_EQ(messages(d), (std::vector<std::string>{
                              "1 face corners without texture coordinates, in primitives that "
                              "need them, were given (0, 0)"}));
@@ -518,7 +522,10 @@ TEST_F(GlbTest, MissingTextureIsAWarningAndTheMaterialGoesWithoutIt) {
   const Diagnostics d = write_glb(soup, out, options);
   EXPECT_FALSE(d.has_errors());
   EXPECT_EQ(d.warning_count(), 1u);
-  EXPECT_TRUE(mentions(d, "material 'facade' is written without its texture"));
+  // The warning names the texture that is missing, not the GLB.
+  EXPECT_TRUE(has_warning(d, texture.string(), 0,
+                          "cannot open: No such file or directory; material 'facade' is "
+                          "written without its texture"));
   EXPECT_TRUE(passes_gltf_validator(out));
   const tinygltf::Model m = load(out);
   EXPECT_TRUE(m.images.empty());
@@ -526,6 +533,7 @@ TEST_F(GlbTest, MissingTextureIsAWarningAndTheMaterialGoesWithoutIt) {
 
   testing::write_text(texture, "BM not an image glTF allows");
   const Diagnostics bmp = write_glb(soup, out, options);
+  EXPECT_TRUE(each_is(bmp, Severity::Warning, texture.string(), 0));
   EXPECT_EQ(messages(bmp), (std::vector<std::string>{
                                "not a JPEG or PNG file (the only texture formats glTF allows); "
                                "material 'facade' is written without its texture"}));
@@ -540,34 +548,44 @@ TEST_F(GlbTest, TheValidatorCatchesABrokenFile) {
   EXPECT_NE(std::string(r.message()).find("\"numErrors\""), std::string::npos) << r.message();
 }
 
+// The messages of a write_glb that failed, each checked to be an error naming `file`.
+std::vector<std::string> refused(const Diagnostics& d, const fs::path& file) {
+  EXPECT_TRUE(each_is(d, Severity::Error, file.string(), 0));
+  return messages(d);
+}
+
 TEST_F(GlbTest, ErrorsWriteNothing) {
   GlbOptions no_id = options;
   no_id.building_id.clear();
-  EXPECT_EQ(messages(write_glb(soup, out, no_id)),
+  EXPECT_EQ(refused(write_glb(soup, out, no_id), out),
             (std::vector<std::string>{
                 "no building id given: every feature of the GLB names its building"}));
 
   GlbOptions singular = options;
   singular.enu_rotation = {1, 0, 0, 2, 0, 0, 0, 0, 1};
-  EXPECT_EQ(write_glb(soup, out, singular).error_count(), 1u);
+  const Diagnostics singular_d = write_glb(soup, out, singular);
+  EXPECT_EQ(singular_d.error_count(), 1u);
+  EXPECT_TRUE(has_error(singular_d, out.string(), 0, "the ENU rotation is singular or not finite"));
 
-  EXPECT_EQ(messages(write_glb(MeshSoup{}, out, options)),
+  EXPECT_EQ(refused(write_glb(MeshSoup{}, out, options), out),
             (std::vector<std::string>{"the mesh has no faces: no GLB to write"}));
 
   MeshSoup bad = soup;
   bad.positions[3][1] = std::nan("");
-  EXPECT_EQ(messages(write_glb(bad, out, options)),
+  EXPECT_EQ(refused(write_glb(bad, out, options), out),
             (std::vector<std::string>{"vertex 4 has a non-finite coordinate"}));
 
   MeshSoup latin1 = soup;
   latin1.groups[0].name =
       "fa\xe7"
       "ade";
-  EXPECT_EQ(messages(write_glb(latin1, out, options)),
+  EXPECT_EQ(refused(write_glb(latin1, out, options), out),
             (std::vector<std::string>{"group name 'fa?ade' is not valid UTF-8 text"}));
 
   const Diagnostics no_dir = write_glb(soup, dir / "none" / "b.glb", options);
   EXPECT_EQ(no_dir.error_count(), 1u);
+  EXPECT_TRUE(has_error(no_dir, (dir / "none" / "b.glb").string(), 0,
+                        "cannot write: No such file or directory"));
   EXPECT_FALSE(fs::exists(out));
   EXPECT_FALSE(fs::exists(dir / "none"));
 }
@@ -576,7 +594,8 @@ TEST_F(GlbTest, FarFromTheAnchorIsAWarning) {
   options.enu_origin_local = {-20000, 0, 0};
   const Diagnostics d = write_glb(soup, out, options);
   EXPECT_FALSE(d.has_errors());
-  EXPECT_TRUE(mentions(d, "where float32 keeps less than a millimetre"));
+  EXPECT_TRUE(has_warning(d, out.string(), 0,
+                          "m from the ENU anchor, where float32 keeps less than a millimetre"));
 }
 
 }  // namespace

@@ -11,6 +11,8 @@ namespace semanticmesh::io {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::each_is;
+using testing::has_error;
 using testing::read_text;
 using testing::TempDir;
 using testing::write_text;
@@ -73,20 +75,31 @@ TEST(Jpeg, ReadsPngExactlyAndDropsAlpha) {
   EXPECT_EQ(messages(r.diagnostics),
             std::vector<std::string>{"alpha channel dropped: textures are read as RGB"});
   EXPECT_FALSE(r.diagnostics.has_errors());
+  EXPECT_TRUE(each_is(r.diagnostics, Severity::Warning, (dir / "t.png").string(), 0));
 }
 
 TEST(Jpeg, WriteErrorsLeaveNothing) {
   TempDir dir;
-  EXPECT_EQ(messages(write_jpeg(dir / "t.jpg", ImageRgb{})),
+  const std::string file = (dir / "t.jpg").string();
+  const Diagnostics empty = write_jpeg(dir / "t.jpg", ImageRgb{});
+  EXPECT_TRUE(each_is(empty, Severity::Error, file, 0));
+  EXPECT_EQ(messages(empty),
             std::vector<std::string>{"cannot write an empty image (0 x 0); nothing was written"});
   ImageRgb short_buffer = two_colour();
   short_buffer.pixels.pop_back();
-  EXPECT_EQ(messages(write_jpeg(dir / "t.jpg", short_buffer)),
+  const Diagnostics too_short = write_jpeg(dir / "t.jpg", short_buffer);
+  EXPECT_TRUE(each_is(too_short, Severity::Error, file, 0));
+  EXPECT_EQ(messages(too_short),
             std::vector<std::string>{
                 "image buffer has 6143 bytes, expected 64 x 32 x 3; nothing was written"});
-  EXPECT_EQ(messages(write_jpeg(dir / "t.jpg", two_colour(), 0)),
+  const Diagnostics quality = write_jpeg(dir / "t.jpg", two_colour(), 0);
+  EXPECT_TRUE(each_is(quality, Severity::Error, file, 0));
+  EXPECT_EQ(messages(quality),
             std::vector<std::string>{"JPEG quality 0 is outside 1..100; nothing was written"});
-  EXPECT_EQ(write_jpeg(dir / "none" / "t.jpg", two_colour()).error_count(), 1u);
+  const Diagnostics no_folder = write_jpeg(dir / "none" / "t.jpg", two_colour());
+  EXPECT_EQ(no_folder.error_count(), 1u);
+  EXPECT_TRUE(has_error(no_folder, (dir / "none" / "t.jpg").string(), 0,
+                        "cannot write: No such file or directory"));
   EXPECT_TRUE(fs::is_empty(dir.path()));
 }
 
@@ -95,10 +108,13 @@ TEST(Jpeg, ReadErrors) {
   Result<ImageRgb> r = read_image(dir / "none.jpg");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.diagnostics.items().at(0).file, (dir / "none.jpg").string());
+  EXPECT_TRUE(has_error(r.diagnostics, (dir / "none.jpg").string(), 0,
+                        "cannot open: No such file or directory"));
 
   write_text(dir / "t.bmp", "BM not really a bitmap");
   r = read_image(dir / "t.bmp");
   ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(each_is(r.diagnostics, Severity::Error, (dir / "t.bmp").string(), 0));
   EXPECT_EQ(messages(r.diagnostics),
             std::vector<std::string>{"not a JPEG or PNG file (textures must be one of the two)"});
 
@@ -106,6 +122,7 @@ TEST(Jpeg, ReadErrors) {
   write_text(dir / "cut.jpg", read_text(dir / "t.jpg").substr(0, 100));
   r = read_image(dir / "cut.jpg");
   ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(each_is(r.diagnostics, Severity::Error, (dir / "cut.jpg").string(), 0));
   EXPECT_EQ(
       messages(r.diagnostics),
       std::vector<std::string>{"truncated or corrupt JPEG file: it cannot be decoded (write it "
@@ -113,6 +130,7 @@ TEST(Jpeg, ReadErrors) {
   const std::string jpg = read_text(dir / "t.jpg");
   write_text(dir / "half.jpg", jpg.substr(0, jpg.size() / 2));
   r = read_image(dir / "half.jpg");
+  EXPECT_TRUE(each_is(r.diagnostics, Severity::Error, (dir / "half.jpg").string(), 0));
   EXPECT_EQ(
       messages(r.diagnostics),
       std::vector<std::string>{"truncated or corrupt JPEG file: it cannot be decoded (write it "
@@ -133,7 +151,7 @@ TEST(Image, ProblemIsFoundWithoutDecoding) {
   write_text(dir / "t.bmp", "BM not an image");
   EXPECT_EQ(image_problem(dir / "t.bmp"),
             "not a JPEG or PNG file (textures must be one of the two)");
-  EXPECT_NE(image_problem(dir / "none.jpg"), "");
+  EXPECT_EQ(image_problem(dir / "none.jpg"), "cannot open: No such file or directory");
 }
 
 }  // namespace

@@ -5,13 +5,14 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "io_test_helpers.hpp"
 #include "semanticmesh/io/tileset_json.hpp"
 #include "test_support.hpp"
 
 namespace semanticmesh::io {
 namespace {
 
+using semanticmesh::testing::each_is;
+using semanticmesh::testing::has_error;
 using semanticmesh::testing::read_text;
 using semanticmesh::testing::TempDir;
 
@@ -131,9 +132,13 @@ TEST(TilesetJson, BadNumbersAreRefusedAndNothingIsWritten) {
   root.geometric_error = -1;
   Diagnostics d = write_tileset_json(dir / "t.json", root);
   EXPECT_EQ(d.error_count(), 4u);  // the tileset's error is the root's too
-  EXPECT_TRUE(mentions(d, "root.children[1].children[0]: a transform number is not finite"));
-  EXPECT_TRUE(mentions(d, "root.children[1]: region south above north"));
-  EXPECT_TRUE(mentions(d, "root: geometric error is negative"));
+  const std::string file = (dir / "t.json").string();
+  EXPECT_TRUE(each_is(d, Severity::Error, file, 0));
+  EXPECT_TRUE(
+      has_error(d, file, 0, "root.children[1].children[0]: a transform number is not finite"));
+  EXPECT_TRUE(has_error(d, file, 0, "root.children[1]: region south above north"));
+  EXPECT_TRUE(has_error(d, file, 0, "root: geometric error is negative"));
+  EXPECT_TRUE(has_error(d, file, 0, "the tileset's geometric error must be a finite number >= 0"));
   EXPECT_FALSE(std::filesystem::exists(dir / "t.json"));
   EXPECT_FALSE(std::filesystem::exists(dir / "t.json.part"));
 }
@@ -143,6 +148,8 @@ TEST(TilesetJson, UnwritablePathIsAnError) {
   semanticmesh::testing::write_text(dir / "file", "x");
   Diagnostics d = write_tileset_json(dir / "file" / "tileset.json", small_tree());
   EXPECT_TRUE(d.has_errors());
+  EXPECT_TRUE(
+      has_error(d, (dir / "file" / "tileset.json").string(), 0, "cannot write: Not a directory"));
 }
 
 }  // namespace
