@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "semanticmesh/core/frame.hpp"
 #include "semanticmesh/core/text.hpp"
+#include "test_support.hpp"
 
 namespace semanticmesh {
 namespace {
@@ -34,14 +36,44 @@ TEST(Frame, KeepsWkt) {
   EXPECT_EQ(to_string(*c), wkt);
 }
 
-TEST(Frame, RejectsBadSrsWithAMessageThatSaysWhatToWrite) {
-  for (const char* bad :
-       {"EPSG:abc", "EPSG:-5", "EPSG:", "ENU:100,0", "ENU:48", "ENU:a,b", "UTM50", ""}) {
-    const Result<Crs> c = parse_crs(bad);
-    EXPECT_FALSE(c.ok()) << bad;
-    ASSERT_EQ(c.diagnostics.error_count(), 1u) << bad;
-    EXPECT_NE(c.diagnostics.items()[0].message.find("expected"), std::string::npos) << bad;
+// A text a parser refuses, and what its one error says. A text, not a file: the error
+// names no file or line (the reader of the file the text is in adds them).
+struct Refused {
+  const char* text;
+  const char* says;
+};
+
+template <class Parse>
+void expect_refused(Parse parse, const std::vector<Refused>& cases) {
+  for (const Refused& bad : cases) {
+    const auto r = parse(bad.text);
+    EXPECT_FALSE(r.ok()) << bad.text;
+    EXPECT_EQ(r.diagnostics.error_count(), 1u) << bad.text;
+    EXPECT_TRUE(testing::has_error(r.diagnostics, "", 0, bad.says));
   }
+}
+
+TEST(Frame, RejectsBadSrsWithAMessageThatSaysWhatToWrite) {
+  expect_refused(
+      parse_crs,
+      {
+          {"EPSG:abc",
+           "invalid EPSG code in SRS 'EPSG:abc': expected EPSG:<positive "
+           "integer>"},
+          {"EPSG:-5",
+           "invalid EPSG code in SRS 'EPSG:-5': expected EPSG:<positive "
+           "integer>"},
+          {"EPSG:", "invalid EPSG code in SRS 'EPSG:': expected EPSG:<positive integer>"},
+          {"ENU:100,0", "invalid ENU SRS 'ENU:100,0': expected ENU:<lat>,<lon> in degrees"},
+          {"ENU:48", "invalid ENU SRS 'ENU:48': expected ENU:<lat>,<lon> in degrees"},
+          {"ENU:a,b", "invalid ENU SRS 'ENU:a,b': expected ENU:<lat>,<lon> in degrees"},
+          {"UTM50",
+           "unknown SRS 'UTM50': expected EPSG:<code>, ENU:<lat>,<lon> or a "
+           "WKT definition"},
+          {"",
+           "unknown SRS '': expected EPSG:<code>, ENU:<lat>,<lon> or a WKT "
+           "definition"},
+      });
 }
 
 TEST(Frame, ParsesOriginsExactly) {
@@ -55,12 +87,16 @@ TEST(Frame, ParsesOriginsExactly) {
 }
 
 TEST(Frame, RejectsOriginsThatAreNotThreeFiniteNumbers) {
-  const Result<Vec3> two = parse_origin("1,2");
-  ASSERT_FALSE(two.ok());
-  EXPECT_NE(two.diagnostics.items()[0].message.find("got 2 values"), std::string::npos);
-  EXPECT_FALSE(parse_origin("1,nan,3").ok());
-  EXPECT_FALSE(parse_origin("1,2,3,4").ok());
-  EXPECT_FALSE(parse_origin("1,2,x").ok());
+  expect_refused(
+      parse_origin,
+      {
+          {"1,2", "invalid origin '1,2': expected three finite numbers x,y,z (got 2 values)"},
+          {"1,nan,3",
+           "invalid origin '1,nan,3': expected three finite numbers x,y,z (got 3 values)"},
+          {"1,2,3,4",
+           "invalid origin '1,2,3,4': expected three finite numbers x,y,z (got 4 values)"},
+          {"1,2,x", "invalid origin '1,2,x': expected three finite numbers x,y,z (got 3 values)"},
+      });
 }
 
 TEST(Text, ShortestFormattingReadsBackBitExact) {

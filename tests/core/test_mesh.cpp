@@ -92,12 +92,19 @@ TEST(Mesh, RefusesANonManifoldSoupAndSaysHowToRepair) {
   const std::string& msg = built.diagnostics.items().at(0).message;
   EXPECT_NE(msg.find("1 non-manifold edges"), std::string::npos) << msg;
   EXPECT_NE(msg.find("--repair"), std::string::npos) << msg;
+  // A mesh in memory: no file or line (the caller that read it names them).
+  EXPECT_EQ(built.diagnostics.error_count(), 1u);
+  EXPECT_TRUE(testing::has_error(built.diagnostics, "", 0,
+                                 "not an oriented 2-manifold (1 non-manifold edges, "));
 }
 
 TEST(Mesh, RefusesOutOfRangeIndices) {
   MeshSoup s = testing::grid_soup(1, 1);
   s.triangles[0][2] = 99;
-  EXPECT_FALSE(build_mesh(s).ok());
+  const Result<Mesh> built = build_mesh(s);
+  EXPECT_FALSE(built.ok());
+  EXPECT_TRUE(testing::has_error(built.diagnostics, "", 0,
+                                 "inconsistent mesh data: face 0: position index out of range"));
 }
 
 }  // namespace

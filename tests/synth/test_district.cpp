@@ -20,6 +20,7 @@ namespace semanticmesh::synth {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::has_error;
 using testing::TempDir;
 
 SynthOptions small(int buildings = 12) {
@@ -289,14 +290,23 @@ TEST(Synth, RejectsBadOptionsAndForeignFolders) {
   TempDir dir;
   SynthOptions o = small(2);
   o.tile_size = 1;
-  EXPECT_FALSE(write_district(dir / "x", o).ok());
+  // Options, not files: no file or line.
+  const Result<SynthSummary> tile = write_district(dir / "x", o);
+  EXPECT_FALSE(tile.ok());
+  EXPECT_TRUE(
+      has_error(tile.diagnostics, "", 0, "--tile-size must be between 10 and 10000 metres"));
   o = small(2);
   o.bad_placements = 2;
-  EXPECT_FALSE(write_district(dir / "x", o).ok());
+  const Result<SynthSummary> bad = write_district(dir / "x", o);
+  EXPECT_FALSE(bad.ok());
+  EXPECT_TRUE(has_error(bad.diagnostics, "", 0,
+                        "--bad-placements is a fraction of the valid placements, between 0 and 1"));
   testing::write_text(dir / "precious.txt", "keep me");
   Result<SynthSummary> r = write_district(dir.path(), small(2));
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.diagnostics.items()[0].message.find("not a synth output"), std::string::npos);
+  EXPECT_TRUE(has_error(r.diagnostics, dir.path().string(), 0,
+                        "the folder is not empty and is not a synth output"));
   EXPECT_TRUE(fs::exists(dir / "precious.txt"));
   // An earlier output is replaced whole: no tile of a larger district survives.
   ASSERT_TRUE(write_district(dir / "y", small(30)).ok());

@@ -23,6 +23,7 @@ namespace semanticmesh::synth {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::has_error;
 using testing::TempDir;
 
 constexpr double kPi = 3.141592653589793;
@@ -185,12 +186,21 @@ TEST(Photogrammetric, FacadeKindsOptionChoosesTheKinds) {
   const std::string message = bad.diagnostics.items()[0].message;
   EXPECT_NE(message.find("'glass'"), std::string::npos) << message;
   EXPECT_NE(message.find("planar, curved, noisy, photogrammetric"), std::string::npos) << message;
-  EXPECT_FALSE(parse_facade_kinds(" , ").ok());
+  // An option, not a file: no file or line.
+  EXPECT_TRUE(has_error(bad.diagnostics, "", 0,
+                        "--facade-kinds: unknown kind 'glass' (valid: planar, curved, noisy, "
+                        "photogrammetric)"));
+  const Result<std::vector<FacadeKind>> empty = parse_facade_kinds(" , ");
+  EXPECT_FALSE(empty.ok());
+  EXPECT_EQ(empty.diagnostics.error_count(), 2u);  // one per empty name
+  EXPECT_TRUE(has_error(empty.diagnostics, "", 0, "--facade-kinds: unknown kind '' (valid: "));
 
   TempDir dir;
   SynthOptions none = photogrammetric(2);
   none.facade_kinds.clear();
-  EXPECT_FALSE(write_district(dir / "x", none).ok());
+  const Result<SynthSummary> refused = write_district(dir / "x", none);
+  EXPECT_FALSE(refused.ok());
+  EXPECT_TRUE(has_error(refused.diagnostics, "", 0, "--facade-kinds must name at least one kind"));
   // Only straight-wall kinds: no arc or cylinder shapes are drawn.
   SynthOptions planar = photogrammetric(16);
   planar.facade_kinds = {FacadeKind::Planar};

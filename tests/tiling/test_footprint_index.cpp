@@ -6,6 +6,7 @@
 
 #include "semanticmesh/tiling/footprint_index.hpp"
 #include "semanticmesh/tiling/geodesy.hpp"
+#include "test_support.hpp"
 
 namespace semanticmesh::tiling {
 namespace {
@@ -91,6 +92,9 @@ TEST(FootprintIndex, FootprintsAreBroughtIntoTheTileFrame) {
   Result<FootprintSet> assumed = footprints_in_frame(bare, utm);
   ASSERT_TRUE(assumed.ok());
   EXPECT_EQ(assumed.diagnostics.warning_count(), 1u);
+  EXPECT_TRUE(testing::has_warning(assumed.diagnostics, "", 0,
+                                   "the footprints carry no CRS: taken to be in the tile set's "
+                                   "(EPSG:32650)"));
   EXPECT_EQ(assumed->footprints[0].polygons[0].outer[0], (Point2{10, 20}));
 }
 

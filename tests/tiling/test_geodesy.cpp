@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "semanticmesh/tiling/geodesy.hpp"
+#include "test_support.hpp"
 
 namespace semanticmesh::tiling {
 namespace {
@@ -67,6 +68,8 @@ TEST(Geodesy, UnknownCrsIsAnError) {
   Result<FrameToGlobe> t = FrameToGlobe::create(frame("EPSG:999999"));
   ASSERT_FALSE(t.ok());
   EXPECT_NE(t.diagnostics.items()[0].message.find("PROJ does not know"), std::string::npos);
+  // A frame, not a file: no file or line (the reader of the frame's file names them).
+  EXPECT_TRUE(testing::has_error(t.diagnostics, "", 0, "PROJ does not know the CRS 'EPSG:999999'"));
 }
 
 }  // namespace

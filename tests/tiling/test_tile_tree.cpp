@@ -11,6 +11,7 @@
 #include "semanticmesh/tiling/enu_anchor.hpp"
 #include "semanticmesh/tiling/geodesy.hpp"
 #include "semanticmesh/tiling/tile_tree.hpp"
+#include "test_support.hpp"
 
 namespace semanticmesh::tiling {
 namespace {
@@ -157,6 +158,7 @@ TEST(EnuAnchor, UnknownCrsIsAnError) {
   Result<EnuAnchor> a = enu_anchor({*parse_crs("EPSG:999999"), {0, 0, 0}}, {0, 0, 0});
   EXPECT_FALSE(a.ok());
   EXPECT_TRUE(a.diagnostics.has_errors());
+  EXPECT_TRUE(testing::has_error(a.diagnostics, "", 0, "PROJ does not know the CRS 'EPSG:999999'"));
 }
 
 // A district in UTM: nx x ny buildings on 32 m lots, each anchored at its footprint's
@@ -341,13 +343,20 @@ TEST(TileTree, ContentsAtOnePointStopTheSplitting) {
 }
 
 TEST(TileTree, BadContentsAreErrors) {
-  EXPECT_FALSE(build_tile_tree({}).ok());
+  const Result<TilesetNode> none = build_tile_tree({});
+  EXPECT_FALSE(none.ok());
+  EXPECT_TRUE(testing::has_error(none.diagnostics, "", 0, "a tileset needs at least one content"));
   std::vector<TileContent> contents = district(2, 1);
   contents[1].uri = contents[0].uri;
   contents[2].box_min[1] = std::nan("");
   Result<TilesetNode> r = build_tile_tree(contents);
   EXPECT_FALSE(r.ok());
   EXPECT_EQ(r.diagnostics.error_count(), 2u);
+  EXPECT_TRUE(
+      testing::has_error(r.diagnostics, "", 0, "content 1 'buildings/b100.glb': uri repeated"));
+  EXPECT_TRUE(testing::has_error(r.diagnostics, "", 0,
+                                 "content 2 'remainder/Tile_+000_+000.glb': a number in its box, "
+                                 "transform or error is not finite"));
 }
 
 }  // namespace
