@@ -21,6 +21,7 @@ namespace semanticmesh {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::failed_with;
 using testing::read_text;
 using testing::run_semanticmesh;
 using testing::TempDir;
@@ -150,34 +151,31 @@ TEST(View, AMovedFolderIsServedTheSame) {
 
 TEST(View, RefusesWhatItCannotShowAndSaysWhatToDo) {
   Site site;
-  auto err_of = [](const std::vector<std::string>& args) {
-    const auto r = run_semanticmesh(args);
-    EXPECT_EQ(r.exit_code, 1) << r.err;
-    return r.err;
-  };
   const std::string cesium = (site.dir / "cesium").string();
-  EXPECT_NE(
-      err_of({"view", (site.dir / "nowhere").string(), "--cesium", cesium}).find("not a folder"),
-      std::string::npos);
+  const fs::path nowhere = site.dir / "nowhere";
+  EXPECT_TRUE(failed_with(run_semanticmesh({"view", nowhere.string(), "--cesium", cesium}), 1,
+                          nowhere.string(), 0,
+                          "not a folder (give the --out folder of `semanticmesh run`)"));
   fs::remove(site.dir / "run/tileset.json");
-  EXPECT_NE(err_of({"view", (site.dir / "run").string(), "--cesium", cesium})
-                .find("tileset.json: error: not found: the viewer shows 3D Tiles; run "
-                      "`semanticmesh run ... --formats obj,glb,3dtiles`"),
-            std::string::npos);
+  EXPECT_TRUE(
+      failed_with(run_semanticmesh({"view", (site.dir / "run").string(), "--cesium", cesium}), 1,
+                  (site.dir / "run/tileset.json").string(), 0,
+                  "not found: the viewer shows 3D Tiles; run `semanticmesh run ... "
+                  "--formats obj,glb,3dtiles`"));
   write_text(site.dir / "run/tileset.json", "{}");
-  EXPECT_NE(
-      err_of({"view", (site.dir / "run").string(), "--cesium", (site.dir / "no-cesium").string()})
-          .find("no CesiumJS build there: scripts/setup installs it"),
-      std::string::npos);
-  // A port in use.
+  EXPECT_TRUE(failed_with(run_semanticmesh({"view", (site.dir / "run").string(), "--cesium",
+                                            (site.dir / "no-cesium").string()}),
+                          1, (site.dir / "no-cesium/Cesium.js").string(), 0,
+                          "no CesiumJS build there: scripts/setup installs it"));
+  // A port in use: not a file's problem, so no file is named.
   ViewServer first(site.args());
   ASSERT_GT(first.port(), 0);
   std::vector<std::string> second{"view"};
   for (const std::string& a : site.args())
     second.push_back(a);
   second.insert(second.end(), {"--port", std::to_string(first.port())});
-  EXPECT_NE(err_of(second).find("cannot listen on 127.0.0.1:" + std::to_string(first.port())),
-            std::string::npos);
+  EXPECT_TRUE(failed_with(run_semanticmesh(second), 1, "", 0,
+                          "cannot listen on 127.0.0.1:" + std::to_string(first.port())));
   EXPECT_EQ(run_semanticmesh({"view", "--help"}).exit_code, 0);
 }
 
