@@ -2,7 +2,6 @@
 // paper's section 4.4, from the same input, measured by the same rules (compare.hpp),
 // written as CSV and as a Markdown table.
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -12,6 +11,7 @@
 #include "commands.hpp"
 #include "semanticmesh/app/cli.hpp"
 #include "semanticmesh/core/geometry.hpp"
+#include "semanticmesh/core/stopwatch.hpp"
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/eval/compare.hpp"
@@ -134,30 +134,217 @@ MeshSoup snapshot(const MeshSoup& out, const Placement& p, const std::vector<Com
   return s;
 }
 
-int run_compare(const CompareArgs& a) {
+// The methods, and the reference beta is measured against (given, or declined with
+// --no-reference), checked before anything is read. Empty, the message printed, when they
+// cannot be used.
+std::vector<MethodSpec> checked_methods(const CompareArgs& a) {
   std::string error;
-  const std::vector<MethodSpec> methods = parse_methods(a.methods, a.voxel_sizes, error);
+  std::vector<MethodSpec> methods = parse_methods(a.methods, a.voxel_sizes, error);
   if (methods.empty()) {
     std::cerr << "error: " << error << "\n";
-    return kExitUsageError;
+    return {};
   }
   if (a.input.reference.empty() && !a.no_reference) {
     std::cerr << "error: --reference R.obj is missing (the exact reference beta is measured "
                  "against; --no-reference for a mesh without one)\n";
-    return kExitUsageError;
+    return {};
   }
   if (!a.input.reference.empty() && a.no_reference) {
     std::cerr << "error: --reference and --no-reference exclude each other\n";
-    return kExitUsageError;
+    return {};
   }
   if (!a.input.reference.empty() && !fs::exists(a.input.reference)) {
     std::cerr << "error: --reference " << a.input.reference << ": no such file\n";
-    return kExitUsageError;
+    return {};
   }
+  return methods;
+}
+
+// The --snapshot placements, and their snapshots/<id>/ folders under --out.
+class Snapshots {
+ public:
+  // An id that is not one of the building's placements is said and skipped.
+  Snapshots(const CompareArgs& a, const pipeline::BuildingInput& in, const Selection& selection,
+            const std::string& building)
+      : folder_(fs::path(a.out) / "snapshots"), library_(in.library) {
+    std::vector<std::string> ids;
+    for (std::string_view s : split(a.snapshots, ",")) {
+      if (!trim(s).empty()) ids.emplace_back(trim(s));
+    }
+    for (const std::string& id : ids) {
+      bool found = false;
+      for (size_t k = 0; k < selection.placements.size() && !found; ++k) {
+        if (in.local[selection.placements[k]].id == id) {
+          placements_.push_back(&in.local[selection.placements[k]]);
+          found = true;
+        }
+      }
+      if (!found)
+        std::cerr << "warning: --snapshot " << id << ": not a placement of " << building << "\n";
+    }
+  }
+
+  // `soup` around each placement as snapshots/<id>/<file>, `what` naming it in the file's
+  // comment. False when one cannot be written (the diagnostics printed).
+  bool write(const MeshSoup& soup, const std::string& what, const std::string& file) const {
+    for (const Placement* p : placements_) {
+      const fs::path dir = folder_ / p->id;
+      std::error_code ec;  // a folder that cannot be made shows as the write's error
+      fs::create_directories(dir, ec);
+      io::ObjWriteOptions w;
+      w.write_mtl = false;
+      w.comment = what + " around " + p->id + " (x right, y up, z out, metres)";
+      const Diagnostics d = io::write_obj(snapshot(soup, *p, library_), dir / file, w);
+      print_diagnostics(d);
+      if (d.has_errors()) return false;
+    }
+    return true;
+  }
+
+ private:
+  fs::path folder_;
+  const std::vector<Component>& library_;
+  std::vector<const Placement*> placements_;  // in the order given
+};
+
+// The method's whole output as meshes/<slug>.obj (--meshes). False when it cannot be
+// written (the diagnostics printed).
+bool write_method_mesh(const CompareArgs& a, const MethodSpec& spec, const MeshSoup& out) {
+  const fs::path folder = fs::path(a.out) / "meshes";
+  std::error_code ec;  // the write says so when the folder cannot be made
+  fs::create_directories(folder, ec);
+  io::ObjWriteOptions w;
+  w.comment = spec.label + " by semanticmesh compare";
+  const Diagnostics d = io::write_obj(out, folder / (spec.slug + ".obj"), w);
+  print_diagnostics(d);
+  return !d.has_errors();
+}
+
+// What the method had to do first, and what was left out of its measures.
+std::string method_note(const MethodRun& run) {
+  std::string note = run.note;
+  if (run.closing_faces)
+    note += "; " + std::to_string(run.closing_faces) + " closing faces left out";
+  return note;
+}
+
+// compare.csv, components.csv and compare.md, a row (or a placement's rows) per method as
+// each is measured.
+class CompareTables {
+ public:
+  CompareTables(const std::string& building, const std::string& command) : building_(building) {
+    md_ = "# compare: " + building + "\n\n```\n" + command + "\n```\n\n";
+    md_ +=
+        "| method | intact / all | success | alpha | beta comp. mean (m) | beta comp. max (m) | "
+        "beta building (m) | beta away (m) | gamma | q near | q near min | slivers near | "
+        "q surface near | slivers surface near | s / comp. |\n";
+    md_ += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  }
+
+  // The method's row, its placements' rows and its note.
+  void add(const MethodRun& run, const MethodMetrics& m, const pipeline::BuildingInput& in,
+           const Selection& selection) {
+    const std::string note = method_note(run);
+    add_method_row(run, m, in.input_faces, note);
+    for (size_t k = 0; k < selection.placements.size(); ++k)
+      add_component_row(run.spec, in.local[selection.placements[k]], run.components[k],
+                        m.components[k]);
+    add_table_row(run.spec, m);
+    if (!note.empty()) notes_ += "- " + run.spec.label + ": " + note + "\n";
+  }
+
+  // The table with the methods' notes under it, as compare.md and stdout show it.
+  std::string markdown() const { return md_ + "\n" + notes_; }
+
+  // False when a file cannot be written (the diagnostics printed).
+  bool write(const fs::path& out) const {
+    const std::string md = markdown();
+    for (const auto& [name, text] :
+         {std::pair<const char*, const std::string*>{"compare.csv", &csv_},
+          {"components.csv", &components_csv_},
+          {"compare.md", &md}}) {
+      const Diagnostics d = io::write_text_file(out / name, *text);
+      print_diagnostics(d);
+      if (d.has_errors()) return false;
+    }
+    return true;
+  }
+
+ private:
+  // compare.csv: the method's totals.
+  void add_method_row(const MethodRun& run, const MethodMetrics& m, size_t input_faces,
+                      const std::string& note) {
+    csv_ += csv_field(building_) + "," + csv_field(run.spec.label) + "," +
+            std::to_string(m.placements) + "," + std::to_string(m.fused) + "," +
+            std::to_string(m.rejected) + "," + std::to_string(m.failed) + "," +
+            std::to_string(m.intact) + "," + csv_number(m.success_rate) + "," +
+            csv_number(m.alpha) + "," + csv_number(m.beta_component_mean) + "," +
+            csv_number(m.beta_component_max) + "," + std::to_string(m.beta_measured) + "," +
+            csv_number(m.beta_building) + "," + csv_number(m.beta_away) + "," +
+            csv_number(m.gamma) + "," + std::to_string(input_faces) + "," +
+            std::to_string(m.faces_out) + "," + csv_number(m.quality_mean) + "," +
+            csv_number(m.quality_min) + "," + std::to_string(m.slivers) + "," +
+            std::to_string(m.near_faces) + "," + csv_number(m.near_quality_mean) + "," +
+            csv_number(m.near_quality_min) + "," + std::to_string(m.near_slivers) + "," +
+            std::to_string(m.surface_faces) + "," + csv_number(m.surface_quality_mean) + "," +
+            std::to_string(m.surface_slivers) + "," + std::to_string(m.component_slivers) + "," +
+            csv_number(m.seconds_per_component) + "," + csv_number(run.setup_seconds) + "," +
+            csv_number(m.seconds_total) + "," + csv_field(note) + "\n";
+  }
+
+  // components.csv: what became of one placement.
+  void add_component_row(const MethodSpec& spec, const Placement& p, const ComponentOutcome& o,
+                         const ComponentMetrics& c) {
+    components_csv_ += csv_field(building_) + "," + csv_field(spec.label) + "," + csv_field(p.id) +
+                       "," + csv_field(p.component) + "," + csv_field(o.group) + "," +
+                       fusion::status_name(o.status) + "," + (c.intact ? "1" : "0") + "," +
+                       std::to_string(c.group_faces) + "," + csv_number(c.near_quality) + "," +
+                       csv_number(c.alpha) + "," + csv_number(c.beta) + "," +
+                       csv_number(o.seconds) + "," + o.frames + "," + csv_field(o.reason) + "," +
+                       fusion::failure_name(o.failure) + "\n";
+  }
+
+  // compare.md: the totals a reader compares methods by.
+  void add_table_row(const MethodSpec& spec, const MethodMetrics& m) {
+    md_ += "| " + spec.label + " | " + std::to_string(m.intact) + " / " +
+           std::to_string(m.placements) + " | " + md_number(m.success_rate) + " | " +
+           md_number(m.alpha) + " | " + md_number(m.beta_component_mean) + " | " +
+           md_number(m.beta_component_max) + " | " + md_number(m.beta_building) + " | " +
+           md_number(m.beta_away) + " | " + md_number(m.gamma) + " | " +
+           md_number(m.near_quality_mean) + " | " + md_number(m.near_quality_min) + " | " +
+           std::to_string(m.near_slivers) + " | " + md_number(m.surface_quality_mean) + " | " +
+           std::to_string(m.surface_slivers) + " | " + md_number(m.seconds_per_component) + " |\n";
+  }
+
+  std::string building_;
+  std::string csv_ =
+      "building,method,placements,fused,rejected,failed,intact,success_rate,alpha,"
+      "beta_component_mean,beta_component_max,beta_measured,beta_building,beta_away,gamma,"
+      "faces_in,faces_out,quality_mean,quality_min,slivers,near_faces,near_quality_mean,"
+      "near_quality_min,near_slivers,surface_faces,surface_quality_mean,surface_slivers,"
+      "component_slivers,seconds_per_component,setup_seconds,seconds_total,note\n";
+  std::string components_csv_ =
+      "building,method,placement,component,group,status,intact,group_faces,near_quality,alpha,"
+      "beta,seconds,frames,reason,failure\n";
+  std::string md_, notes_;
+};
+
+// One method's progress line on stderr, its wall time including the measures.
+void print_method_done(const MethodSpec& spec, const MethodMetrics& m, double wall) {
+  std::cerr << "compare: " << spec.label << ": " << m.intact << " of " << m.placements
+            << " intact (" << m.fused << " fused, " << m.rejected << " rejected, " << m.failed
+            << " failed), " << format_double(std::round(wall * 10) / 10) << " s with measures\n";
+}
+
+// Each method in turn on the same input, its measures and snapshots written as it ends;
+// the tables once all have run.
+int run_compare(const CompareArgs& a) {
+  const std::vector<MethodSpec> methods = checked_methods(a);
+  if (methods.empty()) return kExitUsageError;
   int status = kExitOk;
-  std::optional<pipeline::BuildingInput> loaded = load_building_input(a.input, status);
+  const std::optional<pipeline::BuildingInput> loaded = load_building_input(a.input, status);
   if (!loaded) return status;
-  pipeline::BuildingInput& in = *loaded;
+  const pipeline::BuildingInput& in = *loaded;
   const Selection selection = select_placements(in, a.input.building, a.input.max_distance);
   const std::string building =
       a.input.building.empty() ? fs::path(a.input.mesh).stem().string() : a.input.building;
@@ -170,135 +357,23 @@ int run_compare(const CompareArgs& a) {
     std::cerr << a.out << ": error: cannot create the folder: " << ec.message() << "\n";
     return kExitInputError;
   }
-  std::vector<std::string> snapshot_ids;
-  for (std::string_view s : split(a.snapshots, ",")) {
-    if (!trim(s).empty()) snapshot_ids.emplace_back(trim(s));
-  }
-  std::vector<size_t> snapshot_of;  // index into selection.placements
-  for (const std::string& id : snapshot_ids) {
-    bool found = false;
-    for (size_t k = 0; k < selection.placements.size() && !found; ++k) {
-      if (in.local[selection.placements[k]].id == id) {
-        snapshot_of.push_back(k);
-        found = true;
-      }
-    }
-    if (!found)
-      std::cerr << "warning: --snapshot " << id << ": not a placement of " << building << "\n";
-  }
-
+  const Snapshots snapshots(a, in, selection, building);
   // The input around each snapshot placement, to see what each method started from.
-  for (size_t k : snapshot_of) {
-    const Placement& p = in.local[selection.placements[k]];
-    const fs::path dir = fs::path(a.out) / "snapshots" / p.id;
-    fs::create_directories(dir, ec);
-    io::ObjWriteOptions w;
-    w.write_mtl = false;
-    w.comment = "the input around " + p.id + " (x right, y up, z out, metres)";
-    const Diagnostics d = io::write_obj(snapshot(in.soup, p, in.library), dir / "input.obj", w);
-    print_diagnostics(d);
-    if (d.has_errors()) return kExitInputError;
-  }
+  if (!snapshots.write(in.soup, "the input", "input.obj")) return kExitInputError;
 
-  std::string csv =
-      "building,method,placements,fused,rejected,failed,intact,success_rate,alpha,"
-      "beta_component_mean,beta_component_max,beta_measured,beta_building,beta_away,gamma,"
-      "faces_in,faces_out,quality_mean,quality_min,slivers,near_faces,near_quality_mean,"
-      "near_quality_min,near_slivers,surface_faces,surface_quality_mean,surface_slivers,"
-      "component_slivers,seconds_per_component,setup_seconds,seconds_total,note\n";
-  std::string components_csv =
-      "building,method,placement,component,group,status,intact,group_faces,near_quality,alpha,"
-      "beta,seconds,frames,reason,failure\n";
-  const std::string command = command_line(a);
-  std::string md = "# compare: " + building + "\n\n```\n" + command + "\n```\n\n";
-  md +=
-      "| method | intact / all | success | alpha | beta comp. mean (m) | beta comp. max (m) | "
-      "beta building (m) | beta away (m) | gamma | q near | q near min | slivers near | "
-      "q surface near | slivers surface near | s / comp. |\n";
-  md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  std::string notes;
+  CompareTables tables(building, command_line(a));
   Closing closing;
   for (const MethodSpec& spec : methods) {
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = Clock::now();
     const MethodRun run = run_method(spec, in, selection, closing);
     const MethodMetrics m = measure(run, in, selection);
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::cerr << "compare: " << spec.label << ": " << m.intact << " of " << m.placements
-              << " intact (" << m.fused << " fused, " << m.rejected << " rejected, " << m.failed
-              << " failed), " << format_double(std::round(wall * 10) / 10) << " s with measures\n";
-    std::string note = run.note;
-    if (run.closing_faces)
-      note += "; " + std::to_string(run.closing_faces) + " closing faces left out";
-    csv += csv_field(building) + "," + csv_field(spec.label) + "," + std::to_string(m.placements) +
-           "," + std::to_string(m.fused) + "," + std::to_string(m.rejected) + "," +
-           std::to_string(m.failed) + "," + std::to_string(m.intact) + "," +
-           csv_number(m.success_rate) + "," + csv_number(m.alpha) + "," +
-           csv_number(m.beta_component_mean) + "," + csv_number(m.beta_component_max) + "," +
-           std::to_string(m.beta_measured) + "," + csv_number(m.beta_building) + "," +
-           csv_number(m.beta_away) + "," + csv_number(m.gamma) + "," +
-           std::to_string(in.input_faces) + "," + std::to_string(m.faces_out) + "," +
-           csv_number(m.quality_mean) + "," + csv_number(m.quality_min) + "," +
-           std::to_string(m.slivers) + "," + std::to_string(m.near_faces) + "," +
-           csv_number(m.near_quality_mean) + "," + csv_number(m.near_quality_min) + "," +
-           std::to_string(m.near_slivers) + "," + std::to_string(m.surface_faces) + "," +
-           csv_number(m.surface_quality_mean) + "," + std::to_string(m.surface_slivers) + "," +
-           std::to_string(m.component_slivers) + "," + csv_number(m.seconds_per_component) + "," +
-           csv_number(run.setup_seconds) + "," + csv_number(m.seconds_total) + "," +
-           csv_field(note) + "\n";
-    for (size_t k = 0; k < selection.placements.size(); ++k) {
-      const Placement& p = in.local[selection.placements[k]];
-      const ComponentOutcome& o = run.components[k];
-      const ComponentMetrics& c = m.components[k];
-      components_csv += csv_field(building) + "," + csv_field(spec.label) + "," + csv_field(p.id) +
-                        "," + csv_field(p.component) + "," + csv_field(o.group) + "," +
-                        fusion::status_name(o.status) + "," + (c.intact ? "1" : "0") + "," +
-                        std::to_string(c.group_faces) + "," + csv_number(c.near_quality) + "," +
-                        csv_number(c.alpha) + "," + csv_number(c.beta) + "," +
-                        csv_number(o.seconds) + "," + o.frames + "," + csv_field(o.reason) + "," +
-                        fusion::failure_name(o.failure) + "\n";
-    }
-    md += "| " + spec.label + " | " + std::to_string(m.intact) + " / " +
-          std::to_string(m.placements) + " | " + md_number(m.success_rate) + " | " +
-          md_number(m.alpha) + " | " + md_number(m.beta_component_mean) + " | " +
-          md_number(m.beta_component_max) + " | " + md_number(m.beta_building) + " | " +
-          md_number(m.beta_away) + " | " + md_number(m.gamma) + " | " +
-          md_number(m.near_quality_mean) + " | " + md_number(m.near_quality_min) + " | " +
-          std::to_string(m.near_slivers) + " | " + md_number(m.surface_quality_mean) + " | " +
-          std::to_string(m.surface_slivers) + " | " + md_number(m.seconds_per_component) + " |\n";
-    if (!note.empty()) notes += "- " + spec.label + ": " + note + "\n";
-
-    for (size_t k : snapshot_of) {
-      const Placement& p = in.local[selection.placements[k]];
-      const fs::path dir = fs::path(a.out) / "snapshots" / p.id;
-      fs::create_directories(dir, ec);
-      io::ObjWriteOptions w;
-      w.write_mtl = false;
-      w.comment = spec.label + " around " + p.id + " (x right, y up, z out, metres)";
-      const Diagnostics d =
-          io::write_obj(snapshot(run.out, p, in.library), dir / (spec.slug + ".obj"), w);
-      print_diagnostics(d);
-      if (d.has_errors()) return kExitInputError;
-    }
-    if (a.meshes) {
-      fs::create_directories(fs::path(a.out) / "meshes", ec);
-      io::ObjWriteOptions w;
-      w.comment = spec.label + " by semanticmesh compare";
-      const Diagnostics d =
-          io::write_obj(run.out, fs::path(a.out) / "meshes" / (spec.slug + ".obj"), w);
-      print_diagnostics(d);
-      if (d.has_errors()) return kExitInputError;
-    }
+    print_method_done(spec, m, seconds_since(start));
+    tables.add(run, m, in, selection);
+    if (!snapshots.write(run.out, spec.label, spec.slug + ".obj")) return kExitInputError;
+    if (a.meshes && !write_method_mesh(a, spec, run.out)) return kExitInputError;
   }
-  md += "\n" + notes;
-  for (const auto& [name, text] : {std::pair<const char*, const std::string*>{"compare.csv", &csv},
-                                   {"components.csv", &components_csv},
-                                   {"compare.md", &md}}) {
-    const Diagnostics d = io::write_text_file(fs::path(a.out) / name, *text);
-    print_diagnostics(d);
-    if (d.has_errors()) return kExitInputError;
-  }
-  std::cout << md;
+  if (!tables.write(a.out)) return kExitInputError;
+  std::cout << tables.markdown();
   return kExitOk;
 }
 
