@@ -1,7 +1,6 @@
 // `semanticmesh fuse`: every placement of one building fused into its mesh, one after
 // another, with a report of what happened to each.
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +12,7 @@
 #include "building_options.hpp"
 #include "commands.hpp"
 #include "semanticmesh/app/cli.hpp"
+#include "semanticmesh/core/stopwatch.hpp"
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/fusion/fuse_building.hpp"
@@ -34,76 +34,66 @@ struct FuseArgs {
   fusion::FuseOptions::Texture texture = fusion::FuseOptions::Texture::Photo;
 };
 
-int run_fuse(const FuseArgs& args) {
-  const auto start = std::chrono::steady_clock::now();
-  const pipeline::BuildingInputArgs& a = args.input;
-  int status = kExitOk;
-  std::optional<pipeline::BuildingInput> loaded = load_building_input(a, status);
-  if (!loaded) return status;
-  pipeline::BuildingInput& in = *loaded;
-  Mesh& mesh = in.mesh;
-  const std::optional<MeshSoup>& reference = in.reference;
-  const size_t input_faces = in.input_faces;
+// Every placement of the building fused one after another into `in.mesh`.
+fusion::BuildingFuseResult fuse_placements(const FuseArgs& args, pipeline::BuildingInput& in) {
   fusion::BuildingFuseOptions bo;
   bo.fuse.frames = in.frames;
   bo.fuse.texture = args.texture;
-  bo.building = a.building;
-  bo.max_distance = a.max_distance;
-  const fusion::BuildingFuseResult fused_building =
-      fusion::fuse_building(mesh, in.local, in.library, bo);
-  const std::vector<fusion::ComponentResult>& results = fused_building.components;
-  std::vector<const Placement*> used;
-  for (size_t i : fused_building.placement)
-    used.push_back(&in.placements.placements[i]);
-  const size_t library_faces = fused_building.library_faces_fused;
+  bo.building = args.input.building;
+  bo.max_distance = args.input.max_distance;
+  return fusion::fuse_building(in.mesh, in.local, in.library, bo);
+}
 
-  MeshSoup out = to_soup(mesh);
-  fusion::group_surfaces_by_normal(out);
-  const TopologyReport topo = analyze_topology(out);
-  const fusion::QualityStats quality = fusion::triangle_quality_stats(out);
-  io::ObjWriteOptions w;
-  w.comment = "fused by semanticmesh fuse from " + fs::path(a.mesh).filename().string();
-  const std::string& out_path = args.out;
-  std::error_code ec;
-  if (fs::path(out_path).has_parent_path())
-    fs::create_directories(fs::path(out_path).parent_path(), ec);
+// The fused mesh as --out names it: a .glb with each group's component as its feature
+// metadata, else OBJ.
+Diagnostics write_fused_mesh(const MeshSoup& out, const FuseArgs& args,
+                             const std::vector<fusion::ComponentResult>& results) {
+  const pipeline::BuildingInputArgs& a = args.input;
+  const fs::path path(args.out);
+  std::error_code ec;  // the write says so when the folder cannot be made
+  if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
+  if (path.extension() != ".glb") {
+    io::ObjWriteOptions w;
+    w.comment = "fused by semanticmesh fuse from " + fs::path(a.mesh).filename().string();
+    return io::write_obj(out, args.out, w);
+  }
   std::map<std::string, std::string> component_of_group;
   for (const auto& r : results) {
     if (r.status == fusion::ComponentResult::Status::Fused)
       component_of_group[r.group] = r.component;
   }
-  const Diagnostics written =
-      fs::path(out_path).extension() == ".glb"
-          ? pipeline::write_glb_file(
-                out, out_path, a.building.empty() ? fs::path(a.mesh).stem().string() : a.building,
-                component_of_group)
-          : io::write_obj(out, out_path, w);
-  print_diagnostics(written);
-  if (written.has_errors()) return kExitInputError;
+  return pipeline::write_glb_file(
+      out, args.out, a.building.empty() ? fs::path(a.mesh).stem().string() : a.building,
+      component_of_group);
+}
 
-  size_t fused = 0, rejected = 0, failed = 0, expected_fuse = 0, fused_as_expected = 0,
-         expected_reject = 0, rejected_as_expected = 0;
-  nlohmann::ordered_json jr = nlohmann::ordered_json::array();
-  double alpha_sum = 0;
-  double beta_max = 0;
-  for (size_t i = 0; i < results.size(); ++i) {
-    const auto& r = results[i];
-    fused += r.status == fusion::ComponentResult::Status::Fused;
-    if (r.status == fusion::ComponentResult::Status::Fused && r.intact) alpha_sum += r.quality;
-    rejected += r.status == fusion::ComponentResult::Status::Rejected;
-    failed += r.status == fusion::ComponentResult::Status::Failed;
-    if (used[i]->expect == "fuse") {
+// The report's components, and the totals counted over them as they are added.
+struct ComponentTally {
+  nlohmann::ordered_json entries = nlohmann::ordered_json::array();
+  size_t fused = 0, rejected = 0, failed = 0;
+  // Against the placements' "expect" property (synthetic districts have one).
+  size_t expected_fuse = 0, fused_as_expected = 0, expected_reject = 0, rejected_as_expected = 0;
+  double alpha_sum = 0, beta_max = 0;
+
+  // With a reference, a fused component's beta is against the same instance in it.
+  void add(const fusion::ComponentResult& r, const Placement& p, const MeshSoup& out,
+           const std::optional<MeshSoup>& reference) {
+    using Status = fusion::ComponentResult::Status;
+    fused += r.status == Status::Fused;
+    if (r.status == Status::Fused && r.intact) alpha_sum += r.quality;
+    rejected += r.status == Status::Rejected;
+    failed += r.status == Status::Failed;
+    if (p.expect == "fuse") {
       ++expected_fuse;
-      fused_as_expected += r.status == fusion::ComponentResult::Status::Fused;
-    } else if (used[i]->expect == "reject") {
+      fused_as_expected += r.status == Status::Fused;
+    } else if (p.expect == "reject") {
       ++expected_reject;
-      rejected_as_expected += r.status != fusion::ComponentResult::Status::Fused;
+      rejected_as_expected += r.status != Status::Fused;
     }
-    nlohmann::ordered_json j = pipeline::component_fields(r, *used[i]);
+    nlohmann::ordered_json j = pipeline::component_fields(r, p);
     j["patch_radius"] = r.patch_radius;
     j["seconds"] = r.seconds;
-    if (reference && r.status == fusion::ComponentResult::Status::Fused) {
-      // β of the component: against the same instance in the reference.
+    if (reference && r.status == Status::Fused) {
       const MeshSoup ref_part = fusion::extract_group(*reference, r.group);
       if (!ref_part.triangles.empty()) {
         const double beta =
@@ -112,11 +102,41 @@ int run_fuse(const FuseArgs& args) {
         beta_max = std::max(beta_max, beta);
       }
     }
-    jr.push_back(std::move(j));
+    entries.push_back(std::move(j));
   }
-  const double gamma = fusion::face_count_ratio(out.face_count(), input_faces, library_faces);
-  const double success =
-      results.empty() ? 0.0 : static_cast<double>(fused) / static_cast<double>(results.size());
+};
+
+// The report's totals; beta for the building against the whole reference, when there is one.
+nlohmann::ordered_json report_totals(const ComponentTally& t, size_t placements, double gamma,
+                                     const MeshSoup& out, const std::optional<MeshSoup>& reference,
+                                     Clock::time_point start) {
+  const auto n = static_cast<double>(placements);
+  return {{"placements", placements},
+          {"fused", t.fused},
+          {"rejected", t.rejected},
+          {"failed", t.failed},
+          {"success_rate", placements == 0 ? 0.0 : static_cast<double>(t.fused) / n},
+          {"gamma", gamma},
+          {"alpha", placements == 0 ? 0.0 : t.alpha_sum / n},
+          {"beta_component_max",
+           reference ? nlohmann::ordered_json(t.beta_max) : nlohmann::ordered_json()},
+          {"beta_building",
+           reference ? nlohmann::ordered_json(fusion::hausdorff_distance(out, *reference, {0.25}))
+                     : nlohmann::ordered_json()},
+          {"expected_fuse", t.expected_fuse},
+          {"fused_as_expected", t.fused_as_expected},
+          {"expected_reject", t.expected_reject},
+          {"rejected_as_expected", t.rejected_as_expected},
+          {"seconds", seconds_since(start)}};
+}
+
+// The report: what went in, both meshes, the totals and every component.
+nlohmann::ordered_json fuse_report(const FuseArgs& args, const pipeline::BuildingInput& in,
+                                   const MeshSoup& out, const ComponentTally& tally,
+                                   size_t placements, double gamma, Clock::time_point start) {
+  const pipeline::BuildingInputArgs& a = args.input;
+  const TopologyReport topo = analyze_topology(out);
+  const fusion::QualityStats quality = fusion::triangle_quality_stats(out);
   nlohmann::ordered_json report;
   report["inputs"] = {{"mesh", a.mesh},
                       {"placements", a.placements},
@@ -126,42 +146,55 @@ int run_fuse(const FuseArgs& args) {
                       {"frames", a.frames},
                       {"component_texture", fusion::texture_name(args.texture)}};
   report["input_mesh"] = {
-      {"faces", input_faces}, {"border_loops", in.input_loops}, {"repair", in.repair.summary()}};
-  report["output_mesh"] = {{"file", out_path},
+      {"faces", in.input_faces}, {"border_loops", in.input_loops}, {"repair", in.repair.summary()}};
+  report["output_mesh"] = {{"file", args.out},
                            {"faces", out.face_count()},
                            {"border_loops", topo.border_loops},
                            {"non_manifold_edges", topo.non_manifold_edges},
                            {"mean_triangle_quality", quality.mean}};
-  report["totals"] = {
-      {"placements", results.size()},
-      {"fused", fused},
-      {"rejected", rejected},
-      {"failed", failed},
-      {"success_rate", success},
-      {"gamma", gamma},
-      {"alpha", results.empty() ? 0.0 : alpha_sum / static_cast<double>(results.size())},
-      {"beta_component_max",
-       reference ? nlohmann::ordered_json(beta_max) : nlohmann::ordered_json()},
-      {"beta_building",
-       reference ? nlohmann::ordered_json(fusion::hausdorff_distance(out, *reference, {0.25}))
-                 : nlohmann::ordered_json()},
-      {"expected_fuse", expected_fuse},
-      {"fused_as_expected", fused_as_expected},
-      {"expected_reject", expected_reject},
-      {"rejected_as_expected", rejected_as_expected},
-      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
-  report["components"] = std::move(jr);
-  if (!args.report.empty()) {
-    std::ofstream rf(args.report, std::ios::binary);
-    rf << report.dump(2) << '\n';
-    if (!rf) {
-      std::cerr << args.report << ": error: cannot write the report\n";
-      return kExitInputError;
-    }
+  report["totals"] = report_totals(tally, placements, gamma, out, in.reference, start);
+  report["components"] = tally.entries;
+  return report;
+}
+
+// False, the message printed, when the report cannot be written.
+bool write_report(const std::string& path, const nlohmann::ordered_json& report) {
+  std::ofstream rf(path, std::ios::binary);
+  rf << report.dump(2) << '\n';
+  if (!rf) {
+    std::cerr << path << ": error: cannot write the report\n";
+    return false;
   }
-  std::cout << "fused " << fused << " of " << results.size() << " placements (" << rejected
-            << " rejected, " << failed << " failed); gamma "
-            << format_double(std::round(gamma * 1000) / 1000) << "; wrote " << out_path << "\n";
+  return true;
+}
+
+// Fuses, writes the mesh, then measures it for the report and the closing line.
+int run_fuse(const FuseArgs& args) {
+  const auto start = Clock::now();
+  int status = kExitOk;
+  std::optional<pipeline::BuildingInput> loaded = load_building_input(args.input, status);
+  if (!loaded) return status;
+  pipeline::BuildingInput& in = *loaded;
+  const fusion::BuildingFuseResult fused = fuse_placements(args, in);
+  const std::vector<fusion::ComponentResult>& results = fused.components;
+
+  MeshSoup out = to_soup(in.mesh);
+  fusion::group_surfaces_by_normal(out);
+  const Diagnostics written = write_fused_mesh(out, args, results);
+  print_diagnostics(written);
+  if (written.has_errors()) return kExitInputError;
+
+  ComponentTally tally;
+  for (size_t i = 0; i < results.size(); ++i)
+    tally.add(results[i], in.placements.placements[fused.placement[i]], out, in.reference);
+  const double gamma =
+      fusion::face_count_ratio(out.face_count(), in.input_faces, fused.library_faces_fused);
+  if (!args.report.empty() &&
+      !write_report(args.report, fuse_report(args, in, out, tally, results.size(), gamma, start)))
+    return kExitInputError;
+  std::cout << "fused " << tally.fused << " of " << results.size() << " placements ("
+            << tally.rejected << " rejected, " << tally.failed << " failed); gamma "
+            << format_double(std::round(gamma * 1000) / 1000) << "; wrote " << args.out << "\n";
   return kExitOk;
 }
 
