@@ -10,6 +10,7 @@
 #include "semanticmesh/app/cli.hpp"
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/core/topology.hpp"
+#include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/fusion/quality.hpp"
 #include "semanticmesh/io/mesh_file.hpp"
 #include "semanticmesh/mesh/geometry_checks.hpp"
@@ -48,27 +49,39 @@ nlohmann::json vec_json(const Vec3& v) {
   return nlohmann::json::array({v[0], v[1], v[2]});
 }
 
-int run_info(const InfoOptions& opt) {
-  Result<MeshSoup> read = io::read_mesh(opt.file);
-  print_diagnostics(read.diagnostics);
-  if (!read) return kExitInputError;
-  const MeshSoup& soup = *read;
+// What `info` says of a mesh beyond its arrays' sizes; the --check ones only when asked
+// (they are slower).
+struct MeshFacts {
+  TopologyReport topo;
+  Bounds box;
+  fusion::QualityStats quality;
+  std::vector<GroupCount> groups;
+  std::vector<size_t> material_faces;          // per material
+  std::optional<SelfIntersectionReport> self;  // --check
+  size_t zero_area = 0;                        // --check
+};
 
-  const TopologyReport topo = analyze_topology(soup);
-  const Bounds box = bounds(soup);
-  const fusion::QualityStats quality = fusion::triangle_quality_stats(soup);
-  const auto groups = count_groups(soup);
-  std::vector<size_t> material_faces(soup.materials.size(), 0);
+// Measured once, for either form of the report.
+MeshFacts gather_facts(const MeshSoup& soup, bool check) {
+  MeshFacts f;
+  f.topo = analyze_topology(soup);
+  f.box = bounds(soup);
+  f.quality = fusion::triangle_quality_stats(soup);
+  f.groups = count_groups(soup);
+  f.material_faces.assign(soup.materials.size(), 0);
   for (int32_t m : soup.face_material) {
-    if (m != kNone) ++material_faces[m];
+    if (m != kNone) ++f.material_faces[m];
   }
-  std::optional<SelfIntersectionReport> self;
-  size_t zero_area = 0;
-  if (opt.check) {
-    self = find_self_intersections(soup);
-    zero_area = count_zero_area_faces(soup);
+  if (check) {
+    f.self = find_self_intersections(soup);
+    f.zero_area = count_zero_area_faces(soup);
   }
+  return f;
+}
 
+// The report as --json prints it.
+nlohmann::ordered_json info_json(const InfoOptions& opt, const MeshSoup& soup, const MeshFacts& f,
+                                 size_t warnings) {
   nlohmann::ordered_json j;
   j["file"] = opt.file;
   j["format"] = io::format_name(io::format_of(opt.file));
@@ -79,21 +92,22 @@ int run_info(const InfoOptions& opt) {
   if (soup.frame) {
     j["frame"] = {{"srs", to_string(soup.frame->crs)}, {"origin", vec_json(soup.frame->origin)}};
   }
-  if (!box.empty) {
-    Vec3 size{box.max[0] - box.min[0], box.max[1] - box.min[1], box.max[2] - box.min[2]};
-    j["bounding_box"] = {
-        {"min", vec_json(box.min)}, {"max", vec_json(box.max)}, {"size", vec_json(size)}};
+  if (!f.box.empty) {
+    j["bounding_box"] = {{"min", vec_json(f.box.min)},
+                         {"max", vec_json(f.box.max)},
+                         {"size", vec_json(sub(f.box.max, f.box.min))}};
   }
   auto& jg = j["groups"] = nlohmann::json::array();
-  for (const auto& g : groups) {
+  for (const auto& g : f.groups) {
     jg.push_back(
         {{"name", g.name}, {"semantic", g.semantic}, {"instance", g.instance}, {"faces", g.faces}});
   }
   auto& jm = j["materials"] = nlohmann::json::array();
   for (size_t i = 0; i < soup.materials.size(); ++i) {
     const Material& m = soup.materials[i];
-    jm.push_back({{"name", m.name}, {"texture", m.texture}, {"faces", material_faces[i]}});
+    jm.push_back({{"name", m.name}, {"texture", m.texture}, {"faces", f.material_faces[i]}});
   }
+  const TopologyReport& topo = f.topo;
   j["topology"] = {{"edges", topo.edges},
                    {"border_edges", topo.border_edges},
                    {"border_loops", topo.border_loops},
@@ -105,19 +119,19 @@ int run_info(const InfoOptions& opt) {
                    {"isolated_vertices", topo.isolated_vertices},
                    {"components", topo.components}};
   j["triangle_quality"] = {
-      {"mean", quality.mean}, {"min", quality.min}, {"below_0.1", quality.below_0_1}};
-  if (self) {
-    j["checks"] = {{"self_intersecting_pairs", self->face_pairs.size()},
-                   {"faces_in_self_intersections", self->faces_involved},
-                   {"zero_area_faces", zero_area}};
+      {"mean", f.quality.mean}, {"min", f.quality.min}, {"below_0.1", f.quality.below_0_1}};
+  if (f.self) {
+    j["checks"] = {{"self_intersecting_pairs", f.self->face_pairs.size()},
+                   {"faces_in_self_intersections", f.self->faces_involved},
+                   {"zero_area_faces", f.zero_area}};
   }
-  j["warnings"] = read.diagnostics.warning_count();
+  j["warnings"] = warnings;
+  return j;
+}
 
-  if (opt.json) {
-    std::cout << j.dump(2) << '\n';
-    return kExitOk;
-  }
-
+// The report as text, a "key  value" line each, the groups and materials under their
+// counts.
+void print_info(const InfoOptions& opt, const MeshSoup& soup, const MeshFacts& f) {
   auto line = [](const char* key, const std::string& value) {
     std::printf("%-24s %s\n", key, value.c_str());
   };
@@ -133,22 +147,22 @@ int run_info(const InfoOptions& opt) {
   line("normals", num(soup.normals.size()));
   if (soup.frame)
     line("frame", to_string(soup.frame->crs) + " origin " + to_string(soup.frame->origin));
-  if (!box.empty) {
-    line("bounding box min", vec(box.min));
-    line("bounding box max", vec(box.max));
-    line("bounding box size",
-         vec({box.max[0] - box.min[0], box.max[1] - box.min[1], box.max[2] - box.min[2]}));
+  if (!f.box.empty) {
+    line("bounding box min", vec(f.box.min));
+    line("bounding box max", vec(f.box.max));
+    line("bounding box size", vec(sub(f.box.max, f.box.min)));
   }
-  line("groups", num(groups.size()));
-  for (const auto& g : groups) {
+  line("groups", num(f.groups.size()));
+  for (const auto& g : f.groups) {
     std::printf("  %-22s %-20s %zu faces\n", g.name.c_str(), g.semantic.c_str(), g.faces);
   }
   line("materials", num(soup.materials.size()));
   for (size_t i = 0; i < soup.materials.size(); ++i) {
     const Material& m = soup.materials[i];
     std::printf("  %-22s %-20s %zu faces\n", m.name.c_str(),
-                m.texture.empty() ? "(no texture)" : m.texture.c_str(), material_faces[i]);
+                m.texture.empty() ? "(no texture)" : m.texture.c_str(), f.material_faces[i]);
   }
+  const TopologyReport& topo = f.topo;
   line("edges", num(topo.edges));
   line("border loops", num(topo.border_loops) + " (" + num(topo.border_edges) + " border edges)");
   line("non-manifold edges", num(topo.non_manifold_edges));
@@ -159,16 +173,28 @@ int run_info(const InfoOptions& opt) {
   line("duplicate faces", num(topo.duplicate_faces));
   line("isolated vertices", num(topo.isolated_vertices));
   line("components", num(topo.components));
-  line("triangle quality", "mean " + format_double(std::round(quality.mean * 1e4) / 1e4) +
-                               ", min " + format_double(std::round(quality.min * 1e4) / 1e4) +
-                               ", " + num(quality.below_0_1) + " below 0.1");
-  if (self) {
-    line("self-intersections",
-         num(self->face_pairs.size()) + " face pairs (" + num(self->faces_involved) + " faces)");
-    line("zero-area faces", num(zero_area));
+  line("triangle quality", "mean " + format_double(std::round(f.quality.mean * 1e4) / 1e4) +
+                               ", min " + format_double(std::round(f.quality.min * 1e4) / 1e4) +
+                               ", " + num(f.quality.below_0_1) + " below 0.1");
+  if (f.self) {
+    line("self-intersections", num(f.self->face_pairs.size()) + " face pairs (" +
+                                   num(f.self->faces_involved) + " faces)");
+    line("zero-area faces", num(f.zero_area));
   } else {
     line("self-intersections", "not checked (use --check)");
   }
+}
+
+// Reads the file and reports on it, as text or (--json) as JSON.
+int run_info(const InfoOptions& opt) {
+  Result<MeshSoup> read = io::read_mesh(opt.file);
+  print_diagnostics(read.diagnostics);
+  if (!read) return kExitInputError;
+  const MeshFacts facts = gather_facts(*read, opt.check);
+  if (opt.json)
+    std::cout << info_json(opt, *read, facts, read.diagnostics.warning_count()).dump(2) << '\n';
+  else
+    print_info(opt, *read, facts);
   return kExitOk;
 }
 
