@@ -217,6 +217,195 @@ double radius_of(const Placement& p) {
   return fusion::FuseOptions{}.radius_factor * 0.5 * std::hypot(p.width, p.height);
 }
 
+// A fused component's group is intact when it is one closed-rim disk (edge-connected, one
+// border loop, V - E + F = 1, manifold, consistently oriented) with at least the library
+// component's faces, and the method kept its shape.
+bool intact_disk(const MeshSoup& group, size_t library_faces, bool shape_kept) {
+  const TopologyReport t = analyze_topology(group);
+  const auto euler = static_cast<long>(group.positions.size()) - static_cast<long>(t.edges) +
+                     static_cast<long>(group.face_count());
+  return group.face_count() > 0 && group.face_count() >= library_faces && t.components == 1 &&
+         t.border_loops == 1 && t.non_manifold_edges == 0 && t.non_manifold_vertices == 0 &&
+         t.inconsistent_edges == 0 && euler == 1 && shape_kept;
+}
+
+// One method's run measured by the rules compare.hpp states, step by step into m_: each
+// component, the averages over them, the whole output, the faces around the components,
+// and beta for the building.
+class Measurer {
+ public:
+  Measurer(const MethodRun& run, const pipeline::BuildingInput& in, const Selection& sel)
+      : run_(run),
+        in_(in),
+        sel_(sel),
+        out_(run.out),
+        cell_(grid_cell(in, sel)),
+        out_grid_(out_, cell_),
+        quality_(out_.face_count()),
+        near_out_(out_.face_count(), false) {
+    for (const Component& c : in.library)
+      library_faces_[c.spec.name] = c.mesh.face_count();
+    for (size_t f = 0; f < out_.face_count(); ++f)
+      quality_[f] = face_quality(out_, f);
+  }
+
+  // Once per Measurer: the metrics are moved out.
+  MethodMetrics measure() {
+    m_.placements = sel_.placements.size();
+    for (size_t k = 0; k < sel_.placements.size(); ++k)
+      m_.components.push_back(component(in_.local[sel_.placements[k]], run_.components[k]));
+    averages();
+    whole_output();
+    around_components();
+    building_beta();
+    return std::move(m_);
+  }
+
+ private:
+  // The grid's cell: at least the largest radius of alpha, so a query spans few cells.
+  static double grid_cell(const pipeline::BuildingInput& in, const Selection& sel) {
+    double cell = 0.5;
+    for (size_t i : sel.placements)
+      cell = std::max(cell, radius_of(in.local[i]));
+    return cell;
+  }
+
+  // The placement's outcome counted, and what is measured of it.
+  ComponentMetrics component(const Placement& p, const ComponentOutcome& o) {
+    using Status = fusion::Outcome::Status;
+    ComponentMetrics c;
+    const bool fused = o.status == Status::Fused;
+    m_.fused += fused;
+    m_.rejected += o.status == Status::Rejected;
+    m_.failed += o.status == Status::Failed;
+    c.near_quality = quality_around(p);
+    if (fused && !o.group.empty()) measure_group(p, o, c);
+    c.alpha = c.intact ? c.near_quality : 0;
+    m_.intact += c.intact;
+    alpha_sum_ += c.alpha;
+    m_.seconds_total += o.seconds;
+    return c;
+  }
+
+  // The mean quality of the output faces within alpha's radius of the placement, which
+  // are marked as near a component.
+  double quality_around(const Placement& p) {
+    double q_sum = 0;
+    size_t q_n = 0;
+    out_grid_.near(p.centre, radius_of(p), [&](uint32_t f) {
+      q_sum += quality_[f];
+      ++q_n;
+      near_out_[f] = true;
+    });
+    return q_n ? q_sum / static_cast<double>(q_n) : 0;
+  }
+
+  // A fused component's group: its faces, whether it is intact, its beta against the
+  // same group of the reference (when there is one, and it has the group).
+  void measure_group(const Placement& p, const ComponentOutcome& o, ComponentMetrics& c) {
+    library_faces_fused_ += library_faces_[p.component];
+    const MeshSoup group = fusion::extract_group(out_, o.group);
+    c.group_faces = group.face_count();
+    c.intact = intact_disk(group, library_faces_[p.component], o.shape_kept);
+    if (!in_.reference || c.group_faces == 0) return;
+    const MeshSoup ref = fusion::extract_group(*in_.reference, o.group);
+    if (ref.triangles.empty()) return;
+    c.beta = fusion::hausdorff_distance(group, ref, {kComponentSpacing});
+    ++m_.beta_measured;
+    beta_sum_ += c.beta;
+    m_.beta_component_max = std::max(m_.beta_component_max, c.beta);
+  }
+
+  // Per placement (0 without any); the setup counts once, in the total only.
+  void averages() {
+    const auto n = static_cast<double>(std::max<size_t>(1, m_.placements));
+    m_.success_rate = m_.placements ? static_cast<double>(m_.intact) / n : 0;
+    m_.alpha = m_.placements ? alpha_sum_ / n : 0;
+    m_.seconds_per_component = m_.placements ? m_.seconds_total / n : 0;
+    m_.seconds_total += run_.setup_seconds;
+    if (m_.beta_measured)
+      m_.beta_component_mean = beta_sum_ / static_cast<double>(m_.beta_measured);
+  }
+
+  // Gamma and the quality of every output face.
+  void whole_output() {
+    m_.faces_out = out_.face_count();
+    m_.gamma = fusion::face_count_ratio(out_.face_count(), in_.input_faces, library_faces_fused_);
+    const fusion::QualityStats q = fusion::triangle_quality_stats(out_);
+    m_.quality_mean = q.mean;
+    m_.quality_min = q.min;
+    m_.slivers = q.below_0_1;
+  }
+
+  // The faces near a component, and of those the surface's (no component group) and the
+  // components' own.
+  void around_components() {
+    double near_sum = 0;
+    m_.near_quality_min = out_.face_count() ? 1.0 : 0.0;
+    double surface_sum = 0;
+    for (size_t f = 0; f < out_.face_count(); ++f) {
+      if (!near_out_[f]) continue;
+      ++m_.near_faces;
+      near_sum += quality_[f];
+      m_.near_quality_min = std::min(m_.near_quality_min, quality_[f]);
+      m_.near_slivers += quality_[f] < 0.1;
+      const int32_t g = out_.face_group[f];
+      if (g != kNone && out_.groups[g].instance >= 0) {
+        m_.component_slivers += quality_[f] < 0.1;
+      } else {
+        ++m_.surface_faces;
+        surface_sum += quality_[f];
+        m_.surface_slivers += quality_[f] < 0.1;
+      }
+    }
+    m_.near_quality_mean = m_.near_faces ? near_sum / static_cast<double>(m_.near_faces) : 0;
+    m_.surface_quality_mean =
+        m_.surface_faces ? surface_sum / static_cast<double>(m_.surface_faces) : 0;
+    if (!m_.near_faces) m_.near_quality_min = 0;
+  }
+
+  // Against the reference, and away from the components both ways: the output there
+  // against the whole input, and the input there against the whole output.
+  void building_beta() {
+    if (in_.reference)
+      m_.beta_building = fusion::hausdorff_distance(out_, *in_.reference, {kBuildingSpacing});
+    const MeshSoup out_away = away_from_components(out_), in_away = away_from_components(in_.soup);
+    const double a = out_away.triangles.empty()
+                         ? 0.0
+                         : fusion::one_sided_hausdorff(out_away, in_.soup, {kBuildingSpacing});
+    const double b = in_away.triangles.empty()
+                         ? 0.0
+                         : fusion::one_sided_hausdorff(in_away, out_, {kBuildingSpacing});
+    m_.beta_away = std::max(a, b);
+  }
+
+  // `soup` away from every component. Faces are cut small first, so a big photogrammetric
+  // triangle the rim cut into counts only where it lies away.
+  MeshSoup away_from_components(const MeshSoup& soup) const {
+    const MeshSoup pieces = refine_for_sampling(soup, 2 * kBuildingSpacing);
+    std::vector<bool> keep(pieces.face_count(), true);
+    const CentroidGrid grid(pieces, cell_ + 2 * kBuildingSpacing);
+    for (size_t i : sel_.placements) {
+      grid.near(in_.local[i].centre, radius_of(in_.local[i]) + 2 * kBuildingSpacing,
+                [&](uint32_t f) { keep[f] = false; });
+    }
+    return subset(pieces, keep);
+  }
+
+  const MethodRun& run_;
+  const pipeline::BuildingInput& in_;
+  const Selection& sel_;
+  const MeshSoup& out_;
+  const double cell_;
+  const CentroidGrid out_grid_;
+  std::vector<double> quality_;  // per output face
+  std::vector<bool> near_out_;   // per output face: within alpha's radius of a placement
+  std::map<std::string, size_t> library_faces_;  // per component name
+  MethodMetrics m_;
+  size_t library_faces_fused_ = 0;
+  double alpha_sum_ = 0, beta_sum_ = 0;
+};
+
 }  // namespace
 
 std::vector<MethodSpec> parse_methods(const std::string& methods, const std::string& voxel_sizes,
@@ -377,127 +566,7 @@ MethodRun run_method(const MethodSpec& spec, const pipeline::BuildingInput& in,
 
 MethodMetrics measure(const MethodRun& run, const pipeline::BuildingInput& in,
                       const Selection& sel) {
-  MethodMetrics m;
-  const MeshSoup& out = run.out;
-  std::map<std::string, size_t> library_faces;
-  for (const Component& c : in.library)
-    library_faces[c.spec.name] = c.mesh.face_count();
-  double cell = 0.5;
-  for (size_t i : sel.placements)
-    cell = std::max(cell, radius_of(in.local[i]));
-  const CentroidGrid out_grid(out, cell);
-  std::vector<double> quality(out.face_count());
-  for (size_t f = 0; f < out.face_count(); ++f)
-    quality[f] = face_quality(out, f);
-  std::vector<bool> near_out(out.face_count(), false);
-
-  m.placements = sel.placements.size();
-  size_t library_faces_fused = 0;
-  double alpha_sum = 0, beta_sum = 0;
-  for (size_t k = 0; k < sel.placements.size(); ++k) {
-    const Placement& p = in.local[sel.placements[k]];
-    const ComponentOutcome& o = run.components[k];
-    ComponentMetrics c;
-    using Status = fusion::Outcome::Status;
-    const bool fused = o.status == Status::Fused;
-    m.fused += fused;
-    m.rejected += o.status == Status::Rejected;
-    m.failed += o.status == Status::Failed;
-    const double r = radius_of(p);
-    double q_sum = 0;
-    size_t q_n = 0;
-    out_grid.near(p.centre, r, [&](uint32_t f) {
-      q_sum += quality[f];
-      ++q_n;
-      near_out[f] = true;
-    });
-    c.near_quality = q_n ? q_sum / static_cast<double>(q_n) : 0;
-    if (fused && !o.group.empty()) {
-      library_faces_fused += library_faces[p.component];
-      const MeshSoup group = fusion::extract_group(out, o.group);
-      c.group_faces = group.face_count();
-      const TopologyReport t = analyze_topology(group);
-      const auto euler = static_cast<long>(group.positions.size()) - static_cast<long>(t.edges) +
-                         static_cast<long>(group.face_count());
-      c.intact = c.group_faces > 0 && c.group_faces >= library_faces[p.component] &&
-                 t.components == 1 && t.border_loops == 1 && t.non_manifold_edges == 0 &&
-                 t.non_manifold_vertices == 0 && t.inconsistent_edges == 0 && euler == 1 &&
-                 o.shape_kept;
-      if (in.reference && c.group_faces > 0) {
-        const MeshSoup ref = fusion::extract_group(*in.reference, o.group);
-        if (!ref.triangles.empty()) {
-          c.beta = fusion::hausdorff_distance(group, ref, {kComponentSpacing});
-          ++m.beta_measured;
-          beta_sum += c.beta;
-          m.beta_component_max = std::max(m.beta_component_max, c.beta);
-        }
-      }
-    }
-    c.alpha = c.intact ? c.near_quality : 0;
-    m.intact += c.intact;
-    alpha_sum += c.alpha;
-    m.seconds_total += o.seconds;
-    m.components.push_back(c);
-  }
-  const auto n = static_cast<double>(std::max<size_t>(1, m.placements));
-  m.success_rate = m.placements ? static_cast<double>(m.intact) / n : 0;
-  m.alpha = m.placements ? alpha_sum / n : 0;
-  m.seconds_per_component = m.placements ? m.seconds_total / n : 0;
-  m.seconds_total += run.setup_seconds;
-  if (m.beta_measured) m.beta_component_mean = beta_sum / static_cast<double>(m.beta_measured);
-
-  m.faces_out = out.face_count();
-  m.gamma = fusion::face_count_ratio(out.face_count(), in.input_faces, library_faces_fused);
-  const fusion::QualityStats q = fusion::triangle_quality_stats(out);
-  m.quality_mean = q.mean;
-  m.quality_min = q.min;
-  m.slivers = q.below_0_1;
-  double near_sum = 0;
-  m.near_quality_min = out.face_count() ? 1.0 : 0.0;
-  double surface_sum = 0;
-  for (size_t f = 0; f < out.face_count(); ++f) {
-    if (!near_out[f]) continue;
-    ++m.near_faces;
-    near_sum += quality[f];
-    m.near_quality_min = std::min(m.near_quality_min, quality[f]);
-    m.near_slivers += quality[f] < 0.1;
-    const int32_t g = out.face_group[f];
-    if (g != kNone && out.groups[g].instance >= 0) {
-      m.component_slivers += quality[f] < 0.1;
-    } else {
-      ++m.surface_faces;
-      surface_sum += quality[f];
-      m.surface_slivers += quality[f] < 0.1;
-    }
-  }
-  m.near_quality_mean = m.near_faces ? near_sum / static_cast<double>(m.near_faces) : 0;
-  m.surface_quality_mean = m.surface_faces ? surface_sum / static_cast<double>(m.surface_faces) : 0;
-  if (!m.near_faces) m.near_quality_min = 0;
-
-  if (in.reference)
-    m.beta_building = fusion::hausdorff_distance(out, *in.reference, {kBuildingSpacing});
-  // Away from the components both ways: the output there against the whole input, and
-  // the input there against the whole output. Faces are cut small first, so a big
-  // photogrammetric triangle the rim cut into counts only where it lies away.
-  const auto away = [&](const MeshSoup& soup) {
-    const MeshSoup pieces = refine_for_sampling(soup, 2 * kBuildingSpacing);
-    std::vector<bool> keep(pieces.face_count(), true);
-    const CentroidGrid grid(pieces, cell + 2 * kBuildingSpacing);
-    for (size_t i : sel.placements) {
-      grid.near(in.local[i].centre, radius_of(in.local[i]) + 2 * kBuildingSpacing,
-                [&](uint32_t f) { keep[f] = false; });
-    }
-    return subset(pieces, keep);
-  };
-  const MeshSoup out_away = away(out), in_away = away(in.soup);
-  const double a = out_away.triangles.empty()
-                       ? 0.0
-                       : fusion::one_sided_hausdorff(out_away, in.soup, {kBuildingSpacing});
-  const double b = in_away.triangles.empty()
-                       ? 0.0
-                       : fusion::one_sided_hausdorff(in_away, out, {kBuildingSpacing});
-  m.beta_away = std::max(a, b);
-  return m;
+  return Measurer(run, in, sel).measure();
 }
 
 }  // namespace semanticmesh::eval
