@@ -195,11 +195,14 @@ endif()
 # fails, naming the command and the first differing line, when they no longer match.
 # Regenerate: cmake -DPROGRAM=build/bin/semanticmesh -DREADME=README.md -DMODE=update
 #             -P cmake/ReadmeOptions.cmake
-add_test(NAME Readme.OptionsTablesMatchHelp
-  COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:semanticmesh>
-          -DREADME=${CMAKE_SOURCE_DIR}/README.md -DMODE=check
-          -P ${CMAKE_SOURCE_DIR}/cmake/ReadmeOptions.cmake)
-set_tests_properties(Readme.OptionsTablesMatchHelp PROPERTIES LABELS cli)
+# The README documents the whole program: a build without eval/ has no `compare` to check.
+if(SEMANTICMESH_EVAL)
+  add_test(NAME Readme.OptionsTablesMatchHelp
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:semanticmesh>
+            -DREADME=${CMAKE_SOURCE_DIR}/README.md -DMODE=check
+            -P ${CMAKE_SOURCE_DIR}/cmake/ReadmeOptions.cmake)
+  set_tests_properties(Readme.OptionsTablesMatchHelp PROPERTIES LABELS cli)
+endif()
 
 # Every relative link (and #anchor) of README.md and docs/*.md points to a file and heading
 # that exist (scripts/check-doc-links).
