@@ -12,6 +12,7 @@ semanticmesh_module(pipeline
   src/building_record.cpp
   src/part_state.cpp
   src/part_run.cpp
+  src/part_end.cpp
   src/run_job.cpp
   src/inputs_meet.cpp
   src/out_lock.cpp

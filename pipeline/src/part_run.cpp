@@ -5,19 +5,14 @@
 // tiles are held at a time, the memory bound. Each node catches its own exceptions: one
 // costs its own tile or building.
 
-#include <oneapi/tbb/enumerable_thread_specific.h>
-#include <oneapi/tbb/flow_graph.h>
-#include <oneapi/tbb/info.h>
+#include "part_run.hpp"
+
 #include <oneapi/tbb/task_arena.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <map>
 
-#include "part_state.hpp"
-#include "parts.hpp"
-#include "progress.hpp"
-#include "run_job.hpp"
 #include "semanticmesh/core/stopwatch.hpp"
 #include "semanticmesh/io/durable_file.hpp"
 #include "semanticmesh/io/obj.hpp"
@@ -30,7 +25,6 @@ namespace semanticmesh::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
-namespace flow = oneapi::tbb::flow;
 using nlohmann::ordered_json;
 using Status = fusion::ComponentResult::Status;
 using fusion::Failure;
@@ -53,114 +47,7 @@ void note_loss(LoadedTile& t) {
   }
 }
 
-// Where a placement is on the globe (GlobePosition); nothing when the frame cannot map
-// its centre (a NaN, say).
-std::optional<GlobePosition> position_of(const Placement& p, const tiling::FrameToGlobe& globe,
-                                         const LocalFrame& frame) {
-  const Vec3 local{p.centre[0] - frame.origin[0], p.centre[1] - frame.origin[1],
-                   p.centre[2] - frame.origin[2]};
-  Result<tiling::EnuAnchor> a = tiling::enu_anchor(globe, local);
-  if (!a) return std::nullopt;
-  GlobePosition g{a->geodetic.lon, a->geodetic.lat, a->geodetic.height, {0, 0, 0}};
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j)
-      g.facing[i] += a->rotation[i][j] * p.normal[j];
-  }
-  return g;
-}
-
-// Physical memory / threads / 4 kB: fusion holds about 1 kB a face (the CGAL mesh, its
-// search trees and the soups; measured: the dense Sceaux test, 175k faces, peaks at
-// 188 MB in all), with room for the tiles in flight.
-size_t default_max_building_faces(int threads) {
-  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
-  if (pages <= 0 || page <= 0) return 2'000'000;
-  const double bytes = static_cast<double>(pages) * static_cast<double>(page);
-  return static_cast<size_t>(bytes / std::max(threads, 1) / 4096.0);
-}
-
-class PartRun {
- public:
-  PartRun(const DistrictInputs& in, const RunOptions& o, const Part* part, Clock::time_point start)
-      : in_(in),
-        o_(o),
-        part_(part),
-        start_(start),
-        everything_(part ? Selection{}
-                         : select_all(in.input.layout.tiles.size(), in.footprints.size())),
-        selection_(part ? part->selection : everything_),
-        state_(o, in, selection_),
-        layout_(in.input.layout),
-        threads_(o.threads > 0 ? o.threads : oneapi::tbb::info::default_concurrency()),
-        splitter_(layout_.frame, in.footprints, in.input.extents, o.split) {
-    state_.max_building_faces =
-        o.max_building_faces > 0 ? o.max_building_faces : default_max_building_faces(threads_);
-  }
-
-  JobSummary run() {
-    if (!set_up()) return stopped(JobStatus::NotRun);
-    count_work();
-    if (o_.glb) {
-      Result<tiling::FrameToGlobe> g = tiling::FrameToGlobe::create(layout_.frame);
-      state_.say(g.diagnostics);
-      if (!g) return stopped(JobStatus::NotRun);
-      globe_for_remainders_.emplace(std::move(*g));
-    }
-    progress_.emplace(o_.events, "run", tiles_total_, buildings_total_, placements_total_);
-    oneapi::tbb::task_arena arena(threads_);
-    arena.execute([&] { run_graph(); });
-    progress_.reset();
-    return finish();
-  }
-
- private:
-  bool set_up();
-  bool open_journal();
-  void count_work();
-  void run_graph();
-
-  // The nodes, and what each does.
-  LoadedTile load(const TileMsg& m);
-  void read_tile_into(LoadedTile& t);
-  void split(LoadedTile t);
-  void note_tile_loss(const LoadedTile& t);
-  std::vector<tiling::SplitBuilding> split_tile(LoadedTile& t, Clock::time_point t0);
-  std::vector<tiling::SplitBuilding> split_failed(LoadedTile& t);
-  Diagnostics write_remainder(const std::string& name, tiling::TileOutput& out, ordered_json& rec);
-  void release(std::vector<tiling::SplitBuilding> released, size_t tile);
-  BuildingDone fuse_and_write(BuildingJob b);
-  bool write_building(BuildingDone& d);
-  bool write_building_contained(BuildingDone& d);
-  Diagnostics write_building_glb(BuildingDone& d);
-  void record(BuildingDone d);
-
-  // At the end: placements no building took, the report, a part's manifest.
-  std::vector<ComponentRecord> placements_without_building(std::vector<std::string>& lost_buildings,
-                                                           ordered_json& lost_footprints) const;
-  JobSummary finish();
-
-  const DistrictInputs& in_;
-  const RunOptions& o_;
-  const Part* part_;
-  const Clock::time_point start_;
-  const Selection everything_;  // a whole run's selection
-  const Selection& selection_;
-  PartState state_;
-  const io::TileSetLayout& layout_;
-  const int threads_;
-  tiling::Splitter splitter_;
-  ordered_json inputs_, shard_;
-  std::vector<size_t> order_;  // the splitter's visit order
-  std::vector<char> needed_;   // per tile: its remainder or a building on it is not done
-  size_t tiles_total_ = 0, buildings_total_ = 0, placements_total_ = 0;
-  std::optional<Progress> progress_;
-  double load_seconds_ = 0, split_seconds_ = 0, write_seconds_ = 0;  // the serial nodes'
-  // PROJ transformations keep state: one per serial node that writes GLBs.
-  std::optional<tiling::FrameToGlobe> globe_for_remainders_;
-  oneapi::tbb::enumerable_thread_specific<std::optional<tiling::FrameToGlobe>> globes_;
-  flow::limiter_node<TileMsg>* limiter_ = nullptr;
-  flow::function_node<BuildingJob, BuildingDone>* fuse_ = nullptr;
-};
+}  // namespace
 
 // The output folders, the journal and metadata.xml; false (said) when one cannot be made.
 bool PartRun::set_up() {
@@ -572,123 +459,31 @@ void PartRun::record(BuildingDone d) {
   if (--d.token->pending == 0) limiter_->decrementer().try_put(flow::continue_msg());
 }
 
-// Buildings no tile gave a face, and placements on no footprint: reported, not lost
-// (each by the part that owns it); and the buildings fused but not written (a full disk,
-// say), whose placements failed.
-std::vector<ComponentRecord> PartRun::placements_without_building(
-    std::vector<std::string>& lost_buildings, ordered_json& lost_footprints) const {
-  std::vector<ComponentRecord> others;
-  std::map<int32_t, std::string> lost;  // footprint -> an unreadable tile under it
-  std::vector<size_t> failed_reads = state_.failed_reads;
-  std::sort(failed_reads.begin(), failed_reads.end());
-  for (size_t k : failed_reads) {
-    for (int32_t f : splitter_.footprints_of_tile(k))
-      lost.emplace(f, layout_.tiles[k].name);
+// Where a placement is on the globe (GlobePosition); nothing when the frame cannot map
+// its centre (a NaN, say).
+std::optional<GlobePosition> position_of(const Placement& p, const tiling::FrameToGlobe& globe,
+                                         const LocalFrame& frame) {
+  const Vec3 local{p.centre[0] - frame.origin[0], p.centre[1] - frame.origin[1],
+                   p.centre[2] - frame.origin[2]};
+  Result<tiling::EnuAnchor> a = tiling::enu_anchor(globe, local);
+  if (!a) return std::nullopt;
+  GlobePosition g{a->geodetic.lon, a->geodetic.lat, a->geodetic.height, {0, 0, 0}};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j)
+      g.facing[i] += a->rotation[i][j] * p.normal[j];
   }
-  for (const std::string& id : splitter_.empty_footprints()) {
-    const int32_t f = in_.footprint_of_id.at(id);
-    if (!selection_.own_footprint[f]) continue;     // another part's
-    if (state_.done_buildings.count(id)) continue;  // written by the run this one resumes
-    const auto it = lost.find(f);
-    if (it != lost.end()) {
-      lost_buildings.push_back(id);
-      lost_footprints.push_back({{"id", id}, {"footprint", f}});
-    }
-    for (size_t i : in_.placements_of[f]) {
-      others.push_back(
-          it != lost.end()
-              ? not_tried(i, id, Status::Failed,
-                          {Failure::TileUnreadable, "building " + id + " lies on tile " +
-                                                        it->second + ", which could not be read"})
-              : not_tried(i, id, Status::Rejected,
-                          {Failure::NoFacesOfTheBuilding,
-                           "the tile set has no faces of building " + id}));
-    }
-  }
-  if (selection_.own_unassigned) {
-    for (size_t i : in_.unassigned) {
-      const Placement& p = in_.placements[i];
-      fusion::Problem why{Failure::OnNoFootprint, "on no footprint"};
-      if (!p.building.empty()) {
-        const auto skipped = in_.skipped_footprints.find(p.building);
-        why = skipped == in_.skipped_footprints.end()
-                  ? fusion::Problem{Failure::OnNoFootprint, "no footprint has the id " + p.building}
-                  : fusion::Problem{Failure::FootprintLeftOut,
-                                    "footprint " + p.building + " was left out of " +
-                                        o_.footprints + ": " + skipped->second};
-      }
-      others.push_back(not_tried(i, p.building, Status::Rejected, why));
-    }
-    for (const auto& [i, why] : in_.unread_placements) {
-      others.push_back(
-          not_tried(i, in_.placements[i].building, Status::Rejected,
-                    {Failure::UnreadablePlacement, "unreadable in " + o_.placements + ": " + why}));
-    }
-  }
-  for (const auto& [id, record] : state_.unwritten) {
-    for (const ComponentRecord& c : record.components) {
-      others.push_back(not_tried(c.index, id, Status::Failed,
-                                 {Failure::BuildingNotWritten,
-                                  "building " + id + " was not written: " + record.write_error}));
-    }
-  }
-  if (globe_for_remainders_) {
-    for (ComponentRecord& c : others)
-      c.position = position_of(in_.placements[c.index], *globe_for_remainders_, layout_.frame);
-  }
-  return others;
+  return g;
 }
 
-// The report (and tileset.json) from the journal, and a part's manifest, last.
-JobSummary PartRun::finish() {
-  std::vector<std::string> lost_buildings;
-  ordered_json lost_footprints = ordered_json::array();  // for merge: id and footprint index
-  std::vector<ordered_json> others;
-  for (const ComponentRecord& c : placements_without_building(lost_buildings, lost_footprints))
-    others.push_back(to_json(c, in_.placements));
-  // tileset.json over every GLB the journal knows (this run's and the ones it resumed).
-  const bool tileset_failed =
-      o_.tiles3d && !write_tileset_from_journal(fs::path(o_.out), o_.events);
-
-  run_report::Summary summary;
-  summary.inputs = inputs_;
-  summary.journal = state_.out("journal.jsonl");
-  summary.others = others;
-  summary.tile_problems = state_.tile_problems;
-  summary.lost_buildings = lost_buildings;
-  for (const auto& [id, record] : state_.unwritten)
-    summary.unwritten_buildings.push_back(id);
-  summary.unwritten_tiles = state_.unwritten_tiles;
-  std::sort(summary.unwritten_tiles.begin(), summary.unwritten_tiles.end());
-  summary.input_warnings = in_.input_warnings;
-  summary.tiles_total = selection_.own_tiles;
-  summary.threads = threads_;
-  summary.seconds = {{"wall", seconds_since(start_)},
-                     {"load", load_seconds_},
-                     {"split", split_seconds_},
-                     {"write", write_seconds_}};
-  const run_report::Totals totals = run_report::write(fs::path(o_.out), summary, o_.events);
-  const bool complete = state_.tile_problems.empty() && !state_.write_failed && totals.written &&
-                        !state_.internal_errors && !tileset_failed &&
-                        totals.incomplete_buildings == 0 && lost_buildings.empty();
-  if (part_) {
-    // The manifest last: what merge needs of this part, and the sign that it finished.
-    PartEnd end{complete,
-                state_.tile_problems,
-                std::move(lost_footprints),
-                std::move(others),
-                summary.unwritten_buildings,
-                summary.unwritten_tiles,
-                threads_,
-                summary.seconds};
-    if (!write_shard_manifest(fs::path(o_.out), *part_, in_, order_, inputs_, end, o_.events))
-      return stopped(JobStatus::NotRun);
-  }
-  const std::string what = part_ ? "shard " + to_string(part_->shard) : "run";
-  return ran(what, complete, totals, state_.tile_problems.size(), fs::path(o_.out));
+// Physical memory / threads / 4 kB: fusion holds about 1 kB a face (the CGAL mesh, its
+// search trees and the soups; measured: the dense Sceaux test, 175k faces, peaks at
+// 188 MB in all), with room for the tiles in flight.
+size_t default_max_building_faces(int threads) {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return 2'000'000;
+  const double bytes = static_cast<double>(pages) * static_cast<double>(page);
+  return static_cast<size_t>(bytes / std::max(threads, 1) / 4096.0);
 }
-
-}  // namespace
 
 JobSummary run_part(const DistrictInputs& in, const RunOptions& o, const Part* part,
                     Clock::time_point start) {
