@@ -1,6 +1,6 @@
 #pragma once
 // Each subcommand registers itself on the application and sets `exit_code` when it runs
-// (internal to pipeline).
+// (internal to app).
 
 #include <CLI/CLI.hpp>
 

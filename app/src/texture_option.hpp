@@ -1,5 +1,5 @@
 #pragma once
-// --component-texture, shared by `fuse` and `run` (internal to pipeline).
+// --component-texture, shared by `fuse` and `run` (internal to app).
 
 #include <CLI/CLI.hpp>
 #include <string>

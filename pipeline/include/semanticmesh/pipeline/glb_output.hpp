@@ -1,7 +1,7 @@
 #pragma once
-// A mesh as a GLB content of the district's 3D Tiles (internal to pipeline): anchored in
-// an east-north-up frame at its centre, written with io::write_glb, described for the
-// tile tree by the record it returns (uri, ENU box, ENU -> ECEF transform).
+// A mesh as a GLB content of the district's 3D Tiles (for run, fuse and convert):
+// anchored in an east-north-up frame at its centre, written with io::write_glb, described
+// for the tile tree by the record it returns (uri, ENU box, ENU -> ECEF transform).
 
 #include <map>
 #include <nlohmann/json.hpp>
