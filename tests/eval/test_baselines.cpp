@@ -247,8 +247,8 @@ TEST(Boolean, AnOpenBuildingFailsUntilItsHolesAreClosed) {
   const MeshSoup open = box(false);
   {
     BooleanFuser fuser(open, synth::default_component_library());
-    EXPECT_NE(fuser.problem(), "");
     const BaselineResult r = fuser.fuse(window_on_east(5.1, 4.2), 1);
+    EXPECT_EQ(fuser.problem(), r.reason);  // every fuse fails with the building's problem
     EXPECT_EQ(r.status, BaselineResult::Status::Failed);
     EXPECT_EQ(r.failure, fusion::Failure::BuildingNotAVolume);
     EXPECT_NE(r.reason.find("it is open (88 border edges in 1 loops"), std::string::npos)

@@ -23,12 +23,6 @@ inline const std::vector<std::string>& nine_buildings_args() {
                                                 "--bad-placements", "0.1"};
   return args;
 }
-inline void synth_nine_buildings(const std::filesystem::path& d) {
-  std::vector<std::string> args = {"synth", "--out", d.string()};
-  args.insert(args.end(), nine_buildings_args().begin(), nine_buildings_args().end());
-  const auto r = run_semanticmesh(args);
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-}
 // The nine-building district, made once per ctest run (testing::shared_output).
 inline const std::filesystem::path& nine_buildings() {
   return shared_district("nine_buildings", nine_buildings_args());
@@ -49,6 +43,29 @@ inline std::vector<std::string> district_run_args(const std::filesystem::path& d
                                 out.string()};
   a.insert(a.end(), more.begin(), more.end());
   return a;
+}
+
+// `synth --buildings n --bad-placements 0.1` and its uninterrupted two-thread run, made once
+// per ctest run (testing::shared_output) and shared by test_run and test_write_failures:
+// the district, the run folder, and what the run printed (checked in
+// Run.TheReferenceRunCompletesAndSaysItsProgress).
+struct SharedRun {
+  std::filesystem::path district, out;
+  std::string printed, said;  // stdout, stderr
+};
+inline SharedRun district_with_run(int buildings) {
+  const std::string n = std::to_string(buildings);
+  const std::filesystem::path& d =
+      shared_district("buildings_" + n + "_bad_0.1", {"--buildings", n, "--bad-placements", "0.1"});
+  const std::filesystem::path& dir =
+      shared_output("buildings_" + n + "_run", [&](const std::filesystem::path& to) {
+        const auto r = run_semanticmesh(district_run_args(d, to / "out", {"--threads", "2"}));
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        write_text(to / "stdout.txt", r.out);
+        write_text(to / "stderr.txt", r.err);
+        return r.exit_code == 0;
+      });
+  return {d, dir / "out", read_text(dir / "stdout.txt"), read_text(dir / "stderr.txt")};
 }
 
 // The JSON with every "seconds" member removed, at any depth.

@@ -33,7 +33,7 @@ constexpr const char* kTile = "Tile_+002_+001";
 // The district, with every third placement (the runs stay short; all kinds are kept).
 const fs::path& district() {
   return testing::shared_output("nine_buildings_third_placements", [](const fs::path& p) {
-    testing::synth_nine_buildings(p);
+    fs::copy(testing::nine_buildings(), p, fs::copy_options::recursive);
     json placements = json::parse(read_text(p / "placements.geojson"));
     json kept = json::array();
     for (size_t i = 0; i < placements["features"].size(); i += 3)

@@ -6,13 +6,13 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
-#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <thread>
@@ -40,34 +40,28 @@ using testing::run_semanticmesh;
 using testing::TempDir;
 using testing::without_timings;
 
-// One synthetic district for every test here, made once per ctest run (shared_output).
+// One synthetic district and its uninterrupted two-thread run, which every other test
+// compares with; made once per ctest run (run_outputs.hpp).
+const testing::SharedRun& six_buildings() {
+  static const testing::SharedRun r = testing::district_with_run(6);
+  return r;
+}
 const fs::path& district() {
-  return testing::shared_district("buildings_6_bad_0.1",
-                                  {"--buildings", "6", "--bad-placements", "0.1"});
+  return six_buildings().district;
+}
+const fs::path& reference_run() {
+  return six_buildings().out;
 }
 
 std::vector<std::string> run_args(const fs::path& d, const fs::path& out) {
   return testing::district_run_args(d, out);
 }
 
-// The uninterrupted two-thread run every other test compares with.
-const fs::path& reference_run() {
-  static const fs::path ref =
-      testing::shared_output(
-          "six_buildings_run",
-          [](const fs::path& dir) {
-            const fs::path p = dir / "ref";
-            auto args = run_args(district(), p);
-            args.insert(args.end(), {"--threads", "2"});
-            const auto r = run_semanticmesh(args);
-            EXPECT_EQ(r.exit_code, 0) << r.err;
-            EXPECT_NE(r.out.find("run complete"), std::string::npos) << r.out;
-            // Not a terminal: progress lines, the last one with everything done.
-            EXPECT_NE(r.err.find("run: tiles 4/4, buildings 6/6"), std::string::npos) << r.err;
-            return r.exit_code == 0;
-          }) /
-      "ref";
-  return ref;
+TEST(Run, TheReferenceRunCompletesAndSaysItsProgress) {
+  const testing::SharedRun& r = six_buildings();
+  EXPECT_NE(r.printed.find("run complete"), std::string::npos) << r.printed;
+  // Not a terminal: progress lines, the last one with everything done.
+  EXPECT_NE(r.said.find("run: tiles 4/4, buildings 6/6"), std::string::npos) << r.said;
 }
 
 TEST(Run, ReportsEveryPlacementOnceWithAStatus) {
@@ -277,15 +271,16 @@ TEST(Run, KilledAtAnyPointAndResumedGivesTheSameOutputs) {
 }
 
 TEST(Run, RefusesToMixRuns) {
-  const fs::path& out = reference_run();
+  // A copy: the shared reference run is every other test's to read while this one runs.
+  TempDir dir;
+  const fs::path out = dir / "copy";
+  fs::copy(reference_run(), out, fs::copy_options::recursive);
   // Again without --resume: the folder holds a run.
   const auto again = run_semanticmesh(run_args(district(), out));
   EXPECT_EQ(again.exit_code, 1);
   EXPECT_NE(again.err.find("--resume"), std::string::npos) << again.err;
   // --resume with other inputs.
-  TempDir dir;
-  fs::copy(out, dir / "copy", fs::copy_options::recursive);
-  auto other = run_args(district(), dir / "copy");
+  auto other = run_args(district(), out);
   other.insert(other.end(), {"--resume", "--tolerance", "0.4"});
   const auto r = run_semanticmesh(other);
   EXPECT_EQ(r.exit_code, 1);
@@ -348,11 +343,8 @@ TEST(Run, ASecondRunOnTheSameOutIsRefusedWithTheHoldersPid) {
   TempDir dir;
   const fs::path out = dir / "out";
   fs::create_directories(out);
-  const int fd = ::open((out / "run.lock").c_str(), O_RDWR | O_CREAT, 0644);
-  ASSERT_GE(fd, 0);
-  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
-  const std::string pid = std::to_string(::getpid()) + "\n";
-  ASSERT_EQ(::write(fd, pid.data(), pid.size()), static_cast<ssize_t>(pid.size()));
+  auto holder = std::make_unique<testing::HeldLock>(out / "run.lock");
+  ASSERT_TRUE(holder->held());
   const auto refused = run_semanticmesh(run_args(district(), out));
   EXPECT_EQ(refused.exit_code, 1);
   EXPECT_NE(
@@ -360,7 +352,7 @@ TEST(Run, ASecondRunOnTheSameOutIsRefusedWithTheHoldersPid) {
       std::string::npos)
       << refused.err;
   EXPECT_FALSE(fs::exists(out / "journal.jsonl"));
-  ::close(fd);  // the holder ends
+  holder.reset();  // the holder ends
   const auto r = run_semanticmesh(run_args(district(), out));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(out / "report.json"));

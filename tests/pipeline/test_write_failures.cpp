@@ -37,17 +37,10 @@ struct District {
   fs::path dir, reference;
 };
 
-// Made once per ctest run (testing::shared_output; test_run shares the six buildings).
+// Made once per ctest run (run_outputs.hpp; test_run shares the six buildings).
 District make_district(int buildings) {
-  const std::string n = std::to_string(buildings);
-  const fs::path& d = testing::shared_district("buildings_" + n + "_bad_0.1",
-                                               {"--buildings", n, "--bad-placements", "0.1"});
-  const fs::path& ref = testing::shared_output("buildings_" + n + "_run", [&](const fs::path& dir) {
-    const auto r = run_semanticmesh(district_run_args(d, dir / "ref"));
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    return r.exit_code == 0;
-  });
-  return {d, ref / "ref"};
+  const testing::SharedRun r = testing::district_with_run(buildings);
+  return {r.district, r.out};
 }
 
 const District& six_buildings() {

@@ -71,8 +71,16 @@ const fs::path& shared_output(const std::string& name,
   // Readable and writable by every user: some tests run the program as nobody.
   fs::permissions(root, fs::perms::all, fs::perm_options::add);
   const fs::path dir = root / name, done = root / (name + ".done");
-  const int fd = ::open((root / (name + ".lock")).c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-  if (fd < 0 || ::flock(fd, LOCK_EX) != 0) throw std::runtime_error("cannot lock " + dir.string());
+  // Closed however this ends (a make that throws included): a second flock of the file,
+  // even from this process, would wait for it forever.
+  struct Lock {
+    int fd;
+    ~Lock() {
+      if (fd >= 0) ::close(fd);
+    }
+  } lock{::open((root / (name + ".lock")).c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666)};
+  if (lock.fd < 0 || ::flock(lock.fd, LOCK_EX) != 0)
+    throw std::runtime_error("cannot lock " + dir.string());
   if (!fs::exists(done)) {
     fs::remove_all(dir);
     fs::create_directories(dir);
@@ -80,7 +88,6 @@ const fs::path& shared_output(const std::string& name,
     if (make(dir)) write_text(done, "");
   }
   const bool ok = fs::exists(done);
-  ::close(fd);
   if (!ok) throw std::runtime_error("could not make the shared test folder " + dir.string());
   return made.emplace(name, dir).first->second;
 }

@@ -158,10 +158,11 @@ TEST(Synth, OurReadersReadEverythingItWrites) {
 TEST(Synth, GdalsOwnToolReadsTheGeoPackage) {
   if (std::system("command -v ogrinfo >/dev/null 2>&1") != 0)
     GTEST_SKIP() << "ogrinfo is not installed";
+  TempDir dir;  // not beside the district: it is shared, read only
   const std::string cmd = "ogrinfo -so -al '" + (district() / "footprints.gpkg").string() +
-                          "' > '" + (district() / "../ogrinfo.txt").string() + "' 2>&1";
+                          "' > '" + (dir / "ogrinfo.txt").string() + "' 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  const std::string out = testing::read_text(district() / "../ogrinfo.txt");
+  const std::string out = testing::read_text(dir / "ogrinfo.txt");
   EXPECT_NE(out.find("Feature Count: 12"), std::string::npos) << out;
   EXPECT_NE(out.find("facade_kind"), std::string::npos) << out;
 }
