@@ -104,7 +104,6 @@ BuildingDone fuse_one(const PartState& part, BuildingJob job) {
   BuildingDone done;
   done.token = job.token;
   const std::vector<size_t>& mine = part.in.placements_of[job.footprint];
-  done.components = mine.size();
   MeshSoup out = std::move(b.mesh);
   size_t library_faces = 0;
   // Textures lost cost the look, not the geometry: fusion goes on, the record says so.
@@ -157,7 +156,6 @@ BuildingDone failed_building(const PartState& part, const std::string& id, int32
   d.token = std::move(token);
   for (size_t i : part.in.placements_of[footprint])
     d.record.components.push_back(not_tried(i, id, Status::Failed, why));
-  d.components = d.record.components.size();
   d.record.id = id;
   d.record.file = building_file(part, id);
   d.record.tiles = tiles;

@@ -17,7 +17,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <fstream>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -100,16 +99,13 @@ fs::path part_dir(const fs::path& out, size_t block) {
 // A part that finished complete, of these inputs and this partition: kept on --resume.
 bool part_finished(const fs::path& dir, const ordered_json& inputs, const BlockPartition& p,
                    size_t block) {
-  std::ifstream in(dir / kShardManifest, std::ios::binary);
-  if (!in) return false;
-  std::stringstream text;
-  text << in.rdbuf();
-  const ordered_json m = ordered_json::parse(text.str(), nullptr, false);
-  return m.is_object() && m.value("complete", false) &&
-         m.value("inputs", ordered_json()) == inputs &&
-         m.value("block_tiles", size_t{0}) == p.block_tiles && m.contains("shard") &&
-         m["shard"].value("index", size_t{0}) == block &&
-         m["shard"].value("count", size_t{0}) == p.blocks;
+  std::vector<std::string> problems;  // any: the block runs again
+  const std::optional<Shard> s = read_shard_manifest(dir, problems);
+  if (!s) return false;
+  const ordered_json& m = s->manifest;
+  return m.value("complete", false) && m.value("inputs", ordered_json()) == inputs &&
+         m.value("block_tiles", size_t{0}) == p.block_tiles && s->index == block &&
+         m["shard"]["count"].get<size_t>() == p.blocks;
 }
 
 // One block, as shard b/B, into its part folder.
@@ -187,7 +183,8 @@ class Coordinator {
     std::vector<fs::path> parts;
     for (size_t b = 0; b < p_.blocks; ++b)
       parts.push_back(part_dir(o_.out, b));
-    return merge_parts(parts, fs::path(o_.out), o_.events, start, "mpi run");
+    // Rank 0 holds OUT's lock since it took the folder (run_mpi_job).
+    return merge_parts(parts, fs::path(o_.out), o_.events, start, "mpi run", /*take_lock=*/false);
   }
 
  private:
@@ -320,11 +317,6 @@ class Coordinator {
 // holding an earlier run. 1 when the run may go on; 0 after saying why not.
 int take_out(const fs::path& out, bool resume, std::optional<OutLock>& lock,
              const JobEvents& events) {
-  Diagnostics d = io::create_folders(out);
-  if (d.has_errors()) {
-    events.say(d);
-    return 0;
-  }
   Diagnostics refused;
   std::optional<OutLock> taken = OutLock::take(out, refused);
   if (!taken) {
@@ -338,7 +330,7 @@ int take_out(const fs::path& out, bool resume, std::optional<OutLock>& lock,
                  "choose a new --out");
     return 0;
   }
-  d = io::create_folders(out / "parts");
+  const Diagnostics d = io::create_folders(out / "parts");
   events.say(d);
   return d.has_errors() ? 0 : 1;
 }

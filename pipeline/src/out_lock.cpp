@@ -8,9 +8,15 @@
 #include <cstring>
 #include <string>
 
+#include "semanticmesh/io/durable_file.hpp"
+
 namespace semanticmesh::pipeline {
 
 std::optional<OutLock> OutLock::take(const std::filesystem::path& out, Diagnostics& error) {
+  if (Diagnostics made = io::create_folders(out); made.has_errors()) {
+    error.append(made);
+    return std::nullopt;
+  }
   const std::filesystem::path file = out / "run.lock";
   const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) {

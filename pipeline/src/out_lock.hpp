@@ -14,7 +14,8 @@ namespace semanticmesh::pipeline {
 
 class OutLock {
  public:
-  // The lock on `out`, or nothing and `error` says why (another run's pid, or the file).
+  // The lock on `out` (the folder made first, durably), or nothing and `error` says why
+  // (the folder, the lock file, or another run's pid).
   static std::optional<OutLock> take(const std::filesystem::path& out, Diagnostics& error);
   OutLock(OutLock&& other) noexcept;
   OutLock& operator=(OutLock&&) = delete;

@@ -121,6 +121,7 @@ JobSummary PartRun::finish() {
                 std::move(others),
                 summary.unwritten_buildings,
                 summary.unwritten_tiles,
+                state_.internal_errors,
                 threads_,
                 summary.seconds};
     if (!write_shard_manifest(fs::path(o_.out), *part_, in_, order_, inputs_, end, o_.events))

@@ -257,7 +257,8 @@ void PartRun::note_tile_loss(const LoadedTile& t) {
   if (t.lost == Lost::Appearance) {
     state_.appearance_lost[t.tile] = name + ": " + t.reason;
   } else {
-    state_.failed_reads.push_back(t.tile);
+    if (state_.failed_reads.empty() || state_.failed_reads.back() != t.tile)
+      state_.failed_reads.push_back(t.tile);
     for (int32_t f : splitter_.footprints_of_tile(t.tile)) {
       if (state_.geometry_lost[f].empty())
         state_.geometry_lost[f] =
@@ -266,7 +267,13 @@ void PartRun::note_tile_loss(const LoadedTile& t) {
     if (t.mesh) splitter_.mark_incomplete(t.tile);
   }
   if (selection_.own_tile[t.tile]) {
-    state_.tile_problems.push_back({{"tile", name}, {"lost", loss_name(t)}, {"reason", t.reason}});
+    ordered_json problem = {{"tile", name}, {"lost", loss_name(t)}, {"reason", t.reason}};
+    // Noted again when its split threw after a partial read was noted: listed once, as
+    // what it lost in the end (tiles are noted in visit order, by this one node).
+    if (!state_.tile_problems.empty() && state_.tile_problems.back()["tile"] == name)
+      state_.tile_problems.back() = std::move(problem);
+    else
+      state_.tile_problems.push_back(std::move(problem));
   }
 }
 
@@ -298,10 +305,6 @@ std::vector<tiling::SplitBuilding> PartRun::split_failed(LoadedTile& t) {
   const std::string why = "internal error while splitting it: " + current_exception_message();
   state_.say_internal_error("tile " + name + ": " + why);
   remove_outputs(state_.out("remainder/" + file_stem(name)));
-  if (t.lost != Lost::Nothing && selection_.own_tile[t.tile]) {  // listed once
-    std::lock_guard<std::mutex> lock(state_.mutex);
-    state_.tile_problems.pop_back();
-  }
   t.mesh.reset();
   t.lost = Lost::Geometry;
   t.reason = name + ": error: " + why;
@@ -362,18 +365,18 @@ BuildingDone PartRun::fuse_and_write(BuildingJob b) {
   try {
     BuildingDone d = fuse_one(state_, std::move(b));
     if (!d.internal_error.empty()) state_.say_internal_error(d.internal_error);
-    d.written = write_building_contained(d);
+    write_building_contained(d);
     return d;
   } catch (...) {  // even the split mesh could not be written: listed as failed
-    return failed_building(
-        state_, id, f, tiles, token,
-        {fusion::Failure::InternalError, "internal error: " + current_exception_message()});
+    const std::string why = "internal error: " + current_exception_message();
+    state_.say_internal_error("building " + id + ": " + why);
+    return failed_building(state_, id, f, tiles, token, {fusion::Failure::InternalError, why});
   }
 }
 
-// A building's OBJ and/or GLB. False when one could not be written: then none of them is
-// left (not half a building: a resume writes it whole) and the record says why.
-bool PartRun::write_building(BuildingDone& d) {
+// A building's OBJ and/or GLB. When one could not be written, none of them is left (not
+// half a building: a resume writes it whole) and the record's write_error says why.
+void PartRun::write_building(BuildingDone& d) {
   const auto t0 = Clock::now();
   const std::string& id = d.record.id;
   state_.failures.maybe_throw("write", id);
@@ -385,7 +388,7 @@ bool PartRun::write_building(BuildingDone& d) {
   state_.say(w);
   d.record.write_seconds = seconds_since(t0);
   d.mesh = MeshSoup();  // written: nothing more to hold
-  if (!w.has_errors()) return true;
+  if (!w.has_errors()) return;
   remove_outputs(state_.out("buildings/" + file_stem(id)));
   for (const Diagnostic& e : w) {
     if (e.severity == Severity::Error) {
@@ -393,7 +396,6 @@ bool PartRun::write_building(BuildingDone& d) {
       break;
     }
   }
-  return false;
 }
 
 // The building's GLB, its fused components' features named by group, and where each
@@ -423,16 +425,15 @@ Diagnostics PartRun::write_building_glb(BuildingDone& d) {
 }
 
 // write_building with its exceptions: nothing half written stays, the error is the record's.
-bool PartRun::write_building_contained(BuildingDone& d) {
+void PartRun::write_building_contained(BuildingDone& d) {
   try {
-    return write_building(d);
+    write_building(d);
   } catch (...) {
     const std::string& id = d.record.id;
     remove_outputs(state_.out("buildings/" + file_stem(id)));
     d.record.write_error = "internal error while writing it: " + current_exception_message();
     state_.say_internal_error("building " + id + ": " + d.record.write_error);
     d.mesh = MeshSoup();
-    return false;
   }
 }
 
@@ -441,18 +442,18 @@ bool PartRun::write_building_contained(BuildingDone& d) {
 void PartRun::record(BuildingDone d) {
   try {
     write_seconds_ += d.record.write_seconds.value_or(0.0);
-    if (d.written &&
+    if (d.record.write_error.empty() &&
         !state_.record({{"type", "building"}, {"record", to_json(d.record, in_.placements)}})) {
-      d.written = false;  // its files are there, but nothing says so: a resume redoes it
+      // Its files are there, but nothing says so: a resume redoes it.
       d.record.write_error =
           state_.out("journal.jsonl").string() + ": error: the journal line could not be written";
     }
-    if (!d.written) {
+    if (!d.record.write_error.empty()) {
       std::lock_guard<std::mutex> lock(state_.mutex);
       state_.write_failed = true;
       state_.unwritten.emplace(d.record.id, d.record);
     }
-    progress_->building_done(d.components);
+    progress_->building_done(d.record.components.size());
   } catch (...) {  // the journal line is not there: a resume does it again
     state_.say_internal_error("recording building " + d.record.id);
   }

@@ -40,7 +40,7 @@ class PartRun {
         everything_(part ? Selection{}
                          : select_all(in.input.layout.tiles.size(), in.footprints.size())),
         selection_(part ? part->selection : everything_),
-        state_(o, in, selection_),
+        state_(o, in),
         layout_(in.input.layout),
         threads_(o.threads > 0 ? o.threads : oneapi::tbb::info::default_concurrency()),
         splitter_(layout_.frame, in.footprints, in.input.extents, o.split) {
@@ -80,8 +80,8 @@ class PartRun {
   Diagnostics write_remainder(const std::string& name, tiling::TileOutput& out, ordered_json& rec);
   void release(std::vector<tiling::SplitBuilding> released, size_t tile);
   BuildingDone fuse_and_write(BuildingJob b);
-  bool write_building(BuildingDone& d);
-  bool write_building_contained(BuildingDone& d);
+  void write_building(BuildingDone& d);
+  void write_building_contained(BuildingDone& d);
   Diagnostics write_building_glb(BuildingDone& d);
   void record(BuildingDone d);
 

@@ -51,9 +51,7 @@ struct BuildingJob {
 
 struct BuildingDone {
   MeshSoup mesh;
-  BuildingRecord record;
-  size_t components = 0;
-  bool written = false;
+  BuildingRecord record;  // written when its write_error is empty
   std::shared_ptr<TileToken> token;
   std::string internal_error;  // an exception its fusion let out (the run is incomplete)
 };
@@ -62,7 +60,6 @@ struct BuildingDone {
 struct PartState {
   const RunOptions& o;
   const DistrictInputs& in;
-  const Selection& selection;                        // what this run reads and writes
   std::set<std::string> done_buildings, done_tiles;  // from the journal (resume)
 
   std::mutex mutex;  // guards everything below
@@ -84,10 +81,9 @@ struct PartState {
   const InjectedFailures failures = InjectedFailures::from_environment();
   size_t max_building_faces = 0;  // resolved: never 0
 
-  PartState(const RunOptions& options, const DistrictInputs& inputs, const Selection& s)
+  PartState(const RunOptions& options, const DistrictInputs& inputs)
       : o(options),
         in(inputs),
-        selection(s),
         appearance_lost(inputs.input.layout.tiles.size()),
         geometry_lost(inputs.footprints.size()) {}
 

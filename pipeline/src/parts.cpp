@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <fstream>
-#include <sstream>
 #include <tuple>
 
 #include "journal.hpp"
+#include "out_lock.hpp"
 #include "run_job.hpp"
 #include "semanticmesh/core/stopwatch.hpp"
 #include "semanticmesh/io/durable_file.hpp"
@@ -19,18 +19,13 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using nlohmann::ordered_json;
 
-struct Shard {
-  fs::path dir;
-  ordered_json manifest;
-  size_t index = 0;
-};
-
 std::string shard_name(size_t index, size_t count) {
   return to_string(ShardSpec{index, count});
 }
 
-// A manifest, or a problem said in `problems`.
-std::optional<Shard> read_manifest(const fs::path& dir, std::vector<std::string>& problems) {
+}  // namespace
+
+std::optional<Shard> read_shard_manifest(const fs::path& dir, std::vector<std::string>& problems) {
   const fs::path path = dir / kShardManifest;
   std::string p = dir.string();
   std::error_code ec;
@@ -46,10 +41,8 @@ std::optional<Shard> read_manifest(const fs::path& dir, std::vector<std::string>
     problems.push_back(p);
     return std::nullopt;
   }
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  Shard s{dir, ordered_json::parse(text.str(), nullptr, false), 0};
+  const Result<std::string> text = io::read_text_file(path);
+  Shard s{dir, text ? ordered_json::parse(*text, nullptr, false) : ordered_json(), 0};
   const ordered_json& m = s.manifest;
   const bool shaped = m.is_object() && m.value("format", 0) == kShardFormat &&
                       m.contains("shard") && m["shard"].contains("index") &&
@@ -65,6 +58,8 @@ std::optional<Shard> read_manifest(const fs::path& dir, std::vector<std::string>
   s.index = m["shard"]["index"].get<size_t>();
   return s;
 }
+
+namespace {
 
 // `to` becomes the same file as `from`: a hard link where the file system allows (no
 // bytes copied, the shard folders stay whole), else a copy; through a .part name, durable
@@ -124,8 +119,8 @@ bool merge_journals(const std::vector<Shard>& shards, const fs::path& out,
 
 // The merge of one complete set of shards, in shard order.
 JobSummary merge_checked(const std::vector<Shard>& shards, const fs::path& out,
-                         const JobEvents& events, Clock::time_point start,
-                         const std::string& what) {
+                         const JobEvents& events, Clock::time_point start, const std::string& what,
+                         bool take_lock) {
   const size_t count = shards.size();
   std::error_code ec;
   for (const Shard& s : shards) {
@@ -133,6 +128,13 @@ JobSummary merge_checked(const std::vector<Shard>& shards, const fs::path& out,
       events.error(out.string(), "--out is one of the shards; choose a new folder");
       return stopped(JobStatus::BadRequest);
     }
+  }
+  // One job per folder, as `run` takes it: not a run, not another merge into it at once.
+  Diagnostics refused;
+  const std::optional<OutLock> lock = take_lock ? OutLock::take(out, refused) : std::nullopt;
+  if (take_lock && !lock) {
+    events.say(refused);
+    return stopped(JobStatus::NotRun);
   }
   if (holds_a_run(out)) {
     events.error(out.string(), "the output folder holds a run; choose a new --out for the merge");
@@ -215,8 +217,12 @@ JobSummary merge_checked(const std::vector<Shard>& shards, const fs::path& out,
   const bool tileset_failed =
       formats.find("3dtiles") != std::string::npos && !write_tileset_from_journal(out, events);
   const run_report::Totals totals = run_report::write(out, summary, events);
+  // A shard's caught exceptions are in no record merge reads: its manifest says them.
+  const bool internal_errors = std::any_of(shards.begin(), shards.end(), [](const Shard& s) {
+    return s.manifest.value("internal_errors", false);
+  });
   const bool complete = summary.tile_problems.empty() && !write_failed && totals.written &&
-                        !tileset_failed && totals.incomplete_buildings == 0 &&
+                        !internal_errors && !tileset_failed && totals.incomplete_buildings == 0 &&
                         summary.lost_buildings.empty();
   return ran(what, complete, totals, summary.tile_problems.size(), out);
 }
@@ -274,6 +280,7 @@ bool write_shard_manifest(const fs::path& out, const Part& part, const DistrictI
       {"placements_without_building", end.others},
       {"buildings_not_written", end.unwritten_buildings},
       {"tiles_not_written", end.unwritten_tiles},
+      {"internal_errors", end.internal_errors},
       {"input_warnings", in.input_warnings},
       {"threads", end.threads},
       {"seconds", end.seconds}};
@@ -284,12 +291,13 @@ bool write_shard_manifest(const fs::path& out, const Part& part, const DistrictI
 }
 
 JobSummary merge_parts(const std::vector<fs::path>& dirs, const fs::path& out,
-                       const JobEvents& events, Clock::time_point start, const std::string& what) {
+                       const JobEvents& events, Clock::time_point start, const std::string& what,
+                       bool take_lock) {
   // The shards: one finished set of one run, each once.
   std::vector<std::string> problems;
   std::vector<Shard> loaded;
   for (const fs::path& d : dirs) {
-    if (std::optional<Shard> s = read_manifest(d, problems)) loaded.push_back(std::move(*s));
+    if (std::optional<Shard> s = read_shard_manifest(d, problems)) loaded.push_back(std::move(*s));
   }
   if (dirs.empty()) problems.push_back("no shard folders given");
   for (const Shard& s : loaded) {
@@ -352,7 +360,7 @@ JobSummary merge_parts(const std::vector<fs::path>& dirs, const fs::path& out,
   // A manifest that parses but holds values of the wrong kinds (edited by hand, of another
   // version) is bad input like any other.
   try {
-    return merge_checked(shards, out, events, start, what);
+    return merge_checked(shards, out, events, start, what, take_lock);
   } catch (const nlohmann::json::exception& e) {
     events.error("", std::string("a shard manifest or journal holds what merge cannot read (") +
                          e.what() + "); run that shard again");

@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,7 +20,20 @@
 namespace semanticmesh::pipeline {
 
 inline constexpr const char* kShardManifest = "shard.json";
-inline constexpr int kShardFormat = 2;  // 2: tile_problems in place of failed_tiles
+// 2: tile_problems in place of failed_tiles; 3: internal_errors.
+inline constexpr int kShardFormat = 3;
+
+// A part's folder and its manifest, as merge reads it.
+struct Shard {
+  std::filesystem::path dir;
+  nlohmann::ordered_json manifest;
+  size_t index = 0;
+};
+
+// The manifest of the part in `dir`, or nothing with what is wrong in `problems`: no such
+// folder, not finished (no shard.json), not a manifest of this version.
+std::optional<Shard> read_shard_manifest(const std::filesystem::path& dir,
+                                         std::vector<std::string>& problems);
 
 // The district's blocks of o.block_tiles tiles, from the Splitter's visit order.
 BlockPartition make_partition(const DistrictInputs& in, const RunOptions& o);
@@ -41,6 +55,7 @@ struct PartEnd {
   nlohmann::ordered_json lost_buildings;              // [{"id", "footprint": index}]
   std::vector<nlohmann::ordered_json> others;         // placements no building took
   std::vector<std::string> unwritten_buildings, unwritten_tiles;
+  bool internal_errors = false;  // an exception a node caught: the merged run is incomplete
   int threads = 0;
   nlohmann::ordered_json seconds;
 };
@@ -53,10 +68,12 @@ bool write_shard_manifest(const std::filesystem::path& out, const Part& part,
                           const JobEvents& events);
 
 // Merges the folders of shards 0/N .. N-1/N (in any order) into `out`; `what` names it in
-// the summary ("merge", "mpi run"). BadRequest when the shards are not one complete set
+// the summary ("merge", "mpi run"); `take_lock`: OUT's lock (false when the caller holds
+// it: rank 0 of an MPI run). BadRequest when the shards are not one complete set
 // (missing, twice, unfinished, of another run: each named).
 JobSummary merge_parts(const std::vector<std::filesystem::path>& parts,
                        const std::filesystem::path& out, const JobEvents& events,
-                       Clock::time_point start, const std::string& what = "merge");
+                       Clock::time_point start, const std::string& what = "merge",
+                       bool take_lock = true);
 
 }  // namespace semanticmesh::pipeline

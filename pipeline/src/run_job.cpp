@@ -90,10 +90,6 @@ JobSummary run_job(const RunOptions& o) {
 #endif
   }
   const auto start = Clock::now();
-  if (const Diagnostics made = io::create_folders(fs::path(o.out)); made.has_errors()) {
-    o.events.say(made);
-    return stopped(JobStatus::NotRun);
-  }
   Diagnostics refused;
   const std::optional<OutLock> lock = OutLock::take(fs::path(o.out), refused);
   if (!lock) {

@@ -401,6 +401,24 @@ TEST(Faults, OutOfMemoryInOneBuildingFailsThatBuildingOnly) {
       EXPECT_EQ(c["failure"], "internal_error") << c;
     }
   }
+  // As shards and their merge: the merged run is incomplete too (the exception is in no
+  // record, only in the shard's manifest), and its report is the one process's.
+  std::vector<std::string> merge = {"merge"};
+  for (int k = 0; k < 3; ++k) {
+    fs::path part = dir / "s";
+    part += std::to_string(k);
+    const auto s = testing::run_shell(with_failures(
+        "fuse:b0002:oom",
+        run_args(district(), part, {"--shard", std::to_string(k) + "/3", "--block-tiles", "3"})));
+    EXPECT_LE(s.exit_code, 1) << s.err;
+    merge.push_back(part.string());
+  }
+  merge.insert(merge.end(), {"--out", (dir / "merged").string()});
+  const auto m = run_semanticmesh(merge);
+  EXPECT_EQ(m.exit_code, 1) << m.err;
+  EXPECT_NE(m.out.find("merge INCOMPLETE"), std::string::npos) << m.out;
+  EXPECT_EQ(without_timings(json::parse(read_text(dir / "merged/report.json"))),
+            without_timings(report));
 }
 
 // A tile whose reading or splitting throws costs its buildings, as an unreadable one.

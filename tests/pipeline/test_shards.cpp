@@ -300,6 +300,29 @@ TEST(Shards, ThreeShardsAndMergeGiveTheOneProcessBytes) {
   expect_same_outputs(one_process_run(), dir / "merged");
 }
 
+// A merge takes OUT's lock as `run` does: while another job holds it, the merge is refused
+// with the holder's pid and writes nothing.
+TEST(Shards, MergeIntoAHeldOutIsRefusedWithTheHoldersPid) {
+  const Shards& s = three_shards();
+  TempDir dir;
+  const fs::path out = dir / "merged";
+  fs::create_directories(out);
+  testing::CommandResult refused;
+  {
+    const testing::HeldLock holder(out / "run.lock");
+    ASSERT_TRUE(holder.held());
+    refused = run_semanticmesh({"merge", s.folders[0].string(), s.folders[1].string(),
+                                s.folders[2].string(), "--out", out.string()});
+  }
+  EXPECT_EQ(refused.exit_code, 1) << refused.err;
+  EXPECT_NE(refused.err.find(out.string() + ": error: another run is using this --out (pid " +
+                             std::to_string(::getpid()) + ")"),
+            std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(fs::exists(out / "journal.jsonl"));
+  EXPECT_FALSE(fs::exists(out / "buildings"));
+}
+
 TEST(Shards, MergeRefusesAMissingDuplicatedOrUnfinishedShard) {
   const Shards& s = three_shards();
   TempDir dir;
