@@ -78,18 +78,20 @@ class ObjParser {
     if (error_count_ <= options_.max_errors) diags_.error(name_, line_, std::move(message));
   }
 
-  // A file that does not end with a line end was most likely cut short (an unfinished
-  // transfer): what it holds is read, and the warning says that the rest is missing.
+  // A file that does not end with a line end may have been cut short (an unfinished
+  // transfer): what it holds is read, and the warning says so. Only a last line that does
+  // not parse proves the cut (Lost::Geometry); one that parses is what every exporter that
+  // omits the final newline writes, so nothing is said to be lost.
   void warn_cut_short() {
     diags_.warning(name_, line_,
                    cut_line_bad_
                        ? "the file ends in the middle of this line, which is incomplete: the "
                          "file was cut short (an unfinished copy?); the line is ignored and "
                          "whatever followed it is missing"
-                       : "the file does not end with a line end: it was probably cut short "
-                         "after this line, and whatever followed is missing (if the file is "
-                         "whole, end it with a newline)",
-                   Lost::Geometry);
+                       : "the file does not end with a line end: if it was cut short after "
+                         "this line, whatever followed is missing (if the file is whole, end "
+                         "it with a newline)",
+                   cut_line_bad_ ? Lost::Geometry : Lost::Nothing);
   }
 
   void warn_once(std::string_view keyword, std::string message) {

@@ -201,13 +201,14 @@ TEST(Obj, ACutShortLastLineIsAnErrorOrIgnoredWithAWarning) {
   EXPECT_NE(w.message.find("cut short"), std::string::npos);
   EXPECT_TRUE(has_warning(s.diagnostics, "t.obj", 3,
                           "the file ends in the middle of this line, which is incomplete"));
-  // A whole last line without a newline is kept, with the same warning.
+  // A whole last line without a newline is kept, with a warning that loses nothing (it
+  // is what an exporter that omits the final newline writes).
   Result<MeshSoup> kept = parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3");
   ASSERT_TRUE(kept.ok());
   EXPECT_EQ(kept->face_count(), 1u);
-  EXPECT_EQ(kept.diagnostics.worst_loss(), Lost::Geometry);
+  EXPECT_EQ(kept.diagnostics.worst_loss(), Lost::Nothing);
   EXPECT_TRUE(has_warning(kept.diagnostics, "test.obj", 4,
-                          "the file does not end with a line end: it was probably cut short"));
+                          "the file does not end with a line end: if it was cut short"));
 }
 
 TEST(Obj, CapsTheListOfErrors) {

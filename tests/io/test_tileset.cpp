@@ -346,12 +346,13 @@ TEST(ObjBounds, ACutShortLastLineIsIgnoredAndTheReadSaysGeometryIsMissing) {
   EXPECT_EQ(d.lost, Lost::Geometry);
   EXPECT_NE(d.message.find("cut short"), std::string::npos) << d.message;
 
-  // A last line that parses is kept, but the file is still said to be cut short.
+  // A last line that parses is kept, with a warning that loses nothing: many exporters
+  // omit the final newline, and a cut exactly after a line cannot be told from it.
   write_text(dir / "no_newline.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3");
-  const Result<MeshSoup> kept = read_obj(dir / "no_newline.obj");
+  const Result<MeshSoup> kept = read_obj(dir / "no_newline.obj", {.read_cut_short = true});
   ASSERT_TRUE(kept.ok());
   EXPECT_EQ(kept->face_count(), 1u);
-  EXPECT_EQ(kept.diagnostics.worst_loss(), Lost::Geometry);
+  EXPECT_EQ(kept.diagnostics.worst_loss(), Lost::Nothing);
   EXPECT_TRUE(has_warning(kept.diagnostics, (dir / "no_newline.obj").string(), 4,
                           "the file does not end with a line end"));
   // Whole files lose nothing.

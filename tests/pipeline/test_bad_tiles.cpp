@@ -183,6 +183,25 @@ void open_to_all(const fs::path& dir) {
 
 class BadTiles : public ::testing::TestWithParam<BadTile> {};
 
+// Not a bad tile: an OBJ whose last line, whole, has no line end (what exporters that omit
+// the final newline write) is read as it is - said, but nothing lost, every building fused.
+TEST(BadTiles, ATileWithoutItsFinalNewlineCostsNothing) {
+  TempDir dir;
+  const fs::path d = dir / "d";
+  fs::copy(district(), d, fs::copy_options::recursive);
+  const fs::path obj = d / "tiles/Data" / kTile / (std::string(kTile) + ".obj");
+  std::string text = read_text(obj);
+  ASSERT_EQ(text.back(), '\n');
+  text.pop_back();
+  write_text(obj, text);
+  const auto r = run_semanticmesh(run_args(d, dir / "out"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find(kTile + std::string(".obj")), std::string::npos) << r.err;  // said
+  const json report = json::parse(read_text(dir / "out/report.json"));
+  EXPECT_EQ(report["tile_problems"], json::array());
+  EXPECT_EQ(without_timings(report["buildings"]), without_timings(intact_report()["buildings"]));
+}
+
 TEST_P(BadTiles, CostOnlyTheBuildingsOnTheTile) {
   const BadTile& c = GetParam();
   const json& intact = intact_report();

@@ -19,10 +19,11 @@ namespace semanticmesh::io {
 struct ObjReadOptions {
   bool load_materials = true;  // read the mtllib files and check their textures exist
   size_t max_errors = 20;      // errors listed one by one; the rest are counted
-  // A file whose last line has no line end was most likely cut short. false: that line,
-  // if it does not parse, is an error. true (a tile of a district, where what is there
-  // is worth having): the file is read up to the cut, and a warning with Lost::Geometry
-  // says the rest is missing; a last line that parses is kept either way.
+  // A file whose last line has no line end may have been cut short. false: that line, if
+  // it does not parse, is an error. true (a tile of a district, where what is there is
+  // worth having): the file is read up to the cut, and a warning with Lost::Geometry says
+  // the rest is missing. A last line that parses is kept either way, with a warning that
+  // loses nothing (many exporters omit the final newline).
   bool read_cut_short = false;
 };
 
