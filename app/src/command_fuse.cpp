@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -19,6 +18,7 @@
 #include "semanticmesh/fusion/hausdorff.hpp"
 #include "semanticmesh/fusion/quality.hpp"
 #include "semanticmesh/io/obj.hpp"
+#include "semanticmesh/io/text_file.hpp"
 #include "semanticmesh/pipeline/component_record.hpp"
 #include "semanticmesh/pipeline/glb_output.hpp"
 #include "texture_option.hpp"
@@ -157,15 +157,11 @@ nlohmann::ordered_json fuse_report(const FuseArgs& args, const pipeline::Buildin
   return report;
 }
 
-// False, the message printed, when the report cannot be written.
+// False, the message printed, when the report cannot be written (then none of it is left).
 bool write_report(const std::string& path, const nlohmann::ordered_json& report) {
-  std::ofstream rf(path, std::ios::binary);
-  rf << report.dump(2) << '\n';
-  if (!rf) {
-    std::cerr << path << ": error: cannot write the report\n";
-    return false;
-  }
-  return true;
+  const Diagnostics d = io::write_text_file(path, report.dump(2) + "\n");
+  print_diagnostics(d);
+  return !d.has_errors();
 }
 
 // Fuses, writes the mesh, then measures it for the report and the closing line.

@@ -4,15 +4,13 @@
 
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "run_report.hpp"
-#include "semanticmesh/core/soup_edit.hpp"
-#include "semanticmesh/core/text.hpp"
+#include "semanticmesh/io/durable_file.hpp"
 #include "semanticmesh/io/footprints.hpp"
-#include "semanticmesh/io/mesh_file.hpp"
 #include "semanticmesh/io/obj.hpp"
+#include "semanticmesh/io/text_file.hpp"
 #include "semanticmesh/io/tileset.hpp"
 #include "semanticmesh/tiling/footprint_index.hpp"
 #include "semanticmesh/tiling/split.hpp"
@@ -73,11 +71,10 @@ class SplitRun {
     report["failed_tiles"] = failed_;
     report["buildings"] = std::move(buildings_);
     report["tiles"] = std::move(tiles_);
-    const fs::path report_path = fs::path(a_.out) / "split.json";
-    std::ofstream rf(report_path, std::ios::binary);
-    rf << report.dump(2) << '\n';
-    if (!rf) a_.events.error(report_path.string(), "cannot write the report");
-    return static_cast<bool>(rf);
+    const Diagnostics d =
+        io::write_text_file(fs::path(a_.out) / "split.json", report.dump(2) + "\n");
+    a_.events.say(d);
+    return !d.has_errors();
   }
 
   SplitJobSummary summary() const {
@@ -106,6 +103,12 @@ class SplitRun {
     if (!mesh) {
       skip(k);
       return false;
+    }
+    // Read only in part (cut short): split what is there, as `run` does; its buildings are
+    // incomplete and the tile is listed with the failed ones.
+    if (mesh.diagnostics.worst_loss() == Lost::Geometry) {
+      failed_.push_back(tile.name);
+      splitter_.mark_incomplete(k);
     }
     tiling::TileOutput out = splitter_.add_tile(k, *mesh);
     out.remainder.frame = layout_.frame;
@@ -174,11 +177,10 @@ SplitJobSummary run_split_job(const SplitJobOptions& a) {
   Result<FootprintSet> footprints = tiling::footprints_in_frame(*read, input->layout.frame);
   events.say(footprints.diagnostics);
   if (!footprints) return {};
-  std::error_code ec;
-  fs::create_directories(fs::path(a.out) / "buildings", ec);
-  fs::create_directories(fs::path(a.out) / "remainder", ec);
-  if (ec) {
-    events.error(a.out, "cannot create the output folders: " + ec.message());
+  Diagnostics folders = io::create_folders(fs::path(a.out) / "buildings");
+  if (!folders.has_errors()) folders = io::create_folders(fs::path(a.out) / "remainder");
+  if (folders.has_errors()) {
+    events.say(folders);
     return {};
   }
   SplitRun run(a, *input, *footprints);

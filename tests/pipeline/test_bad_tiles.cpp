@@ -202,6 +202,34 @@ TEST(BadTiles, ATileWithoutItsFinalNewlineCostsNothing) {
   EXPECT_EQ(without_timings(report["buildings"]), without_timings(intact_report()["buildings"]));
 }
 
+// `split` takes a tile cut short as `run` does: read up to the cut, listed with the failed
+// tiles, the buildings on it incomplete, exit 1.
+TEST(BadTiles, SplitSaysATileCutShortAsRunDoes) {
+  const auto cut = std::find_if(cases().begin(), cases().end(),
+                                [](const BadTile& c) { return c.name == "CutInTheMiddleOfALine"; });
+  ASSERT_NE(cut, cases().end());
+  TempDir dir;
+  const fs::path d = spoiled_district(*cut, dir);
+  const auto r =
+      run_semanticmesh({"split", "--tiles", (d / "tiles").string(), "--footprints",
+                        (d / "footprints.gpkg").string(), "--out", (dir / "split").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("cut short"), std::string::npos) << r.err;
+  const json report = json::parse(read_text(dir / "split/split.json"));
+  EXPECT_EQ(report["failed_tiles"], json::array({kTile}));
+  // The buildings the intact run has on the tile: incomplete, or (nothing of them before
+  // the cut) without faces.
+  size_t incomplete = 0;
+  for (const auto& was : intact_report()["buildings"]) {
+    if (!on_tile(was)) continue;
+    const json* now = building(report, was["id"].get<std::string>());
+    if (!now) continue;
+    EXPECT_FALSE((*now)["complete"].get<bool>()) << was["id"];
+    ++incomplete;
+  }
+  EXPECT_GE(incomplete, 2u);  // b0003 and b0005 lie across the tile's border
+}
+
 TEST_P(BadTiles, CostOnlyTheBuildingsOnTheTile) {
   const BadTile& c = GetParam();
   const json& intact = intact_report();
