@@ -264,8 +264,8 @@ CutRim thread_onto_rim(const PatchInU& in, const std::vector<Vec2>& moved,
 // fraction along pq; negative when it does not.
 double proper_crossing(const Vec2& p, const Vec2& q, const Vec2& a, const Vec2& b) {
   const auto sign = [](double v) { return v > 0 ? 1 : v < 0 ? -1 : 0; };
-  if (sign(cross(a, b, p)) * sign(cross(a, b, q)) != -1 ||
-      sign(cross(p, q, a)) * sign(cross(p, q, b)) != -1)
+  if (sign(orient2d(a, b, p)) * sign(orient2d(a, b, q)) != -1 ||
+      sign(orient2d(p, q, a)) * sign(orient2d(p, q, b)) != -1)
     return -1;
   const double den = (q[0] - p[0]) * (b[1] - a[1]) - (q[1] - p[1]) * (b[0] - a[0]);
   return ((a[0] - p[0]) * (b[1] - a[1]) - (a[1] - p[1]) * (b[0] - a[0])) / den;
@@ -299,8 +299,8 @@ void resample_to_local_edges(const PatchInU& in, CutRim& cut) {
         if (const double at = proper_crossing(p, q, a, b); at > 0 && at < 1) stops[j].push_back(at);
         // The rim threaded along a patch edge: that edge is the strip's, and a point on
         // it (a rounding error off) would make a sliver the strip loses.
-        along_edge = along_edge || (std::abs(cross(a, b, p)) <= 1e-9 * l * l &&
-                                    std::abs(cross(a, b, q)) <= 1e-9 * l * l);
+        along_edge = along_edge || (std::abs(orient2d(a, b, p)) <= 1e-9 * l * l &&
+                                    std::abs(orient2d(a, b, q)) <= 1e-9 * l * l);
       }
       measured[f] = true;
     }
@@ -369,12 +369,12 @@ std::vector<int32_t> touched_faces(const PatchInU& in, const std::vector<Vec2>& 
       }
     }
     const Vec2 centroid{(t[0][0] + t[1][0] + t[2][0]) / 3, (t[0][1] + t[1][1] + t[2][1]) / 3};
-    if (!hit && !inside_polygon(rim, centroid)) continue;
+    if (!hit && !ring_contains(rim, centroid)) continue;
     if (!hit) {  // wholly inside ∂q: the component replaces it, whatever its shape
       e.inside_faces.push_back(static_cast<int32_t>(f));
       continue;
     }
-    if (cross(t[0], t[1], t[2]) <= 0) {
+    if (orient2d(t[0], t[1], t[2]) <= 0) {
       e.problem = {Failure::ParameterizationOverlaps,
                    "the parameterization folds over under the component (a flipped triangle)"};
       return {};
@@ -426,7 +426,7 @@ std::vector<int32_t> grow_region(const PatchInU& in, const std::vector<int32_t>&
         if (tg[0] != b && tg[1] != b && tg[2] != b) continue;  // not across edge ab
         if (in_touched[g] || added[g] || !remeshable(g)) continue;
         const auto t = in.tri(g);
-        if (!in.finite(g) || cross(t[0], t[1], t[2]) <= 0) continue;
+        if (!in.finite(g) || orient2d(t[0], t[1], t[2]) <= 0) continue;
         added[g] = true;
         region.push_back(g);
       }
@@ -450,7 +450,7 @@ std::vector<int32_t> whole_region(const PatchInU& in, const std::vector<int32_t>
     const auto fi = static_cast<int32_t>(f);
     if (in_region[f] || (!holds_component.empty() && holds_component[f])) continue;
     const auto t = in.tri(fi);
-    if (!in.finite(fi) || cross(t[0], t[1], t[2]) <= 0) continue;
+    if (!in.finite(fi) || orient2d(t[0], t[1], t[2]) <= 0) continue;
     in_region[f] = true;
     region.push_back(fi);
   }
@@ -615,7 +615,8 @@ void mark_free_strip(Cdt& cdt, const StripTest& in_strip) {
     for (int i = 0; i < 3; ++i)
       longest =
           std::max(longest, std::hypot(p[(i + 1) % 3][0] - p[i][0], p[(i + 1) % 3][1] - p[i][1]));
-    f->set_in_domain(std::abs(cross(p[0], p[1], p[2])) > 1e-12 * longest * longest && in_strip(f));
+    f->set_in_domain(std::abs(orient2d(p[0], p[1], p[2])) > 1e-12 * longest * longest &&
+                     in_strip(f));
   }
 }
 
@@ -848,7 +849,7 @@ Embedding embed_rim(const PatchGeometry& patch, const std::vector<Vec2>& u,
     const Vec2 c{(p[0][0] + p[1][0] + p[2][0]) / 3, (p[0][1] + p[1][1] + p[2][1]) / 3};
     std::array<double, 3> b{};
     const int32_t face = where.holder(c, b);
-    if (face == kNone || std::min({b[0], b[1], b[2]}) < 0 || inside_polygon(rim, c)) return false;
+    if (face == kNone || std::min({b[0], b[1], b[2]}) < 0 || ring_contains(rim, c)) return false;
     for (int i = 0; i < 3; ++i) {
       if (f->is_constrained(i)) continue;  // the edge opposite vertex i
       const Vec2 &a = p[Cdt::cw(i)], &q = p[Cdt::ccw(i)];

@@ -50,7 +50,7 @@ RimIndex::RimIndex(const std::vector<Vec2>& rim, const Vec2& lo, const Vec2& hi,
         if (d[k] <= keep) segments_.push_back(static_cast<int32_t>(k));
       }
       first_.push_back(static_cast<int32_t>(segments_.size()));
-      side_.push_back(nearest > half_diagonal + slack ? (inside_polygon(rim, c) ? -1 : 1) : 0);
+      side_.push_back(nearest > half_diagonal + slack ? (ring_contains(rim, c) ? -1 : 1) : 0);
     }
   }
 }
@@ -67,7 +67,7 @@ bool RimIndex::signed_distance(const std::vector<Vec2>& rim, const Vec2& q, doub
     d2 = std::min(d2, segment_distance_squared(q, rim[k], rim[(k + 1) % rim.size()]));
   }
   const double d = std::sqrt(d2);
-  const bool inside = side_[c] == 0 ? inside_polygon(rim, q) : side_[c] < 0;
+  const bool inside = side_[c] == 0 ? ring_contains(rim, q) : side_[c] < 0;
   out = inside ? -d : d;
   return true;
 }
@@ -88,7 +88,7 @@ double Footprint::signed_distance(const Vec3& p, double exact_within) const {
   if (dx > 0 || dy > 0) return std::hypot(dx, dy) + exact_within;
   if (double indexed = 0; index && index->signed_distance(rim, q, indexed)) return indexed;
   const double d = std::sqrt(nearest_squared(rim, q));
-  return inside_polygon(rim, q) ? -d : d;
+  return ring_contains(rim, q) ? -d : d;
 }
 
 Footprint make_footprint(const std::vector<Vec3>& rim3d, const Vec3& centre, const Vec3& right,

@@ -23,6 +23,7 @@
 #include "plane2d.hpp"
 #include "rigid_fit.hpp"
 #include "semanticmesh/core/geometry.hpp"
+#include "semanticmesh/core/stopwatch.hpp"
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/core/vec_math.hpp"
@@ -617,7 +618,7 @@ struct Fuser::Impl {
   // fuse, with any exception inside it (a CGAL precondition, std::bad_alloc) caught
   // where it happens: the edit is undone and the placement reported failed.
   ComponentResult fuse_contained(const Placement& pl, int instance) {
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = Clock::now();
     std::string what;
     try {
       edit.clear();
@@ -639,7 +640,7 @@ struct Fuser::Impl {
       r.reason += std::string("; internal error: the rollback failed too: ") + e.what();
       edit.clear();
     }
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.seconds = seconds_since(start);
     return r;
   }
 
@@ -1028,13 +1029,13 @@ double Fuser::distance_to_surface(const Vec3& point, double reach) {
 // The method, step by step (method.md, the paper's section 3): each step a function of
 // Fuser::Impl below, in this order. A step that finds no way on returns why.
 ComponentResult Fuser::Impl::fuse(const Placement& pl, int instance) {
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
   ComponentResult r;
   r.id = pl.id;
   r.component = pl.component;
   const auto finish = [&](ComponentResult::Status status, Problem why) {
     r.set(status, std::move(why));
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.seconds = seconds_since(start);
     return r;
   };
   const auto reject = [&](Problem why) {

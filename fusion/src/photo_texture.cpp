@@ -83,7 +83,7 @@ class PlaneLocator {
   bool usable(size_t f) const {
     const Tri& t = tris_[f];
     return finite(u_[t[0]]) && finite(u_[t[1]]) && finite(u_[t[2]]) &&
-           cross(u_[t[0]], u_[t[1]], u_[t[2]]) != 0;
+           orient2d(u_[t[0]], u_[t[1]], u_[t[2]]) != 0;
   }
   int index(double x, int k) const {
     return std::clamp(static_cast<int>(std::floor((x - lo_[k]) / cell_[k])), 0, n_ - 1);

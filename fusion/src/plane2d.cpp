@@ -11,22 +11,15 @@ namespace {
 constexpr double kEps = 1e-9;
 }  // namespace
 
-double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
-  return orient2d(o, a, b);
-}
-
 std::array<double, 3> barycentric(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c) {
-  const double area = cross(a, b, c);
-  return {cross(p, b, c) / area, cross(a, p, c) / area, cross(a, b, p) / area};
+  const double area = orient2d(a, b, c);
+  return {orient2d(p, b, c) / area, orient2d(a, p, c) / area, orient2d(a, b, p) / area};
 }
 
 bool segments_cross(const Vec2& p, const Vec2& q, const Vec2& a, const Vec2& b) {
-  const double d1 = cross(a, b, p), d2 = cross(a, b, q), d3 = cross(p, q, a), d4 = cross(p, q, b);
+  const double d1 = orient2d(a, b, p), d2 = orient2d(a, b, q), d3 = orient2d(p, q, a),
+               d4 = orient2d(p, q, b);
   return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
-}
-
-bool inside_polygon(const std::vector<Vec2>& poly, const Vec2& p) {
-  return ring_contains(poly, p);
 }
 
 double rim_parameter(const std::vector<Vec2>& rim, const Vec2& p) {

@@ -9,19 +9,16 @@
 #include <utility>
 #include <vector>
 
+#include "semanticmesh/core/footprint.hpp"  // ring_contains
 #include "semanticmesh/core/vec.hpp"
-#include "semanticmesh/core/vec_math.hpp"  // segment_distance
+#include "semanticmesh/core/vec_math.hpp"  // orient2d, segment_distance
 
 namespace semanticmesh::fusion::detail {
 
-// Twice the signed area of triangle oab (positive when counter-clockwise).
-double cross(const Vec2& o, const Vec2& a, const Vec2& b);
 // Barycentric coordinates of p in triangle abc.
 std::array<double, 3> barycentric(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c);
 // Whether segments pq and ab cross properly.
 bool segments_cross(const Vec2& p, const Vec2& q, const Vec2& a, const Vec2& b);
-// Even-odd test of p against a simple polygon.
-bool inside_polygon(const std::vector<Vec2>& poly, const Vec2& p);
 // Position of p along the closed polyline `rim` as k + t when it lies on edge k (within
 // 1e-9 relative), or -1.
 double rim_parameter(const std::vector<Vec2>& rim, const Vec2& p);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <set>
 
 #include "plane2d.hpp"
@@ -38,7 +39,7 @@ using Gabriel = CGAL::Mesh_2::Is_locally_conforming_Gabriel<Cdt>;
 
 // The strip's angle bound. Above CGAL's 20.7 degrees Ruppert's refinement need not end,
 // but ours is capped (and budgeted) anyway, and the bound orders the worst first.
-constexpr double kMinAngleRad = 30 * 3.14159265358979323846 / 180;
+constexpr double kMinAngleRad = 30 * std::numbers::pi / 180;
 
 // Only a point the refinement is about to insert can make a free edge split: the input's
 // own obtuse triangles (common in photogrammetry) would otherwise set off a cascade of

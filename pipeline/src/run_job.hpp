@@ -30,6 +30,10 @@ bool write_tileset_from_journal(const std::filesystem::path& out, const JobEvent
 JobSummary ran(const std::string& what, bool complete, const run_report::Totals& totals,
                size_t tiles_not_read_whole, const std::filesystem::path& out);
 
+// `events` as they are, plus every error kept in `errors` (guarded: the job's threads say
+// them at once); for JobSummary::errors.
+JobEvents keeping_errors(const JobEvents& events, Diagnostics& errors);
+
 // A job that did not get that far.
 inline JobSummary stopped(JobStatus status) {
   JobSummary s;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "random.hpp"
 #include "semanticmesh/core/vec_math.hpp"
@@ -51,7 +52,7 @@ void add_detection_error(Placement& p, Rng& rng) {
   const double z = rng.uniform(-1, 1), phi = rng.uniform(0, 6.283185307179586);
   const double xy = std::sqrt(1 - z * z);
   const Vec3 axis{xy * std::cos(phi), xy * std::sin(phi), z};
-  const double angle = rng.uniform(0, 3.0) * 3.141592653589793 / 180;
+  const double angle = rng.uniform(0, 3.0) * std::numbers::pi / 180;
   p.normal = unit_by_division(rotated(n, axis, angle));
   p.up = unit_by_division(rotated(u, axis, angle));
   p.width *= rng.uniform(0.9, 1.1);

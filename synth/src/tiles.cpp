@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <unordered_map>
 
 #include "building_mesh.hpp"
@@ -255,7 +256,7 @@ MeshSoup tree_for(const BuildingPlan& p, uint64_t seed) {
   const double cz = trunk_top + crown * 0.8;
   m.positions.push_back({c[0], c[1], cz - crown});
   for (int i = 1; i < rings; ++i) {
-    const double phi = 3.141592653589793 * i / rings;
+    const double phi = std::numbers::pi * i / rings;
     for (int j = 0; j < segs; ++j) {
       const double th = 6.283185307179586 * j / segs;
       const double r = crown * (1 + 0.12 * rng.normal());

@@ -7,6 +7,7 @@
 
 #include "seam_weld.hpp"
 #include "semanticmesh/core/soup_edit.hpp"
+#include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/tiling/footprint_index.hpp"
 
 namespace semanticmesh::tiling {
@@ -219,8 +220,7 @@ TileOutput Splitter::add_tile(size_t tile, const MeshSoup& mesh) {
     if (whole[piece[f]] != kFaceByFace || owner[f] == kNone) continue;
     const Tri& t = mesh.triangles[f];
     const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
-    plan[piece[f]][owner[f]] +=
-        0.5 * std::abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+    plan[piece[f]][owner[f]] += 0.5 * std::abs(orient2d({a[0], a[1]}, {b[0], b[1]}, {c[0], c[1]}));
   }
   auto covers = [&](int32_t p, int32_t b) {
     return plan[p][b] >= s.options.skin_cover * s.footprint_area[b];

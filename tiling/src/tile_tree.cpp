@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <set>
 
 #include "semanticmesh/core/vec_math.hpp"
@@ -14,7 +15,7 @@
 namespace semanticmesh::tiling {
 namespace {
 
-constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 // Below the smallest radius of curvature of the WGS84 ellipsoid (6335 km, the meridian at
 // the equator): metres over it are radians of latitude or more.
 constexpr double kMinRadius = 6.3e6;

@@ -18,6 +18,7 @@
 #include <memory>
 #include <utility>
 
+#include "baseline_try.hpp"
 #include "semanticmesh/core/semantic.hpp"
 #include "semanticmesh/core/stopwatch.hpp"
 #include "semanticmesh/core/vec_math.hpp"
@@ -252,9 +253,9 @@ MeshSoup BooleanFuser::mesh() const {
 BaselineResult BooleanFuser::Impl::fuse(const Placement& pl, int instance) {
   BaselineTry attempt(pl, mesh.number_of_faces());
   BaselineResult& r = attempt.result();
-  fusion::Attempt<PosedSolids> solids = solids_for(problem, library, pl, options.solid);
+  const Component* component = nullptr;
+  fusion::Attempt<PosedSolids> solids = solids_for(problem, library, pl, options.solid, component);
   if (!solids) return attempt.fail(solids.problem);
-  const Component& component = library.at(pl.component);
 
   try {
     EMesh cut, closed;
@@ -301,12 +302,12 @@ BaselineResult BooleanFuser::Impl::fuse(const Placement& pl, int instance) {
     for (auto v : work.vertices())
       (void)CGAL::exact(work.point(v));
     mesh = std::move(work);
-    component_groups.push_back(group_name(component.spec.semantic, instance));
+    component_groups.push_back(group_name(component->spec.semantic, instance));
     r.group = component_groups.back();
   } catch (const std::exception& e) {
     return attempt.fail({Failure::BaselineThrew, "the Boolean threw: " + std::string(e.what())});
   }
-  attempt.fused(mesh.number_of_faces(), r.group);
+  attempt.fused(mesh.number_of_faces());
   const auto [origin, found] = mesh.property_map<EFace, int32_t>("f:origin");
   const int32_t mine = component_origin(component_groups.size() - 1);
   for (EFace f : mesh.faces())

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "baseline_try.hpp"
 #include "semanticmesh/core/stopwatch.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "semanticmesh/core/vec_math.hpp"
@@ -176,8 +177,7 @@ BaselineResult BaselineTry::fail(fusion::Problem why) {
   return r_;
 }
 
-void BaselineTry::fused(size_t faces, std::string group) {
-  r_.group = std::move(group);
+void BaselineTry::fused(size_t faces) {
   r_.status = BaselineResult::Status::Fused;
   r_.faces_after = faces;
   r_.seconds = seconds_since(start_);
@@ -185,10 +185,12 @@ void BaselineTry::fused(size_t faces, std::string group) {
 
 fusion::Attempt<PosedSolids> solids_for(const fusion::Problem& setup,
                                         const std::map<std::string, Component>& library,
-                                        const Placement& placement, const SolidOptions& options) {
+                                        const Placement& placement, const SolidOptions& options,
+                                        const Component*& component) {
   if (setup) return {std::nullopt, setup};
   const auto it = library.find(placement.component);
   if (it == library.end()) return {std::nullopt, fusion::unknown_component(placement.component)};
+  component = &it->second;
   return posed_solids(it->second, placement, options);
 }
 

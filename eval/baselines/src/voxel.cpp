@@ -14,6 +14,8 @@
 #include <map>
 #include <mutex>
 
+#include "baseline_try.hpp"
+#include "semanticmesh/core/footprint.hpp"
 #include "semanticmesh/core/geometry.hpp"
 #include "semanticmesh/core/semantic.hpp"
 #include "semanticmesh/core/stopwatch.hpp"
@@ -52,16 +54,6 @@ struct Fused {
   double z_min = 0, z_max = 0;
   std::vector<std::array<Vec3, 3>> triangles;  // the posed surface
 };
-
-bool inside(const std::vector<Vec2>& poly, double x, double y) {
-  bool in = false;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    if ((poly[i][1] > y) != (poly[j][1] > y) &&
-        x < (poly[j][0] - poly[i][0]) * (y - poly[i][1]) / (poly[j][1] - poly[i][1]) + poly[i][0])
-      in = !in;
-  }
-  return in;
-}
 
 }  // namespace
 
@@ -178,9 +170,9 @@ MeshSoup VoxelFuser::mesh() const {
 BaselineResult VoxelFuser::Impl::fuse(const Placement& pl, int instance) {
   BaselineTry attempt(pl, last.triangles.size());
   BaselineResult& r = attempt.result();
-  fusion::Attempt<PosedSolids> solids = solids_for(problem, library, pl, options.solid);
+  const Component* component = nullptr;
+  fusion::Attempt<PosedSolids> solids = solids_for(problem, library, pl, options.solid, component);
   if (!solids) return attempt.fail(solids.problem);
-  const Component& component = library.at(pl.component);
   try {
     // In place, no copy of the building's grid: what can throw (the conversions, CSG's
     // check of the background values) throws before the grid is touched.
@@ -194,7 +186,7 @@ BaselineResult VoxelFuser::Impl::fuse(const Placement& pl, int instance) {
   }
 
   Fused f;
-  f.group = group_name(component.spec.semantic, instance);
+  f.group = group_name(component->spec.semantic, instance);
   f.pose = solids->pose;
   f.rim = solids->rim;
   f.lo = f.hi = f.rim.front();
@@ -210,7 +202,7 @@ BaselineResult VoxelFuser::Impl::fuse(const Placement& pl, int instance) {
   }
   fused.push_back(std::move(f));
   r.group = fused.back().group;
-  attempt.fused(last.triangles.size(), r.group);
+  attempt.fused(last.triangles.size());
   return r;
 }
 
@@ -235,7 +227,7 @@ MeshSoup VoxelFuser::Impl::to_soup() const {
       const Vec3 d = sub(c, f.pose.centre);
       const double x = dot(d, f.pose.right), y = dot(d, f.pose.up), z = dot(d, f.pose.normal);
       if (x < f.lo[0] || x > f.hi[0] || y < f.lo[1] || y > f.hi[1] || z < f.z_min - h ||
-          z > f.z_max + h || !inside(f.rim, x, y))
+          z > f.z_max + h || !ring_contains(f.rim, {x, y}))
         continue;
       for (const auto& q : f.triangles) {
         if (distance(c, closest_point_on_triangle(c, q[0], q[1], q[2])) <= h) {

@@ -44,8 +44,4 @@ struct JobEvents {
   }
 };
 
-// `events` as they are, plus every error kept in `errors` (guarded: the job's threads say
-// them at once); for JobSummary::errors.
-JobEvents keeping_errors(const JobEvents& events, Diagnostics& errors);
-
 }  // namespace semanticmesh::pipeline

@@ -4,13 +4,9 @@
 // that inside the rim the surface is the component's and outside it the building's.
 // Thread safety: free functions over their arguments.
 
-#include <chrono>
 #include <cstddef>
-#include <map>
-#include <string>
 #include <vector>
 
-#include "semanticmesh/baselines/result.hpp"
 #include "semanticmesh/core/component.hpp"
 #include "semanticmesh/core/mesh_soup.hpp"
 #include "semanticmesh/core/placement.hpp"
@@ -53,27 +49,5 @@ fusion::Attempt<PosedSolids> posed_solids(const Component& component, const Plac
 
 // The volume a closed, outward soup bounds (divergence theorem; negative when inward).
 double enclosed_volume(const MeshSoup& soup);
-
-// One peer's try at a placement (BooleanFuser and VoxelFuser::fuse): its result so far,
-// timed from construction; fail() and fused() stamp the time.
-class BaselineTry {
- public:
-  BaselineTry(const Placement& placement, size_t faces);
-  BaselineResult& result() { return r_; }
-  BaselineResult fail(fusion::Problem why);
-  // Fused into a building now of `faces` faces, as `group`.
-  void fused(size_t faces, std::string group);
-
- private:
-  BaselineResult r_;
-  std::chrono::steady_clock::time_point start_;
-};
-
-// What a peer fuses for `placement`: the posed solids of its component; or why not - the
-// peer's own `setup` problem (its building could not be made a volume), a component the
-// library lacks, a pose that cannot be made.
-fusion::Attempt<PosedSolids> solids_for(const fusion::Problem& setup,
-                                        const std::map<std::string, Component>& library,
-                                        const Placement& placement, const SolidOptions& options);
 
 }  // namespace semanticmesh::baselines
