@@ -249,8 +249,8 @@ class Measurer {
       quality_[f] = face_quality(out_, f);
   }
 
-  // Once per Measurer: the metrics are moved out.
-  MethodMetrics measure() {
+  // Once per Measurer, which it uses up (the metrics are moved out): on a temporary only.
+  MethodMetrics measure() && {
     m_.placements = sel_.placements.size();
     for (size_t k = 0; k < sel_.placements.size(); ++k)
       m_.components.push_back(component(in_.local[sel_.placements[k]], run_.components[k]));

@@ -231,18 +231,6 @@ bool is_component_class(SemanticClass c) {
 
 }  // namespace
 
-const char* status_name(ComponentResult::Status s) {
-  switch (s) {
-    case ComponentResult::Status::Fused:
-      return "fused";
-    case ComponentResult::Status::Rejected:
-      return "rejected";
-    case ComponentResult::Status::Failed:
-      return "failed";
-  }
-  return "";
-}
-
 struct Fuser::Impl {
   Mesh& mesh;
   FuseOptions options;

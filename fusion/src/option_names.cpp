@@ -6,16 +6,23 @@
 namespace semanticmesh::fusion {
 namespace {
 
-constexpr std::array<std::pair<FuseOptions::Frames, const char*>, 3> kFrames = {{
+// Sizes deduced (std::to_array): a hand-written size larger than the list would leave
+// {value 0, nullptr} entries that the lookups below would compare with.
+constexpr auto kFrames = std::to_array<std::pair<FuseOptions::Frames, const char*>>({
     {FuseOptions::Frames::Auto, "auto"},
     {FuseOptions::Frames::Surface, "surface"},
     {FuseOptions::Frames::Component, "component"},
-}};
-constexpr std::array<std::pair<FuseOptions::Texture, const char*>, 2> kTextures = {{
+});
+constexpr auto kTextures = std::to_array<std::pair<FuseOptions::Texture, const char*>>({
     {FuseOptions::Texture::Photo, "photo"},
     {FuseOptions::Texture::Library, "library"},
-}};
-constexpr std::array<std::pair<Failure, const char*>, 38> kFailures = {{
+});
+constexpr auto kStatuses = std::to_array<std::pair<Outcome::Status, const char*>>({
+    {Outcome::Status::Fused, "fused"},
+    {Outcome::Status::Rejected, "rejected"},
+    {Outcome::Status::Failed, "failed"},
+});
+constexpr auto kFailures = std::to_array<std::pair<Failure, const char*>>({
     {Failure::None, "none"},
     {Failure::UnknownComponent, "unknown_component"},
     {Failure::NoSingleRim, "no_single_rim"},
@@ -54,7 +61,10 @@ constexpr std::array<std::pair<Failure, const char*>, 38> kFailures = {{
     {Failure::FootprintLeftOut, "footprint_left_out"},
     {Failure::UnreadablePlacement, "unreadable_placement"},
     {Failure::BuildingNotWritten, "building_not_written"},
-}};
+});
+// Every kind named, in enum order (the test checks the order and that names read back).
+static_assert(kFailures.size() == static_cast<size_t>(Failure::BuildingNotWritten) + 1,
+              "a Failure kind without its name: add it here and to docs/formats.md");
 
 template <class Table>
 const char* name_in(const Table& table, typename Table::value_type::first_type value) {
@@ -101,6 +111,10 @@ std::optional<FuseOptions::Texture> parse_texture(std::string_view name) {
 }
 std::vector<std::string> texture_names() {
   return names_in(kTextures);
+}
+
+const char* status_name(Outcome::Status status) {
+  return name_in(kStatuses, status);
 }
 
 const char* failure_name(Failure failure) {

@@ -78,7 +78,7 @@ fusion::Attempt<PosedSolids> posed_solids(const Component& component, const Plac
   using fusion::Failure;
   fusion::Attempt<fusion::ComponentPose> pose =
       fusion::pose_from_placement(placement, component.spec, options.limits);
-  if (!pose) return {std::nullopt, pose.problem};
+  if (!pose) return fusion::Attempt<PosedSolids>::failed(pose.problem);
   const auto loops = border_loops(component.mesh);
   if (loops.size() != 1 || loops[0].size() < 3)
     return Solids::failed(Failure::NoSingleRim, "the library component has no single rim loop");
@@ -187,9 +187,10 @@ fusion::Attempt<PosedSolids> solids_for(const fusion::Problem& setup,
                                         const std::map<std::string, Component>& library,
                                         const Placement& placement, const SolidOptions& options,
                                         const Component*& component) {
-  if (setup) return {std::nullopt, setup};
+  if (setup) return fusion::Attempt<PosedSolids>::failed(setup);
   const auto it = library.find(placement.component);
-  if (it == library.end()) return {std::nullopt, fusion::unknown_component(placement.component)};
+  if (it == library.end())
+    return fusion::Attempt<PosedSolids>::failed(fusion::unknown_component(placement.component));
   component = &it->second;
   return posed_solids(it->second, placement, options);
 }

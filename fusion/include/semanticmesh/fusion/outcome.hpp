@@ -87,7 +87,8 @@ struct Outcome {
   }
 };
 
-const char* status_name(Outcome::Status s);  // "fused", "rejected", "failed"
+// "fused", "rejected", "failed" (with the other names, in option_names.cpp).
+const char* status_name(Outcome::Status s);
 
 // A placement whose component is not in the library, as every method says it.
 inline Problem unknown_component(const std::string& component) {
@@ -103,6 +104,7 @@ struct Attempt {
   static Attempt failed(Failure failure, std::string message) {
     return {std::nullopt, {failure, std::move(message)}};
   }
+  static Attempt failed(Problem problem) { return {std::nullopt, std::move(problem)}; }
   explicit operator bool() const { return value.has_value(); }
   T& operator*() { return *value; }
   const T& operator*() const { return *value; }
