@@ -24,10 +24,12 @@ endfunction()
 # (directly, or through semanticmesh/mesh/*.hpp, fusion/fuser.hpp and the headers that
 # include them), compiled as an object library of their own that links the mesh library:
 # CGAL's flags (-frounding-math, which slows the floating-point code around it) reach these
-# files only, not the target's others. The files see what the target sees (its include
-# directories, definitions and options); the target links what they need.
+# files only, not the target's others. The files see the target's include directories,
+# definitions and options (its system include directories as plain -I); the target links
+# what they need.
 # semanticmesh_mesh_headers(TARGET): the mesh library's CGAL-free headers (repair.hpp,
-# geometry_checks.hpp) for a target that calls them but compiles no CGAL itself.
+# geometry_checks.hpp) for a target that calls them but compiles no CGAL itself (mesh.hpp
+# refuses to compile there: SEMANTICMESH_CGAL_FLAGS comes only with the library).
 function(semanticmesh_mesh_headers target)
   target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR}/core/mesh/include)
   target_link_libraries(${target} PRIVATE $<LINK_ONLY:semanticmesh::mesh>)
@@ -40,6 +42,7 @@ function(semanticmesh_cgal_units target)
     $<TARGET_PROPERTY:${target},INCLUDE_DIRECTORIES>)
   target_compile_definitions(${units} PRIVATE
     $<TARGET_PROPERTY:${target},COMPILE_DEFINITIONS>)
+  target_compile_options(${units} PRIVATE $<TARGET_PROPERTY:${target},COMPILE_OPTIONS>)
   target_link_libraries(${units} PRIVATE semanticmesh::mesh)
   semanticmesh_target_defaults(${units})
   target_sources(${target} PRIVATE $<TARGET_OBJECTS:${units}>)

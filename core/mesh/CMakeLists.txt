@@ -8,3 +8,6 @@ semanticmesh_module(mesh
   src/geometry_checks.cpp
 )
 target_link_libraries(semanticmesh_mesh PUBLIC semanticmesh::core CGAL::CGAL)
+# Comes with CGAL's flags to whatever links this library; mesh.hpp refuses to compile
+# without it.
+target_compile_definitions(semanticmesh_mesh PUBLIC SEMANTICMESH_CGAL_FLAGS)

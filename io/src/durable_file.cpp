@@ -66,8 +66,9 @@ void remove_quietly(const fs::path& path) {
   fs::remove(path, ignored);
 }
 
-// The durable `part` renamed over `path`, and the rename made durable. A rename that
-// cannot be made durable is undone too: all or nothing, as the callers assume.
+// The durable `part` renamed over `path`, and the rename made durable. When only the
+// folder's fsync fails the new file stays: it is whole, and the old one is gone already,
+// so removing it would leave neither; the error says the rename may not survive a crash.
 Diagnostics rename_durably(const fs::path& part, const fs::path& path) {
   Diagnostics d;
   std::error_code ec;
@@ -76,8 +77,10 @@ Diagnostics rename_durably(const fs::path& part, const fs::path& path) {
     remove_quietly(part);
     d.error(path.string(), 0, failure("cannot move the finished file into place", ec.value()));
   } else if (const int e = sync_folder_errno(folder_of(path)); e != 0) {
-    remove_quietly(path);
-    d.error(path.string(), 0, failure("cannot make its folder durable (fsync)", e));
+    d.error(path.string(), 0,
+            failure("written whole, but its folder cannot be made durable (fsync), so a crash "
+                    "may lose the file",
+                    e));
   }
   return d;
 }

@@ -53,25 +53,34 @@ Diagnostics write_jpeg(const fs::path& path, const ImageRgb& image, int quality)
   return detail::write_file_atomically(path, bytes);
 }
 
+namespace {
+
+// What read_image and image_problem both check first: the size, and that the bytes are a
+// JPEG or a PNG. The kind's name, or nothing with `problem` set.
+const char* image_kind(std::string_view bytes, std::string& problem) {
+  if (bytes.size() > static_cast<size_t>(std::numeric_limits<int>::max())) {
+    problem = "larger than 2 GB: too large for a texture";
+    return nullptr;
+  }
+  if (bytes.starts_with("\xFF\xD8")) return "JPEG";
+  if (bytes.starts_with("\x89PNG")) return "PNG";
+  problem = "not a JPEG or PNG file (textures must be one of the two)";
+  return nullptr;
+}
+
+}  // namespace
+
 Result<ImageRgb> read_image(const fs::path& path) {
   const std::string file = path.string();
   Result<std::string> bytes = detail::read_file_bytes(path);
   if (!bytes) return {std::nullopt, std::move(bytes.diagnostics)};
-  if (bytes->size() > static_cast<size_t>(std::numeric_limits<int>::max())) {
-    return make_error<ImageRgb>(file, 0, "larger than 2 GB: too large for a texture");
-  }
+  std::string problem;
+  const char* kind = image_kind(*bytes, problem);
+  if (!kind) return make_error<ImageRgb>(file, 0, std::move(problem));
   const auto* data = reinterpret_cast<const stbi_uc*>(bytes->data());
   const int size = static_cast<int>(bytes->size());
   Diagnostics diags;
   int w = 0, h = 0, channels = 0;
-  const std::string_view head = std::string_view(*bytes).substr(0, 8);
-  const char* kind = head.starts_with("\xFF\xD8")  ? "JPEG"
-                     : head.starts_with("\x89PNG") ? "PNG"
-                                                   : nullptr;
-  if (!kind) {
-    return make_error<ImageRgb>(file, 0,
-                                "not a JPEG or PNG file (textures must be one of the two)");
-  }
   const bool header_ok = stbi_info_from_memory(data, size, &w, &h, &channels);
   std::unique_ptr<stbi_uc, StbFree> pixels(
       header_ok ? stbi_load_from_memory(data, size, &w, &h, &channels, 3) : nullptr);
@@ -95,20 +104,19 @@ std::string image_problem(const fs::path& path) {
   Result<detail::MappedFile> file = detail::MappedFile::open(path);
   if (!file) return file.diagnostics.items().front().message;
   const std::string_view bytes = file->bytes();
-  if (bytes.size() > static_cast<size_t>(std::numeric_limits<int>::max()))
-    return "larger than 2 GB: too large for a texture";
-  const bool jpeg = bytes.starts_with("\xFF\xD8"), png = bytes.starts_with("\x89PNG");
-  if (!jpeg && !png) return "not a JPEG or PNG file (textures must be one of the two)";
+  std::string problem;
+  const char* kind = image_kind(bytes, problem);
+  if (!kind) return problem;
+  const bool jpeg = std::string_view(kind) == "JPEG";
   int w = 0, h = 0, channels = 0;
   if (!stbi_info_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()),
                              static_cast<int>(bytes.size()), &w, &h, &channels))
-    return std::string("its ") + (jpeg ? "JPEG" : "PNG") + " header cannot be read (corrupt)";
+    return std::string("its ") + kind + " header cannot be read (corrupt)";
   // Writers may pad after the end marker; a few bytes of slack allow for it.
   const std::string_view tail = bytes.substr(bytes.size() - std::min<size_t>(bytes.size(), 64));
   if (tail.find(jpeg ? std::string_view("\xFF\xD9") : std::string_view("IEND")) ==
       std::string_view::npos)
-    return std::string("its ") + (jpeg ? "JPEG" : "PNG") +
-           " end marker is missing: the file was cut short";
+    return std::string("its ") + kind + " end marker is missing: the file was cut short";
   return {};
 }
 

@@ -11,6 +11,13 @@
 // Include this only where the halfedge structure is needed; io works on MeshSoup.
 // Thread safety: a Mesh is a value; concurrent reads are safe, writes need exclusion.
 
+// CGAL's headers are on every include path (/usr/include), so without this a file could
+// include them without CGAL's flags (-frounding-math) and no one would notice: the mesh
+// library gives what links it SEMANTICMESH_CGAL_FLAGS with those flags.
+#ifndef SEMANTICMESH_CGAL_FLAGS
+#error "this file compiles CGAL: link semanticmesh::mesh, or name it in semanticmesh_cgal_units"
+#endif
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
 
