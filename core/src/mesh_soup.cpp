@@ -64,3 +64,15 @@ std::string check_invariants(const MeshSoup& soup) {
 }
 
 }  // namespace semanticmesh
+
+namespace semanticmesh {
+
+bool Material::operator==(const Material& o) const {
+  const bool same_bytes = texture_bytes == o.texture_bytes ||
+                          (texture_bytes && o.texture_bytes && *texture_bytes == *o.texture_bytes);
+  return same_bytes && name == o.name && diffuse == o.diffuse && texture == o.texture &&
+         texture_options == o.texture_options && texture_path == o.texture_path &&
+         other_statements == o.other_statements;
+}
+
+}  // namespace semanticmesh

@@ -27,7 +27,9 @@ const char* image_mime_type(const std::string& bytes) {
 // The glTF texture for a file, or -1 (with a warning) when it cannot be embedded.
 int append_texture(tinygltf::Model& model, const fs::path& file, const Material& material,
                    Diagnostics& diags) {
-  Result<std::string> bytes = read_file_bytes(file);
+  Result<std::string> bytes = material.texture_bytes
+                                  ? make_result(std::string(*material.texture_bytes), {})
+                                  : read_file_bytes(file);
   if (!bytes) {
     for (const Diagnostic& d : bytes.diagnostics)
       diags.warning(

@@ -103,7 +103,10 @@ Result<ImageRgb> read_image(const fs::path& path) {
 std::string image_problem(const fs::path& path) {
   Result<detail::MappedFile> file = detail::MappedFile::open(path);
   if (!file) return file.diagnostics.items().front().message;
-  const std::string_view bytes = file->bytes();
+  return image_bytes_problem(file->bytes());
+}
+
+std::string image_bytes_problem(std::string_view bytes) {
   std::string problem;
   const char* kind = image_kind(bytes, problem);
   if (!kind) return problem;

@@ -2,6 +2,7 @@
 
 #include "semanticmesh/io/durable_file.hpp"
 #include "semanticmesh/io/jpeg.hpp"
+#include "semanticmesh/io/text_file.hpp"
 
 namespace semanticmesh::pipeline {
 
@@ -41,9 +42,16 @@ Diagnostics PartState::adopt_textures(MeshSoup& soup) {
     std::lock_guard<std::mutex> lock(mutex);
     auto [it, fresh] = adopted.try_emplace(to.string(), true);
     if (fresh) {
-      it->second = !ec && fs::exists(from, ec) && io::image_problem(from).empty();
       // Durable before the journal line of a building that uses it.
-      const Diagnostics d = it->second ? io::copy_file_atomically(from, to) : Diagnostics{};
+      Diagnostics d;
+      if (m.texture_bytes) {  // embedded in the tile file: written out, not copied
+        it->second = io::image_bytes_problem(*m.texture_bytes).empty();
+        if (it->second) d = io::create_folders(to.parent_path());
+        if (it->second && !d.has_errors()) d = io::write_text_file(to, *m.texture_bytes);
+      } else {
+        it->second = !ec && fs::exists(from, ec) && io::image_problem(from).empty();
+        if (it->second) d = io::copy_file_atomically(from, to);
+      }
       if (d.has_errors()) {
         adopted.erase(it);
         errors.append(d);
@@ -52,10 +60,12 @@ Diagnostics PartState::adopt_textures(MeshSoup& soup) {
     }
     if (it->second) {
       m.texture_path = to;
+      m.texture_bytes.reset();
     } else {
       m.texture.clear();
       m.texture_options.clear();
       m.texture_path.clear();
+      m.texture_bytes.reset();
     }
   }
   return errors;

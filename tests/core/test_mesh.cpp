@@ -109,3 +109,23 @@ TEST(Mesh, RefusesOutOfRangeIndices) {
 
 }  // namespace
 }  // namespace semanticmesh
+
+namespace semanticmesh {
+namespace {
+
+// Two reads of one tile file hold equal images in different buffers: equal materials.
+TEST(Material, EmbeddedImagesCompareByContent) {
+  Material a, b;
+  a.texture_bytes = std::make_shared<const std::string>("\xFF\xD8 one");
+  b.texture_bytes = std::make_shared<const std::string>("\xFF\xD8 one");
+  EXPECT_EQ(a, b);
+  b.texture_bytes = std::make_shared<const std::string>("\xFF\xD8 two");
+  EXPECT_NE(a, b);
+  b.texture_bytes.reset();
+  EXPECT_NE(a, b);
+  a.texture_bytes.reset();
+  EXPECT_EQ(a, b);
+}
+
+}  // namespace
+}  // namespace semanticmesh

@@ -507,6 +507,18 @@ TEST_F(GlbTest, EmbedsPngTexturesAsPng) {
   EXPECT_EQ(view_bytes(m, m.images[0].bufferView), read_text(png));
 }
 
+// A texture a tile file embeds (OSGB, glTF) has no file: its bytes are embedded as given.
+TEST_F(GlbTest, EmbedsATextureHeldInMemory) {
+  const std::string jpeg = read_text(texture);
+  soup.materials[0].texture_bytes = std::make_shared<const std::string>(jpeg);
+  soup.materials[0].texture_path = dir / "not-on-disk.jpg";
+  ASSERT_TRUE(write_glb(soup, out, options).empty());
+  const tinygltf::Model m = load(out);
+  ASSERT_EQ(m.images.size(), 1u);
+  EXPECT_EQ(m.images[0].mimeType, "image/jpeg");
+  EXPECT_EQ(view_bytes(m, m.images[0].bufferView), jpeg);
+}
+
 TEST_F(GlbTest, CornersWithoutTextureCoordinatesInATexturedPrimitiveAreAWarning) {
   soup.triangle_texcoords[4][2] = kNone;
   const Diagnostics d = write_glb(soup, out, options);

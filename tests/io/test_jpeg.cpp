@@ -154,5 +154,17 @@ TEST(Image, ProblemIsFoundWithoutDecoding) {
   EXPECT_EQ(image_problem(dir / "none.jpg"), "cannot open: No such file or directory");
 }
 
+// The same check for an image a tile file embeds.
+TEST(Image, ProblemOfBytesInMemory) {
+  TempDir dir;
+  ASSERT_TRUE(write_jpeg(dir / "t.jpg", two_colour()).empty());
+  const std::string jpg = read_text(dir / "t.jpg");
+  EXPECT_EQ(image_bytes_problem(jpg), "");
+  EXPECT_EQ(image_bytes_problem(jpg.substr(0, jpg.size() / 2)),
+            "its JPEG end marker is missing: the file was cut short");
+  EXPECT_EQ(image_bytes_problem("GIF89a"),
+            "not a JPEG or PNG file (textures must be one of the two)");
+}
+
 }  // namespace
 }  // namespace semanticmesh::io

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "semanticmesh/core/diagnostics.hpp"
 #include "semanticmesh/core/image.hpp"
@@ -25,5 +26,7 @@ Result<ImageRgb> read_image(const std::filesystem::path& path);
 // may be 8k x 8k): its header parses and its end marker is there (JPEG EOI, PNG IEND),
 // which is what a cut-short transfer loses. Empty when it does; else what is wrong.
 std::string image_problem(const std::filesystem::path& path);
+// The same for an image in memory (a texture a tile file embeds).
+std::string image_bytes_problem(std::string_view bytes);
 
 }  // namespace semanticmesh::io
