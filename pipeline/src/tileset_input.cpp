@@ -56,7 +56,7 @@ std::string file_stem(const std::string& id) {
 Result<MeshSoup> read_tile(const io::TileFiles& tile) {
   MeshSoup soup;
   Diagnostics d;
-  for (const fs::path& path : tile.objs) {
+  for (const fs::path& path : tile.files) {
     io::ObjReadOptions options;
     options.read_cut_short = true;  // what a cut-short tile holds is still its buildings'
     Result<MeshSoup> part = io::read_mesh(path, options);
@@ -89,7 +89,7 @@ Result<TilesetInput> open_tileset_input(const TilesetArgs& args) {
     } else if (!tile.problem.empty()) {
       in.tile_errors.error((in.layout.dir / "Data" / tile.name).string(), 0, tile.problem);
     } else {
-      for (const fs::path& obj : tile.objs) {
+      for (const fs::path& obj : tile.files) {
         Result<Bounds> b = io::scan_obj_bounds(obj);
         if (!b) {  // its errors say why
           in.tile_errors.append(b.diagnostics);

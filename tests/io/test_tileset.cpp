@@ -81,11 +81,11 @@ TEST(TileSet, RootObjsOnlyByDefaultSortedByName) {
   ASSERT_EQ(tile_names(*r),
             (std::vector<std::string>{"Tile_+000_+000", "Tile_+001_+000", "Tile_-001_+000"}));
   const fs::path data = dir / "Data";
-  EXPECT_EQ(r->tiles[0].objs,
+  EXPECT_EQ(r->tiles[0].files,
             std::vector<fs::path>{data / "Tile_+000_+000" / "Tile_+000_+000.obj"});
-  EXPECT_EQ(r->tiles[1].objs,
+  EXPECT_EQ(r->tiles[1].files,
             std::vector<fs::path>{data / "Tile_+001_+000" / "Tile_+001_+000.obj"});
-  EXPECT_EQ(r->tiles[2].objs,
+  EXPECT_EQ(r->tiles[2].files,
             std::vector<fs::path>{data / "Tile_-001_+000" / "Tile_-001_+000.obj"});
 }
 
@@ -96,14 +96,14 @@ TEST(TileSet, LodSelectsAllFilesOfThatLevelSortedAndSkipsTilesWithout) {
   ASSERT_TRUE(r.ok()) << format(r.diagnostics.items().at(0));
   const fs::path data = dir / "Data";
   ASSERT_EQ(tile_names(*r), (std::vector<std::string>{"Tile_+000_+000", "Tile_+001_+000"}));
-  EXPECT_EQ(r->tiles[0].objs, (std::vector<fs::path>{
-                                  data / "Tile_+000_+000" / "Tile_+000_+000_L16_00.obj",
-                                  data / "Tile_+000_+000" / "Tile_+000_+000_L16_01.obj",
-                              }));
-  EXPECT_EQ(r->tiles[1].objs, (std::vector<fs::path>{
-                                  data / "Tile_+001_+000" / "Tile_+001_+000_L16_0.obj",
-                                  data / "Tile_+001_+000" / "Tile_+001_+000_L16_1.obj",
-                              }));
+  EXPECT_EQ(r->tiles[0].files, (std::vector<fs::path>{
+                                   data / "Tile_+000_+000" / "Tile_+000_+000_L16_00.obj",
+                                   data / "Tile_+000_+000" / "Tile_+000_+000_L16_01.obj",
+                               }));
+  EXPECT_EQ(r->tiles[1].files, (std::vector<fs::path>{
+                                   data / "Tile_+001_+000" / "Tile_+001_+000_L16_0.obj",
+                                   data / "Tile_+001_+000" / "Tile_+001_+000_L16_1.obj",
+                               }));
   EXPECT_TRUE(r.diagnostics.empty());  // the tile without the level says why itself
   ASSERT_EQ(r->tiles.size(), 3u);
   EXPECT_EQ(r->tiles[2].name, "Tile_-001_+000");
@@ -114,7 +114,7 @@ TEST(TileSet, LodSelectsAllFilesOfThatLevelSortedAndSkipsTilesWithout) {
   const Result<TileSetLayout> l15 = read_tileset_layout(dir.path(), {.lod = 15});
   ASSERT_TRUE(l15.ok());
   ASSERT_EQ(tile_names(*l15), std::vector<std::string>{"Tile_+000_+000"});
-  EXPECT_EQ(l15->tiles[0].objs,
+  EXPECT_EQ(l15->tiles[0].files,
             std::vector<fs::path>{data / "Tile_+000_+000" / "Tile_+000_+000_L15_0.obj"});
   EXPECT_EQ(problems(*l15),
             (std::vector<std::string>{
@@ -122,6 +122,43 @@ TEST(TileSet, LodSelectsAllFilesOfThatLevelSortedAndSkipsTilesWithout) {
                 "(levels there: 16)",
                 "no files of level of detail 15 (Tile_-001_+000_L15_*.obj); the tile is skipped "
                 "(it has no level-of-detail files)"}));
+}
+
+// An OSGB set: each tile is its root file (its PagedLOD tree leads to the levels); a level
+// asked for must have files in the folder. Other formats' files beside it do not count.
+TEST(TileSet, OsgbTilesAreTheirRootFilesWhateverTheLevel) {
+  TempDir dir;
+  make_tileset(dir.path(),
+               {"Tile_+000_+000/Tile_+000_+000.osgb", "Tile_+000_+000/Tile_+000_+000_L15_0.osgb",
+                "Tile_+000_+000/Tile_+000_+000_L16_00.osgb", "Tile_+001_+000/Tile_+001_+000.osgb",
+                "Tile_+001_+000/Tile_+001_+000_L15_0.osgb", "Tile_+002_+000/x.osgb",
+                "Tile_+002_+000/Tile_+002_+000_L16_0.osgb"});
+  const fs::path data = dir / "Data";
+  const Result<TileSetLayout> r = read_tileset_layout(dir.path());
+  ASSERT_TRUE(r.ok()) << format(r.diagnostics.items().at(0));
+  EXPECT_EQ(r->format, TileFormat::Osgb);
+  EXPECT_EQ(r->lod, std::nullopt);
+  ASSERT_EQ(tile_names(*r), (std::vector<std::string>{"Tile_+000_+000", "Tile_+001_+000"}));
+  EXPECT_EQ(r->tiles[0].files,
+            std::vector<fs::path>{data / "Tile_+000_+000" / "Tile_+000_+000.osgb"});
+  EXPECT_EQ(problems(*r), std::vector<std::string>{
+                              "no root OSGB Tile_+002_+000.osgb in this tile folder; the tile is "
+                              "skipped (an OSGB tile's levels are reached from its root file)"});
+  const Result<TileSetLayout> l16 = read_tileset_layout(dir.path(), {.lod = 16});
+  ASSERT_TRUE(l16.ok());
+  EXPECT_EQ(l16->lod, 16);
+  ASSERT_EQ(tile_names(*l16), std::vector<std::string>{"Tile_+000_+000"});
+  EXPECT_EQ(l16->tiles[0].files,
+            std::vector<fs::path>{data / "Tile_+000_+000" / "Tile_+000_+000.osgb"});
+  EXPECT_EQ(problems(*l16)[0],
+            "no files of level of detail 16 (Tile_+001_+000_L16_*.osgb); the tile is skipped "
+            "(levels there: 15)");
+  // One OBJ tile makes it an OBJ set: the OSGB tiles are then tiles without their OBJ.
+  write_text(data / "Tile_+001_+000" / "Tile_+001_+000.obj", kTriangle);
+  const Result<TileSetLayout> mixed = read_tileset_layout(dir.path());
+  ASSERT_TRUE(mixed.ok());
+  EXPECT_EQ(mixed->format, TileFormat::Obj);
+  EXPECT_EQ(tile_names(*mixed), std::vector<std::string>{"Tile_+001_+000"});
 }
 
 TEST(TileSet, TileWithoutRootObjIsKeptWithItsProblem) {
@@ -145,7 +182,7 @@ TEST(TileSet, TileWithoutRootObjIsKeptWithItsProblem) {
   // The others stay in the layout, empty: their buildings are not whole.
   ASSERT_EQ(r->tiles.size(), 4u);
   for (size_t k = 1; k < 4; ++k)
-    EXPECT_TRUE(r->tiles[k].objs.empty());
+    EXPECT_TRUE(r->tiles[k].files.empty());
   EXPECT_EQ(r->tiles[3].name, "Tile_+003_+000");
 }
 
@@ -176,9 +213,11 @@ TEST(TileSet, NoUsableTileIsAnErrorThatKeepsTheWarnings) {
   make_tileset(empty.path(), {"notes.txt"});
   const Result<TileSetLayout> no_tile = read_tileset_layout(empty.path());
   EXPECT_TRUE(each_is(no_tile.diagnostics, Severity::Error, (empty / "Data").string(), 0));
-  EXPECT_EQ(messages(no_tile.diagnostics),
-            std::vector<std::string>{"no Tile_* folder: a ContextCapture tile set folder holds "
-                                     "metadata.xml and Data/Tile_<x>_<y>/ (one folder per tile)"});
+  EXPECT_EQ(
+      messages(no_tile.diagnostics),
+      std::vector<std::string>{
+          "no Tile_* folder: a ContextCapture tile set folder holds "
+          "metadata.xml and Data/Tile_<x>_<y>/ with OBJ or OSGB tiles (one folder per tile)"});
 }
 
 // The only diagnostic of a failed read, an error on no line: file and message.
@@ -193,23 +232,29 @@ std::pair<std::string, std::string> only_error(const Result<TileSetLayout>& r) {
 
 TEST(TileSet, MissingFolderMetadataOrDataAreErrors) {
   TempDir dir;
-  EXPECT_EQ(
-      only_error(read_tileset_layout(dir / "none")),
-      std::make_pair((dir / "none").string(),
-                     std::string("not found: expected a tile set folder (a ContextCapture "
-                                 "tile set folder holds metadata.xml and Data/Tile_<x>_<y>/)")));
+  EXPECT_EQ(only_error(read_tileset_layout(dir / "none")),
+            std::make_pair((dir / "none").string(),
+                           std::string("not found: expected a tile set folder (a ContextCapture "
+                                       "tile set folder holds metadata.xml and Data/Tile_<x>_<y>/ "
+                                       "with OBJ or OSGB tiles)")));
   write_text(dir / "mesh.obj", kTriangle);
-  EXPECT_EQ(only_error(read_tileset_layout(dir / "mesh.obj")),
-            std::make_pair((dir / "mesh.obj").string(),
-                           std::string("is not a folder: a ContextCapture tile set folder holds "
-                                       "metadata.xml and Data/Tile_<x>_<y>/; to use one mesh file "
-                                       "instead, give its frame with --srs and --origin")));
+  EXPECT_EQ(
+      only_error(read_tileset_layout(dir / "mesh.obj")),
+      std::make_pair(
+          (dir / "mesh.obj").string(),
+          std::string(
+              "is not a folder: a ContextCapture tile set folder holds "
+              "metadata.xml and Data/Tile_<x>_<y>/ with OBJ or OSGB tiles; to use one mesh file "
+              "instead, give its frame with --srs and --origin")));
   fs::create_directories(dir / "Data" / "Tile_+000_+000");
-  EXPECT_EQ(only_error(read_tileset_layout(dir.path())),
-            std::make_pair((dir / "metadata.xml").string(),
-                           std::string("not found: a ContextCapture tile set folder holds "
-                                       "metadata.xml and Data/Tile_<x>_<y>/; to use one mesh file "
-                                       "instead, give its frame with --srs and --origin")));
+  EXPECT_EQ(
+      only_error(read_tileset_layout(dir.path())),
+      std::make_pair(
+          (dir / "metadata.xml").string(),
+          std::string(
+              "not found: a ContextCapture tile set folder holds "
+              "metadata.xml and Data/Tile_<x>_<y>/ with OBJ or OSGB tiles; to use one mesh file "
+              "instead, give its frame with --srs and --origin")));
   EXPECT_EQ(only_error(read_tileset_layout(dir.path(), {.lod = -1})),
             std::make_pair(dir.path().string(),
                            std::string("level of detail -1 is invalid: levels are numbers >= 0 "
@@ -218,16 +263,20 @@ TEST(TileSet, MissingFolderMetadataOrDataAreErrors) {
   TempDir no_data;
   ASSERT_TRUE(write_tileset_metadata(no_data / "metadata.xml", kFrame).empty());
   EXPECT_EQ(only_error(read_tileset_layout(no_data.path())),
-            std::make_pair((no_data / "Data").string(),
-                           std::string("not found: a ContextCapture tile set folder holds "
-                                       "metadata.xml and Data/Tile_<x>_<y>/ (the tiles are in "
-                                       "Data)")));
+            std::make_pair(
+                (no_data / "Data").string(),
+                std::string(
+                    "not found: a ContextCapture tile set folder holds "
+                    "metadata.xml and Data/Tile_<x>_<y>/ with OBJ or OSGB tiles (the tiles are in "
+                    "Data)")));
   write_text(no_data / "Data", "");
   EXPECT_EQ(only_error(read_tileset_layout(no_data.path())),
-            std::make_pair((no_data / "Data").string(),
-                           std::string("is not a folder: a ContextCapture tile set folder holds "
-                                       "metadata.xml and Data/Tile_<x>_<y>/ (the tiles are in "
-                                       "Data)")));
+            std::make_pair(
+                (no_data / "Data").string(),
+                std::string(
+                    "is not a folder: a ContextCapture tile set folder holds "
+                    "metadata.xml and Data/Tile_<x>_<y>/ with OBJ or OSGB tiles (the tiles are in "
+                    "Data)")));
 }
 
 TEST(TileSet, MetadataErrorsPassThrough) {
@@ -251,7 +300,7 @@ TEST(TileSet, SingleMeshIsOneTileNamedAfterTheFile) {
   EXPECT_EQ(t.dir, fs::path("/data/b"));
   ASSERT_EQ(t.tiles.size(), 1u);
   EXPECT_EQ(t.tiles[0].name, "house_12");
-  EXPECT_EQ(t.tiles[0].objs, std::vector<fs::path>{"/data/b/house_12.obj"});
+  EXPECT_EQ(t.tiles[0].files, std::vector<fs::path>{"/data/b/house_12.obj"});
 }
 
 TEST(ObjBounds, ExactOverVertexLinesOnly) {

@@ -38,13 +38,13 @@ SplitRun split_district(const fs::path& district, const fs::path& footprints) {
   EXPECT_TRUE(local.ok());
   std::vector<TileExtent> extents;
   for (const io::TileFiles& t : layout->tiles) {
-    Result<Bounds> b = io::scan_obj_bounds(t.objs.at(0));
+    Result<Bounds> b = io::scan_obj_bounds(t.files.at(0));
     EXPECT_TRUE(b.ok());
     extents.push_back({t.name, {b->min[0], b->min[1]}, {b->max[0], b->max[1]}});
   }
   Splitter splitter(layout->frame, local->footprints, extents);
   for (size_t k : splitter.visit_order()) {
-    Result<MeshSoup> mesh = io::read_obj(layout->tiles[k].objs.at(0));
+    Result<MeshSoup> mesh = io::read_obj(layout->tiles[k].files.at(0));
     EXPECT_TRUE(mesh.ok());
     TileOutput out = splitter.add_tile(k, *mesh);
     run.accounts.push_back(out.account);
