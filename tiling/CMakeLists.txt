@@ -9,6 +9,7 @@ semanticmesh_module(tiling
   src/seam_weld.cpp
   src/split.cpp
   src/tile_grid.cpp
+  src/utm_zone.cpp
 )
 target_link_libraries(semanticmesh_tiling
   PUBLIC semanticmesh::core

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "semanticmesh/tiling/geodesy.hpp"
+#include "semanticmesh/tiling/utm_zone.hpp"
 #include "test_support.hpp"
 
 namespace semanticmesh::tiling {
@@ -70,6 +71,41 @@ TEST(Geodesy, UnknownCrsIsAnError) {
   EXPECT_NE(t.diagnostics.items()[0].message.find("PROJ does not know"), std::string::npos);
   // A frame, not a file: no file or line (the reader of the frame's file names them).
   EXPECT_TRUE(testing::has_error(t.diagnostics, "", 0, "PROJ does not know the CRS 'EPSG:999999'"));
+}
+
+}  // namespace
+}  // namespace semanticmesh::tiling
+
+namespace semanticmesh::tiling {
+namespace {
+
+// The zones a GIS would pick, exceptions and poles included.
+TEST(UtmZone, StandardZonesWithTheirExceptions) {
+  EXPECT_EQ(utm_zone_crs({31.2, 117.0, 0}).epsg, 32650);  // the synthetic district's
+  EXPECT_EQ(utm_zone_crs({48.78, 2.29, 0}).epsg, 32631);  // Sceaux
+  EXPECT_EQ(utm_zone_crs({-33.9, 18.4, 0}).epsg, 32734);  // Cape Town: south
+  EXPECT_EQ(utm_zone_crs({60.4, 5.3, 0}).epsg, 32632);    // Bergen: 32V, not 31
+  EXPECT_EQ(utm_zone_crs({78.2, 15.6, 0}).epsg, 32633);   // Longyearbyen: 33X
+  EXPECT_EQ(utm_zone_crs({85.0, 10.0, 0}).epsg, 32661);   // UPS north
+  EXPECT_EQ(utm_zone_crs({-85.0, 10.0, 0}).epsg, 32761);  // UPS south
+  EXPECT_EQ(utm_zone_crs({0.0, -180.0, 0}).epsg, 32601);
+  EXPECT_EQ(utm_zone_crs({0.0, 179.99, 0}).epsg, 32660);
+}
+
+// ECEF (EPSG:4978) to a projected CRS exactly: what 3D Tiles input goes through.
+TEST(UtmZone, EcefReachesTheZoneThroughCrsTransform) {
+  const Geodetic g{31.2, 117.1, 35.0};
+  Result<CrsTransform> t = CrsTransform::create(*parse_crs("EPSG:4978"), utm_zone_crs(g));
+  ASSERT_TRUE(t.ok());
+  Result<Vec3> p = t->apply(geodetic_to_ecef(g));
+  ASSERT_TRUE(p.ok());
+  Result<CrsTransform> back =
+      CrsTransform::create(*parse_crs("EPSG:32650"), *parse_crs("EPSG:4326"));
+  Result<Vec3> ll = back->apply(*p);
+  ASSERT_TRUE(ll.ok());
+  EXPECT_NEAR((*ll)[0], g.lon, 1e-9);
+  EXPECT_NEAR((*ll)[1], g.lat, 1e-9);
+  EXPECT_NEAR((*p)[2], 35.0, 1e-6);  // ellipsoidal height passes through
 }
 
 }  // namespace
