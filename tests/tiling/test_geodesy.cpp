@@ -108,5 +108,31 @@ TEST(UtmZone, EcefReachesTheZoneThroughCrsTransform) {
   EXPECT_NEAR((*p)[2], 35.0, 1e-6);  // ellipsoidal height passes through
 }
 
+// The batched transform gives what one point at a time gives, ENU ends included.
+TEST(UtmZone, ApplyAllMatchesApplyPointByPoint) {
+  for (const char* from : {"EPSG:4978", "ENU:31.2,117.1", "EPSG:32650"}) {
+    Result<CrsTransform> t = CrsTransform::create(*parse_crs(from), *parse_crs("ENU:31.2,117.2"));
+    ASSERT_TRUE(t.ok()) << from;
+    std::vector<Vec3> points;
+    for (int i = 0; i < 5000; ++i) {  // more than one batch
+      const Geodetic g{31.2 + i * 1e-5, 117.1 + i * 2e-5, 10.0 + i % 7};
+      points.push_back(std::string_view(from) == "EPSG:4978" ? geodetic_to_ecef(g)
+                                                             : Vec3{100.0 + i, 50.0 - i, 1.0 * i});
+    }
+    if (std::string_view(from) == "EPSG:32650") {
+      for (Vec3& p : points)
+        p = {512000 + p[0], 3456000 + p[1], p[2]};
+    }
+    std::vector<Vec3> all = points;
+    ASSERT_TRUE(t->apply_all(all).empty()) << from;
+    for (size_t i = 0; i < points.size(); i += 499) {
+      Result<Vec3> one = t->apply(points[i]);
+      ASSERT_TRUE(one.ok());
+      for (int k = 0; k < 3; ++k)
+        EXPECT_EQ(all[i][k], (*one)[k]) << from << " point " << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace semanticmesh::tiling

@@ -4,7 +4,9 @@
 
 #include <GeographicLib/Geocentric.hpp>
 #include <GeographicLib/LocalCartesian.hpp>
+#include <algorithm>
 #include <optional>
+#include <vector>
 
 namespace semanticmesh::tiling {
 
@@ -149,6 +151,45 @@ Result<Vec3> CrsTransform::apply(const Vec3& p) const {
     impl_->to_enu->Forward(lat, lon, h, x, y, z);
   }
   return make_result(Vec3{x, y, z}, {});
+}
+
+Diagnostics CrsTransform::apply_all(std::vector<Vec3>& points) const {
+  // PROJ's per-call setup dominates one point at a time; a tile's vertices go in batches.
+  constexpr size_t kBatch = 4096;
+  std::vector<double> x, y, z;
+  std::vector<int> ok;
+  for (size_t begin = 0; begin < points.size(); begin += kBatch) {
+    const size_t n = std::min(kBatch, points.size() - begin);
+    x.resize(n), y.resize(n), z.resize(n), ok.assign(n, 1);
+    for (size_t i = 0; i < n; ++i) {
+      const Vec3& p = points[begin + i];
+      x[i] = p[0], y[i] = p[1], z[i] = p[2];
+      if (impl_->from_enu) {
+        double lat = 0, lon = 0, h = 0;
+        impl_->from_enu->Reverse(x[i], y[i], z[i], lat, lon, h);
+        x[i] = lon, y[i] = lat, z[i] = h;
+      }
+    }
+    if (impl_->transform)
+      impl_->transform->Transform(static_cast<int>(n), x.data(), y.data(), z.data(), ok.data());
+    for (size_t i = 0; i < n; ++i) {
+      if (!ok[i]) {
+        const Vec3& p = points[begin + i];
+        Diagnostics d;
+        d.error("", 0,
+                "PROJ cannot transform point " + std::to_string(begin + i) + " (" +
+                    std::to_string(p[0]) + ", " + std::to_string(p[1]) + ", " +
+                    std::to_string(p[2]) + ")");
+        return d;
+      }
+      if (impl_->to_enu) {
+        const double lon = x[i], lat = y[i], h = z[i];
+        impl_->to_enu->Forward(lat, lon, h, x[i], y[i], z[i]);
+      }
+      points[begin + i] = {x[i], y[i], z[i]};
+    }
+  }
+  return {};
 }
 
 }  // namespace semanticmesh::tiling

@@ -7,6 +7,7 @@
 // keep state); make one per thread.
 
 #include <memory>
+#include <vector>
 
 #include "semanticmesh/core/diagnostics.hpp"
 #include "semanticmesh/core/frame.hpp"
@@ -58,6 +59,9 @@ class CrsTransform {
   CrsTransform& operator=(CrsTransform&&) noexcept;
   ~CrsTransform();
   Result<Vec3> apply(const Vec3& p) const;
+  // Every point, in place and in batches (much faster than apply() one by one). On an
+  // error, naming the first point PROJ cannot map, the points are partly transformed.
+  Diagnostics apply_all(std::vector<Vec3>& points) const;
 
  private:
   struct Impl;
