@@ -25,32 +25,38 @@ struct StbFree {
 
 }  // namespace
 
-Diagnostics write_jpeg(const fs::path& path, const ImageRgb& image, int quality) {
+Result<std::string> encode_jpeg(const ImageRgb& image, const std::string& display_name,
+                                int quality) {
   Diagnostics diags;
-  const std::string file = path.string();
   if (image.width <= 0 || image.height <= 0) {
-    diags.error(file, 0,
+    diags.error(display_name, 0,
                 "cannot write an empty image (" + std::to_string(image.width) + " x " +
                     std::to_string(image.height) + "); nothing was written");
   } else if (image.pixels.size() != static_cast<size_t>(image.width) * image.height * 3) {
-    diags.error(file, 0,
+    diags.error(display_name, 0,
                 "image buffer has " + std::to_string(image.pixels.size()) + " bytes, expected " +
                     std::to_string(image.width) + " x " + std::to_string(image.height) +
                     " x 3; nothing was written");
   } else if (quality < 1 || quality > 100) {
     diags.error(
-        file, 0,
+        display_name, 0,
         "JPEG quality " + std::to_string(quality) + " is outside 1..100; nothing was written");
   }
-  if (diags.has_errors()) return diags;
-  // Encoded in memory and written in one go, so the file appears only when complete.
+  if (diags.has_errors()) return {std::nullopt, std::move(diags)};
   std::string bytes;
   if (!stbi_write_jpg_to_func(&append_to_string, &bytes, image.width, image.height, 3,
                               image.pixels.data(), quality)) {
-    diags.error(file, 0, "JPEG encoding failed (image too large for JPEG's 65535 x 65535?)");
-    return diags;
+    return make_error<std::string>(
+        display_name, 0, "JPEG encoding failed (image too large for JPEG's 65535 x 65535?)");
   }
-  return detail::write_file_atomically(path, bytes);
+  return make_result(std::move(bytes), std::move(diags));
+}
+
+Diagnostics write_jpeg(const fs::path& path, const ImageRgb& image, int quality) {
+  // Encoded in memory and written in one go, so the file appears only when complete.
+  Result<std::string> bytes = encode_jpeg(image, path.string(), quality);
+  if (!bytes) return std::move(bytes.diagnostics);
+  return detail::write_file_atomically(path, *bytes);
 }
 
 namespace {

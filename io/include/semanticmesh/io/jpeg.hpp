@@ -17,6 +17,10 @@ namespace semanticmesh::io {
 // not width * height * 3, a quality outside 1..100. All or nothing: written to
 // "<path>.part" and renamed when complete.
 Diagnostics write_jpeg(const std::filesystem::path& path, const ImageRgb& image, int quality = 90);
+// The same JPEG in memory (a texture a tile format embeds); `display_name` names it in
+// the errors, which are write_jpeg's.
+Result<std::string> encode_jpeg(const ImageRgb& image, const std::string& display_name,
+                                int quality = 90);
 
 // JPEG or PNG (any bit depth; grey is expanded to RGB). An alpha channel is dropped with
 // a warning. Errors: missing file, another format, a corrupt or truncated file.
