@@ -60,6 +60,8 @@ find_package(TinyGLTF CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(FastFloat CONFIG REQUIRED)
+# OSGB tiles (io): osg and osgDB; CMake's own FindOpenSceneGraph (Debian ships no config).
+find_package(OpenSceneGraph 3.6 REQUIRED COMPONENTS osgDB)
 # Optional: MPI (Debian's Open MPI, from scripts/setup) for `semanticmesh run --mpi`:
 # SEMANTICMESH_MPI AUTO (default: when one is found), ON (required) or OFF. Its C API from
 # C++ (the CXX component of a C++-only project, without MPI's C++ bindings).

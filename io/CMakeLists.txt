@@ -1,7 +1,7 @@
 # io: file formats, nothing else. CGAL is compiled only in ply_off.cpp (its readers),
 # GDAL only in footprints.cpp and crs_known.cpp, stb only in stb_impl.cpp and jpeg.cpp, nlohmann-json only
 # in the JSON formats' .cpp files, tinygltf in the glb*.cpp files (its implementation in
-# tinygltf_impl.cpp).
+# tinygltf_impl.cpp), OpenSceneGraph in osg_file.cpp and the osgb*.cpp files (OSGB tiles).
 semanticmesh_module(io
   src/durable_file.cpp
   src/file_bytes.cpp
@@ -28,10 +28,19 @@ semanticmesh_module(io
   src/glb_geometry.cpp
   src/glb_materials.cpp
   src/glb.cpp
+  src/osg_file.cpp
+  src/osgb_geometry.cpp
+  src/osgb_texture.cpp
+  src/osgb_walk.cpp
+  src/osgb.cpp
 )
 target_link_libraries(semanticmesh_io
   PUBLIC semanticmesh::core
   PRIVATE FastFloat::fast_float GDAL::GDAL nlohmann_json::nlohmann_json)
+# OpenSceneGraph reads OSGB tiles: osgDB finds its osgb plugin itself (in the plugin
+# folder it was built with), from a build tree or an install alike.
+target_include_directories(semanticmesh_io SYSTEM PRIVATE ${OPENSCENEGRAPH_INCLUDE_DIRS})
+target_link_libraries(semanticmesh_io PRIVATE ${OPENSCENEGRAPH_LIBRARIES})
 # tinygltf without its stb image codecs (textures are embedded as they are). Public: the
 # macros change tinygltf's class definitions, so every file that includes tiny_gltf.h and
 # links this library (tests reading GLBs back) must see the same ones. Debian's prebuilt
