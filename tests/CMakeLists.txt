@@ -57,9 +57,10 @@ semanticmesh_test(test_io
   SOURCES io/test_obj.cpp io/test_mtl.cpp io/test_ply_off.cpp io/test_tileset_metadata.cpp
           io/test_placements.cpp io/test_footprints.cpp io/test_jpeg.cpp
           io/test_component_library.cpp io/test_tileset.cpp
-          io/test_tileset_json.cpp io/test_glb.cpp io/test_durable_file.cpp
+          io/test_tileset_json.cpp io/test_glb.cpp io/test_durable_file.cpp io/test_osgb.cpp
   LIBS semanticmesh::io nlohmann_json::nlohmann_json)
-# test_glb runs scripts/validate_gltf.mjs with the validator scripts/setup puts in tools/.
+# test_glb runs scripts/validate_gltf.mjs with the validator scripts/setup puts in tools/;
+# test_osgb runs tests/support/make_osgb_tileset.sh (osgconv) and the synth command.
 target_compile_definitions(test_io PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # fuzz.<target>: the fuzz targets' seeds and found cases replayed (tests/fuzz, scripts/fuzz).
 add_subdirectory(fuzz)
