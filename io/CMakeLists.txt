@@ -1,7 +1,8 @@
 # io: file formats, nothing else. CGAL is compiled only in ply_off.cpp (its readers),
 # GDAL only in footprints.cpp and crs_known.cpp, stb only in stb_impl.cpp and jpeg.cpp, nlohmann-json only
-# in the JSON formats' .cpp files, tinygltf in the glb*.cpp files (its implementation in
-# tinygltf_impl.cpp).
+# in the JSON formats' .cpp files, tinygltf in the glb*.cpp and gltf*.cpp files and
+# tiles3d_content.cpp (its implementation in tinygltf_impl.cpp), draco and meshoptimizer only
+# in gltf_decompress.cpp, libwebp only in gltf_images.cpp (3D Tiles input).
 semanticmesh_module(io
   src/durable_file.cpp
   src/file_bytes.cpp
@@ -28,10 +29,16 @@ semanticmesh_module(io
   src/glb_geometry.cpp
   src/glb_materials.cpp
   src/glb.cpp
+  src/gltf_decompress.cpp
+  src/gltf_images.cpp
+  src/gltf_reader.cpp
+  src/tiles3d_tree.cpp
+  src/tiles3d_content.cpp
 )
 target_link_libraries(semanticmesh_io
   PUBLIC semanticmesh::core
-  PRIVATE FastFloat::fast_float GDAL::GDAL nlohmann_json::nlohmann_json)
+  PRIVATE FastFloat::fast_float GDAL::GDAL nlohmann_json::nlohmann_json draco::draco
+          meshoptimizer::meshoptimizer PkgConfig::WEBP)
 # tinygltf without its stb image codecs (textures are embedded as they are). Public: the
 # macros change tinygltf's class definitions, so every file that includes tiny_gltf.h and
 # links this library (tests reading GLBs back) must see the same ones. Debian's prebuilt
