@@ -58,9 +58,20 @@ semanticmesh_test(test_io
           io/test_placements.cpp io/test_footprints.cpp io/test_jpeg.cpp
           io/test_component_library.cpp io/test_tileset.cpp
           io/test_tileset_json.cpp io/test_glb.cpp io/test_durable_file.cpp
-  LIBS semanticmesh::io nlohmann_json::nlohmann_json)
+          io/test_tiles3d.cpp
+  LIBS semanticmesh::io semanticmesh::tiling nlohmann_json::nlohmann_json)
 # test_glb runs scripts/validate_gltf.mjs with the validator scripts/setup puts in tools/.
 target_compile_definitions(test_io PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# test_tiles3d's fixtures: a synthetic district (the semanticmesh binary) re-expressed in
+# ENU (tiles3d_fixture), then turned into 3D Tiles by the npm tools
+# (tests/support/make_3dtiles_tileset.sh).
+add_executable(tiles3d_fixture support/tiles3d_fixture.cpp)
+target_link_libraries(tiles3d_fixture PRIVATE semanticmesh::io semanticmesh::tiling
+                                              nlohmann_json::nlohmann_json)
+semanticmesh_target_defaults(tiles3d_fixture)
+add_dependencies(test_io tiles3d_fixture semanticmesh)
+target_compile_definitions(test_io PRIVATE
+  SEMANTICMESH_TILES3D_FIXTURE="$<TARGET_FILE:tiles3d_fixture>")
 # fuzz.<target>: the fuzz targets' seeds and found cases replayed (tests/fuzz, scripts/fuzz).
 add_subdirectory(fuzz)
 # tiling's own tests, and the split of whole synthetic districts (test_split_district).

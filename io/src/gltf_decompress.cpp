@@ -429,6 +429,35 @@ std::string make_glb(std::string text, std::string bin) {
   return out;
 }
 
+// Every bufferView inside its buffer: tinygltf 2.7 indexes a view's bytes unchecked when
+// it hands an image over, so a view past its buffer must not reach it.
+bool views_fit(const json& j, const std::string& file, Diagnostics& d) {
+  const auto views = j.find("bufferViews");
+  const auto buffers = j.find("buffers");
+  if (views == j.end()) return true;
+  if (!views->is_array() || buffers == j.end() || !buffers->is_array()) {
+    d.error(file, 0, "glTF bufferViews without buffers");
+    return false;
+  }
+  for (size_t v = 0; v < views->size(); ++v) {
+    const json& view = (*views)[v];
+    const int64_t b = view.is_object() ? get_index(view, "buffer") : -1;
+    const int64_t offset = view.is_object() ? get_index(view, "byteOffset", 0) : -1;
+    const int64_t length = view.is_object() ? get_index(view, "byteLength") : -1;
+    const int64_t size =
+        b >= 0 && static_cast<size_t>(b) < buffers->size() && (*buffers)[b].is_object()
+            ? get_index((*buffers)[b], "byteLength")
+            : -1;
+    if (size < 0 || offset < 0 || length < 0 || offset > size || length > size - offset) {
+      d.error(file, 0,
+              "glTF bufferView " + std::to_string(v) +
+                  " lies outside its buffer (a corrupt file; re-export the tile)");
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 Result<std::string> decompress_glb(std::string_view bytes, const std::string& file) {
@@ -449,6 +478,8 @@ Result<std::string> decompress_glb(std::string_view bytes, const std::string& fi
       }
     }
   }
+  Diagnostics d;
+  if (!views_fit(j, file, d)) return {std::nullopt, std::move(d)};
   const bool meshopt = has_extension_in(j, "extensionsUsed", "EXT_meshopt_compression") ||
                        has_extension_in(j, "extensionsRequired", "EXT_meshopt_compression");
   const bool draco = has_extension_in(j, "extensionsUsed", "KHR_draco_mesh_compression") ||
@@ -463,7 +494,6 @@ Result<std::string> decompress_glb(std::string_view bytes, const std::string& fi
   for (const char* key : {"bufferViews", "accessors", "meshes"}) {
     if (!j.contains(key)) j[key] = json::array();
   }
-  Diagnostics d;
   std::string bin;
   try {
     Decompressor decompressor(j, glb->bin, file, d);
@@ -478,6 +508,7 @@ Result<std::string> decompress_glb(std::string_view bytes, const std::string& fi
     erase_name(j, "extensionsUsed", name);
     erase_name(j, "extensionsRequired", name);
   }
+  if (!views_fit(j, file, d)) return {std::nullopt, std::move(d)};
   return make_result(
       make_glb(j.dump(-1, ' ', false, json::error_handler_t::replace), std::move(bin)),
       std::move(d));

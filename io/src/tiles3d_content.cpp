@@ -88,6 +88,13 @@ Result<std::string_view> split_b3dm(std::string_view b, const std::string& file,
   return make_result(b.substr(glb_at), {});
 }
 
+// tinygltf fails a GLB with embedded images unless an image loader is set; ours keeps
+// nothing, since gltf_images.cpp takes the bytes from the bufferView as they are.
+bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                const unsigned char*, int, void*) {
+  return true;
+}
+
 }  // namespace
 
 Result<MeshSoup> parse_tiles3d_content(std::string_view bytes, const fs::path& file) {
@@ -116,6 +123,7 @@ Result<MeshSoup> parse_tiles3d_content(std::string_view bytes, const fs::path& f
     Diagnostics d = std::move(plain.diagnostics);
     tinygltf::Model model;
     tinygltf::TinyGLTF loader;
+    loader.SetImageLoader(skip_image, nullptr);
     std::string err, warn;
     if (plain->size() > std::numeric_limits<unsigned int>::max()) {
       return make_error<MeshSoup>(name, 0, "glTF over 4 GiB");
