@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cctype>
 
+#include "file_bytes.hpp"
 #include "semanticmesh/io/ply_off.hpp"
+#include "semanticmesh/io/tiles3d.hpp"
 
 namespace semanticmesh::io {
 
@@ -16,6 +18,8 @@ MeshFormat format_of(const fs::path& path) {
   if (ext == ".obj") return MeshFormat::Obj;
   if (ext == ".ply") return MeshFormat::Ply;
   if (ext == ".off") return MeshFormat::Off;
+  if (ext == ".glb") return MeshFormat::Glb;
+  if (ext == ".b3dm") return MeshFormat::B3dm;
   return MeshFormat::Unknown;
 }
 
@@ -27,6 +31,10 @@ std::string_view format_name(MeshFormat format) {
       return "PLY";
     case MeshFormat::Off:
       return "OFF";
+    case MeshFormat::Glb:
+      return "glTF binary";
+    case MeshFormat::B3dm:
+      return "3D Tiles b3dm";
     case MeshFormat::Unknown:
       break;
   }
@@ -43,12 +51,19 @@ Result<MeshSoup> read_mesh(const fs::path& path, const ObjReadOptions& options) 
       return read_ply(path);
     case MeshFormat::Off:
       return read_off(path);
+    case MeshFormat::Glb:
+    case MeshFormat::B3dm: {
+      // One 3D Tiles content alone: no tileset.json, so no tile transform.
+      Result<detail::MappedFile> file = detail::MappedFile::open(path);
+      if (!file) return {std::nullopt, std::move(file.diagnostics)};
+      return parse_tiles3d_content(file->bytes(), path);
+    }
     case MeshFormat::Unknown:
       break;
   }
-  return make_error<MeshSoup>(
-      path.string(), 0,
-      "unknown mesh format '" + path.extension().string() + "': expected .obj, .ply or .off");
+  return make_error<MeshSoup>(path.string(), 0,
+                              "unknown mesh format '" + path.extension().string() +
+                                  "': expected .obj, .ply, .off, .glb or .b3dm");
 }
 
 Diagnostics write_mesh(const MeshSoup& soup, const fs::path& path, const ObjWriteOptions& options) {

@@ -84,6 +84,17 @@ const Case kCases[] = {
      {{kError, "ply/short_body.ply", 0,
        "the body does not match the header (declares 3 vertices and 2 faces; read 3 and 1)"}},
      {}},
+    // Tool-written 3D Tiles content (gltfpack, 3d-tiles-tools glbToB3dm), cut short.
+    {"tiles3d/truncated.b3dm",
+     1,
+     {{kError, "tiles3d/truncated.b3dm", 0,
+       "b3dm header says 696 bytes but the file has 100 (truncated; copy it again)"}},
+     {}},
+    {"tiles3d/truncated.glb",
+     1,
+     {{kError, "tiles3d/truncated.glb", 0,
+       "truncated glTF: its header says 1232 bytes, only 400 are there"}},
+     {}},
 };
 
 size_t line_count(const std::string& text) {

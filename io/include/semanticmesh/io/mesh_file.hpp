@@ -1,5 +1,7 @@
 #pragma once
-// Mesh files by extension: .obj, .ply, .off in; .obj out.
+// Mesh files by extension: .obj, .ply, .off, .glb, .b3dm in; .obj out. A .glb or .b3dm is
+// read as one 3D Tiles content (io/tiles3d.hpp) without its tile's transform: positions
+// as the file holds them, turned z-up, RTC_CENTER included.
 
 #include <filesystem>
 #include <string>
@@ -10,7 +12,7 @@
 
 namespace semanticmesh::io {
 
-enum class MeshFormat { Obj, Ply, Off, Unknown };
+enum class MeshFormat { Obj, Ply, Off, Glb, B3dm, Unknown };
 MeshFormat format_of(const std::filesystem::path& path);  // by extension, any case
 std::string_view format_name(MeshFormat format);
 
