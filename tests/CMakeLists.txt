@@ -72,6 +72,7 @@ semanticmesh_target_defaults(tiles3d_fixture)
 add_dependencies(test_io tiles3d_fixture semanticmesh)
 target_compile_definitions(test_io PRIVATE
   SEMANTICMESH_TILES3D_FIXTURE="$<TARGET_FILE:tiles3d_fixture>")
+target_link_libraries(test_io PRIVATE PkgConfig::WEBP)  # WebP textures to read back
 # fuzz.<target>: the fuzz targets' seeds and found cases replayed (tests/fuzz, scripts/fuzz).
 add_subdirectory(fuzz)
 # tiling's own tests, and the split of whole synthetic districts (test_split_district).

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <tiny_gltf.h>
+#include <webp/encode.h>
 
 #include <algorithm>
 #include <chrono>
@@ -15,6 +16,7 @@
 #include <random>
 
 #include "gltf_validator.hpp"  // shell_quote
+#include "semanticmesh/io/jpeg.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "semanticmesh/io/tiles3d.hpp"
 #include "semanticmesh/io/tileset.hpp"
@@ -357,6 +359,105 @@ TEST(Tiles3d, ExternalTilesetsAreFollowed) {
   EXPECT_TRUE(has_error(cycle.diagnostics, (dir / "tileset.json").string(), 0, "in a cycle"));
 }
 
+bool keep_no_pixels(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                    const unsigned char*, int, void*) {
+  return true;
+}
+
+// A plain tile as tinygltf (a writer too) holds it, images left in their bufferViews.
+tinygltf::Model plain_tile(const std::string& name) {
+  tinygltf::Model model;
+  tinygltf::TinyGLTF gltf;
+  gltf.SetImageLoader(keep_no_pixels, nullptr);
+  std::string err, warn;
+  EXPECT_TRUE(gltf.LoadBinaryFromFile(&model, &err, &warn,
+                                      (fixtures() / "plain" / (name + ".glb")).string()))
+      << err;
+  return model;
+}
+
+void write_glb(tinygltf::Model& model, const fs::path& file) {
+  tinygltf::TinyGLTF gltf;
+  EXPECT_TRUE(gltf.WriteGltfSceneToFile(&model, file.string(), true, true, false, true));
+}
+
+// The tile's texture re-encoded as lossless WebP (libwebp) behind EXT_texture_webp, the
+// GLB written by tinygltf: no tool we have writes WebP textures (gltfpack's node build
+// has no encoder). Read back as a PNG of the same pixels.
+TEST(Tiles3d, WebpTexturesBecomePngOfTheSamePixels) {
+  ASSERT_FALSE(fixtures().empty());
+  const auto& [name, obj] = *originals().tiles.begin();
+  auto jpeg = read_image(obj.materials.at(0).texture_path);
+  ASSERT_TRUE(jpeg.ok());
+  uint8_t* webp = nullptr;
+  const size_t webp_size =
+      WebPEncodeLosslessRGB(jpeg->pixels.data(), jpeg->width, jpeg->height, jpeg->width * 3, &webp);
+  ASSERT_GT(webp_size, 0u);
+  tinygltf::Model model = plain_tile(name);
+  std::vector<unsigned char>& data = model.buffers.at(0).data;
+  data.resize((data.size() + 3) & ~size_t{3});
+  tinygltf::BufferView view;
+  view.buffer = 0;
+  view.byteOffset = data.size();
+  view.byteLength = webp_size;
+  data.insert(data.end(), webp, webp + webp_size);
+  WebPFree(webp);
+  model.bufferViews.push_back(view);
+  tinygltf::Image image;
+  image.bufferView = static_cast<int>(model.bufferViews.size() - 1);
+  image.mimeType = "image/webp";
+  model.images.push_back(image);
+  tinygltf::Value::Object source{{"source", tinygltf::Value(int(model.images.size() - 1))}};
+  model.textures.at(0).extensions["EXT_texture_webp"] = tinygltf::Value(source);
+  model.extensionsUsed.push_back("EXT_texture_webp");
+  TempDir dir;
+  const fs::path file = dir / (name + ".glb");
+  write_glb(model, file);
+  Tiles3dContent c;
+  c.path = file;
+  auto soup = read_tiles3d_content(c);
+  ASSERT_TRUE(soup.ok()) << format(soup.diagnostics.items().front());
+  const Material& m = soup->materials.at(0);
+  ASSERT_TRUE(m.texture_bytes);
+  EXPECT_EQ(m.texture, name + "_img" + std::to_string(model.images.size() - 1) + ".png");
+  write_text(dir / "back.png", *m.texture_bytes);
+  auto png = read_image(dir / "back.png");
+  ASSERT_TRUE(png.ok());
+  EXPECT_EQ(png->width, jpeg->width);
+  EXPECT_EQ(png->height, jpeg->height);
+  EXPECT_TRUE(png->pixels == jpeg->pixels);
+  auto again = read_tiles3d_content(c);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(*again->materials.at(0).texture_bytes, *m.texture_bytes);  // deterministic
+}
+
+// A texture only KHR_texture_basisu (KTX2) shows loses its image with a warning; the
+// geometry stays.
+TEST(Tiles3d, Ktx2TexturesAreDroppedWithAWarning) {
+  ASSERT_FALSE(fixtures().empty());
+  const auto& [name, obj] = *originals().tiles.begin();
+  tinygltf::Model model = plain_tile(name);
+  tinygltf::Texture& texture = model.textures.at(0);
+  texture.extensions["KHR_texture_basisu"] =
+      tinygltf::Value(tinygltf::Value::Object{{"source", tinygltf::Value(texture.source)}});
+  texture.source = -1;
+  model.extensionsUsed.push_back("KHR_texture_basisu");
+  model.extensionsRequired.push_back("KHR_texture_basisu");
+  TempDir dir;
+  const fs::path file = dir / "ktx2.glb";
+  write_glb(model, file);
+  Tiles3dContent c;
+  c.path = file;
+  auto soup = read_tiles3d_content(c);
+  ASSERT_TRUE(soup.ok());
+  EXPECT_TRUE(has_warning(soup.diagnostics, file.string(), 0,
+                          "texture 0 is KTX2 (KHR_texture_basisu), which is not supported"));
+  EXPECT_EQ(soup.diagnostics.worst_loss(), Lost::Appearance);
+  EXPECT_EQ(soup->face_count(), obj.face_count());
+  EXPECT_FALSE(soup->materials.at(0).texture_bytes);
+  EXPECT_TRUE(soup->materials.at(0).texture.empty());
+}
+
 // (d) Broken files: each a clear error naming the file, nothing read.
 class Tiles3dBad : public ::testing::Test {
  protected:
@@ -422,23 +523,13 @@ TEST_F(Tiles3dBad, RandomBytes) {
   EXPECT_FALSE(read(dir_ / "random.glb").ok());
 }
 
-bool keep_no_pixels(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                    const unsigned char*, int, void*) {
-  return true;
-}
-
 TEST_F(Tiles3dBad, UnknownRequiredExtension) {
   // tinygltf (a writer too) adds the requirement to a tool-written tile.
-  tinygltf::Model model;
-  tinygltf::TinyGLTF gltf;
-  gltf.SetImageLoader(keep_no_pixels, nullptr);  // the images stay in their bufferViews
-  std::string err, warn;
-  const fs::path f = dir_ / "required.glb";
-  ASSERT_TRUE(gltf.LoadBinaryFromFile(&model, &err, &warn,
-                                      (fixtures() / "plain" / (first_tile() + ".glb")).string()));
+  tinygltf::Model model = plain_tile(first_tile());
   model.extensionsRequired.push_back("EXT_made_up");
   model.extensionsUsed.push_back("EXT_made_up");
-  ASSERT_TRUE(gltf.WriteGltfSceneToFile(&model, f.string(), true, true, false, true));
+  const fs::path f = dir_ / "required.glb";
+  write_glb(model, f);
   auto r = read(f);
   EXPECT_FALSE(r.ok());
   EXPECT_TRUE(has_error(r.diagnostics, f.string(), 0, "requires the extension EXT_made_up"));

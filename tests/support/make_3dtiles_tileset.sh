@@ -33,11 +33,12 @@ mkdir -p "$out"
 
 variants=(plain meshopt exponential quantized draco b3dm lod)
 for v in "${variants[@]}"; do mkdir -p "$out/$v"; done
-quiet() { "$@" >"$out/tool.log" 2>&1 || { cat "$out/tool.log" >&2; exit 1; }; }
-names=()
-for obj in "$out"/enu/*.obj; do
+# A tool's output only when it fails (LOG: a file of its own per job).
+quiet() { "$@" >"$LOG" 2>&1 || { cat "$LOG" >&2; return 1; }; }
+convert_tile() {
+  local obj=$1 name
   name=$(basename "$obj" .obj)
-  names+=("$name")
+  LOG="$out/$name.log"
   quiet "$bin/gltfpack" -i "$obj" -o "$out/plain/$name.glb" -noq
   quiet "$bin/gltfpack" -i "$obj" -o "$out/meshopt/$name.glb" -noq -cc
   quiet "$bin/gltfpack" -i "$obj" -o "$out/exponential/$name.glb" -cc -vpf -vtf -vp 16
@@ -45,7 +46,18 @@ for obj in "$out"/enu/*.obj; do
   quiet "$bin/gltf-pipeline" -i "$out/plain/$name.glb" -o "$out/draco/$name.glb" -d \
     --draco.quantizePositionBits 24 --draco.quantizeTexcoordBits 16
   quiet "$bin/3d-tiles-tools" glbToB3dm -f -i "$out/plain/$name.glb" -o "$out/b3dm/$name.b3dm"
+  rm -f "$LOG"
+}
+# The tiles at once: the tools are mostly Node.js start-up, so this halves the time.
+pids=()
+names=()
+for obj in "$out"/enu/*.obj; do
+  names+=("$(basename "$obj" .obj)")
+  convert_tile "$obj" &
+  pids+=($!)
 done
+for p in "${pids[@]}"; do wait "$p"; done
+LOG="$out/tool.log"
 # Before our own tileset.json is there, or the tool would take it for content.
 lonlat=$(node -p "require('$out/enu/enu.json').longitude_latitude_height.join(' ')")
 # shellcheck disable=SC2086  # three numbers, one word each
