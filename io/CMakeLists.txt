@@ -1,7 +1,9 @@
 # io: file formats, nothing else. CGAL is compiled only in ply_off.cpp (its readers),
 # GDAL only in footprints.cpp and crs_known.cpp, stb only in stb_impl.cpp and jpeg.cpp, nlohmann-json only
-# in the JSON formats' .cpp files, tinygltf in the glb*.cpp files (its implementation in
-# tinygltf_impl.cpp), OpenSceneGraph in osg_file.cpp and the osgb*.cpp files (OSGB tiles).
+# in the JSON formats' .cpp files, tinygltf in the glb*.cpp and gltf*.cpp files and
+# tiles3d_content.cpp (its implementation in tinygltf_impl.cpp), draco and meshoptimizer only
+# in gltf_decompress.cpp, libwebp only in gltf_images.cpp (3D Tiles input), OpenSceneGraph
+# in osg_file.cpp and the osgb*.cpp files (OSGB tiles).
 semanticmesh_module(io
   src/durable_file.cpp
   src/file_bytes.cpp
@@ -33,10 +35,16 @@ semanticmesh_module(io
   src/osgb_texture.cpp
   src/osgb_walk.cpp
   src/osgb.cpp
+  src/gltf_decompress.cpp
+  src/gltf_images.cpp
+  src/gltf_reader.cpp
+  src/tiles3d_tree.cpp
+  src/tiles3d_content.cpp
 )
 target_link_libraries(semanticmesh_io
   PUBLIC semanticmesh::core
-  PRIVATE FastFloat::fast_float GDAL::GDAL nlohmann_json::nlohmann_json)
+  PRIVATE FastFloat::fast_float GDAL::GDAL nlohmann_json::nlohmann_json draco::draco
+          meshoptimizer::meshoptimizer PkgConfig::WEBP)
 # OpenSceneGraph reads OSGB tiles: osgDB finds its osgb plugin itself (in the plugin
 # folder it was built with), from a build tree or an install alike.
 target_include_directories(semanticmesh_io SYSTEM PRIVATE ${OPENSCENEGRAPH_INCLUDE_DIRS})
