@@ -1,7 +1,8 @@
 # io: file formats, nothing else. CGAL is compiled only in ply_off.cpp (its readers),
 # GDAL only in footprints.cpp and crs_known.cpp, stb only in stb_impl.cpp and jpeg.cpp, nlohmann-json only
 # in the JSON formats' .cpp files, tinygltf in the glb*.cpp files (its implementation in
-# tinygltf_impl.cpp), OpenSceneGraph in osg_file.cpp and the osgb*.cpp files (OSGB tiles).
+# tinygltf_impl.cpp), OpenSceneGraph in osg_trial.cpp, osg_file.cpp and the osgb*.cpp files
+# (OSGB tiles).
 semanticmesh_module(io
   src/durable_file.cpp
   src/file_bytes.cpp
@@ -28,6 +29,7 @@ semanticmesh_module(io
   src/glb_geometry.cpp
   src/glb_materials.cpp
   src/glb.cpp
+  src/osg_trial.cpp
   src/osg_file.cpp
   src/osgb_geometry.cpp
   src/osgb_texture.cpp

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "file_bytes.hpp"
+#include "osg_trial.hpp"
 
 namespace semanticmesh::io::detail {
 namespace {
@@ -94,10 +95,45 @@ const char* status_text(osgDB::ReaderWriter::ReadResult::ReadStatus s) {
   }
 }
 
+// The plugins a read may need, loaded here rather than in each trial's child (where a
+// load would be lost with it, and dlopen could meet a lock another thread held at fork).
+void preload_plugins(osgDB::Registry& registry) {
+  static bool done = false;  // under the OSG mutex
+  if (done) return;
+  done = true;
+  registry.loadLibrary(registry.createLibraryNameForExtension("serializers_osg"));
+  for (const char* ext : {"jpg", "png"})
+    registry.getReaderWriterForExtension(ext);
+}
+
+// Empty when OSG reads `bytes` in a trial child without crashing; else why not.
+std::string survives_osg(const osgDB::ReaderWriter& rw, const std::string& bytes,
+                         const osgDB::Options* options) {
+  preload_plugins(*osgDB::Registry::instance());
+  const Trial trial = trial_read(rw, bytes, options);
+  switch (trial.outcome) {
+    case TrialOutcome::Crashed:
+      return "not an OSGB file OpenSceneGraph can read: its osgb plugin crashes on it (" +
+             signal_name(trial.signal) +
+             "; in a trial process): the file is corrupt (write it "
+             "again, or get it again from the delivery)";
+    case TrialOutcome::TimedOut:
+      return "not an OSGB file OpenSceneGraph can read: its osgb plugin did not finish "
+             "reading it (in a trial process, stopped): the file is corrupt";
+    case TrialOutcome::OutOfMemory:
+      return "not an OSGB file OpenSceneGraph can read: its osgb plugin would need more than "
+             "64 times the file's size in memory (in a trial process): a corrupt size?";
+    case TrialOutcome::Survived:
+    case TrialOutcome::NotRun:
+      break;
+  }
+  return {};
+}
+
 }  // namespace
 
 Result<OsgFile> parse_osg_bytes(std::string bytes, const std::string& display_name,
-                                const fs::path& base_dir) {
+                                const fs::path& base_dir, bool trial) {
   if (bytes.empty()) return make_error<OsgFile>(display_name, 0, "the file is empty (0 bytes)");
   uint32_t header[2] = {0, 0};
   if (bytes.size() >= sizeof header) std::memcpy(header, bytes.data(), sizeof header);
@@ -123,6 +159,8 @@ Result<OsgFile> parse_osg_bytes(std::string bytes, const std::string& display_na
   options->setObjectCacheHint(osgDB::Options::CACHE_NONE);
   osg::ref_ptr<ExternalImageRecorder> recorder = new ExternalImageRecorder;
   options->setReadFileCallback(recorder.get());
+  if (std::string problem = trial ? survives_osg(*rw, bytes, options.get()) : ""; !problem.empty())
+    return make_error<OsgFile>(display_name, 0, std::move(problem));
 
   std::vector<std::string> messages;
   t_messages = &messages;
@@ -130,8 +168,13 @@ Result<OsgFile> parse_osg_bytes(std::string bytes, const std::string& display_na
   std::string exception;
   try {
     std::istringstream in(std::move(bytes), std::ios::in | std::ios::binary);
+    // A read past the end throws out of OSG's parser: its serializers go on looping over a
+    // corrupt count (2^31 attributes) on a failed stream, which never ends otherwise.
+    in.exceptions(std::ios::failbit | std::ios::badbit);
     rr = rw->readNode(in, options.get());
-  } catch (const std::exception& e) {  // bad_alloc on a corrupt array size, mostly
+  } catch (const std::ios_base::failure&) {
+    exception = "it ends before the scene does: cut short or corrupt";
+  } catch (const std::exception& e) {  // bad_alloc on a corrupt array size
     exception = e.what();
   } catch (...) {
     exception = "unknown exception";
@@ -158,12 +201,12 @@ Result<OsgFile> parse_osg_bytes(std::string bytes, const std::string& display_na
   return make_result(std::move(file), std::move(diags));
 }
 
-Result<OsgFile> read_osg_file(const fs::path& path) {
+Result<OsgFile> read_osg_file(const fs::path& path, bool trial) {
   std::error_code ec;
   if (!fs::exists(path, ec)) return make_error<OsgFile>(path.string(), 0, "no such file");
   Result<std::string> bytes = read_file_bytes(path);
   if (!bytes) return {std::nullopt, std::move(bytes.diagnostics)};
-  return parse_osg_bytes(std::move(*bytes), path.string(), path.parent_path());
+  return parse_osg_bytes(std::move(*bytes), path.string(), path.parent_path(), trial);
 }
 
 }  // namespace semanticmesh::io::detail

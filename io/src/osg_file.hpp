@@ -23,11 +23,12 @@ struct OsgFile {
 // format, OSG's plugin missing or failing to read it (with what OSG said). What OSG says
 // while reading a file that it reads is kept as warnings on the file (OSG prints nothing:
 // its notify output is taken over, process wide, on first use).
-// Serialised: one OSG read at a time in the process.
-Result<OsgFile> read_osg_file(const std::filesystem::path& path);
+// Serialised: one OSG read at a time in the process. With `trial`, the bytes are first
+// read in a child process (osg_trial.hpp): a file OSG crashes on is an error.
+Result<OsgFile> read_osg_file(const std::filesystem::path& path, bool trial);
 
 // The same for bytes in memory; external images are looked for in `base_dir`.
 Result<OsgFile> parse_osg_bytes(std::string bytes, const std::string& display_name,
-                                const std::filesystem::path& base_dir);
+                                const std::filesystem::path& base_dir, bool trial);
 
 }  // namespace semanticmesh::io::detail

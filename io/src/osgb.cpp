@@ -221,7 +221,7 @@ std::optional<int> osgb_level_of(const std::string& file_name) {
 }
 
 Result<OsgbTileSummary> scan_osgb_tile(const fs::path& root_osgb) {
-  Result<OsgFile> file = detail::read_osg_file(root_osgb);
+  Result<OsgFile> file = detail::read_osg_file(root_osgb, true);
   if (!file) return {std::nullopt, std::move(file.diagnostics)};
   // The root's bound unions its children's, transforms applied; a PagedLOD with a user
   // centre reports that centre and radius, which ContextCapture makes cover its files.
@@ -242,7 +242,7 @@ Result<OsgbTileSummary> scan_osgb_tile(const fs::path& root_osgb) {
 Result<MeshSoup> read_osgb_tile(const fs::path& root_osgb, const OsgbReadOptions& options) {
   SoupBuilder builder(root_osgb.parent_path());
   Result<detail::WalkSummary> walk =
-      detail::walk_osgb_tree(root_osgb, {options.lod, false}, builder);
+      detail::walk_osgb_tree(root_osgb, {options.lod, false, options.trial_process}, builder);
   return make_result(std::move(builder.soup), std::move(walk.diagnostics));
 }
 
@@ -250,7 +250,7 @@ Result<OsgbTreeSummary> describe_osgb_tile(const fs::path& root_osgb,
                                            const OsgbReadOptions& options) {
   Counter counter;
   Result<detail::WalkSummary> walk =
-      detail::walk_osgb_tree(root_osgb, {options.lod, true}, counter);
+      detail::walk_osgb_tree(root_osgb, {options.lod, true, options.trial_process}, counter);
   if (walk) {
     counter.summary.levels = std::move(walk->levels);
     counter.summary.files = std::move(walk->files);
@@ -260,7 +260,7 @@ Result<OsgbTreeSummary> describe_osgb_tile(const fs::path& root_osgb,
 
 Result<MeshSoup> parse_osgb(std::string_view bytes, const std::string& display_name,
                             const fs::path& base_dir) {
-  Result<OsgFile> file = detail::parse_osg_bytes(std::string(bytes), display_name, base_dir);
+  Result<OsgFile> file = detail::parse_osg_bytes(std::string(bytes), display_name, base_dir, true);
   if (!file) return {std::nullopt, std::move(file.diagnostics)};
   SoupBuilder builder(base_dir);
   Diagnostics diags = std::move(file.diagnostics);

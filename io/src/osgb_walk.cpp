@@ -72,8 +72,9 @@ fs::path resolve_child(const osg::PagedLOD& plod, std::string name, const fs::pa
   if (file.is_absolute()) return file;
   std::string base = plod.getDatabasePath();
   std::replace(base.begin(), base.end(), '\\', '/');
-  fs::path dir = base.empty() ? folder : fs::path(base);
-  if (dir.is_relative() && !base.empty()) dir = folder / dir;
+  // A relative database path is taken as OSG takes it: from the current folder (ours, as
+  // OSG sets it, is the file's folder as it was given).
+  const fs::path dir = base.empty() ? folder : fs::path(base);
   return (dir / file).lexically_normal();
 }
 
@@ -179,7 +180,7 @@ class TreeWalk {
                       " levels deep: a loop of file names? (the tile is not read)");
       return;
     }
-    Result<OsgFile> read = read_osg_file(path);
+    Result<OsgFile> read = read_osg_file(path, options_.trial);
     if (!read) {
       if (named_by) {
         for (const Diagnostic& d : read.diagnostics) {
@@ -257,7 +258,7 @@ Result<WalkSummary> walk_osgb_tree(const fs::path& root, const WalkOptions& opti
     std::set<int> levels = walk.summary.levels;
     if (!options.visit_all) {
       NoVisitor none;
-      TreeWalk all({options.lod, true}, none);
+      TreeWalk all({options.lod, true, options.trial}, none);
       all.file(root, true, nullptr, 0);
       levels.insert(all.summary.levels.begin(), all.summary.levels.end());
     }

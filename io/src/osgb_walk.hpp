@@ -31,6 +31,7 @@ class GeometryVisitor {
 struct WalkOptions {
   std::optional<int> lod;  // as OsgbReadOptions::lod
   bool visit_all = false;  // read the files finer than the chosen level too (their levels)
+  bool trial = true;       // as OsgbReadOptions::trial_process
 };
 
 struct WalkSummary {

@@ -286,6 +286,19 @@ TEST(Osgb, AnAbsentLevelSaysWhichLevelsThereAre) {
                         0, "level of detail -1 is invalid"));
 }
 
+// Child files are found from a relative root path too (OSG sets the PagedLODs' database
+// path to the folder as given).
+TEST(Osgb, ARelativeRootPathFindsItsChildren) {
+  REQUIRE_OSGCONV();
+  const size_t faces = read_osgb_tile(osgb_root())->face_count();
+  const fs::path here = fs::current_path();
+  fs::current_path(osgb_tileset());
+  const Result<MeshSoup> r = read_osgb_tile(fs::path("Data") / kTile / (kTile + ".osgb"));
+  fs::current_path(here);
+  ASSERT_TRUE(r.ok()) << said(r.diagnostics);
+  EXPECT_EQ(r->face_count(), faces);
+}
+
 TEST(Osgb, ScanBoxHoldsEveryVertexOfTheFinestLevel) {
   REQUIRE_OSGCONV();
   for (const std::string& tile : {kTile, kOtherTile}) {
@@ -395,6 +408,21 @@ TEST(Osgb, BrokenFilesAreErrorsNamingTheFile) {
   }
   EXPECT_TRUE(has_error(read_osgb_tile(dir / "none.osgb").diagnostics, (dir / "none.osgb").string(),
                         0, "no such file"));
+}
+
+// Corrupt files the fuzzer found: OSG's plugin crashes on the first (a null primitive set)
+// and would loop on the second for ever; both are errors naming the file.
+TEST(Osgb, FilesOsgCrashOrLoopsOnAreErrors) {
+  const fs::path found = SEMANTICMESH_SOURCE_DIR "/tests/fuzz/regressions/osgb";
+  const Result<MeshSoup> crash = read_osgb_tile(found / "null_primitive_set_crashes_osg.osgb");
+  EXPECT_TRUE(has_error(crash.diagnostics, (found / "null_primitive_set_crashes_osg.osgb").string(),
+                        0,
+                        "not an OSGB file OpenSceneGraph can read: its osgb plugin crashes on it "
+                        "(Segmentation fault; in a trial process)"));
+  const fs::path loop = found / "corrupt_count_loops_on_failed_stream.osgb";
+  EXPECT_TRUE(has_error(read_osgb_tile(loop).diagnostics, loop.string(), 0,
+                        "not an OSGB file OpenSceneGraph can read: reading it failed (it ends "
+                        "before the scene does: cut short or corrupt)"));
 }
 
 TEST(Osgb, AMissingOrBrokenChildFailsTheWholeTile) {

@@ -19,7 +19,8 @@
 // OSG itself is silenced (its notify output is routed into the diagnostics, process
 // wide, on first use) and stays out of this header.
 // Thread safety: safe to call concurrently; the OSG reads themselves (one file at a
-// time) are serialised by a mutex inside, the rest runs in parallel.
+// time) are serialised by a mutex inside, the rest (conversion, JPEG encoding) runs in
+// parallel. The trial reads fork(): call from a process that may fork.
 
 #include <filesystem>
 #include <optional>
@@ -38,12 +39,18 @@ struct OsgbReadOptions {
   // named `_L<n>_`; a branch that ends coarser contributes its finest level, with a
   // warning naming it, so that the tile stays covered.
   std::optional<int> lod;
+  // Each file is first read by OSG in a child process: OSG's osgb plugin crashes, loops or
+  // exhausts memory on some corrupt files, which makes those an error naming the file
+  // instead of the end of the process. Costs a fork and a second parse, some 2 ms a file
+  // (read_osgb_tile at ~170k faces/s instead of ~400k); false for trusted files.
+  bool trial_process = true;
 };
 
 // Walks the PagedLOD tree from `root_osgb` (child file names resolved against the
 // PagedLOD's database path, else the folder of the file naming them).
 // Errors (no value): the root or any child file missing, empty or unreadable (named; a
-// tile is never returned in part), OSG's osgb plugin missing, a non-finite position, a
+// tile is never returned in part; a file OSG crashes on too, see trial_process), OSG's
+// osgb plugin missing, a non-finite position, a
 // requested level no file of the tree has (the error lists those it has), a negative
 // level. Warnings: triangles with indices out of range (skipped, counted), points and
 // lines (skipped), textures that cannot be read or converted (Lost::Appearance), a file
