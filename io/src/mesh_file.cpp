@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "semanticmesh/io/osgb.hpp"
 #include "semanticmesh/io/ply_off.hpp"
 
 namespace semanticmesh::io {
@@ -16,6 +17,7 @@ MeshFormat format_of(const fs::path& path) {
   if (ext == ".obj") return MeshFormat::Obj;
   if (ext == ".ply") return MeshFormat::Ply;
   if (ext == ".off") return MeshFormat::Off;
+  if (ext == ".osgb") return MeshFormat::Osgb;
   return MeshFormat::Unknown;
 }
 
@@ -27,6 +29,8 @@ std::string_view format_name(MeshFormat format) {
       return "PLY";
     case MeshFormat::Off:
       return "OFF";
+    case MeshFormat::Osgb:
+      return "OSGB";
     case MeshFormat::Unknown:
       break;
   }
@@ -43,12 +47,14 @@ Result<MeshSoup> read_mesh(const fs::path& path, const ObjReadOptions& options) 
       return read_ply(path);
     case MeshFormat::Off:
       return read_off(path);
+    case MeshFormat::Osgb:
+      return read_osgb_tile(path);
     case MeshFormat::Unknown:
       break;
   }
-  return make_error<MeshSoup>(
-      path.string(), 0,
-      "unknown mesh format '" + path.extension().string() + "': expected .obj, .ply or .off");
+  return make_error<MeshSoup>(path.string(), 0,
+                              "unknown mesh format '" + path.extension().string() +
+                                  "': expected .obj, .ply, .off or .osgb");
 }
 
 Diagnostics write_mesh(const MeshSoup& soup, const fs::path& path, const ObjWriteOptions& options) {

@@ -84,6 +84,30 @@ const Case kCases[] = {
      {{kError, "ply/short_body.ply", 0,
        "the body does not match the header (declares 3 vertices and 2 faces; read 3 and 1)"}},
      {}},
+    // OSGB (written by osgconv; read through OpenSceneGraph's osgb plugin).
+    {"osgb/truncated.osgb",
+     1,
+     {{kError, "osgb/truncated.osgb", 0,
+       "not an OSGB file OpenSceneGraph can read: reading it failed (it ends before the scene "
+       "does: cut short or corrupt)"}},
+     {}},
+    {"osgb/not_osgb.osgb",
+     1,
+     {{kError, "osgb/not_osgb.osgb", 0,
+       "not an OSGB file OpenSceneGraph can read: it does not start with the osgb header"}},
+     {}},
+    // A PagedLOD naming a finer file that is not there: the tile is not read in part.
+    {"osgb/missing_child.osgb",
+     1,
+     {{kError, "osgb/Tile_+000_+000_L17_0.osgb", 0,
+       "osgb/missing_child.osgb; the tile is not read in part: restore the file from the "
+       "delivery)"}},
+     {}},
+    {"osgb/triangle_and_line.osgb",
+     0,
+     {{kWarning, "osgb/triangle_and_line.osgb", 0,
+       "1 primitive set(s) of points or lines were skipped: only surfaces are read"}},
+     {"faces                    1"}},
 };
 
 size_t line_count(const std::string& text) {

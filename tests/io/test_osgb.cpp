@@ -10,6 +10,7 @@
 #include <random>
 
 #include "semanticmesh/io/jpeg.hpp"
+#include "semanticmesh/io/mesh_file.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "semanticmesh/io/osgb.hpp"
 #include "test_support.hpp"
@@ -334,6 +335,15 @@ TEST(Osgb, DescribeListsTheLevelsAndFiles) {
   const Bounds b = bounds(*read_osgb_tile(osgb_root()));
   EXPECT_EQ(d->bounds.min, b.min);
   EXPECT_EQ(d->bounds.max, b.max);
+}
+
+// `info` and `fuse` read a single tile root through read_mesh.
+TEST(Osgb, ReadMeshReadsAnOsgbRootToItsFinestLevel) {
+  REQUIRE_OSGCONV();
+  EXPECT_EQ(format_of("a/T.OSGB"), MeshFormat::Osgb);
+  const Result<MeshSoup> r = read_mesh(osgb_root());
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(*r == *read_osgb_tile(osgb_root()));
 }
 
 TEST(Osgb, LevelNumbersComeFromTheFileNames) {

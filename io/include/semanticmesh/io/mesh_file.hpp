@@ -1,5 +1,6 @@
 #pragma once
-// Mesh files by extension: .obj, .ply, .off in; .obj out.
+// Mesh files by extension: .obj, .ply, .off, .osgb in (an .osgb as the root of a tile:
+// its PagedLOD tree followed to the finest level, io/osgb.hpp); .obj out.
 
 #include <filesystem>
 #include <string>
@@ -10,7 +11,7 @@
 
 namespace semanticmesh::io {
 
-enum class MeshFormat { Obj, Ply, Off, Unknown };
+enum class MeshFormat { Obj, Ply, Off, Osgb, Unknown };
 MeshFormat format_of(const std::filesystem::path& path);  // by extension, any case
 std::string_view format_name(MeshFormat format);
 
