@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <fstream>
 #include <random>
+#include <thread>
 
 #include "semanticmesh/io/jpeg.hpp"
 #include "semanticmesh/io/mesh_file.hpp"
@@ -210,6 +212,24 @@ TEST(Osgb, FinestLevelHasTheObjTilesFacesAndTexture) {
     // Not flipped (rows top first, as the file was) and within a JPEG generation.
     EXPECT_LT(mean_abs_difference(*got, *want), 2.0);
   }
+}
+
+// The pipeline reads tiles on several threads: the same soups as one at a time.
+TEST(Osgb, ConcurrentReadsGiveTheSameSoups) {
+  REQUIRE_OSGCONV();
+  const MeshSoup one = *read_osgb_tile(osgb_root());
+  const MeshSoup other = *read_osgb_tile(osgb_root(kOtherTile));
+  std::vector<std::thread> threads;
+  std::atomic<int> same{0};
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&, t] {
+      const Result<MeshSoup> r = read_osgb_tile(osgb_root(t % 2 ? kOtherTile : kTile));
+      same += r.ok() && *r == (t % 2 ? other : one);
+    });
+  }
+  for (std::thread& t : threads)
+    t.join();
+  EXPECT_EQ(same, 4);
 }
 
 TEST(Osgb, ReadingIsDeterministic) {
