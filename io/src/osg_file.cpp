@@ -4,6 +4,7 @@
 
 #include "osg_file.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <exception>
 #include <mutex>
@@ -57,21 +58,38 @@ void take_over_notify() {
   });
 }
 
-// Records the images OSG reads from files (embedded ones go to the image plugin
-// directly, not through this callback): what tells a referenced texture from an
-// embedded one, which the decoded osg::Image does not say.
-class ExternalImageRecorder : public osgDB::ReadFileCallback {
+// Reads the images a scene names from files (embedded ones go to the image plugin
+// directly, not through this callback), and records them: what tells a referenced
+// texture from an embedded one, which the decoded osg::Image does not say. Looked for
+// beside the file only: OSG would try the current folder and OSG_FILE_PATH first.
+class ExternalImageReader : public osgDB::ReadFileCallback {
  public:
+  explicit ExternalImageReader(fs::path folder) : folder_(std::move(folder)) {}
   std::map<const osg::Image*, fs::path> images;
+  std::vector<std::string> missing;  // names it could not read
+
   osgDB::ReaderWriter::ReadResult readImage(const std::string& name,
                                             const osgDB::Options* options) override {
-    osgDB::ReaderWriter::ReadResult r = osgDB::ReadFileCallback::readImage(name, options);
+    std::string n = name;
+    std::replace(n.begin(), n.end(), '\\', '/');
+    const fs::path given(n);
+    std::error_code ec;
+    fs::path file = given.is_absolute() ? given : folder_ / given;
+    if (!fs::is_regular_file(file, ec))
+      file = folder_ / given.filename();  // an absolute name from the machine that wrote it
+    osgDB::ReaderWriter::ReadResult r(osgDB::ReaderWriter::ReadResult::FILE_NOT_FOUND);
+    if (fs::is_regular_file(file, ec))
+      r = osgDB::ReadFileCallback::readImage(file.lexically_normal().string(), options);
     if (r.validImage()) {
-      const std::string found = osgDB::findDataFile(name, options);
-      if (!found.empty()) images[r.getImage()] = fs::path(found);
+      images[r.getImage()] = file.lexically_normal();
+    } else if (missing.size() < 20) {
+      missing.push_back(name);
     }
     return r;
   }
+
+ private:
+  fs::path folder_;
 };
 
 std::string joined(const std::vector<std::string>& messages) {
@@ -157,7 +175,7 @@ Result<OsgFile> parse_osg_bytes(std::string bytes, const std::string& display_na
   osg::ref_ptr<osgDB::Options> options = new osgDB::Options;
   options->setDatabasePath(base_dir.string());
   options->setObjectCacheHint(osgDB::Options::CACHE_NONE);
-  osg::ref_ptr<ExternalImageRecorder> recorder = new ExternalImageRecorder;
+  osg::ref_ptr<ExternalImageReader> recorder = new ExternalImageReader(base_dir);
   options->setReadFileCallback(recorder.get());
   if (std::string problem = trial ? survives_osg(*rw, bytes, options.get()) : ""; !problem.empty())
     return make_error<OsgFile>(display_name, 0, std::move(problem));
@@ -194,8 +212,18 @@ Result<OsgFile> parse_osg_bytes(std::string bytes, const std::string& display_na
     diags.error(display_name, 0, std::move(m));
     return {std::nullopt, std::move(diags)};
   }
-  for (const std::string& m : messages)
+  for (const std::string& m : messages) {
+    // Said below, with what it means for the faces.
+    if (!recorder->missing.empty() && m.find("readImage") != std::string::npos) continue;
     diags.warning(display_name, 0, "OpenSceneGraph: " + m);
+  }
+  for (const std::string& name : recorder->missing) {
+    diags.warning(display_name, 0,
+                  "texture '" + name +
+                      "' cannot be read (not found beside the file, or not an "
+                      "image): its faces are read untextured",
+                  Lost::Appearance);
+  }
   file.external_images = std::move(recorder->images);
   options->setReadFileCallback(nullptr);
   return make_result(std::move(file), std::move(diags));

@@ -391,6 +391,21 @@ TEST(Osgb, ReferencedAndRawImages) {
   EXPECT_EQ(external->materials[0].texture, kTile + ".jpg");
   EXPECT_FALSE(external->materials[0].texture_bytes);
 
+  // Looked for beside the file only (not in the current folder): gone, the faces stay.
+  fs::copy_file(dir / "external.osgb", dir / "elsewhere.osgb");
+  fs::create_directory(dir / "sub");
+  fs::rename(dir / "elsewhere.osgb", dir / "sub" / "external.osgb");
+  const fs::path here = fs::current_path();
+  fs::current_path(dir.path());  // where the texture is
+  const Result<MeshSoup> lost = read_osgb_tile(dir / "sub" / "external.osgb");
+  fs::current_path(here);
+  ASSERT_TRUE(lost.ok());
+  EXPECT_TRUE(has_warning(lost.diagnostics, (dir / "sub" / "external.osgb").string(), 0,
+                          "texture '" + kTile + ".jpg' cannot be read"));
+  EXPECT_EQ(lost.diagnostics.worst_loss(), Lost::Appearance);
+  EXPECT_TRUE(lost->materials.empty());
+  EXPECT_EQ(lost->face_count(), external->face_count());
+
   const Result<MeshSoup> raw = read_osgb_tile(dir / "raw.osgb");
   ASSERT_TRUE(raw.ok());
   ASSERT_EQ(raw->materials.size(), 1u);
