@@ -50,11 +50,10 @@ struct OsgbReadOptions {
 // PagedLOD's database path, else the folder of the file naming them).
 // Errors (no value): the root or any child file missing, empty or unreadable (named; a
 // tile is never returned in part; a file OSG crashes on too, see trial_process), OSG's
-// osgb plugin missing, a non-finite position, a
-// requested level no file of the tree has (the error lists those it has), a negative
-// level. Warnings: triangles with indices out of range (skipped, counted), points and
-// lines (skipped), textures that cannot be read or converted (Lost::Appearance), a file
-// named twice in the tree (read once).
+// osgb plugin missing, a non-finite position, a requested level no file of the tree has
+// (the error lists those it has), a negative level. Warnings: triangles with indices out of range
+// (skipped, counted), points and lines (skipped), textures that cannot be read or converted
+// (Lost::Appearance), a file named twice in the tree (read once).
 Result<MeshSoup> read_osgb_tile(const std::filesystem::path& root_osgb,
                                 const OsgbReadOptions& options = {});
 
