@@ -4,6 +4,7 @@
 #include <cctype>
 
 #include "file_bytes.hpp"
+#include "semanticmesh/io/osgb.hpp"
 #include "semanticmesh/io/ply_off.hpp"
 #include "semanticmesh/io/tiles3d.hpp"
 
@@ -18,6 +19,7 @@ MeshFormat format_of(const fs::path& path) {
   if (ext == ".obj") return MeshFormat::Obj;
   if (ext == ".ply") return MeshFormat::Ply;
   if (ext == ".off") return MeshFormat::Off;
+  if (ext == ".osgb") return MeshFormat::Osgb;
   if (ext == ".glb") return MeshFormat::Glb;
   if (ext == ".b3dm") return MeshFormat::B3dm;
   return MeshFormat::Unknown;
@@ -31,6 +33,8 @@ std::string_view format_name(MeshFormat format) {
       return "PLY";
     case MeshFormat::Off:
       return "OFF";
+    case MeshFormat::Osgb:
+      return "OSGB";
     case MeshFormat::Glb:
       return "glTF binary";
     case MeshFormat::B3dm:
@@ -51,6 +55,8 @@ Result<MeshSoup> read_mesh(const fs::path& path, const ObjReadOptions& options) 
       return read_ply(path);
     case MeshFormat::Off:
       return read_off(path);
+    case MeshFormat::Osgb:
+      return read_osgb_tile(path);
     case MeshFormat::Glb:
     case MeshFormat::B3dm: {
       // One 3D Tiles content alone: no tileset.json, so no tile transform.
@@ -63,7 +69,7 @@ Result<MeshSoup> read_mesh(const fs::path& path, const ObjReadOptions& options) 
   }
   return make_error<MeshSoup>(path.string(), 0,
                               "unknown mesh format '" + path.extension().string() +
-                                  "': expected .obj, .ply, .off, .glb or .b3dm");
+                                  "': expected .obj, .ply, .off, .osgb, .glb or .b3dm");
 }
 
 Diagnostics write_mesh(const MeshSoup& soup, const fs::path& path, const ObjWriteOptions& options) {

@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <fstream>
 #include <random>
+#include <thread>
 
 #include "semanticmesh/io/jpeg.hpp"
+#include "semanticmesh/io/mesh_file.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "semanticmesh/io/osgb.hpp"
 #include "test_support.hpp"
@@ -211,6 +214,24 @@ TEST(Osgb, FinestLevelHasTheObjTilesFacesAndTexture) {
   }
 }
 
+// The pipeline reads tiles on several threads: the same soups as one at a time.
+TEST(Osgb, ConcurrentReadsGiveTheSameSoups) {
+  REQUIRE_OSGCONV();
+  const MeshSoup one = *read_osgb_tile(osgb_root());
+  const MeshSoup other = *read_osgb_tile(osgb_root(kOtherTile));
+  std::vector<std::thread> threads;
+  std::atomic<int> same{0};
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&, t] {
+      const Result<MeshSoup> r = read_osgb_tile(osgb_root(t % 2 ? kOtherTile : kTile));
+      same += r.ok() && *r == (t % 2 ? other : one);
+    });
+  }
+  for (std::thread& t : threads)
+    t.join();
+  EXPECT_EQ(same, 4);
+}
+
 TEST(Osgb, ReadingIsDeterministic) {
   REQUIRE_OSGCONV();
   const Result<MeshSoup> a = read_osgb_tile(osgb_root());
@@ -286,6 +307,19 @@ TEST(Osgb, AnAbsentLevelSaysWhichLevelsThereAre) {
                         0, "level of detail -1 is invalid"));
 }
 
+// Child files are found from a relative root path too (OSG sets the PagedLODs' database
+// path to the folder as given).
+TEST(Osgb, ARelativeRootPathFindsItsChildren) {
+  REQUIRE_OSGCONV();
+  const size_t faces = read_osgb_tile(osgb_root())->face_count();
+  const fs::path here = fs::current_path();
+  fs::current_path(osgb_tileset());
+  const Result<MeshSoup> r = read_osgb_tile(fs::path("Data") / kTile / (kTile + ".osgb"));
+  fs::current_path(here);
+  ASSERT_TRUE(r.ok()) << said(r.diagnostics);
+  EXPECT_EQ(r->face_count(), faces);
+}
+
 TEST(Osgb, ScanBoxHoldsEveryVertexOfTheFinestLevel) {
   REQUIRE_OSGCONV();
   for (const std::string& tile : {kTile, kOtherTile}) {
@@ -323,6 +357,15 @@ TEST(Osgb, DescribeListsTheLevelsAndFiles) {
   EXPECT_EQ(d->bounds.max, b.max);
 }
 
+// `info` and `fuse` read a single tile root through read_mesh.
+TEST(Osgb, ReadMeshReadsAnOsgbRootToItsFinestLevel) {
+  REQUIRE_OSGCONV();
+  EXPECT_EQ(format_of("a/T.OSGB"), MeshFormat::Osgb);
+  const Result<MeshSoup> r = read_mesh(osgb_root());
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(*r == *read_osgb_tile(osgb_root()));
+}
+
 TEST(Osgb, LevelNumbersComeFromTheFileNames) {
   EXPECT_EQ(osgb_level_of("Tile_+000_+000_L16_0.osgb"), 16);
   EXPECT_EQ(osgb_level_of("Tile_-001_+002_L21_00130.osgb"), 21);
@@ -347,6 +390,21 @@ TEST(Osgb, ReferencedAndRawImages) {
   EXPECT_EQ(external->materials[0].texture_path, dir / (kTile + ".jpg"));
   EXPECT_EQ(external->materials[0].texture, kTile + ".jpg");
   EXPECT_FALSE(external->materials[0].texture_bytes);
+
+  // Looked for beside the file only (not in the current folder): gone, the faces stay.
+  fs::copy_file(dir / "external.osgb", dir / "elsewhere.osgb");
+  fs::create_directory(dir / "sub");
+  fs::rename(dir / "elsewhere.osgb", dir / "sub" / "external.osgb");
+  const fs::path here = fs::current_path();
+  fs::current_path(dir.path());  // where the texture is
+  const Result<MeshSoup> lost = read_osgb_tile(dir / "sub" / "external.osgb");
+  fs::current_path(here);
+  ASSERT_TRUE(lost.ok());
+  EXPECT_TRUE(has_warning(lost.diagnostics, (dir / "sub" / "external.osgb").string(), 0,
+                          "texture '" + kTile + ".jpg' cannot be read"));
+  EXPECT_EQ(lost.diagnostics.worst_loss(), Lost::Appearance);
+  EXPECT_TRUE(lost->materials.empty());
+  EXPECT_EQ(lost->face_count(), external->face_count());
 
   const Result<MeshSoup> raw = read_osgb_tile(dir / "raw.osgb");
   ASSERT_TRUE(raw.ok());
@@ -395,6 +453,21 @@ TEST(Osgb, BrokenFilesAreErrorsNamingTheFile) {
   }
   EXPECT_TRUE(has_error(read_osgb_tile(dir / "none.osgb").diagnostics, (dir / "none.osgb").string(),
                         0, "no such file"));
+}
+
+// Corrupt files the fuzzer found: OSG's plugin crashes on the first (a null primitive set)
+// and would loop on the second for ever; both are errors naming the file.
+TEST(Osgb, FilesOsgCrashOrLoopsOnAreErrors) {
+  const fs::path found = SEMANTICMESH_SOURCE_DIR "/tests/fuzz/regressions/osgb";
+  const Result<MeshSoup> crash = read_osgb_tile(found / "null_primitive_set_crashes_osg.osgb");
+  EXPECT_TRUE(has_error(crash.diagnostics, (found / "null_primitive_set_crashes_osg.osgb").string(),
+                        0,
+                        "not an OSGB file OpenSceneGraph can read: its osgb plugin crashes on it "
+                        "(Segmentation fault; in a trial process)"));
+  const fs::path loop = found / "corrupt_count_loops_on_failed_stream.osgb";
+  EXPECT_TRUE(has_error(read_osgb_tile(loop).diagnostics, loop.string(), 0,
+                        "not an OSGB file OpenSceneGraph can read: reading it failed (it ends "
+                        "before the scene does: cut short or corrupt)"));
 }
 
 TEST(Osgb, AMissingOrBrokenChildFailsTheWholeTile) {
