@@ -4,7 +4,9 @@
 #include <cmath>
 #include <map>
 #include <string>
+#include <unordered_map>
 
+#include "position_hash.hpp"
 #include "semanticmesh/core/vec_math.hpp"
 
 namespace semanticmesh {
@@ -93,6 +95,27 @@ double triangle_area(const MeshSoup& soup, size_t f) {
   const Tri& t = soup.triangles[f];
   const Vec3& a = soup.positions[t[0]];
   return 0.5 * norm(cross(sub(soup.positions[t[1]], a), sub(soup.positions[t[2]], a)));
+}
+
+size_t merge_identical_positions(MeshSoup& soup) {
+  std::unordered_map<Vec3, int32_t, detail::PositionHash> first;
+  first.reserve(soup.positions.size());
+  std::vector<int32_t> to(soup.positions.size());
+  std::vector<Vec3> kept;
+  kept.reserve(soup.positions.size());
+  for (size_t i = 0; i < soup.positions.size(); ++i) {
+    const auto [it, fresh] =
+        first.try_emplace(soup.positions[i], static_cast<int32_t>(kept.size()));
+    if (fresh) kept.push_back(soup.positions[i]);
+    to[i] = it->second;
+  }
+  const size_t merged = soup.positions.size() - kept.size();
+  if (merged == 0) return 0;
+  soup.positions = std::move(kept);
+  for (Tri& t : soup.triangles)
+    for (int32_t& v : t)
+      v = to[v];
+  return merged;
 }
 
 }  // namespace semanticmesh

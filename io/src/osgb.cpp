@@ -13,6 +13,7 @@
 #include "osgb_geometry.hpp"
 #include "osgb_texture.hpp"
 #include "osgb_walk.hpp"
+#include "semanticmesh/core/soup_edit.hpp"
 #include "semanticmesh/io/jpeg.hpp"
 
 namespace semanticmesh::io {
@@ -243,6 +244,7 @@ Result<MeshSoup> read_osgb_tile(const fs::path& root_osgb, const OsgbReadOptions
   SoupBuilder builder(root_osgb.parent_path());
   Result<detail::WalkSummary> walk =
       detail::walk_osgb_tree(root_osgb, {options.lod, false, options.trial_process}, builder);
+  merge_identical_positions(builder.soup);  // OSG's vertex per position and texcoord
   return make_result(std::move(builder.soup), std::move(walk.diagnostics));
 }
 
@@ -265,6 +267,7 @@ Result<MeshSoup> parse_osgb(std::string_view bytes, const std::string& display_n
   SoupBuilder builder(base_dir);
   Diagnostics diags = std::move(file.diagnostics);
   diags.append(detail::walk_osgb_file(*file, fs::path(display_name), builder));
+  merge_identical_positions(builder.soup);
   return make_result(std::move(builder.soup), std::move(diags));
 }
 

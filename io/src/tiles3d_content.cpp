@@ -11,6 +11,7 @@
 #include "gltf_decompress.hpp"
 #include "gltf_reader.hpp"
 #include "json_file.hpp"
+#include "semanticmesh/core/soup_edit.hpp"
 #include "semanticmesh/io/tiles3d.hpp"
 
 namespace semanticmesh::io {
@@ -146,6 +147,7 @@ Result<MeshSoup> parse_tiles3d_content(std::string_view bytes, const fs::path& f
       }
     }
     MeshSoup soup = detail::gltf_to_soup(model, center, file, d);
+    merge_identical_positions(soup);  // glTF's vertex per position and texcoord
     return make_result(std::move(soup), std::move(d));
   } catch (const std::exception& e) {
     // No exception leaves io: allocation failures and the JSON libraries' own throws.

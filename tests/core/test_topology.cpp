@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "semanticmesh/core/soup_edit.hpp"
 #include "semanticmesh/core/topology.hpp"
 #include "test_support.hpp"
 
@@ -84,6 +85,33 @@ TEST(Topology, BorderLoopsAreVertexSequencesAgainstTheFaces) {
   EXPECT_EQ(loops[0], (std::vector<int32_t>{0, 3, 4, 5, 2, 1}));
   EXPECT_TRUE(border_loops(testing::tetrahedron_soup()).empty());
   EXPECT_EQ(border_loops(testing::bowtie_soup()).size(), 2u);
+}
+
+}  // namespace
+}  // namespace semanticmesh
+
+namespace semanticmesh {
+namespace {
+
+// A quad stored as glTF and OSGB store it on a texture seam: each triangle with its own
+// copies of the shared corners. Welded, the two triangles share an edge again; texture
+// coordinates stay per corner; nearly equal positions stay apart.
+TEST(MergeIdenticalPositions, JoinsBitIdenticalCornersOnly) {
+  MeshSoup s;
+  s.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0},    {0, 0, 0},
+                 {1, 1, 0}, {0, 1, 0}, {-0.0, 1, 0}, {1 + 1e-12, 0, 0}};
+  s.texcoords = {{0, 0}, {1, 0}, {1, 1}, {0.5, 0}, {1, 1}, {0, 1}};
+  s.add_triangle({0, 1, 2}, kNone, kNone, {0, 1, 2});
+  s.add_triangle({3, 4, 5}, kNone, kNone, {3, 4, 5});
+  EXPECT_EQ(analyze_topology(s).border_edges, 6u);
+  EXPECT_EQ(merge_identical_positions(s), 3u);  // 3, 4 and -0.0's twin 6
+  EXPECT_EQ(s.positions,
+            (std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1 + 1e-12, 0, 0}}));
+  EXPECT_EQ(s.triangles, (std::vector<Tri>{{0, 1, 2}, {0, 2, 3}}));
+  EXPECT_EQ(s.triangle_texcoords[1], (Tri{3, 4, 5}));
+  EXPECT_EQ(analyze_topology(s).border_edges, 4u);
+  EXPECT_EQ(merge_identical_positions(s), 0u);
+  EXPECT_EQ(check_invariants(s), "");
 }
 
 }  // namespace

@@ -6,9 +6,8 @@
 
 #include <algorithm>
 #include <set>
-#include <unordered_map>
 
-#include "position_key.hpp"
+#include "semanticmesh/core/soup_edit.hpp"
 
 namespace semanticmesh {
 namespace {
@@ -21,23 +20,7 @@ std::string count_of(size_t n, const char* one, const char* many) {
 }
 
 void merge_duplicate_vertices(MeshSoup& soup, RepairReport& report) {
-  std::unordered_map<Vec3, int32_t, detail::PositionHash> first;
-  first.reserve(soup.positions.size());
-  std::vector<int32_t> remap(soup.positions.size());
-  std::vector<Vec3> kept;
-  kept.reserve(soup.positions.size());
-  for (size_t i = 0; i < soup.positions.size(); ++i) {
-    auto [it, inserted] = first.try_emplace(soup.positions[i], static_cast<int32_t>(kept.size()));
-    if (inserted) kept.push_back(soup.positions[i]);
-    remap[i] = it->second;
-  }
-  report.merged_vertices = soup.positions.size() - kept.size();
-  if (report.merged_vertices == 0) return;
-  soup.positions = std::move(kept);
-  for (Tri& t : soup.triangles) {
-    for (int32_t& v : t)
-      v = remap[v];
-  }
+  report.merged_vertices = merge_identical_positions(soup);
 }
 
 // Keeps the faces `keep` says, in order, with all their per-face attributes.

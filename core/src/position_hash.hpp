@@ -1,5 +1,5 @@
 #pragma once
-// Hashing positions by their exact bits (internal to mesh): "duplicate" means
+// Hashing positions by their exact bits (internal to core): "duplicate" means
 // bit-identical here; tolerance welding is a tiling concern.
 
 #include <bit>
