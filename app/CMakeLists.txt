@@ -5,6 +5,8 @@ semanticmesh_module(app
   src/command_info.cpp
   src/command_convert.cpp
   src/command_synth.cpp
+  src/tileset_options.cpp
+  src/tileset_info.cpp
   src/command_split.cpp
   src/command_run.cpp
   src/command_merge.cpp

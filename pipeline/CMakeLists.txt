@@ -3,7 +3,9 @@
 # `fuse` and `compare`, GLB outputs. Knows no command line and prints nothing: what a job
 # says goes to the caller's JobEvents, what it did comes back as a JobSummary.
 semanticmesh_module(pipeline
+  src/tiles3d_input.cpp
   src/tileset_input.cpp
+  src/tileset_description.cpp
   src/journal.cpp
   src/progress.cpp
   src/run_report.cpp

@@ -120,14 +120,15 @@ endif()
 add_executable(test_pipeline
   pipeline/test_run.cpp pipeline/test_bad_run_inputs.cpp pipeline/test_bad_tiles.cpp
   pipeline/test_write_failures.cpp pipeline/test_journal.cpp pipeline/test_shards.cpp
-  pipeline/test_district_job.cpp)
+  pipeline/test_district_job.cpp pipeline/test_tile_formats.cpp)
 target_link_libraries(test_pipeline PRIVATE semanticmesh::pipeline semanticmesh::tiling
   semanticmesh::io nlohmann_json::nlohmann_json test_support GTest::gtest_main)
 target_include_directories(test_pipeline PRIVATE ${CMAKE_SOURCE_DIR}/pipeline/src
                                                  ${CMAKE_CURRENT_SOURCE_DIR}/io)
-target_compile_definitions(test_pipeline PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(test_pipeline PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  SEMANTICMESH_TILES3D_FIXTURE="$<TARGET_FILE:tiles3d_fixture>")  # test_tile_formats
 semanticmesh_target_defaults(test_pipeline)
-add_dependencies(test_pipeline semanticmesh)
+add_dependencies(test_pipeline semanticmesh tiles3d_fixture)
 if(SEMANTICMESH_WITH_MPI)
   target_compile_definitions(test_pipeline PRIVATE SEMANTICMESH_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()

@@ -14,13 +14,16 @@
 #include "semanticmesh/fusion/quality.hpp"
 #include "semanticmesh/io/mesh_file.hpp"
 #include "semanticmesh/mesh/geometry_checks.hpp"
+#include "semanticmesh/pipeline/tileset_description.hpp"
+#include "tileset_info.hpp"
 
 namespace semanticmesh::app {
 namespace {
 
 struct InfoOptions {
   std::string file;
-  bool check = false;  // self-intersections and zero-area faces (slower)
+  pipeline::TilesetArgs tileset;  // when `file` is a tile set: its options
+  bool check = false;             // self-intersections and zero-area faces (slower)
   bool json = false;
 };
 
@@ -186,7 +189,11 @@ void print_info(const InfoOptions& opt, const MeshSoup& soup, const MeshFacts& f
 }
 
 // Reads the file and reports on it, as text or (--json) as JSON.
-int run_info(const InfoOptions& opt) {
+int run_info(InfoOptions opt) {
+  if (pipeline::tileset_kind(opt.file) != pipeline::TilesetKind::Mesh) {
+    opt.tileset.tiles = opt.file;
+    return run_tileset_info(opt.tileset, opt.json);
+  }
   Result<MeshSoup> read = io::read_mesh(opt.file);
   print_diagnostics(read.diagnostics);
   if (!read) return kExitInputError;
@@ -205,10 +212,20 @@ void add_info_command(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "info",
       "Describe a mesh file (OBJ, PLY, OFF): counts, groups, materials, bounding "
-      "box, border loops, non-manifold elements; self-intersections with --check.");
-  cmd->add_option("FILE", opt->file, "mesh file (.obj, .ply, .off)")->required();
+      "box, border loops, non-manifold elements; self-intersections with --check. Or "
+      "a tile set (ContextCapture folder of OBJ or OSGB tiles, 3D Tiles tileset.json): "
+      "format, tiles, levels, frame, extent, and the faces of every tile at the level "
+      "`run` would read; exit code 1 when a tile cannot be read.");
+  cmd->add_option("FILE", opt->file,
+                  "mesh file (.obj, .ply, .off), tile set folder or tileset.json")
+      ->required();
   cmd->add_flag("--check", opt->check, "also find self-intersections and zero-area faces (slower)");
   cmd->add_flag("--json", opt->json, "print the report as JSON on stdout");
+  cmd->add_option("--lod", opt->tileset.lod, "a tile set's level of detail, as `run --lod`");
+  cmd->add_option("--geometric-error", opt->tileset.geometric_error,
+                  "a 3D Tiles set's geometric error, as `run --geometric-error`");
+  cmd->add_option("--srs", opt->tileset.srs, "a 3D Tiles set's working CRS, as `run --srs`");
+  cmd->add_option("--origin", opt->tileset.origin, "a 3D Tiles set's origin, as `run --origin`");
   cmd->callback([opt, &exit_code] { exit_code = run_info(*opt); });
 }
 

@@ -9,6 +9,7 @@
 #include "semanticmesh/core/text.hpp"
 #include "semanticmesh/pipeline/district_job.hpp"
 #include "texture_option.hpp"
+#include "tileset_options.hpp"
 
 namespace semanticmesh::app {
 namespace {
@@ -83,10 +84,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
       "The district job: split the tile set by footprints, fuse every placement into its "
       "building, write the buildings, each tile's remainder, report.json and "
       "components.csv. Resumable (--resume) after a crash.");
-  cmd->add_option("--tiles", o.tiles.tiles,
-                  "tile set folder (ContextCapture: metadata.xml, Data/Tile_*/), or one mesh "
-                  "file with --srs and --origin")
-      ->required();
+  add_tileset_options(*cmd, o.tiles);
   cmd->add_option("--footprints", o.footprints, "building footprints (any OGR source, any CRS)")
       ->required();
   cmd->add_option("--placements", o.placements,
@@ -117,9 +115,6 @@ void add_run_command(CLI::App& app, int& exit_code) {
   add_component_texture_option(*cmd, o.fuse.texture);
   cmd->add_option("--id-field", o.id_field, "the footprints' id field")->capture_default_str();
   cmd->add_option("--layer", o.layer, "the footprints' layer (default: the first)");
-  cmd->add_option("--srs", o.tiles.srs, "a single mesh's CRS: EPSG:n, ENU:lat,lon or WKT");
-  cmd->add_option("--origin", o.tiles.origin, "a single mesh's SRSOrigin X,Y,Z");
-  cmd->add_option("--lod", o.tiles.lod, "read each tile's _L<n>_ children instead of its root OBJ");
   cmd->add_option("--tolerance", o.split.tolerance,
                   "metres a face may lie outside its footprint and still belong to it")
       ->capture_default_str();

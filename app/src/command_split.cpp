@@ -6,6 +6,7 @@
 #include "job_printer.hpp"
 #include "semanticmesh/app/cli.hpp"
 #include "semanticmesh/pipeline/split_job.hpp"
+#include "tileset_options.hpp"
 
 namespace semanticmesh::app {
 namespace {
@@ -29,10 +30,7 @@ void add_split_command(CLI::App& app, int& exit_code) {
       "split",
       "Split a tile set into one mesh per building footprint (welded across tile seams) "
       "plus each tile's remainder, and account for every face in split.json.");
-  cmd->add_option("--tiles", a->tiles.tiles,
-                  "tile set folder (ContextCapture: metadata.xml, Data/Tile_*/), or one mesh "
-                  "file (.obj, .ply, .off) with --srs and --origin")
-      ->required();
+  add_tileset_options(*cmd, a->tiles);
   cmd->add_option("--footprints", a->footprints,
                   "building footprints: any OGR vector source (GeoPackage, GeoJSON, "
                   "Shapefile) in any CRS")
@@ -40,10 +38,6 @@ void add_split_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", a->out, "output folder: buildings/, remainder/, split.json")->required();
   cmd->add_option("--id-field", a->id_field, "the footprints' id field")->capture_default_str();
   cmd->add_option("--layer", a->layer, "the footprints' layer (default: the first)");
-  cmd->add_option("--srs", a->tiles.srs, "a single mesh's CRS: EPSG:n, ENU:lat,lon or WKT");
-  cmd->add_option("--origin", a->tiles.origin, "a single mesh's SRSOrigin X,Y,Z (default 0,0,0)");
-  cmd->add_option("--lod", a->tiles.lod,
-                  "read each tile's level-of-detail children _L<n>_ instead of its root OBJ");
   cmd->add_option("--tolerance", a->split.tolerance,
                   "metres a face may lie outside its footprint and still belong to it")
       ->capture_default_str();

@@ -62,7 +62,8 @@ std::string list_levels(const std::set<int>& levels) {
 // skipped. OBJ: the root, or all of a level's files. OSGB: always the root, whose PagedLOD
 // tree leads to every level; a requested level must have files in the folder.
 std::vector<fs::path> tile_files(const fs::path& folder, const std::string& name, TileFormat format,
-                                 const TileSetReadOptions& options, std::string& problem) {
+                                 const TileSetReadOptions& options, std::string& problem,
+                                 std::set<int>& levels) {
   std::error_code ec;
   const std::vector<fs::directory_entry> entries = sorted_entries(folder, ec);
   if (ec) {
@@ -72,7 +73,6 @@ std::vector<fs::path> tile_files(const fs::path& folder, const std::string& name
   const std::string ext(extension(format));
   const std::string kind = format == TileFormat::Osgb ? "OSGB" : "OBJ";
   std::vector<fs::path> root, chosen;
-  std::set<int> levels;
   for (const fs::directory_entry& e : entries) {
     if (!e.is_regular_file(ec)) continue;
     const std::string file = e.path().filename().string();
@@ -181,9 +181,12 @@ Result<TileSetLayout> read_tileset_layout(const fs::path& dir, const TileSetRead
   for (const fs::directory_entry& e : folders) {
     const std::string name = e.path().filename().string();
     std::string problem;
-    std::vector<fs::path> files = tile_files(e.path(), name, layout.format, options, problem);
+    std::set<int> levels;
+    std::vector<fs::path> files =
+        tile_files(e.path(), name, layout.format, options, problem, levels);
     usable += !files.empty();
-    layout.tiles.push_back({name, std::move(files), std::move(problem)});
+    layout.tiles.push_back({name, std::move(files), std::move(problem),
+                            std::vector<int>(levels.begin(), levels.end())});
   }
   if (folders.empty()) {
     diags.error(data.string(), 0,
@@ -205,7 +208,7 @@ TileSetLayout single_mesh_tileset(const fs::path& mesh, const LocalFrame& frame)
   layout.frame = frame;
   layout.dir = mesh.parent_path();
   layout.format = TileFormat::Mesh;
-  layout.tiles.push_back({mesh.stem().string(), {mesh}, {}});
+  layout.tiles.push_back({mesh.stem().string(), {mesh}, {}, {}});
   return layout;
 }
 

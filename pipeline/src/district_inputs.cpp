@@ -186,6 +186,7 @@ ordered_json inputs_json(const RunOptions& o) {
           {"srs", o.tiles.srs},
           {"origin", o.tiles.origin},
           {"lod", o.tiles.lod},
+          {"geometric_error", o.tiles.geometric_error},
           {"footprints", o.footprints},
           {"id_field", o.id_field},
           {"layer", o.layer},

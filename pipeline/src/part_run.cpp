@@ -222,7 +222,7 @@ void PartRun::read_tile_into(LoadedTile& t) {
     t.reason = in_.input.unreadable[t.tile];
   } else {
     state_.failures.maybe_throw("load", layout_.tiles[t.tile].name);
-    Result<MeshSoup> r = read_tile(layout_.tiles[t.tile]);
+    Result<MeshSoup> r = read_tile(in_.input, t.tile);
     t.diagnostics = std::move(r.diagnostics);
     t.mesh = std::move(r.value);
     note_loss(t);

@@ -98,7 +98,7 @@ class SplitRun {
       return false;
     }
     Result<MeshSoup> mesh =
-        single_mesh ? make_result(std::move(*single_mesh), {}) : read_tile(tile);
+        single_mesh ? make_result(std::move(*single_mesh), {}) : read_tile(input_, k);
     a_.events.say(mesh.diagnostics);
     if (!mesh) {
       skip(k);

@@ -7,28 +7,42 @@
 #include "semanticmesh/core/soup_edit.hpp"
 #include "semanticmesh/io/mesh_file.hpp"
 #include "semanticmesh/io/obj.hpp"
+#include "semanticmesh/io/osgb.hpp"
 #include "semanticmesh/tiling/tile_grid.hpp"
+#include "tiles3d_input.hpp"
 
 namespace semanticmesh::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
 
-Result<io::TileSetLayout> open_layout(const TilesetArgs& a) {
-  if (!fs::is_regular_file(a.tiles)) {
-    io::TileSetReadOptions options;
-    if (a.lod >= 0) options.lod = a.lod;
-    if (!a.srs.empty() || !a.origin.empty()) {
-      return make_error<io::TileSetLayout>(a.tiles, 0,
-                                           "--srs and --origin are for a single mesh file; a tile "
-                                           "set folder has them in metadata.xml");
-    }
-    return io::read_tileset_layout(a.tiles, options);
+Result<io::TileSetLayout> open_folder_layout(const TilesetArgs& a) {
+  io::TileSetReadOptions options;
+  if (a.lod >= 0) options.lod = a.lod;
+  std::error_code ec;
+  if (!fs::is_directory(a.tiles, ec)) return io::read_tileset_layout(a.tiles, options);  // says why
+  if (!a.srs.empty() || !a.origin.empty()) {
+    return make_error<io::TileSetLayout>(a.tiles, 0,
+                                         "--srs and --origin are for a single mesh file or 3D "
+                                         "Tiles; a tile set folder has them in metadata.xml");
   }
+  if (a.geometric_error >= 0) {
+    return make_error<io::TileSetLayout>(a.tiles, 0,
+                                         "--geometric-error is for 3D Tiles; a ContextCapture "
+                                         "tile set's levels are chosen with --lod");
+  }
+  return io::read_tileset_layout(a.tiles, options);
+}
+
+Result<io::TileSetLayout> open_mesh_layout(const TilesetArgs& a) {
   LocalFrame frame;
   if (a.srs.empty()) {
     return make_error<io::TileSetLayout>(
         a.tiles, 0, "a single mesh needs --srs (EPSG:n, ENU:lat,lon or WKT) and usually --origin");
+  }
+  if (a.geometric_error >= 0) {
+    return make_error<io::TileSetLayout>(a.tiles, 0,
+                                         "--geometric-error is for 3D Tiles, not a mesh file");
   }
   Result<Crs> crs = parse_crs(a.srs);
   if (!crs) return {std::nullopt, std::move(crs.diagnostics)};
@@ -39,6 +53,55 @@ Result<io::TileSetLayout> open_layout(const TilesetArgs& a) {
     frame.origin = *o;
   }
   return make_result(io::single_mesh_tileset(a.tiles, frame), {});
+}
+
+Result<TilesetInput> open_tiles3d(const TilesetArgs& a) {
+  if (a.lod >= 0) {
+    return make_error<TilesetInput>(a.tiles, 0,
+                                    "--lod is for ContextCapture tile sets; a 3D Tiles set's "
+                                    "levels are chosen with --geometric-error");
+  }
+  io::Tiles3dReadOptions options;
+  if (a.geometric_error >= 0) options.geometric_error = a.geometric_error;
+  Result<Tiles3dInput> t = open_tiles3d_input(a.tiles, options, a.srs, a.origin);
+  if (!t) return {std::nullopt, std::move(t.diagnostics)};
+  TilesetInput in;
+  in.layout = std::move(t->layout);
+  in.contents = std::move(t->contents);
+  const size_t n = in.layout.tiles.size();
+  in.unreadable.assign(n, {});
+  for (size_t k = 0; k < n; ++k) {
+    const Bounds& b = t->extents[k];
+    in.extents.push_back({in.layout.tiles[k].name, {b.min[0], b.min[1]}, {b.max[0], b.max[1]}});
+  }
+  return make_result(std::move(in), std::move(t.diagnostics));
+}
+
+// The box of a tile before it is read, or empty with the reason in `errors`.
+Bounds scan_tile(const io::TileSetLayout& layout, const io::TileFiles& tile, Diagnostics& warnings,
+                 Diagnostics& errors) {
+  Bounds box;
+  if (layout.format == io::TileFormat::Osgb) {
+    Result<io::OsgbTileSummary> s = io::scan_osgb_tile(tile.files.front());
+    (s ? warnings : errors).append(s.diagnostics);
+    if (s && s->bounds.empty)
+      errors.error(tile.files.front().string(), 0, "its root holds no geometry: nothing to read");
+    return s ? s->bounds : box;
+  }
+  for (const fs::path& obj : tile.files) {
+    Result<Bounds> b = io::scan_obj_bounds(obj);
+    if (!b) {  // its errors say why
+      errors.append(b.diagnostics);
+      return Bounds{};
+    }
+    warnings.append(b.diagnostics);
+    for (int i = 0; i < 3; ++i) {
+      box.min[i] = box.empty ? b->min[i] : std::min(box.min[i], b->min[i]);
+      box.max[i] = box.empty ? b->max[i] : std::max(box.max[i], b->max[i]);
+    }
+    box.empty = false;
+  }
+  return box;
 }
 
 }  // namespace
@@ -53,7 +116,25 @@ std::string file_stem(const std::string& id) {
   return s.empty() || s[0] == '.' ? "_" + s : s;
 }
 
-Result<MeshSoup> read_tile(const io::TileFiles& tile) {
+TilesetKind tileset_kind(const fs::path& tiles) {
+  std::error_code ec;
+  if (tiles.extension() == ".json") return TilesetKind::Tiles3d;
+  // A missing file named like a mesh is a mesh: its reader says it is missing.
+  if (fs::is_regular_file(tiles, ec) ||
+      (!fs::exists(tiles, ec) && io::format_of(tiles) != io::MeshFormat::Unknown))
+    return TilesetKind::Mesh;
+  if (fs::is_directory(tiles, ec) && !fs::exists(tiles / "metadata.xml", ec) &&
+      fs::exists(tiles / "tileset.json", ec))
+    return TilesetKind::Tiles3d;
+  return TilesetKind::ContextCapture;
+}
+
+Result<MeshSoup> read_tile(const TilesetInput& input, size_t k) {
+  const io::TileFiles& tile = input.layout.tiles[k];
+  if (input.layout.format == io::TileFormat::Tiles3d)
+    return read_tiles3d_tile(input.contents[k], input.layout.frame);
+  if (input.layout.format == io::TileFormat::Osgb)
+    return io::read_osgb_tile(tile.files.front(), {.lod = input.layout.lod});
   MeshSoup soup;
   Diagnostics d;
   for (const fs::path& path : tile.files) {
@@ -68,7 +149,10 @@ Result<MeshSoup> read_tile(const io::TileFiles& tile) {
 }
 
 Result<TilesetInput> open_tileset_input(const TilesetArgs& args) {
-  Result<io::TileSetLayout> layout = open_layout(args);
+  const TilesetKind kind = tileset_kind(args.tiles);
+  if (kind == TilesetKind::Tiles3d) return open_tiles3d(args);
+  const bool single = kind == TilesetKind::Mesh;
+  Result<io::TileSetLayout> layout = single ? open_mesh_layout(args) : open_folder_layout(args);
   if (!layout) return {std::nullopt, std::move(layout.diagnostics)};
   TilesetInput in;
   in.layout = std::move(*layout);
@@ -76,12 +160,11 @@ Result<TilesetInput> open_tileset_input(const TilesetArgs& args) {
   const size_t n = in.layout.tiles.size();
   in.unreadable.assign(n, {});
   std::vector<char> scanned(n, 0);
-  const bool single = fs::is_regular_file(args.tiles);
   for (size_t k = 0; k < n; ++k) {
     const io::TileFiles& tile = in.layout.tiles[k];
     Bounds box;
     if (single) {  // read once, here: a PLY has no cheap vertex scan
-      Result<MeshSoup> m = read_tile(tile);
+      Result<MeshSoup> m = read_tile(in, k);
       d.append(m.diagnostics);
       if (!m) return {std::nullopt, std::move(d)};
       box = bounds(*m);
@@ -89,20 +172,7 @@ Result<TilesetInput> open_tileset_input(const TilesetArgs& args) {
     } else if (!tile.problem.empty()) {
       in.tile_errors.error((in.layout.dir / "Data" / tile.name).string(), 0, tile.problem);
     } else {
-      for (const fs::path& obj : tile.files) {
-        Result<Bounds> b = io::scan_obj_bounds(obj);
-        if (!b) {  // its errors say why
-          in.tile_errors.append(b.diagnostics);
-          box.empty = true;
-          break;
-        }
-        d.append(b.diagnostics);
-        for (int i = 0; i < 3; ++i) {
-          box.min[i] = box.empty ? b->min[i] : std::min(box.min[i], b->min[i]);
-          box.max[i] = box.empty ? b->max[i] : std::max(box.max[i], b->max[i]);
-        }
-        box.empty = false;
-      }
+      box = scan_tile(in.layout, tile, d, in.tile_errors);
     }
     if (!box.empty)
       scanned[k] = 1;

@@ -74,9 +74,9 @@ const Originals& originals() {
     if (!layout) return read;
     read.frame = layout->frame;
     for (const TileFiles& t : layout->tiles) {
-      if (t.objs.empty()) continue;
-      auto soup = read_obj(t.objs.front());
-      EXPECT_TRUE(soup.ok()) << t.objs.front();
+      if (t.files.empty()) continue;
+      auto soup = read_obj(t.files.front());
+      EXPECT_TRUE(soup.ok()) << t.files.front();
       if (soup) read.tiles.emplace(t.name, std::move(*soup));
     }
     return read;

@@ -68,6 +68,13 @@ inline SharedRun district_with_run(int buildings) {
   return {d, dir / "out", read_text(dir / "stdout.txt"), read_text(dir / "stderr.txt")};
 }
 
+// The six-building district and its reference run, which test_run and test_tile_formats
+// compare with.
+inline const SharedRun& six_buildings() {
+  static const SharedRun r = district_with_run(6);
+  return r;
+}
+
 // The JSON with every "seconds" member removed, at any depth.
 inline nlohmann::json without_timings(nlohmann::json j) {
   if (j.is_object()) {

@@ -42,15 +42,11 @@ using testing::without_timings;
 
 // One synthetic district and its uninterrupted two-thread run, which every other test
 // compares with; made once per ctest run (run_outputs.hpp).
-const testing::SharedRun& six_buildings() {
-  static const testing::SharedRun r = testing::district_with_run(6);
-  return r;
-}
 const fs::path& district() {
-  return six_buildings().district;
+  return testing::six_buildings().district;
 }
 const fs::path& reference_run() {
-  return six_buildings().out;
+  return testing::six_buildings().out;
 }
 
 std::vector<std::string> run_args(const fs::path& d, const fs::path& out) {
@@ -58,7 +54,7 @@ std::vector<std::string> run_args(const fs::path& d, const fs::path& out) {
 }
 
 TEST(Run, TheReferenceRunCompletesAndSaysItsProgress) {
-  const testing::SharedRun& r = six_buildings();
+  const testing::SharedRun& r = testing::six_buildings();
   EXPECT_NE(r.printed.find("run complete"), std::string::npos) << r.printed;
   // Not a terminal: progress lines, the last one with everything done.
   EXPECT_NE(r.said.find("run: tiles 4/4, buildings 6/6"), std::string::npos) << r.said;

@@ -44,8 +44,8 @@ int main(int argc, char** argv) {
   std::vector<std::pair<std::string, sm::MeshSoup>> tiles;
   sm::Bounds all;
   for (const sm::io::TileFiles& t : layout->tiles) {
-    if (t.objs.empty()) continue;
-    auto soup = sm::io::read_obj(t.objs.front());
+    if (t.files.empty()) continue;
+    auto soup = sm::io::read_obj(t.files.front());
     if (!soup) return fail(soup.diagnostics);
     const sm::Bounds b = sm::bounds(*soup);
     for (int k = 0; k < 3; ++k) {

@@ -35,6 +35,7 @@ struct TileFiles {
   // OBJ: the files that make up the tile, sorted; OSGB: the root of its tree.
   std::vector<std::filesystem::path> files;
   std::string problem;  // why the folder has nothing to read (files empty), else empty
+  std::vector<int> levels;  // the n of the folder's `_L<n>_` files in its format, ascending
 };
 
 struct TileSetReadOptions {

@@ -17,8 +17,12 @@
 namespace semanticmesh::pipeline {
 
 struct TilesetArgs {
-  std::string tiles, srs, origin;  // a tile set folder, or one mesh with its CRS and origin
-  int lod = -1;                    // < 0: root OBJs
+  // A ContextCapture folder (OBJ or OSGB tiles), a 3D Tiles tileset.json or its folder, or
+  // one mesh file. srs/origin: a mesh's frame; a 3D Tiles set's working frame (default:
+  // the UTM zone of its centre, the centre in whole metres).
+  std::string tiles, srs, origin;
+  int lod = -1;                   // < 0: OBJ root files, the finest OSGB level
+  double geometric_error = -1.0;  // 3D Tiles: < 0: the finest tiles
 };
 
 struct RunOptions {

@@ -1,0 +1,252 @@
+// The same district delivered as OBJ, OSGB and 3D Tiles gives the same buildings and the
+// same fusion results (issue 23). The OSGB and 3D Tiles sets are written from the
+// reference run's OBJ tiles by other software: osgconv (OpenSceneGraph) with a
+// ContextCapture-style PagedLOD tree, and gltfpack / 3d-tiles-tools (npm) from the tiles
+// re-expressed in an ENU frame (tests/support/make_3dtiles_tileset.sh).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "run_outputs.hpp"
+#include "semanticmesh/core/vec_math.hpp"
+#include "semanticmesh/io/obj.hpp"
+#include "test_support.hpp"
+
+namespace semanticmesh {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::read_text;
+using testing::run_semanticmesh;
+using testing::run_shell;
+using testing::shell_quote;
+
+const testing::SharedRun& reference() {
+  return testing::six_buildings();
+}
+
+// The reference district's tiles as OSGB, written by osgconv.
+const fs::path& osgb_tiles() {
+  return testing::shared_output("buildings_6_osgb", [](const fs::path& to) {
+    const testing::CommandResult r =
+        run_shell(shell_quote(SEMANTICMESH_SOURCE_DIR "/tests/support/make_osgb_tileset.sh") + " " +
+                  shell_quote((reference().district / "tiles").string()) + " " +
+                  shell_quote((to / "tiles").string()));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0;
+  });
+}
+
+// ... and as 3D Tiles: to/<variant>/tileset.json (the script's variants).
+const fs::path& tiles3d_sets() {
+  return testing::shared_output("buildings_6_3dtiles", [](const fs::path& to) {
+    const testing::CommandResult r =
+        run_shell(shell_quote(SEMANTICMESH_SOURCE_DIR "/tests/support/make_3dtiles_tileset.sh") +
+                  " " + shell_quote((reference().district / "tiles").string()) + " " +
+                  shell_quote(to.string()) + " " + shell_quote(SEMANTICMESH_TILES3D_FIXTURE) + " " +
+                  shell_quote(SEMANTICMESH_SOURCE_DIR "/tools/node_modules/.bin"));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0;
+  });
+}
+
+// `run` as the reference run was made (or `split` of the same tiles with the same
+// footprints: command "split"), on other tiles.
+fs::path job_on(const std::string& name, const std::string& command, const fs::path& tiles,
+                const std::vector<std::string>& more = {}) {
+  return testing::shared_output(
+             name,
+             [&](const fs::path& to) {
+               const fs::path& d = reference().district;
+               std::vector<std::string> args =
+                   command == "run" ? testing::district_run_args(d, to / "out", {"--threads", "2"})
+                                    : std::vector<std::string>{"split",
+                                                               "--tiles",
+                                                               "",
+                                                               "--footprints",
+                                                               (d / "footprints.gpkg").string(),
+                                                               "--out",
+                                                               (to / "out").string()};
+               args[2] = tiles.string();
+               args.insert(args.end(), more.begin(), more.end());
+               const testing::CommandResult r = run_semanticmesh(args);
+               EXPECT_EQ(r.exit_code, 0) << r.err;
+               return r.exit_code == 0;
+             }) /
+         "out";
+}
+
+const std::vector<std::string> kReferenceFrame = {"--srs", "EPSG:32650", "--origin",
+                                                  "512000,3456000,0"};
+
+// The triangles of `a` with no triangle of `b` at the same corners in the same order (up
+// to rotation), within `tolerance` metres; each triangle of `b` matches once.
+size_t unmatched_faces(const MeshSoup& a, const MeshSoup& b, double tolerance) {
+  constexpr double kCell = 0.05;
+  auto centroid = [](const MeshSoup& s, const Tri& t) {
+    Vec3 c{0, 0, 0};
+    for (int32_t v : t)
+      for (int k = 0; k < 3; ++k)
+        c[k] += s.positions[v][k] / 3;
+    return c;
+  };
+  using Key = std::array<int64_t, 3>;
+  auto key = [](const Vec3& c) {
+    return Key{static_cast<int64_t>(std::floor(c[0] / kCell)),
+               static_cast<int64_t>(std::floor(c[1] / kCell)),
+               static_cast<int64_t>(std::floor(c[2] / kCell))};
+  };
+  std::map<Key, std::vector<size_t>> grid;
+  for (size_t f = 0; f < b.triangles.size(); ++f)
+    grid[key(centroid(b, b.triangles[f]))].push_back(f);
+  std::vector<char> used(b.triangles.size(), 0);
+  auto same = [&](const Tri& ta, const Tri& tb) {
+    for (int r = 0; r < 3; ++r) {
+      bool all = true;
+      for (int i = 0; i < 3 && all; ++i)
+        for (int k = 0; k < 3 && all; ++k)
+          all = std::abs(a.positions[ta[i]][k] - b.positions[tb[(i + r) % 3]][k]) <= tolerance;
+      if (all) return true;
+    }
+    return false;
+  };
+  size_t unmatched = 0;
+  for (const Tri& t : a.triangles) {
+    const Key c = key(centroid(a, t));
+    bool found = false;
+    for (int64_t dx = -1; dx <= 1 && !found; ++dx)
+      for (int64_t dy = -1; dy <= 1 && !found; ++dy)
+        for (int64_t dz = -1; dz <= 1 && !found; ++dz) {
+          auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (it == grid.end()) continue;
+          for (size_t f : it->second) {
+            if (!used[f] && same(t, b.triangles[f])) {
+              used[f] = found = true;
+              break;
+            }
+          }
+        }
+    unmatched += !found;
+  }
+  return unmatched;
+}
+
+// Per placement id: its status and failure kind.
+std::map<std::string, std::string> outcomes(const fs::path& out) {
+  const nlohmann::json report = nlohmann::json::parse(read_text(out / "report.json"));
+  std::map<std::string, std::string> m;
+  for (const auto& b : report["buildings"])
+    for (const auto& c : b["components"])
+      m[c["id"].get<std::string>()] =
+          c["status"].get<std::string>() + " " + c["failure"].get<std::string>();
+  return m;
+}
+
+// The buildings `split` cut from the OBJ tiles, with the same faces within 1 mm in `out`,
+// in the CRS (each building OBJ is written around its own origin: "# SRSOrigin").
+void expect_same_buildings(const fs::path& out) {
+  const fs::path ref = job_on("buildings_6_split", "split", reference().district / "tiles");
+  size_t buildings = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(ref / "buildings")) {
+    if (e.path().extension() != ".obj") continue;
+    ++buildings;
+    SCOPED_TRACE(e.path().filename().string());
+    Result<MeshSoup> want = io::read_obj(e.path());
+    Result<MeshSoup> got = io::read_obj(out / "buildings" / e.path().filename());
+    ASSERT_TRUE(want.ok() && got.ok());
+    ASSERT_TRUE(want->frame && got->frame);
+    EXPECT_EQ(got->frame->crs, want->frame->crs);
+    for (MeshSoup* soup : {&*want, &*got})
+      for (Vec3& p : soup->positions)
+        p = add(p, soup->frame->origin);
+    EXPECT_EQ(got->face_count(), want->face_count());
+    EXPECT_EQ(unmatched_faces(*got, *want, 1e-3), 0u);
+  }
+  EXPECT_EQ(buildings, 6u);
+}
+
+// The reference run's outcome for every placement. OSGB and glTF store float32 positions
+// (up to 8 micrometres from the OBJ's 6 decimals here) and weld the positions that then
+// coincide, so a gate right at its threshold may decide otherwise: at most 1% of the
+// placements may differ, each said.
+void expect_same_fusion(const fs::path& out) {
+  const std::map<std::string, std::string> want = outcomes(reference().out), got = outcomes(out);
+  ASSERT_EQ(got.size(), want.size());
+  size_t differ = 0;
+  for (const auto& [id, outcome] : want) {
+    if (got.at(id) == outcome) continue;
+    ++differ;
+    std::cout << "  " << id << ": " << outcome << " with OBJ tiles, " << got.at(id) << " here\n";
+  }
+  EXPECT_LE(differ, want.size() / 100) << differ << " of " << want.size() << " differ";
+}
+
+TEST(TileFormats, OsgbGivesTheSameBuildings) {
+  expect_same_buildings(job_on("buildings_6_osgb_split", "split", osgb_tiles() / "tiles"));
+}
+
+TEST(TileFormats, OsgbGivesTheSameFusionResults) {
+  expect_same_fusion(job_on("buildings_6_osgb_run", "run", osgb_tiles() / "tiles"));
+}
+
+// 1.0 (b3dm), 1.1 (glb, meshopt-compressed) and Draco contents, in the reference's frame.
+TEST(TileFormats, Tiles3dGivesTheSameBuildings) {
+  for (const std::string variant : {"b3dm", "meshopt", "draco"}) {
+    SCOPED_TRACE(variant);
+    expect_same_buildings(job_on("buildings_6_3dtiles_" + variant + "_split", "split",
+                                 tiles3d_sets() / variant / "tileset.json", kReferenceFrame));
+  }
+}
+
+TEST(TileFormats, Tiles3dGivesTheSameFusionResults) {
+  for (const std::string variant : {"b3dm", "meshopt"}) {
+    SCOPED_TRACE(variant);
+    expect_same_fusion(job_on("buildings_6_3dtiles_" + variant + "_run", "run",
+                              tiles3d_sets() / variant / "tileset.json", kReferenceFrame));
+  }
+}
+
+// Without --srs the set's UTM zone (the reference's CRS here) and its centre, in whole
+// metres, as origin: the same buildings.
+TEST(TileFormats, Tiles3dWithoutSrsWorksInItsUtmZoneAroundItsCentre) {
+  const fs::path out =
+      job_on("buildings_6_3dtiles_utm_split", "split", tiles3d_sets() / "plain" / "tileset.json");
+  const nlohmann::json report = nlohmann::json::parse(read_text(out / "split.json"));
+  EXPECT_EQ(report["inputs"]["srs"], "EPSG:32650");
+  const std::vector<double> origin = report["inputs"]["srs_origin"];
+  ASSERT_EQ(origin.size(), 3u);
+  for (int k = 0; k < 2; ++k)
+    EXPECT_EQ(origin[k], std::round(origin[k]));
+  EXPECT_EQ(origin[2], 0.0);
+  EXPECT_NE(origin[0], 512000.0);  // the set's centre, not the reference's origin
+  expect_same_buildings(out);
+}
+
+// `info` of each: its format, and the same tiles' faces.
+TEST(TileFormats, InfoDescribesEachFormatWithTheSameFaces) {
+  std::map<std::string, nlohmann::json> info;
+  for (const auto& [name, path] : std::vector<std::pair<std::string, fs::path>>{
+           {"OBJ", reference().district / "tiles"},
+           {"OSGB", osgb_tiles() / "tiles"},
+           {"3D Tiles", tiles3d_sets() / "b3dm" / "tileset.json"}}) {
+    const testing::CommandResult r = run_semanticmesh({"info", path.string(), "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    info[name] = nlohmann::json::parse(r.out);
+    EXPECT_EQ(info[name]["format"], name);
+  }
+  EXPECT_EQ(info["OSGB"]["faces"], info["OBJ"]["faces"]);
+  EXPECT_EQ(info["3D Tiles"]["faces"], info["OBJ"]["faces"]);
+  EXPECT_EQ(info["OSGB"]["tiles"].size(), info["OBJ"]["tiles"].size());
+  EXPECT_EQ(info["3D Tiles"]["tiles"].size(), info["OBJ"]["tiles"].size());
+  EXPECT_EQ(info["OSGB"]["levels"], nlohmann::json::array({16, 17}));
+  EXPECT_EQ(info["OBJ"]["levels"], nlohmann::json::array());
+  EXPECT_EQ(info["3D Tiles"]["version"], "1.0");
+  EXPECT_EQ(info["3D Tiles"]["frame"]["srs"], "EPSG:32650");
+}
+
+}  // namespace
+}  // namespace semanticmesh
