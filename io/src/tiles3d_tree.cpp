@@ -259,13 +259,8 @@ class TreeReader {
       }
       meshes_errors_.insert(error_here);
       if (!draw) continue;
-      std::error_code ec;
-      if (!fs::is_regular_file(content.path, ec)) {
-        error(file, where,
-              "content '" + content.uri + "' does not exist (looked for " + content.path.string() +
-                  ")");
-        continue;
-      }
+      // A missing content file is its tile's loss, not the set's: the caller reads it (and
+      // says so) when its turn comes, as a missing OBJ tile.
       tree_.contents.push_back(std::move(content));
     }
     if (stop || !children) return;

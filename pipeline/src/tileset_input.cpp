@@ -70,9 +70,17 @@ Result<TilesetInput> open_tiles3d(const TilesetArgs& a) {
   in.contents = std::move(t->contents);
   const size_t n = in.layout.tiles.size();
   in.unreadable.assign(n, {});
+  std::error_code ec;
   for (size_t k = 0; k < n; ++k) {
     const Bounds& b = t->extents[k];
     in.extents.push_back({in.layout.tiles[k].name, {b.min[0], b.min[1]}, {b.max[0], b.max[1]}});
+    const io::Tiles3dContent& c = in.contents[k];
+    if (!fs::is_regular_file(c.path, ec)) {  // its bounding volume still says whose it was
+      in.tile_errors.error(c.path.string(), 0,
+                           "not found: the content of " + c.tile_path + " ('" + c.uri +
+                               "'); the tile is skipped");
+      in.unreadable[k] = format(in.tile_errors.items().back());
+    }
   }
   return make_result(std::move(in), std::move(t.diagnostics));
 }

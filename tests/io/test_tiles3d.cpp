@@ -538,9 +538,11 @@ TEST_F(Tiles3dBad, UnknownRequiredExtension) {
 TEST_F(Tiles3dBad, MissingContentFile) {
   const fs::path t = copy_of("plain", "tileset.json");
   auto r = read_tiles3d_tree(t);
-  EXPECT_FALSE(r.ok());
-  EXPECT_TRUE(has_error(r.diagnostics, t.string(), 0,
-                        "root.children[0]: content '" + first_tile() + ".glb' does not exist"));
+  ASSERT_TRUE(r.ok());  // the tile's loss, not the set's
+  ASSERT_FALSE(r->contents.empty());
+  EXPECT_EQ(r->contents[0].uri, first_tile() + ".glb");
+  EXPECT_TRUE(has_error(read_tiles3d_content(r->contents[0]).diagnostics,
+                        r->contents[0].path.string(), 0, "cannot open"));
 }
 
 TEST_F(Tiles3dBad, TilesetJsonSyntaxError) {

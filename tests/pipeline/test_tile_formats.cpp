@@ -15,44 +15,17 @@
 #include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "test_support.hpp"
+#include "tile_format_sets.hpp"
 
 namespace semanticmesh {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::osgb_tiles;
 using testing::read_text;
+using testing::reference;
 using testing::run_semanticmesh;
-using testing::run_shell;
-using testing::shell_quote;
-
-const testing::SharedRun& reference() {
-  return testing::six_buildings();
-}
-
-// The reference district's tiles as OSGB, written by osgconv.
-const fs::path& osgb_tiles() {
-  return testing::shared_output("buildings_6_osgb", [](const fs::path& to) {
-    const testing::CommandResult r =
-        run_shell(shell_quote(SEMANTICMESH_SOURCE_DIR "/tests/support/make_osgb_tileset.sh") + " " +
-                  shell_quote((reference().district / "tiles").string()) + " " +
-                  shell_quote((to / "tiles").string()));
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    return r.exit_code == 0;
-  });
-}
-
-// ... and as 3D Tiles: to/<variant>/tileset.json (the script's variants).
-const fs::path& tiles3d_sets() {
-  return testing::shared_output("buildings_6_3dtiles", [](const fs::path& to) {
-    const testing::CommandResult r =
-        run_shell(shell_quote(SEMANTICMESH_SOURCE_DIR "/tests/support/make_3dtiles_tileset.sh") +
-                  " " + shell_quote((reference().district / "tiles").string()) + " " +
-                  shell_quote(to.string()) + " " + shell_quote(SEMANTICMESH_TILES3D_FIXTURE) + " " +
-                  shell_quote(SEMANTICMESH_SOURCE_DIR "/tools/node_modules/.bin"));
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    return r.exit_code == 0;
-  });
-}
+using testing::tiles3d_sets;
 
 // `run` as the reference run was made (or `split` of the same tiles with the same
 // footprints: command "split"), on other tiles.
@@ -246,6 +219,39 @@ TEST(TileFormats, InfoDescribesEachFormatWithTheSameFaces) {
   EXPECT_EQ(info["OBJ"]["levels"], nlohmann::json::array());
   EXPECT_EQ(info["3D Tiles"]["version"], "1.0");
   EXPECT_EQ(info["3D Tiles"]["frame"]["srs"], "EPSG:32650");
+}
+
+// --geometric-error picks the tree's cut; the options of one format given to another are
+// refused, naming the one to use.
+TEST(TileFormats, GeometricErrorChoosesTheLevelAndOptionsBelongToTheirFormat) {
+  const fs::path lod = tiles3d_sets() / "lod" / "tileset.json";
+  std::map<std::string, nlohmann::json> info;
+  for (const std::string e : {"-1", "8", "100"}) {
+    const testing::CommandResult r =
+        run_semanticmesh({"info", lod.string(), "--json", "--geometric-error", e});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    info[e] = nlohmann::json::parse(r.out);
+  }
+  EXPECT_EQ(info["-1"]["tiles"][0]["name"], "fine.glb");  // the finest
+  EXPECT_EQ(info["8"]["tiles"][0]["name"], "coarse.glb");
+  EXPECT_EQ(info["100"]["tiles"][0]["name"], "coarse.glb");
+  EXPECT_LT(info["8"]["faces"].get<size_t>(), info["-1"]["faces"].get<size_t>());
+  EXPECT_EQ(info["-1"]["geometric_errors"], nlohmann::json::array({8, 0}));
+
+  const fs::path& d = reference().district;
+  const std::vector<std::pair<std::vector<std::string>, std::string>> refused = {
+      {{"--tiles", lod.string(), "--lod", "16"}, "--lod is for ContextCapture tile sets"},
+      {{"--tiles", (d / "tiles").string(), "--geometric-error", "4"},
+       "--geometric-error is for 3D Tiles"},
+      {{"--tiles", (d / "tiles").string(), "--srs", "EPSG:32650"}, "--srs and --origin are for"}};
+  for (const auto& [tiles, says] : refused) {
+    std::vector<std::string> args = {"split", "--footprints", (d / "footprints.gpkg").string(),
+                                     "--out", "/nonexistent/out"};
+    args.insert(args.end(), tiles.begin(), tiles.end());
+    const testing::CommandResult r = run_semanticmesh(args);
+    EXPECT_EQ(r.exit_code, 1) << tiles[1];
+    EXPECT_NE(r.err.find(says), std::string::npos) << r.err;
+  }
 }
 
 }  // namespace

@@ -69,9 +69,11 @@ struct Tiles3dReadOptions {
 // `tileset_json_or_folder`: a tileset.json, or a folder holding one. A content whose uri
 // is another .json is followed as an external tile set (with its tile's transform);
 // cycles are refused. Errors (no tree): a missing or unparsable file (JSON syntax errors
-// with their line), a tile without geometricError or boundingVolume, a malformed
-// transform, implicit tiling (not supported), a chosen content whose file does not exist,
-// a remote (http) uri. Warnings: contents that are not meshes (pnts, i3dm, cmpt), skipped.
+// with their line; an external tile set's too), a tile without geometricError or
+// boundingVolume, a malformed transform, implicit tiling (not supported), a remote (http)
+// uri. A chosen content whose file does not exist is listed all the same: reading it
+// fails, and costs its own tile only. Warnings: contents that are not meshes (pnts, i3dm,
+// cmpt), skipped.
 Result<Tiles3dTree> read_tiles3d_tree(const std::filesystem::path& tileset_json_or_folder,
                                       const Tiles3dReadOptions& options = {});
 
