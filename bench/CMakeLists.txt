@@ -31,3 +31,18 @@ target_include_directories(bench_fusion PRIVATE ${CMAKE_SOURCE_DIR}/fusion/src)
 # BM_FuseSceauxDense reads ../shared/data (skipped without it) and tests/data's placements.
 target_compile_definitions(bench_fusion PRIVATE SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 semanticmesh_target_defaults(bench_fusion)
+
+# Tile set reading per format (OBJ, OSGB, 3D Tiles variants). Its sets are written by the
+# test fixtures' scripts (osgconv, the npm tools) and tiles3d_fixture (tests/: so only
+# with the tests built); it reads through pipeline's internal read_tile, as `run` does.
+if(TARGET tiles3d_fixture)
+  add_executable(bench_tile_read tile_read_bench.cpp)
+  target_link_libraries(bench_tile_read PRIVATE
+    semanticmesh::pipeline semanticmesh::synth semanticmesh::io benchmark::benchmark)
+  target_include_directories(bench_tile_read PRIVATE ${CMAKE_SOURCE_DIR}/pipeline/src)
+  target_compile_definitions(bench_tile_read PRIVATE
+    SEMANTICMESH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    SEMANTICMESH_TILES3D_FIXTURE="$<TARGET_FILE:tiles3d_fixture>")
+  add_dependencies(bench_tile_read tiles3d_fixture)
+  semanticmesh_target_defaults(bench_tile_read)
+endif()
