@@ -10,9 +10,11 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "run_outputs.hpp"
 #include "semanticmesh/core/vec_math.hpp"
+#include "semanticmesh/io/jpeg.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "test_support.hpp"
 #include "tile_format_sets.hpp"
@@ -158,12 +160,31 @@ void expect_same_fusion(const fs::path& out) {
   EXPECT_LE(differ, want.size() / 100) << differ << " of " << want.size() << " differ";
 }
 
+// Every texture a building's materials name was written out (OSGB and glTF embed them)
+// and is a whole image.
+void expect_textures_kept(const fs::path& out) {
+  size_t textures = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(out / "buildings")) {
+    if (e.path().extension() != ".mtl") continue;
+    std::istringstream in(read_text(e.path()));
+    for (std::string line; std::getline(in, line);) {
+      if (!line.starts_with("map_Kd ")) continue;
+      const fs::path image = e.path().parent_path() / line.substr(7);
+      EXPECT_EQ(io::image_problem(image), "") << image;
+      ++textures;
+    }
+  }
+  EXPECT_GE(textures, 6u);  // a texture at least per building
+}
+
 TEST(TileFormats, OsgbGivesTheSameBuildings) {
   expect_same_buildings(job_on("buildings_6_osgb_split", "split", osgb_tiles() / "tiles"));
 }
 
 TEST(TileFormats, OsgbGivesTheSameFusionResults) {
-  expect_same_fusion(job_on("buildings_6_osgb_run", "run", osgb_tiles() / "tiles"));
+  const fs::path out = job_on("buildings_6_osgb_run", "run", osgb_tiles() / "tiles");
+  expect_same_fusion(out);
+  expect_textures_kept(out);
 }
 
 // 1.0 (b3dm), 1.1 (glb, meshopt-compressed) and Draco contents, in the reference's frame.
@@ -178,8 +199,10 @@ TEST(TileFormats, Tiles3dGivesTheSameBuildings) {
 TEST(TileFormats, Tiles3dGivesTheSameFusionResults) {
   for (const std::string variant : {"b3dm", "meshopt"}) {
     SCOPED_TRACE(variant);
-    expect_same_fusion(job_on("buildings_6_3dtiles_" + variant + "_run", "run",
-                              tiles3d_sets() / variant / "tileset.json", kReferenceFrame));
+    const fs::path out = job_on("buildings_6_3dtiles_" + variant + "_run", "run",
+                                tiles3d_sets() / variant / "tileset.json", kReferenceFrame);
+    expect_same_fusion(out);
+    expect_textures_kept(out);
   }
 }
 
