@@ -7,6 +7,9 @@
 // TINYGLTF_NO_EXTERNAL_IMAGE: compile definitions of semanticmesh_io, public so every file
 // including tiny_gltf.h sees the same class layout): textures are embedded as their
 // original bytes, never re-encoded, and stb lives in stb_impl.cpp alone.
+// TINYGLTF_ENABLE_DRACO is not defined although it would leave the class definitions as
+// they are (it is only read inside the implementation): tinygltf 2.7 indexes the Draco
+// extension's views and attributes unchecked, so gltf_decompress.cpp decodes Draco itself.
 
 #define TINYGLTF_IMPLEMENTATION
 #include <tiny_gltf.h>
