@@ -63,9 +63,10 @@ void add_convert_command(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<ConvertOptions>();
   CLI::App* cmd = app.add_subcommand(
       "convert",
-      "Convert a mesh file (OBJ, PLY, OFF) to OBJ or GLB, keeping texture coordinates, "
-      "normals, groups and materials; --repair makes it an oriented 2-manifold.");
-  cmd->add_option("IN", opt->input, "input mesh (.obj, .ply, .off)")->required();
+      "Convert a mesh file (OBJ, PLY, OFF, OSGB, glb, b3dm) to OBJ or GLB, keeping texture "
+      "coordinates, normals, groups and materials; --repair makes it an oriented 2-manifold.");
+  cmd->add_option("IN", opt->input, "input mesh (.obj, .ply, .off, .osgb, .glb, .b3dm)")
+      ->required();
   cmd->add_option("OUT", opt->output,
                   "output mesh: .obj (its .mtl is written beside it) or .glb (with feature "
                   "metadata per group; georeferenced when the input has a frame)")

@@ -211,13 +211,14 @@ void add_info_command(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<InfoOptions>();
   CLI::App* cmd = app.add_subcommand(
       "info",
-      "Describe a mesh file (OBJ, PLY, OFF): counts, groups, materials, bounding "
+      "Describe a mesh file (OBJ, PLY, OFF, OSGB, glb, b3dm): counts, groups, materials, bounding "
       "box, border loops, non-manifold elements; self-intersections with --check. Or "
       "a tile set (ContextCapture folder of OBJ or OSGB tiles, 3D Tiles tileset.json): "
       "format, tiles, levels, frame, extent, and the faces of every tile at the level "
       "`run` would read; exit code 1 when a tile cannot be read.");
-  cmd->add_option("FILE", opt->file,
-                  "mesh file (.obj, .ply, .off), tile set folder or tileset.json")
+  cmd->add_option(
+         "FILE", opt->file,
+         "mesh file (.obj, .ply, .off, .osgb, .glb, .b3dm), tile set folder or tileset.json")
       ->required();
   cmd->add_flag("--check", opt->check, "also find self-intersections and zero-area faces (slower)");
   cmd->add_flag("--json", opt->json, "print the report as JSON on stdout");

@@ -6,7 +6,7 @@ void add_tileset_options(CLI::App& cmd, pipeline::TilesetArgs& a) {
   cmd.add_option("--tiles", a.tiles,
                  "tile set, its format found by itself: a ContextCapture folder (metadata.xml, "
                  "Data/Tile_*/ with OBJ or OSGB tiles), a 3D Tiles tileset.json or its folder, "
-                 "or one mesh file (.obj, .ply, .off) with --srs and --origin")
+                 "or one mesh file (.obj, .ply, .off, .osgb, .glb, .b3dm) with --srs and --origin")
       ->required();
   cmd.add_option("--srs", a.srs,
                  "the CRS to work in (EPSG:n, ENU:lat,lon or WKT): a single mesh's (required); "
