@@ -135,6 +135,10 @@ std::string survives_osg(const osgDB::ReaderWriter& rw, const std::string& bytes
              signal_name(trial.signal) +
              "; in a trial process): the file is corrupt (write it "
              "again, or get it again from the delivery)";
+    case TrialOutcome::Failed:
+      return "not an OSGB file OpenSceneGraph can read: its osgb plugin fails on it (the trial "
+             "process exited with " +
+             std::to_string(trial.exit_code) + "): the file is corrupt";
     case TrialOutcome::TimedOut:
       return "not an OSGB file OpenSceneGraph can read: its osgb plugin did not finish "
              "reading it (in a trial process, stopped): the file is corrupt";

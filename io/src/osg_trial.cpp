@@ -25,9 +25,22 @@ uint64_t address_space_bytes() {
   return pages * static_cast<uint64_t>(sysconf(_SC_PAGESIZE));
 }
 
+}  // namespace
+
+// Under a sanitizer (scripts/test --sanitize, scripts/fuzz) its death callback - libFuzzer
+// sets one that saves the input as a finding - is the parent's too; weak: absent otherwise.
+extern "C" void __sanitizer_set_death_callback(void (*callback)()) __attribute__((weak));
+
+namespace {
+
 [[noreturn]] void child(const osgDB::ReaderWriter& rw, const std::string& bytes,
                         const osgDB::Options* options, uint64_t memory_cap, int done_fd) {
   (void)done_fd;  // held open until exit: its closing tells the parent
+  // A crash here is the answer, not an event of the parent's: the handlers it inherited
+  // (a crash reporter, a sanitizer's, a fuzzer's) must not run in the child.
+  for (const int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGALRM})
+    std::signal(sig, SIG_DFL);
+  if (__sanitizer_set_death_callback) __sanitizer_set_death_callback(nullptr);
   if (memory_cap > 0) {
     const rlimit limit{memory_cap, memory_cap};
     setrlimit(RLIMIT_AS, &limit);
@@ -83,6 +96,9 @@ Trial trial_read(const osgDB::ReaderWriter& rw, const std::string& bytes,
     trial.signal = WTERMSIG(status);
   } else if (WIFEXITED(status) && WEXITSTATUS(status) == kOutOfMemory) {
     trial.outcome = TrialOutcome::OutOfMemory;
+  } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
+    trial.outcome = TrialOutcome::Failed;
+    trial.exit_code = WEXITSTATUS(status);
   } else {
     trial.outcome = TrialOutcome::Survived;
   }

@@ -11,11 +11,12 @@
 
 namespace semanticmesh::io::detail {
 
-enum class TrialOutcome { Survived, Crashed, TimedOut, OutOfMemory, NotRun };
+enum class TrialOutcome { Survived, Crashed, Failed, TimedOut, OutOfMemory, NotRun };
 
 struct Trial {
   TrialOutcome outcome = TrialOutcome::NotRun;
-  int signal = 0;  // what ended the child, when it crashed
+  int signal = 0;     // what ended the child, when it crashed
+  int exit_code = 0;  // its exit status, when it failed otherwise (a sanitizer's abort)
 };
 
 // The caller holds the OSG mutex, so no other thread of ours is inside OSG while the
