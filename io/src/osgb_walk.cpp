@@ -258,7 +258,8 @@ Result<WalkSummary> walk_osgb_tree(const fs::path& root, const WalkOptions& opti
     std::set<int> levels = walk.summary.levels;
     if (!options.visit_all) {
       NoVisitor none;
-      TreeWalk all({options.lod, true, options.trial}, none);
+      const WalkOptions every{options.lod, true, options.trial};  // outlives `all`, which keeps it
+      TreeWalk all(every, none);
       all.file(root, true, nullptr, 0);
       levels.insert(all.summary.levels.begin(), all.summary.levels.end());
     }
