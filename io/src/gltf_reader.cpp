@@ -6,25 +6,13 @@
 #include <set>
 
 #include "gltf_images.hpp"
+#include "semanticmesh/io/tiles3d.hpp"
 
 namespace semanticmesh::io::detail {
 namespace {
 
 namespace fs = std::filesystem;
-using Matrix = std::array<double, 16>;  // column-major, as glTF
-
-Matrix multiply(const Matrix& a, const Matrix& b) {
-  Matrix c{};
-  for (int col = 0; col < 4; ++col) {
-    for (int row = 0; row < 4; ++row) {
-      double s = 0;
-      for (int k = 0; k < 4; ++k)
-        s += a[k * 4 + row] * b[col * 4 + k];
-      c[col * 4 + row] = s;
-    }
-  }
-  return c;
-}
+using Matrix = Tiles3dMatrix;  // column-major, as glTF
 
 constexpr Matrix kIdentity{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
 
@@ -175,7 +163,7 @@ class SoupBuilder {
     }
     if (path.size() > 1000) return error("nodes nested over 1000 deep");
     const tinygltf::Node& n = model_.nodes[index];
-    const Matrix m = multiply(parent, local_matrix(n));
+    const Matrix m = multiply_transforms(parent, local_matrix(n));
     if (n.mesh >= 0) {
       if (static_cast<size_t>(n.mesh) >= model_.meshes.size())
         return error("node " + std::to_string(index) + " names a mesh that does not exist");

@@ -24,19 +24,6 @@ struct Place {
   int depth = 0;
 };
 
-Tiles3dMatrix multiply(const Tiles3dMatrix& a, const Tiles3dMatrix& b) {
-  Tiles3dMatrix c{};
-  for (int col = 0; col < 4; ++col) {
-    for (int row = 0; row < 4; ++row) {
-      double s = 0;
-      for (int k = 0; k < 4; ++k)
-        s += a[k * 4 + row] * b[col * 4 + k];
-      c[col * 4 + row] = s;
-    }
-  }
-  return c;
-}
-
 // "%20" and friends: 3D Tiles uris are URI references.
 std::string percent_decode(const std::string& uri) {
   std::string out;
@@ -173,7 +160,7 @@ class TreeReader {
     if (t.contains("transform")) {
       Tiles3dMatrix m{};
       if (!read_numbers(file, where, t["transform"], 16, "transform", m.data())) return;
-      place.transform = multiply(parent.transform, m);
+      place.transform = multiply_transforms(parent.transform, m);
     }
     if (t.contains("refine")) {
       const json& r = t["refine"];
@@ -311,6 +298,19 @@ Result<Tiles3dTree> read_tiles3d_tree(const fs::path& tileset_json_or_folder,
     d.error(file.string(), 0, std::string("cannot read the tile set: ") + e.what());
   }
   return make_result(std::move(tree), std::move(d));
+}
+
+Tiles3dMatrix multiply_transforms(const Tiles3dMatrix& a, const Tiles3dMatrix& b) {
+  Tiles3dMatrix c{};
+  for (int col = 0; col < 4; ++col) {
+    for (int row = 0; row < 4; ++row) {
+      double s = 0;
+      for (int k = 0; k < 4; ++k)
+        s += a[k * 4 + row] * b[col * 4 + k];
+      c[col * 4 + row] = s;
+    }
+  }
+  return c;
 }
 
 Vec3 apply_transform(const Tiles3dMatrix& m, const Vec3& p) {

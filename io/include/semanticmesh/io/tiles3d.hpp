@@ -95,5 +95,7 @@ Result<MeshSoup> parse_tiles3d_content(std::string_view bytes, const std::filesy
 
 // transform * (x, y, z, 1).
 Vec3 apply_transform(const Tiles3dMatrix& transform, const Vec3& p);
+// a * b: b applied first (tile transforms down the tree, glTF node matrices).
+Tiles3dMatrix multiply_transforms(const Tiles3dMatrix& a, const Tiles3dMatrix& b);
 
 }  // namespace semanticmesh::io
