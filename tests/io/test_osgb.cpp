@@ -11,6 +11,7 @@
 #include <random>
 #include <thread>
 
+#include "face_match.hpp"
 #include "semanticmesh/io/jpeg.hpp"
 #include "semanticmesh/io/mesh_file.hpp"
 #include "semanticmesh/io/obj.hpp"
@@ -23,6 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::has_error;
 using testing::has_warning;
+using testing::same_faces;
 using testing::shell_quote;
 using testing::TempDir;
 
@@ -109,66 +111,6 @@ std::string said(const Diagnostics& d) {
   return s;
 }
 
-struct Corner {
-  Vec3 p;
-  Vec2 uv;
-};
-using Face = std::array<Corner, 3>;
-
-std::vector<Face> faces_of(const MeshSoup& s) {
-  std::vector<Face> out;
-  for (size_t f = 0; f < s.triangles.size(); ++f) {
-    Face face;
-    for (int k = 0; k < 3; ++k) {
-      face[k].p = s.positions[s.triangles[f][k]];
-      const int32_t t = s.triangle_texcoords[f][k];
-      face[k].uv = t == kNone ? Vec2{-1, -1} : s.texcoords[t];
-    }
-    out.push_back(face);
-  }
-  return out;
-}
-
-double centroid_x(const Face& f) {
-  return (f[0].p[0] + f[1].p[0] + f[2].p[0]) / 3;
-}
-
-bool same_corner(const Corner& a, const Corner& b, double tol, double uv_tol) {
-  for (int k = 0; k < 3; ++k)
-    if (std::abs(a.p[k] - b.p[k]) > tol) return false;
-  return std::abs(a.uv[0] - b.uv[0]) <= uv_tol && std::abs(a.uv[1] - b.uv[1]) <= uv_tol;
-}
-
-// Whether every face of `want` is in `got` (same winding, any first corner) with positions
-// within `tol` and texture coordinates within `uv_tol`, one to one; the count of those
-// that are not.
-size_t unmatched_faces(const MeshSoup& want, const MeshSoup& got, double tol, double uv_tol) {
-  std::vector<Face> g = faces_of(got);
-  std::sort(g.begin(), g.end(),
-            [](const Face& a, const Face& b) { return centroid_x(a) < centroid_x(b); });
-  std::vector<bool> used(g.size(), false);
-  size_t missing = 0;
-  for (const Face& w : faces_of(want)) {
-    const double cx = centroid_x(w);
-    auto it = std::lower_bound(g.begin(), g.end(), cx - tol,
-                               [](const Face& f, double x) { return centroid_x(f) < x; });
-    bool found = false;
-    for (; it != g.end() && centroid_x(*it) <= cx + tol && !found; ++it) {
-      const size_t i = it - g.begin();
-      if (used[i]) continue;
-      for (int r = 0; r < 3 && !found; ++r) {
-        if (same_corner(w[0], (*it)[r], tol, uv_tol) &&
-            same_corner(w[1], (*it)[(r + 1) % 3], tol, uv_tol) &&
-            same_corner(w[2], (*it)[(r + 2) % 3], tol, uv_tol)) {
-          used[i] = found = true;
-        }
-      }
-    }
-    missing += !found;
-  }
-  return missing;
-}
-
 Result<ImageRgb> decode(const std::string& bytes) {
   TempDir dir;
   testing::write_text(dir / "t.jpg", bytes);
@@ -193,7 +135,7 @@ TEST(Osgb, FinestLevelHasTheObjTilesFacesAndTexture) {
     EXPECT_TRUE(osgb.diagnostics.empty()) << said(osgb.diagnostics);
     EXPECT_EQ(check_invariants(*osgb), "");
     ASSERT_EQ(osgb->face_count(), obj->face_count());
-    EXPECT_EQ(unmatched_faces(*obj, *osgb, 1e-3, 1e-6), 0u);
+    EXPECT_TRUE(same_faces(*obj, *osgb, 1e-3, 1e-6));
 
     // One material: the tile's texture, embedded, encoded again as JPEG.
     ASSERT_EQ(osgb->materials.size(), 1u);
@@ -277,7 +219,7 @@ TEST(Osgb, ACoarserLevelGivesThatLevelsFaces) {
   MeshSoup got = *coarse;  // positions only: the OBJ writer's texture coordinates aside
   got.texcoords.clear();
   std::fill(got.triangle_texcoords.begin(), got.triangle_texcoords.end(), Tri{kNone, kNone, kNone});
-  EXPECT_EQ(unmatched_faces(want, got, 1e-3, 0), 0u);
+  EXPECT_TRUE(same_faces(want, got, 1e-3, 0));
 }
 
 TEST(Osgb, ABranchEndingCoarserStandsInWithAWarning) {

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "face_match.hpp"
 #include "run_outputs.hpp"
 #include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/io/jpeg.hpp"
@@ -58,58 +59,6 @@ fs::path job_on(const std::string& name, const std::string& command, const fs::p
 const std::vector<std::string> kReferenceFrame = {"--srs", "EPSG:32650", "--origin",
                                                   "512000,3456000,0"};
 
-// The triangles of `a` with no triangle of `b` at the same corners in the same order (up
-// to rotation), within `tolerance` metres; each triangle of `b` matches once.
-size_t unmatched_faces(const MeshSoup& a, const MeshSoup& b, double tolerance) {
-  constexpr double kCell = 0.05;
-  auto centroid = [](const MeshSoup& s, const Tri& t) {
-    Vec3 c{0, 0, 0};
-    for (int32_t v : t)
-      for (int k = 0; k < 3; ++k)
-        c[k] += s.positions[v][k] / 3;
-    return c;
-  };
-  using Key = std::array<int64_t, 3>;
-  auto key = [](const Vec3& c) {
-    return Key{static_cast<int64_t>(std::floor(c[0] / kCell)),
-               static_cast<int64_t>(std::floor(c[1] / kCell)),
-               static_cast<int64_t>(std::floor(c[2] / kCell))};
-  };
-  std::map<Key, std::vector<size_t>> grid;
-  for (size_t f = 0; f < b.triangles.size(); ++f)
-    grid[key(centroid(b, b.triangles[f]))].push_back(f);
-  std::vector<char> used(b.triangles.size(), 0);
-  auto same = [&](const Tri& ta, const Tri& tb) {
-    for (int r = 0; r < 3; ++r) {
-      bool all = true;
-      for (int i = 0; i < 3 && all; ++i)
-        for (int k = 0; k < 3 && all; ++k)
-          all = std::abs(a.positions[ta[i]][k] - b.positions[tb[(i + r) % 3]][k]) <= tolerance;
-      if (all) return true;
-    }
-    return false;
-  };
-  size_t unmatched = 0;
-  for (const Tri& t : a.triangles) {
-    const Key c = key(centroid(a, t));
-    bool found = false;
-    for (int64_t dx = -1; dx <= 1 && !found; ++dx)
-      for (int64_t dy = -1; dy <= 1 && !found; ++dy)
-        for (int64_t dz = -1; dz <= 1 && !found; ++dz) {
-          auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
-          if (it == grid.end()) continue;
-          for (size_t f : it->second) {
-            if (!used[f] && same(t, b.triangles[f])) {
-              used[f] = found = true;
-              break;
-            }
-          }
-        }
-    unmatched += !found;
-  }
-  return unmatched;
-}
-
 // Per placement id: its status and failure kind.
 std::map<std::string, std::string> outcomes(const fs::path& out) {
   const nlohmann::json report = nlohmann::json::parse(read_text(out / "report.json"));
@@ -138,8 +87,8 @@ void expect_same_buildings(const fs::path& out) {
     for (MeshSoup* soup : {&*want, &*got})
       for (Vec3& p : soup->positions)
         p = add(p, soup->frame->origin);
-    EXPECT_EQ(got->face_count(), want->face_count());
-    EXPECT_EQ(unmatched_faces(*got, *want, 1e-3), 0u);
+    // Texture coordinates too: Draco's are quantized to 16 bits.
+    EXPECT_TRUE(testing::same_faces(*want, *got, 1e-3, 1e-4));
   }
   EXPECT_EQ(buildings, 6u);
 }
