@@ -20,6 +20,7 @@
 #include <map>
 #include <string>
 
+#include "semanticmesh/io/osgb.hpp"
 #include "semanticmesh/synth/district.hpp"
 #include "tileset_input.hpp"
 
@@ -126,18 +127,54 @@ void BM_ReadObj(benchmark::State& s) {
 void BM_ReadOsgb(benchmark::State& s) {
   read_all(s, sets().dir / "osgb", {});
 }
+// The OSGB reader without its trial processes (OsgbReadOptions::trial_process false, for
+// trusted files): what the safety costs.
+void BM_ReadOsgbWithoutTrial(benchmark::State& state) {
+  const auto trusted_args = [] {
+    pipeline::TilesetArgs args;
+    args.tiles = (sets().dir / "osgb").string();
+    return args;
+  };
+  io::OsgbReadOptions trusted;
+  trusted.trial_process = false;
+  Result<pipeline::TilesetInput> in = pipeline::open_tileset_input(trusted_args());
+  if (!in) {
+    state.SkipWithError(("could not make " + sets().problem).c_str());
+    return;
+  }
+  size_t faces = 0;
+  for (auto _ : state) {
+    faces = 0;
+    for (const io::TileFiles& tile : in->layout.tiles) {
+      Result<MeshSoup> soup = io::read_osgb_tile(tile.files.at(0), trusted);
+      if (!soup) {
+        state.SkipWithError(("tile " + tile.name + " cannot be read").c_str());
+        return;
+      }
+      faces += soup->face_count();
+    }
+  }
+  state.counters["faces"] = static_cast<double>(faces);
+  state.counters["faces_per_second"] =
+      benchmark::Counter(static_cast<double>(faces) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
+}
 void BM_Read3dTiles(benchmark::State& s, const char* variant) {
   read_all(s, sets().dir / "3dtiles" / variant / "tileset.json", kFrame);
 }
 
-BENCHMARK(BM_ReadObj)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ReadOsgb)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Read3dTiles, glb, "plain")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Read3dTiles, glb_meshopt, "meshopt")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadObj)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ReadOsgb)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ReadOsgbWithoutTrial)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Read3dTiles, glb, "plain")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Read3dTiles, glb_meshopt, "meshopt")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_Read3dTiles, glb_quantized_meshopt, "quantized")
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Read3dTiles, glb_draco, "draco")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Read3dTiles, b3dm, "b3dm")->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Read3dTiles, glb_draco, "draco")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Read3dTiles, b3dm, "b3dm")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

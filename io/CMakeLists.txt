@@ -3,7 +3,7 @@
 # in the JSON formats' .cpp files, tinygltf in the glb*.cpp and gltf*.cpp files and
 # tiles3d_content.cpp (its implementation in tinygltf_impl.cpp), draco and meshoptimizer only
 # in gltf_decompress.cpp, libwebp only in gltf_images.cpp (3D Tiles input), OpenSceneGraph
-# in osg_trial.cpp, osg_file.cpp and the osgb*.cpp files (OSGB tiles).
+# in osg_setup.cpp, osg_trial_worker.cpp, osg_file.cpp and the osgb*.cpp files (OSGB tiles).
 semanticmesh_module(io
   src/durable_file.cpp
   src/file_bytes.cpp
@@ -30,7 +30,9 @@ semanticmesh_module(io
   src/glb_geometry.cpp
   src/glb_materials.cpp
   src/glb.cpp
+  src/osg_setup.cpp
   src/osg_trial.cpp
+  src/osg_trial_worker.cpp
   src/osg_file.cpp
   src/osgb_geometry.cpp
   src/osgb_texture.cpp

@@ -4,22 +4,18 @@
 
 #include "osg_file.hpp"
 
-#include <algorithm>
 #include <cstring>
 #include <exception>
 #include <mutex>
-#include <osg/Notify>
 #include <osg/Version>
-#include <osgDB/Callbacks>
-#include <osgDB/DataTypes>
-#include <osgDB/FileUtils>
+#include <osgDB/DataTypes>  // the osgb header
 #include <osgDB/Options>
 #include <osgDB/ReaderWriter>
-#include <osgDB/Registry>
 #include <sstream>
 #include <vector>
 
 #include "file_bytes.hpp"
+#include "osg_setup.hpp"
 #include "osg_trial.hpp"
 
 namespace semanticmesh::io::detail {
@@ -27,70 +23,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Where the OSG messages of the read running on this thread go (none: dropped).
-thread_local std::vector<std::string>* t_messages = nullptr;
-
-// OSG's notify output taken over: libraries do not print. Messages become warnings of
-// the file being read.
-class CollectingNotifyHandler : public osg::NotifyHandler {
- public:
-  void notify(osg::NotifySeverity, const char* message) override {
-    if (!t_messages) return;
-    std::string m(message);
-    while (!m.empty() && (m.back() == '\n' || m.back() == '\r' || m.back() == ' '))
-      m.pop_back();
-    if (!m.empty() && t_messages->size() < 20) t_messages->push_back(std::move(m));
-  }
-};
-
 // osgDB's plugin loading, its wrapper registry and the notify stream are process-wide
 // state: one read at a time keeps them consistent without relying on OSG's own locking.
 std::mutex& osg_mutex() {
   static std::mutex m;
   return m;
 }
-
-void take_over_notify() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    osg::setNotifyHandler(new CollectingNotifyHandler);
-    osg::setNotifyLevel(osg::WARN);  // OSG's NOTICE and INFO chatter is not formatted
-  });
-}
-
-// Reads the images a scene names from files (embedded ones go to the image plugin
-// directly, not through this callback), and records them: what tells a referenced
-// texture from an embedded one, which the decoded osg::Image does not say. Looked for
-// beside the file only: OSG would try the current folder and OSG_FILE_PATH first.
-class ExternalImageReader : public osgDB::ReadFileCallback {
- public:
-  explicit ExternalImageReader(fs::path folder) : folder_(std::move(folder)) {}
-  std::map<const osg::Image*, fs::path> images;
-  std::vector<std::string> missing;  // names it could not read
-
-  osgDB::ReaderWriter::ReadResult readImage(const std::string& name,
-                                            const osgDB::Options* options) override {
-    std::string n = name;
-    std::replace(n.begin(), n.end(), '\\', '/');
-    const fs::path given(n);
-    std::error_code ec;
-    fs::path file = given.is_absolute() ? given : folder_ / given;
-    if (!fs::is_regular_file(file, ec))
-      file = folder_ / given.filename();  // an absolute name from the machine that wrote it
-    osgDB::ReaderWriter::ReadResult r(osgDB::ReaderWriter::ReadResult::FILE_NOT_FOUND);
-    if (fs::is_regular_file(file, ec))
-      r = osgDB::ReadFileCallback::readImage(file.lexically_normal().string(), options);
-    if (r.validImage()) {
-      images[r.getImage()] = file.lexically_normal();
-    } else if (missing.size() < 20) {
-      missing.push_back(name);
-    }
-    return r;
-  }
-
- private:
-  fs::path folder_;
-};
 
 std::string joined(const std::vector<std::string>& messages) {
   std::string s;
@@ -113,22 +51,8 @@ const char* status_text(osgDB::ReaderWriter::ReadResult::ReadStatus s) {
   }
 }
 
-// The plugins a read may need, loaded here rather than in each trial's child (where a
-// load would be lost with it, and dlopen could meet a lock another thread held at fork).
-void preload_plugins(osgDB::Registry& registry) {
-  static bool done = false;  // under the OSG mutex
-  if (done) return;
-  done = true;
-  registry.loadLibrary(registry.createLibraryNameForExtension("serializers_osg"));
-  for (const char* ext : {"jpg", "png"})
-    registry.getReaderWriterForExtension(ext);
-}
-
-// Empty when OSG reads `bytes` in a trial child without crashing; else why not.
-std::string survives_osg(const osgDB::ReaderWriter& rw, const std::string& bytes,
-                         const osgDB::Options* options) {
-  preload_plugins(*osgDB::Registry::instance());
-  const Trial trial = trial_read(rw, bytes, options);
+// Empty when OSG read the bytes in the trial process without failing; else why not.
+std::string trial_problem(const Trial& trial) {
   switch (trial.outcome) {
     case TrialOutcome::Crashed:
       return "not an OSGB file OpenSceneGraph can read: its osgb plugin crashes on it (" +
@@ -166,9 +90,10 @@ Result<OsgFile> parse_osg_bytes(std::string bytes, const std::string& display_na
         "(OpenSceneGraph's osgb plugin, osgdb_osg, reads the binary .osgb format only; "
         "convert other formats with osgconv)");
   }
-  take_over_notify();
-  std::lock_guard<std::mutex> lock(osg_mutex());
-  osgDB::ReaderWriter* rw = osgDB::Registry::instance()->getReaderWriterForExtension("osgb");
+  take_over_osg_notify();
+  std::unique_lock<std::mutex> lock(osg_mutex());
+  preload_osg_plugins();
+  osgDB::ReaderWriter* rw = osgb_reader_writer();
   if (!rw) {
     return make_error<OsgFile>(
         display_name, 0,
@@ -176,16 +101,25 @@ Result<OsgFile> parse_osg_bytes(std::string bytes, const std::string& display_na
             ") was not found: install the libopenscenegraph package scripts/setup names, or "
             "point OSG_LIBRARY_PATH at the folder holding osgPlugins-*");
   }
-  osg::ref_ptr<osgDB::Options> options = new osgDB::Options;
-  options->setDatabasePath(base_dir.string());
-  options->setObjectCacheHint(osgDB::Options::CACHE_NONE);
+  Diagnostics diags;
+  if (trial) {
+    lock.unlock();  // the trial reads in another process: several may run at once
+    const Trial t = trial_read(bytes, base_dir);
+    if (std::string problem = trial_problem(t); !problem.empty())
+      return make_error<OsgFile>(display_name, 0, std::move(problem));
+    if (t.outcome == TrialOutcome::NotRun) {
+      diags.warning(display_name, 0,
+                    "read without a trial process first (" + t.not_run_because +
+                        "): had the file been corrupt, OpenSceneGraph could have ended this "
+                        "process");
+    }
+    lock.lock();
+  }
   osg::ref_ptr<ExternalImageReader> recorder = new ExternalImageReader(base_dir);
-  options->setReadFileCallback(recorder.get());
-  if (std::string problem = trial ? survives_osg(*rw, bytes, options.get()) : ""; !problem.empty())
-    return make_error<OsgFile>(display_name, 0, std::move(problem));
+  osg::ref_ptr<osgDB::Options> options = osgb_read_options(base_dir, recorder.get());
 
-  std::vector<std::string> messages;
-  t_messages = &messages;
+  OsgMessages osg_said;
+  std::vector<std::string>& messages = osg_said.said;
   osgDB::ReaderWriter::ReadResult rr;
   std::string exception;
   try {
@@ -201,9 +135,7 @@ Result<OsgFile> parse_osg_bytes(std::string bytes, const std::string& display_na
   } catch (...) {
     exception = "unknown exception";
   }
-  t_messages = nullptr;
 
-  Diagnostics diags;
   OsgFile file;
   file.node = rr.getNode();
   if (!file.node) {

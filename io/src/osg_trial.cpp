@@ -1,108 +1,210 @@
+// The caller's side of the trial reads: starting workers, asking them, telling from how
+// a worker ended what the file did to it.
+
 #include "osg_trial.hpp"
 
 #include <poll.h>
-#include <sys/resource.h>
+#include <spawn.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <new>
-#include <sstream>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "osg_trial_wire.hpp"
+
+extern char** environ;
 
 namespace semanticmesh::io::detail {
 namespace {
 
-constexpr int kOutOfMemory = 3;
+// Before main: a program started as a trial worker serves and never reaches its main.
+[[maybe_unused]] const bool g_started_as_worker = [] {
+  if (const char* fd = std::getenv(kTrialWorkerVariable)) serve_osgb_trials(std::atoi(fd));
+  return false;
+}();
 
-// The process's address space now (bytes), from /proc/self/statm; 0 when unknown.
-uint64_t address_space_bytes() {
-  std::ifstream statm("/proc/self/statm");
-  uint64_t pages = 0;
-  if (!(statm >> pages)) return 0;
-  return pages * static_cast<uint64_t>(sysconf(_SC_PAGESIZE));
+// A running worker, this process's child. Closing its socket ends it.
+class Worker {
+ public:
+  Worker(int socket_fd, pid_t pid) : socket_(socket_fd), pid_(pid) {}
+  Worker(const Worker&) = delete;
+  Worker& operator=(const Worker&) = delete;
+  ~Worker() { (void)end(false); }
+
+  int socket() const { return socket_; }
+  int files_read = 0;
+
+  // Ends the worker (killed first when asked) and gives its wait status.
+  int end(bool kill_it) {
+    if (pid_ <= 0) return status_;
+    if (kill_it) kill(pid_, SIGKILL);
+    close(socket_);
+    while (waitpid(pid_, &status_, 0) < 0 && errno == EINTR) {
+    }
+    pid_ = 0;
+    return status_;
+  }
+
+ private:
+  int socket_;
+  pid_t pid_;
+  int status_ = 0;
+};
+
+// posix_spawn, not fork: glibc's posix_spawn execs at once (clone with CLONE_VFORK).
+std::unique_ptr<Worker> start_worker(std::string& why_not) {
+  int ends[2];
+  if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, ends) != 0) {
+    why_not = std::string("no socket for a trial worker: ") + std::strerror(errno);
+    return nullptr;
+  }
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, ends[1], kTrialWorkerFd);  // clears CLOEXEC
+  // Nothing else of ours: a pipe a caller waits to see closed must not live on in it.
+  posix_spawn_file_actions_addclosefrom_np(&actions, kTrialWorkerFd + 1);
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  sigset_t none, all;
+  sigemptyset(&none);
+  sigfillset(&all);
+  posix_spawnattr_setsigmask(&attributes, &none);
+  posix_spawnattr_setsigdefault(&attributes, &all);
+  posix_spawnattr_setpgroup(&attributes, 0);  // a Ctrl-C is for the caller to handle
+  posix_spawnattr_setflags(&attributes,
+                           POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETPGROUP);
+
+  const std::string variable =
+      std::string(kTrialWorkerVariable) + "=" + std::to_string(kTrialWorkerFd);
+  std::vector<char*> environment;
+  const size_t name_length = std::strlen(kTrialWorkerVariable);
+  for (char** e = environ; *e; ++e) {
+    if (std::strncmp(*e, kTrialWorkerVariable, name_length) != 0 || (*e)[name_length] != '=')
+      environment.push_back(*e);
+  }
+  environment.push_back(const_cast<char*>(variable.c_str()));
+  environment.push_back(nullptr);
+  char name[] = "semanticmesh-osgb-trial";
+  char* arguments[] = {name, nullptr};
+  pid_t pid = 0;
+  const int spawned =
+      posix_spawn(&pid, "/proc/self/exe", &actions, &attributes, arguments, environment.data());
+  posix_spawnattr_destroy(&attributes);
+  posix_spawn_file_actions_destroy(&actions);
+  close(ends[1]);
+  if (spawned != 0) {
+    close(ends[0]);
+    why_not = std::string(
+                  "no trial worker (this program again, /proc/self/exe) could be "
+                  "started: ") +
+              std::strerror(spawned);
+    return nullptr;
+  }
+  return std::make_unique<Worker>(ends[0], pid);
 }
 
-}  // namespace
+// Idle workers, kept for the next trial of any thread.
+std::mutex g_idle_mutex;
+std::vector<std::unique_ptr<Worker>> g_idle;
 
-// Under a sanitizer (scripts/test --sanitize, scripts/fuzz) its death callback - libFuzzer
-// sets one that saves the input as a finding - is the parent's too; weak: absent otherwise.
-extern "C" void __sanitizer_set_death_callback(void (*callback)()) __attribute__((weak));
-
-namespace {
-
-[[noreturn]] void child(const osgDB::ReaderWriter& rw, const std::string& bytes,
-                        const osgDB::Options* options, uint64_t memory_cap, int done_fd) {
-  (void)done_fd;  // held open until exit: its closing tells the parent
-  // A crash here is the answer, not an event of the parent's: the handlers it inherited
-  // (a crash reporter, a sanitizer's, a fuzzer's) must not run in the child.
-  for (const int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGALRM})
-    std::signal(sig, SIG_DFL);
-  if (__sanitizer_set_death_callback) __sanitizer_set_death_callback(nullptr);
-  if (memory_cap > 0) {
-    const rlimit limit{memory_cap, memory_cap};
-    setrlimit(RLIMIT_AS, &limit);
+std::unique_ptr<Worker> take_worker(bool fresh, std::string& why_not) {
+  if (!fresh) {
+    std::lock_guard<std::mutex> lock(g_idle_mutex);
+    if (!g_idle.empty()) {
+      std::unique_ptr<Worker> w = std::move(g_idle.back());
+      g_idle.pop_back();
+      return w;
+    }
   }
-  int code = 0;
-  try {
-    std::istringstream in(bytes, std::ios::in | std::ios::binary);
-    in.exceptions(std::ios::failbit | std::ios::badbit);
-    (void)rw.readNode(in, options);
-  } catch (const std::bad_alloc&) {
-    code = kOutOfMemory;
-  } catch (...) {  // an error the parent's read reports (cut short)
-  }
-  _exit(code);  // no destructors, no atexit handlers: they belong to the parent
+  return start_worker(why_not);
 }
 
-}  // namespace
+void give_back(std::unique_ptr<Worker> w) {
+  std::lock_guard<std::mutex> lock(g_idle_mutex);
+  g_idle.push_back(std::move(w));
+}
 
-Trial trial_read(const osgDB::ReaderWriter& rw, const std::string& bytes,
-                 const osgDB::Options* options) {
+enum class Asked { Answered, Unreachable, Ended };
+
+struct Ask {
+  Asked asked = Asked::Ended;
   Trial trial;
-  int pipe_fd[2];
-  if (pipe(pipe_fd) != 0) return trial;
-  const uint64_t used = address_space_bytes();
-  const uint64_t cap = used == 0 ? 0 : used + 64 * bytes.size() + (uint64_t{1} << 30);
-  const pid_t pid = fork();
-  if (pid < 0) {
-    close(pipe_fd[0]);
-    close(pipe_fd[1]);
-    return trial;
+  bool reusable = false;
+};
+
+Ask ask(Worker& w, const std::string& bytes, const std::string& folder, int timeout_ms) {
+  Ask a;
+  const uint64_t folder_size = folder.size(), bytes_size = bytes.size();
+  const int fd = w.socket();
+  if (!send_all(fd, &folder_size, sizeof folder_size) ||
+      !send_all(fd, folder.data(), folder.size()) ||
+      !send_all(fd, &bytes_size, sizeof bytes_size) || !send_all(fd, bytes.data(), bytes.size())) {
+    // Gone before it had read the request (retired, or killed from outside): it reads
+    // the whole request before it parses, so this is never the file's doing.
+    (void)w.end(false);
+    a.asked = Asked::Unreachable;
+    return a;
   }
-  if (pid == 0) {
-    close(pipe_fd[0]);
-    child(rw, bytes, options, cap, pipe_fd[1]);
-  }
-  close(pipe_fd[1]);
-  // The pipe's write end closes when the child ends, however it ends.
-  const int timeout_ms = 30000 + static_cast<int>(bytes.size() / 1000);
-  pollfd p{pipe_fd[0], POLLIN, 0};
+  pollfd p{fd, POLLIN, 0};
   int ready;
   do {
     ready = poll(&p, 1, timeout_ms);
   } while (ready < 0 && errno == EINTR);
-  close(pipe_fd[0]);
-  if (ready == 0) kill(pid, SIGKILL);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  TrialAnswer answer{};
+  if (ready > 0 && recv_all(fd, &answer, sizeof answer)) {
+    a.asked = Asked::Answered;
+    a.trial.outcome = answer.verdict == WorkerVerdict::OutOfMemory ? TrialOutcome::OutOfMemory
+                                                                   : TrialOutcome::Survived;
+    a.reusable = answer.retiring == 0;
+    return a;
   }
   if (ready == 0) {
-    trial.outcome = TrialOutcome::TimedOut;
-  } else if (WIFSIGNALED(status)) {
-    trial.outcome = TrialOutcome::Crashed;
-    trial.signal = WTERMSIG(status);
-  } else if (WIFEXITED(status) && WEXITSTATUS(status) == kOutOfMemory) {
-    trial.outcome = TrialOutcome::OutOfMemory;
-  } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
-    trial.outcome = TrialOutcome::Failed;
-    trial.exit_code = WEXITSTATUS(status);
-  } else {
-    trial.outcome = TrialOutcome::Survived;
+    (void)w.end(true);
+    a.trial.outcome = TrialOutcome::TimedOut;
+    return a;
   }
-  return trial;
+  const int status = w.end(false);
+  if (WIFSIGNALED(status)) {
+    a.trial.outcome = TrialOutcome::Crashed;
+    a.trial.signal = WTERMSIG(status);
+  } else {
+    a.trial.outcome = TrialOutcome::Failed;  // a sanitizer's abort, say
+    a.trial.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  return a;
+}
+
+}  // namespace
+
+Trial trial_read(const std::string& bytes, const std::filesystem::path& base_dir) {
+  const int timeout_ms = 30000 + static_cast<int>(bytes.size() / 1000);
+  const std::string folder = base_dir.string();
+  bool fresh = false;
+  for (int unreachable = 0; unreachable < 8;) {
+    Trial not_run;
+    std::unique_ptr<Worker> w = take_worker(fresh, not_run.not_run_because);
+    if (!w) return not_run;
+    const bool read_others = w->files_read > 0;
+    Ask a = ask(*w, bytes, folder, timeout_ms);
+    if (a.asked == Asked::Unreachable) {  // an idle worker that had ended: another one
+      ++unreachable;
+      continue;
+    }
+    ++w->files_read;
+    if (a.reusable) give_back(std::move(w));
+    if (a.trial.outcome == TrialOutcome::Survived || !read_others) return a.trial;
+    fresh = true;  // what an earlier file left in the worker could have done it
+  }
+  Trial not_run;
+  not_run.not_run_because = "the trial workers end as soon as they are asked";
+  return not_run;
 }
 
 std::string signal_name(int signal) {

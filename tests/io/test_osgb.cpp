@@ -3,12 +3,16 @@
 // (tests/support/make_osgb_tileset.sh), never by hand-made bytes.
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "face_match.hpp"
@@ -410,6 +414,114 @@ TEST(Osgb, FilesOsgCrashOrLoopsOnAreErrors) {
   EXPECT_TRUE(has_error(read_osgb_tile(loop).diagnostics, loop.string(), 0,
                         "not an OSGB file OpenSceneGraph can read: reading it failed (it ends "
                         "before the scene does: cut short or corrupt)"));
+}
+
+// A corrupt string length (2 GiB) in an otherwise good file: OSG would allocate it. The
+// worker's memory cap makes that an error about the file, not this process's memory.
+TEST(Osgb, AFileOsgWouldAllocateGigabytesForIsAnError) {
+  REQUIRE_OSGCONV();
+  TempDir dir;
+  std::string bytes = bytes_of(osgb_root().parent_path() / (kTile + "_L17_0.osgb"));
+  const size_t at = bytes.find("osg::Geometry");
+  ASSERT_NE(at, std::string::npos);
+  uint32_t length = 0;
+  std::memcpy(&length, bytes.data() + at - 4, 4);
+  ASSERT_EQ(length, 13u);  // the class name's length, just before it
+  length = 0x7ffffff0;
+  std::memcpy(bytes.data() + at - 4, &length, 4);
+  testing::write_text(dir / "huge_string.osgb", bytes);
+#ifdef __SANITIZE_ADDRESS__  // AddressSanitizer's operator new aborts instead of throwing
+  const std::string says = "its osgb plugin fails on it (the trial process exited with";
+#else
+  const std::string says =
+      "its osgb plugin would need more than 64 times the file's size in memory (in a trial "
+      "process)";
+#endif
+  EXPECT_TRUE(has_error(read_osgb_tile(dir / "huge_string.osgb").diagnostics,
+                        (dir / "huge_string.osgb").string(), 0, says));
+  // The worker that refused it reads the next file.
+  EXPECT_TRUE(read_osgb_tile(osgb_root()).ok());
+}
+
+// The trials run in worker processes (io/src/osg_trial.hpp): a file that crashes OSG costs
+// its worker only, on any thread, while other threads allocate (a fork of this threaded
+// process could wait for ever on an allocator lock one of them held); a crash in a worker
+// that had read good files before is told apart from what those files did to it.
+TEST(Osgb, FilesThatCrashOsgAmongGoodOnesOnManyThreadsCostOnlyThemselves) {
+  REQUIRE_OSGCONV();
+  const fs::path crash = fs::path(SEMANTICMESH_SOURCE_DIR "/tests/fuzz/regressions/osgb") /
+                         "null_primitive_set_crashes_osg.osgb";
+  const MeshSoup one = *read_osgb_tile(osgb_root());
+  std::atomic<bool> reading{true};
+  std::vector<std::thread> allocators;
+  for (int t = 0; t < 2; ++t) {
+    allocators.emplace_back([&, t] {
+      std::mt19937 rng(t);
+      std::vector<std::vector<char>> held(64);
+      while (reading)
+        held[rng() % held.size()].assign(rng() % 100000, 'x');
+    });
+  }
+  std::atomic<int> good{0}, crashed{0};
+  std::vector<std::thread> readers;
+  for (int t = 0; t < 4; ++t) {
+    readers.emplace_back([&, t] {
+      for (int i = 0; i < 6; ++i) {
+        if ((i + t) % 3 == 2) {
+          crashed += has_error(read_osgb_tile(crash).diagnostics, crash.string(), 0,
+                               "its osgb plugin crashes on it (Segmentation fault; in a trial "
+                               "process)");
+        } else {
+          const Result<MeshSoup> r = read_osgb_tile(osgb_root());
+          good += r.ok() && *r == one && r.diagnostics.empty();
+        }
+      }
+    });
+  }
+  for (std::thread& t : readers)
+    t.join();
+  reading = false;
+  for (std::thread& t : allocators)
+    t.join();
+  EXPECT_EQ(good, 16);
+  EXPECT_EQ(crashed, 8);
+}
+
+// This process's trial workers (argv[0] "semanticmesh-osgb-trial"), by pid.
+std::vector<int> trial_workers() {
+  std::vector<int> pids;
+  for (const fs::directory_entry& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string stat = testing::read_text(e.path() / "stat");
+    const size_t close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream fields(stat.substr(close + 2));
+    char state;
+    int parent = 0;
+    fields >> state >> parent;
+    const std::string command = testing::read_text(e.path() / "cmdline");
+    if (parent == getpid() && command.c_str() == std::string("semanticmesh-osgb-trial"))
+      pids.push_back(std::stoi(name));
+  }
+  return pids;
+}
+
+TEST(Osgb, ATrialWorkerThatDiesIdleIsReplaced) {
+  REQUIRE_OSGCONV();
+  const MeshSoup one = *read_osgb_tile(osgb_root());
+  const std::vector<int> workers = trial_workers();
+  ASSERT_FALSE(workers.empty());
+  for (const int pid : workers)
+    kill(pid, SIGKILL);
+  const Result<MeshSoup> again = read_osgb_tile(osgb_root());
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(*again, one);
+  EXPECT_TRUE(again.diagnostics.empty());  // not read without a trial
+  const std::vector<int> now = trial_workers();
+  ASSERT_FALSE(now.empty());
+  for (const int pid : now)
+    EXPECT_EQ(std::count(workers.begin(), workers.end(), pid), 0);
 }
 
 TEST(Osgb, AMissingOrBrokenChildFailsTheWholeTile) {

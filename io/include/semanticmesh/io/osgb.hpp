@@ -20,7 +20,9 @@
 // wide, on first use) and stays out of this header.
 // Thread safety: safe to call concurrently; the OSG reads themselves (one file at a
 // time) are serialised by a mutex inside, the rest (conversion, JPEG encoding) runs in
-// parallel. The trial reads fork(): call from a process that may fork.
+// parallel. The trial reads (trial_process) run in worker processes: this program
+// started again (posix_spawn of /proc/self/exe, one worker per reading thread, kept for
+// the next file), which serves before reaching its main; see io/src/osg_trial.hpp.
 
 #include <filesystem>
 #include <optional>
@@ -39,10 +41,10 @@ struct OsgbReadOptions {
   // named `_L<n>_`; a branch that ends coarser contributes its finest level, with a
   // warning naming it, so that the tile stays covered.
   std::optional<int> lod;
-  // Each file is first read by OSG in a child process: OSG's osgb plugin crashes, loops or
-  // exhausts memory on some corrupt files, which makes those an error naming the file
-  // instead of the end of the process. Costs a fork and a second parse, some 2 ms a file
-  // (read_osgb_tile at ~170k faces/s instead of ~400k); false for trusted files.
+  // Each file is first read by OSG in a worker process: OSG's osgb plugin crashes, loops
+  // or exhausts memory on some corrupt files, which makes those an error naming the file
+  // instead of the end of the process. Costs a second parse (bench_tile_read: about half
+  // the reading rate); false for trusted files.
   bool trial_process = true;
 };
 
