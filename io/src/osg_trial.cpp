@@ -58,8 +58,26 @@ class Worker {
   int status_ = 0;
 };
 
+// How a worker that did not say it was ready ended ("exited with status 1").
+std::string how_it_ended(int status) {
+  if (WIFSIGNALED(status)) return "ended by " + signal_name(WTERMSIG(status));
+  if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
+  return "ended";
+}
+
+// Whether the worker says it is ready (within 60 s: a loaded machine's start-up).
+bool says_ready(int socket_fd) {
+  pollfd p{socket_fd, POLLIN, 0};
+  int ready;
+  do {
+    ready = poll(&p, 1, 60000);
+  } while (ready < 0 && errno == EINTR);
+  uint32_t said = 0;
+  return ready > 0 && recv_all(socket_fd, &said, sizeof said) && said == kTrialWorkerReady;
+}
+
 // posix_spawn, not fork: glibc's posix_spawn execs at once (clone with CLONE_VFORK).
-std::unique_ptr<Worker> start_worker(std::string& why_not) {
+std::unique_ptr<Worker> spawn_worker(const char* program, std::string& why_not) {
   int ends[2];
   if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, ends) != 0) {
     why_not = std::string("no socket for a trial worker: ") + std::strerror(errno);
@@ -95,19 +113,35 @@ std::unique_ptr<Worker> start_worker(std::string& why_not) {
   char* arguments[] = {name, nullptr};
   pid_t pid = 0;
   const int spawned =
-      posix_spawn(&pid, "/proc/self/exe", &actions, &attributes, arguments, environment.data());
+      posix_spawn(&pid, program, &actions, &attributes, arguments, environment.data());
   posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   close(ends[1]);
   if (spawned != 0) {
     close(ends[0]);
-    why_not = std::string(
-                  "no trial worker (this program again, /proc/self/exe) could be "
-                  "started: ") +
-              std::strerror(spawned);
+    why_not = std::string("no trial worker could be started (") + program +
+              "): " + std::strerror(spawned);
     return nullptr;
   }
-  return std::make_unique<Worker>(ends[0], pid);
+  auto worker = std::make_unique<Worker>(ends[0], pid);
+  if (says_ready(worker->socket())) return worker;
+  why_not = std::string("the trial worker (") + program + ") did not start: it " +
+            how_it_ended(worker->end(true));
+  return nullptr;
+}
+
+// This program again: /proc/self/exe is exactly the running file, even replaced on disk
+// since; where that is another program (under valgrind, valgrind's), the path it names.
+std::unique_ptr<Worker> start_worker(std::string& why_not) {
+  if (std::unique_ptr<Worker> w = spawn_worker("/proc/self/exe", why_not)) return w;
+  char path[4096];
+  const ssize_t n = readlink("/proc/self/exe", path, sizeof path - 1);
+  if (n <= 0) return nullptr;
+  path[n] = '\0';
+  std::string also_not;
+  if (std::unique_ptr<Worker> w = spawn_worker(path, also_not)) return w;
+  why_not += "; " + also_not;
+  return nullptr;
 }
 
 // Idle workers, kept for the next trial of any thread.

@@ -22,6 +22,10 @@ struct TrialAnswer {
   int32_t retiring;  // 1: the worker ends after this answer (it has grown too much)
 };
 
+// What a worker sends first, once it can read: a program that does not is no worker of
+// this build (under valgrind, /proc/self/exe is valgrind). Changes with the protocol.
+inline constexpr uint32_t kTrialWorkerReady = 0x4f534201;
+
 // The worker's socket in the worker process.
 inline constexpr int kTrialWorkerFd = 3;
 

@@ -5,6 +5,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
@@ -34,9 +35,18 @@ bool receive_string(int fd, std::string& s) {
   return recv_all(fd, s.data(), size);
 }
 
-void cap_address_space(uint64_t bytes) {
-  const rlimit limit{bytes == 0 ? RLIM_INFINITY : bytes, RLIM_INFINITY};
-  setrlimit(RLIMIT_AS, &limit);
+// Soft limits for one trial (0: none), under the hard limits the worker was given.
+void limit(int resource, uint64_t soft) {
+  rlimit l{};
+  if (getrlimit(resource, &l) != 0) return;
+  l.rlim_cur = soft == 0 ? l.rlim_max : std::min<rlim_t>(soft, l.rlim_max);
+  setrlimit(resource, &l);
+}
+
+uint64_t cpu_seconds_used() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<uint64_t>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1;
 }
 
 WorkerVerdict read_as_the_reader_does(osgDB::ReaderWriter* rw, const std::string& bytes,
@@ -68,14 +78,19 @@ void serve_osgb_trials(int socket_fd) {
   osgDB::ReaderWriter* rw = osgb_reader_writer();
   // OSG leaks what a corrupt read had allocated: a worker that grew this much retires.
   const uint64_t start = address_space_bytes();
+  if (!send_all(socket_fd, &kTrialWorkerReady, sizeof kTrialWorkerReady)) _exit(0);
   for (;;) {
     std::string folder, bytes;
     if (!receive_string(socket_fd, folder) || !receive_string(socket_fd, bytes))
       _exit(0);  // the caller has ended
     const uint64_t used = address_space_bytes();
-    cap_address_space(used == 0 ? 0 : used + 64 * bytes.size() + (uint64_t{1} << 30));
+    limit(RLIMIT_AS, used == 0 ? 0 : used + 64 * bytes.size() + (uint64_t{1} << 30));
+    // The caller kills a trial after 30 s + 1 s per MB of wall time; should the caller be
+    // gone (killed itself), this ends a trial that loops, in twice that of CPU time.
+    limit(RLIMIT_CPU, cpu_seconds_used() + 2 * (30 + bytes.size() / 1000000) + 10);
     TrialAnswer answer{read_as_the_reader_does(rw, bytes, folder), 0};
-    cap_address_space(0);
+    limit(RLIMIT_AS, 0);
+    limit(RLIMIT_CPU, 0);
     if (address_space_bytes() > start + (uint64_t{1} << 30)) answer.retiring = 1;
     if (!send_all(socket_fd, &answer, sizeof answer) || answer.retiring) _exit(0);
   }
