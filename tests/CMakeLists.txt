@@ -78,11 +78,12 @@ target_link_libraries(test_io PRIVATE PkgConfig::WEBP)  # WebP textures to read 
 add_subdirectory(fuzz)
 # tiling's own tests, and the split of whole synthetic districts (test_split_district).
 semanticmesh_test(test_tiling
-  SOURCES tiling/test_geodesy.cpp tiling/test_footprint_index.cpp tiling/test_split.cpp
+  SOURCES tiling/test_geodesy.cpp tiling/test_vertical_datum.cpp tiling/test_footprint_index.cpp
+          tiling/test_split.cpp
           tiling/test_tile_tree.cpp tiling/test_tile_grid.cpp tiling/test_split_district.cpp
   LIBS semanticmesh::tiling semanticmesh::io semanticmesh::synth semanticmesh::fusion)
 target_include_directories(test_tiling PRIVATE ${GeographicLib_INCLUDE_DIRS})
-target_link_libraries(test_tiling PRIVATE ${GeographicLib_LIBRARIES})
+target_link_libraries(test_tiling PRIVATE ${GeographicLib_LIBRARIES} GDAL::GDAL)  # PROJ as the reference
 # fusion: its steps alone, the Fuser, whole districts, the Sceaux real data, the ablations.
 semanticmesh_test(test_fusion
   SOURCES fusion/test_quality.cpp fusion/test_deform.cpp fusion/test_parameterize.cpp
@@ -121,7 +122,7 @@ add_executable(test_pipeline
   pipeline/test_run.cpp pipeline/test_bad_run_inputs.cpp pipeline/test_bad_tiles.cpp
   pipeline/test_write_failures.cpp pipeline/test_journal.cpp pipeline/test_shards.cpp
   pipeline/test_district_job.cpp pipeline/test_tile_formats.cpp
-  pipeline/test_bad_tile_formats.cpp)
+  pipeline/test_bad_tile_formats.cpp pipeline/test_true_heights.cpp)
 target_link_libraries(test_pipeline PRIVATE semanticmesh::pipeline semanticmesh::tiling
   semanticmesh::io nlohmann_json::nlohmann_json test_support GTest::gtest_main)
 target_include_directories(test_pipeline PRIVATE ${CMAKE_SOURCE_DIR}/pipeline/src

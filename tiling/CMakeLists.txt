@@ -3,6 +3,7 @@
 # GDAL, GeographicLib and Boost.Geometry stay out of its public headers.
 semanticmesh_module(tiling
   src/geodesy.cpp
+  src/vertical_datum.cpp
   src/enu_anchor.cpp
   src/tile_tree.cpp
   src/footprint_index.cpp

@@ -21,6 +21,11 @@ void add_tileset_options(CLI::App& cmd, pipeline::TilesetArgs& a) {
   cmd.add_option("--geometric-error", a.geometric_error,
                  "3D Tiles: read the tiles where refinement stops at this geometric error "
                  "(metres) instead of the finest");
+  cmd.add_option("--geoid", a.geoid,
+                 "what the tile set's heights are above when its CRS does not say (a compound "
+                 "CRS such as EPSG:7415 does, and PROJ converts them): egm96, egm2008, "
+                 "EPSG:<vertical CRS> or a geoid grid file (GTX/GeoTIFF); default: heights "
+                 "above the WGS84 ellipsoid");
 }
 
 }  // namespace semanticmesh::app

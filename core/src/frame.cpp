@@ -28,12 +28,19 @@ Result<Crs> parse_crs(std::string_view text) {
   const std::string shown(t.substr(0, 60));
   Crs crs;
   if (starts_with_icase(t, "EPSG:")) {
-    const std::string_view code = trim(t.substr(5));
-    auto [ptr, ec] = std::from_chars(code.data(), code.data() + code.size(), crs.epsg);
-    if (ec != std::errc() || ptr != code.data() + code.size() || crs.epsg <= 0) {
+    const std::string_view codes = trim(t.substr(5));
+    const size_t plus = codes.find('+');
+    const auto code = [](std::string_view c, int& out) {
+      c = trim(c);
+      auto [ptr, ec] = std::from_chars(c.data(), c.data() + c.size(), out);
+      return ec == std::errc() && ptr == c.data() + c.size() && out > 0;
+    };
+    if (!code(codes.substr(0, plus), crs.epsg) ||
+        (plus != std::string_view::npos && !code(codes.substr(plus + 1), crs.vertical_epsg))) {
       return make_error<Crs>("", 0,
                              "invalid EPSG code in SRS '" + shown +
-                                 "': expected EPSG:<positive integer>, e.g. EPSG:32650");
+                                 "': expected EPSG:<positive integer>, e.g. EPSG:32650, or "
+                                 "EPSG:<horizontal>+<vertical>, e.g. EPSG:32650+5773");
     }
     crs.kind = Crs::Kind::Epsg;
     return make_result(std::move(crs), {});
@@ -66,8 +73,11 @@ Result<Crs> parse_crs(std::string_view text) {
 
 std::string to_string(const Crs& crs) {
   switch (crs.kind) {
-    case Crs::Kind::Epsg:
-      return "EPSG:" + std::to_string(crs.epsg);
+    case Crs::Kind::Epsg: {
+      std::string text = "EPSG:" + std::to_string(crs.epsg);
+      if (crs.vertical_epsg > 0) text += '+' + std::to_string(crs.vertical_epsg);
+      return text;
+    }
     case Crs::Kind::Enu:
       return "ENU:" + format_double(crs.lat) + "," + format_double(crs.lon);
     case Crs::Kind::Wkt:

@@ -187,6 +187,7 @@ ordered_json inputs_json(const RunOptions& o) {
           {"origin", o.tiles.origin},
           {"lod", o.tiles.lod},
           {"geometric_error", o.tiles.geometric_error},
+          {"geoid", o.tiles.geoid},
           {"footprints", o.footprints},
           {"id_field", o.id_field},
           {"layer", o.layer},

@@ -9,6 +9,7 @@
 #include "semanticmesh/io/obj.hpp"
 #include "semanticmesh/io/osgb.hpp"
 #include "semanticmesh/tiling/tile_grid.hpp"
+#include "semanticmesh/tiling/vertical_datum.hpp"
 #include "tiles3d_input.hpp"
 
 namespace semanticmesh::pipeline {
@@ -76,9 +77,9 @@ Result<TilesetInput> open_tiles3d(const TilesetArgs& a) {
     in.extents.push_back({in.layout.tiles[k].name, {b.min[0], b.min[1]}, {b.max[0], b.max[1]}});
     const io::Tiles3dContent& c = in.contents[k];
     if (!fs::is_regular_file(c.path, ec)) {  // its bounding volume still says whose it was
-      in.tile_errors.error(c.path.string(), 0,
-                           "not found: the content of " + c.tile_path + " ('" + c.uri +
-                               "'); the tile is skipped");
+      in.tile_errors.error(
+          c.path.string(), 0,
+          "not found: the content of " + c.tile_path + " ('" + c.uri + "'); the tile is skipped");
       in.unreadable[k] = format(in.tile_errors.items().back());
     }
   }
@@ -110,6 +111,20 @@ Bounds scan_tile(const io::TileSetLayout& layout, const io::TileFiles& tile, Dia
     box.empty = false;
   }
   return box;
+}
+
+// The tile set's frame with --geoid's datum for its heights.
+Diagnostics apply_geoid(const TilesetArgs& args, io::TileSetLayout& layout) {
+  if (args.geoid.empty()) return {};
+  Result<Crs> crs = tiling::with_geoid(layout.frame.crs, args.geoid);
+  if (!crs) {
+    Diagnostics d;
+    for (const Diagnostic& e : crs.diagnostics)
+      d.error(args.tiles, 0, "--geoid " + args.geoid + ": " + e.message);
+    return d;
+  }
+  layout.frame.crs = *crs;
+  return {};
 }
 
 }  // namespace
@@ -156,7 +171,10 @@ Result<MeshSoup> read_tile(const TilesetInput& input, size_t k) {
   return make_result(std::move(soup), std::move(d));
 }
 
-Result<TilesetInput> open_tileset_input(const TilesetArgs& args) {
+namespace {
+
+// The input as the files and the arguments but --geoid say.
+Result<TilesetInput> open_any_kind(const TilesetArgs& args) {
   const TilesetKind kind = tileset_kind(args.tiles);
   if (kind == TilesetKind::Tiles3d) return open_tiles3d(args);
   const bool single = kind == TilesetKind::Mesh;
@@ -190,6 +208,16 @@ Result<TilesetInput> open_tileset_input(const TilesetArgs& args) {
   }
   in.extents = tiling::estimate_unknown_extents(std::move(in.extents), scanned);
   return make_result(std::move(in), std::move(d));
+}
+
+}  // namespace
+
+Result<TilesetInput> open_tileset_input(const TilesetArgs& args) {
+  Result<TilesetInput> in = open_any_kind(args);
+  if (!in) return in;
+  Diagnostics geoid = apply_geoid(args, in->layout);
+  if (geoid.has_errors()) return {std::nullopt, std::move(geoid)};
+  return in;
 }
 
 }  // namespace semanticmesh::pipeline

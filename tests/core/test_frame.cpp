@@ -19,6 +19,17 @@ TEST(Frame, ParsesEpsg) {
   EXPECT_EQ(parse_crs("epsg:4326")->epsg, 4326);
 }
 
+// A compound CRS as PROJ writes one: the heights are in the vertical CRS (EGM96 here).
+TEST(Frame, ParsesAHorizontalAndAVerticalEpsgCode) {
+  const Result<Crs> c = parse_crs("EPSG:32650+5773");
+  ASSERT_TRUE(c.ok());
+  EXPECT_EQ(c->epsg, 32650);
+  EXPECT_EQ(c->vertical_epsg, 5773);
+  EXPECT_EQ(to_string(*c), "EPSG:32650+5773");
+  EXPECT_EQ(parse_crs(" epsg: 28992 + 5709 ")->vertical_epsg, 5709);
+  EXPECT_EQ(parse_crs("EPSG:32650")->vertical_epsg, 0);
+}
+
 TEST(Frame, ParsesEnuAndRoundTrips) {
   const Result<Crs> c = parse_crs("ENU:48.7767,2.2994");
   ASSERT_TRUE(c.ok());
@@ -64,6 +75,9 @@ TEST(Frame, RejectsBadSrsWithAMessageThatSaysWhatToWrite) {
            "invalid EPSG code in SRS 'EPSG:-5': expected EPSG:<positive "
            "integer>"},
           {"EPSG:", "invalid EPSG code in SRS 'EPSG:': expected EPSG:<positive integer>"},
+          {"EPSG:32650+", "invalid EPSG code in SRS 'EPSG:32650+': expected"},
+          {"EPSG:32650+5773+1", "or EPSG:<horizontal>+<vertical>, e.g. EPSG:32650+5773"},
+          {"EPSG:+5773", "invalid EPSG code in SRS 'EPSG:+5773'"},
           {"ENU:100,0", "invalid ENU SRS 'ENU:100,0': expected ENU:<lat>,<lon> in degrees"},
           {"ENU:48", "invalid ENU SRS 'ENU:48': expected ENU:<lat>,<lon> in degrees"},
           {"ENU:a,b", "invalid ENU SRS 'ENU:a,b': expected ENU:<lat>,<lon> in degrees"},

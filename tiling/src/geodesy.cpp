@@ -8,6 +8,8 @@
 #include <optional>
 #include <vector>
 
+#include "quiet_gdal.hpp"
+
 namespace semanticmesh::tiling {
 
 Vec3 geodetic_to_ecef(const Geodetic& g) {
@@ -22,11 +24,40 @@ Geodetic ecef_to_geodetic(const Vec3& ecef) {
   return g;
 }
 
+namespace {
+
+using detail::QuietGdal;
+
+// A CRS that says its heights' datum has them converted, never passed through: PROJ's
+// "ballpark" fallback when a geoid grid is missing keeps them, tens of metres off.
+OGRCoordinateTransformationOptions height_options(const OGRSpatialReference& a,
+                                                  const OGRSpatialReference* b = nullptr) {
+  OGRCoordinateTransformationOptions options;
+  if (a.IsCompound() || (b && b->IsCompound())) options.SetBallparkAllowed(false);
+  return options;
+}
+
+std::string no_transformation(const std::string& from, const std::string& to,
+                              const OGRSpatialReference& source,
+                              const OGRSpatialReference* target = nullptr) {
+  std::string m =
+      "no transformation from '" + from.substr(0, 80) + "' to '" + to.substr(0, 80) + "'";
+  if (source.IsCompound() || (target && target->IsCompound())) {
+    m += ": the vertical datum of its heights needs a geoid grid PROJ does not have (EGM96's "
+         "is in Debian's proj-data; put others in PROJ's data folder, /usr/share/proj or "
+         "~/.local/share/proj) - its heights cannot be taken as they are";
+  }
+  return m;
+}
+
+}  // namespace
+
 struct FrameToGlobe::Impl {
   LocalFrame frame;
   // ENU frames are exact local tangent planes: GeographicLib, no PROJ.
   std::optional<GeographicLib::LocalCartesian> enu;
   std::unique_ptr<OGRCoordinateTransformation> to_wgs84;
+  bool vertical = false;  // the CRS says its heights' datum
 };
 
 FrameToGlobe::FrameToGlobe(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -35,6 +66,7 @@ FrameToGlobe& FrameToGlobe::operator=(FrameToGlobe&&) noexcept = default;
 FrameToGlobe::~FrameToGlobe() = default;
 
 Result<FrameToGlobe> FrameToGlobe::create(const LocalFrame& frame) {
+  QuietGdal quiet;
   auto impl = std::make_unique<Impl>();
   impl->frame = frame;
   if (frame.crs.kind == Crs::Kind::Enu) {
@@ -51,16 +83,17 @@ Result<FrameToGlobe> FrameToGlobe::create(const LocalFrame& frame) {
                                     "PROJ does not know the CRS '" + definition.substr(0, 80) +
                                         "'; give an EPSG code, ENU:lat,lon or WKT it knows");
   }
-  target.importFromEPSG(4326);
-  impl->to_wgs84.reset(OGRCreateCoordinateTransformation(&source, &target));
+  impl->vertical = source.IsCompound();
+  target.importFromEPSG(4979);  // with ellipsoidal heights
+  impl->to_wgs84.reset(OGRCreateCoordinateTransformation(&source, &target, height_options(source)));
   if (!impl->to_wgs84) {
-    return make_error<FrameToGlobe>(
-        "", 0, "no transformation from '" + definition.substr(0, 80) + "' to WGS84");
+    return make_error<FrameToGlobe>("", 0, no_transformation(definition, "WGS84", source));
   }
   return make_result(FrameToGlobe(std::move(impl)), {});
 }
 
 Result<Geodetic> FrameToGlobe::to_geodetic(const Vec3& local) const {
+  QuietGdal quiet;
   const Vec3& o = impl_->frame.origin;
   double x = local[0] + o[0], y = local[1] + o[1], z = local[2] + o[2];
   Geodetic g;
@@ -71,7 +104,8 @@ Result<Geodetic> FrameToGlobe::to_geodetic(const Vec3& local) const {
   if (!impl_->to_wgs84->Transform(1, &x, &y, &z)) {
     return make_error<Geodetic>("", 0,
                                 "PROJ cannot map the point (" + std::to_string(x) + ", " +
-                                    std::to_string(y) + ") to WGS84");
+                                    std::to_string(y) + ") to WGS84" +
+                                    (impl_->vertical ? " (outside its geoid grid?)" : ""));
   }
   g.lon = x;
   g.lat = y;
@@ -102,9 +136,10 @@ CrsTransform& CrsTransform::operator=(CrsTransform&&) noexcept = default;
 CrsTransform::~CrsTransform() = default;
 
 Result<CrsTransform> CrsTransform::create(const Crs& from, const Crs& to) {
+  QuietGdal quiet;
   auto impl = std::make_unique<Impl>();
   Crs wgs84;
-  wgs84.epsg = 4326;
+  wgs84.epsg = 4979;  // with ellipsoidal heights: a compound other end converts them
   Crs proj_from = from, proj_to = to;
   if (from.kind == Crs::Kind::Enu) {
     impl->from_enu.emplace(from.lat, from.lon, 0.0, GeographicLib::Geocentric::WGS84());
@@ -125,11 +160,11 @@ Result<CrsTransform> CrsTransform::create(const Crs& from, const Crs& to) {
           "", 0, "PROJ does not know the CRS '" + definition.substr(0, 80) + "'");
     }
   }
-  impl->transform.reset(OGRCreateCoordinateTransformation(&source, &target));
+  impl->transform.reset(
+      OGRCreateCoordinateTransformation(&source, &target, height_options(source, &target)));
   if (!impl->transform) {
-    return make_error<CrsTransform>("", 0,
-                                    "no transformation from '" + to_string(from).substr(0, 80) +
-                                        "' to '" + to_string(to).substr(0, 80) + "'");
+    return make_error<CrsTransform>(
+        "", 0, no_transformation(to_string(from), to_string(to), source, &target));
   }
   return make_result(CrsTransform(std::move(impl)), {});
 }

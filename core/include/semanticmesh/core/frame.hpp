@@ -16,6 +16,7 @@ struct Crs {
   enum class Kind { Epsg, Enu, Wkt };
   Kind kind = Kind::Epsg;
   int epsg = 0;                 // Kind::Epsg
+  int vertical_epsg = 0;        // Kind::Epsg: the heights' CRS ("EPSG:32650+5773"), 0: none
   double lat = 0.0, lon = 0.0;  // Kind::Enu: tangent point, degrees
   std::string wkt;              // Kind::Wkt
 
@@ -29,7 +30,8 @@ struct LocalFrame {
   bool operator==(const LocalFrame&) const = default;
 };
 
-// "EPSG:32650", "epsg:4326", "ENU:48.77,2.29", or a WKT string (starts with a WKT keyword
+// "EPSG:32650", "epsg:4326", "EPSG:32650+5773" (a horizontal and a vertical CRS, as PROJ
+// writes a compound one), "ENU:48.77,2.29", or a WKT string (starts with a WKT keyword
 // such as PROJCS[, GEOGCS[, PROJCRS[, GEOGCRS[, COMPOUNDCRS[).
 Result<Crs> parse_crs(std::string_view text);
 // Inverse of parse_crs for Epsg and Enu; the WKT itself for Wkt.

@@ -23,6 +23,9 @@ struct TilesetArgs {
   std::string tiles, srs, origin;
   int lod = -1;                   // < 0: OBJ root files, the finest OSGB level
   double geometric_error = -1.0;  // 3D Tiles: < 0: the finest tiles
+  // What the heights are above when the CRS does not say (tiling::with_geoid: egm96,
+  // egm2008, EPSG:<vertical code>, a grid file); empty: the CRS's word, else ellipsoidal.
+  std::string geoid;
 };
 
 struct RunOptions {

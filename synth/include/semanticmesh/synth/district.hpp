@@ -22,7 +22,7 @@ struct SynthOptions {
   int buildings = 50;                         // number of buildings (one per lot, on a square grid)
   uint64_t seed = 1;                          // everything random derives from it
   double tile_size = 100.0;                   // metres; tiles are square and aligned to the origin
-  Crs crs{Crs::Kind::Epsg, 32650, 0, 0, {}};  // the tile set's CRS (projected, metres)
+  Crs crs{Crs::Kind::Epsg, 32650, 0, 0, 0, {}};  // the tile set's CRS (projected, metres)
   Vec2 origin{512000.0, 3456000.0};           // SRSOrigin x, y (z = 0)
   std::optional<Crs> footprint_crs;           // write footprints in another CRS (reprojected)
   double bad_placements = 0.0;                // extra deliberately bad placements, as a fraction

@@ -1,8 +1,10 @@
 #pragma once
 // From a local frame (CRS + origin) to the globe: geodetic WGS84 coordinates (through
 // GDAL/PROJ) and Earth-centred ECEF (through GeographicLib), as 3D Tiles needs.
-// Heights pass through unchanged: z of a projected CRS is taken as height above the
-// WGS84 ellipsoid (no geoid model is applied).
+// Heights: a CRS that says their datum (compound: EPSG:7415, EPSG:32650+5773, see
+// vertical_datum.hpp) has them converted by PROJ to heights above the WGS84 ellipsoid,
+// through its geoid model - or fails to be created, naming the missing grid's cause,
+// rather than pass them through. Any other CRS's z is taken as ellipsoidal height.
 // Thread safety: a FrameToGlobe is not shared between threads (PROJ transformations
 // keep state); make one per thread.
 
