@@ -8,6 +8,7 @@
 #include "semanticmesh/io/mesh_file.hpp"
 #include "semanticmesh/io/obj.hpp"
 #include "semanticmesh/io/osgb.hpp"
+#include "semanticmesh/tiling/geodesy.hpp"
 #include "semanticmesh/tiling/tile_grid.hpp"
 #include "semanticmesh/tiling/vertical_datum.hpp"
 #include "tiles3d_input.hpp"
@@ -116,12 +117,19 @@ Bounds scan_tile(const io::TileSetLayout& layout, const io::TileFiles& tile, Dia
 // The tile set's frame with --geoid's datum for its heights.
 Diagnostics apply_geoid(const TilesetArgs& args, io::TileSetLayout& layout) {
   if (args.geoid.empty()) return {};
-  Result<Crs> crs = tiling::with_geoid(layout.frame.crs, args.geoid);
-  if (!crs) {
+  const auto refused = [&](const Diagnostics& why) {
     Diagnostics d;
-    for (const Diagnostic& e : crs.diagnostics)
+    for (const Diagnostic& e : why)
       d.error(args.tiles, 0, "--geoid " + args.geoid + ": " + e.message);
     return d;
+  };
+  Result<Crs> crs = tiling::with_geoid(layout.frame.crs, args.geoid);
+  if (!crs) return refused(crs.diagnostics);
+  if (layout.format == io::TileFormat::Tiles3d) {  // its ECEF vertices come into that CRS
+    Crs ecef;
+    ecef.epsg = 4978;
+    Result<tiling::CrsTransform> to_frame = tiling::CrsTransform::create(ecef, *crs);
+    if (!to_frame) return refused(to_frame.diagnostics);
   }
   layout.frame.crs = *crs;
   return {};
