@@ -16,7 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 using io::Tiles3dVolume;
 
-const Crs kEcef{Crs::Kind::Epsg, 4978, 0, 0, {}};
+const Crs kEcef{Crs::Kind::Epsg, 4978, 0, 0, 0, {}};
 
 // Points of the volume, in ECEF, whose box in a projected frame holds the volume's: a
 // box's or a sphere's bounding cube's corners; a region's corners and edge midpoints at
