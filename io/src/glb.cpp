@@ -178,7 +178,7 @@ bool align_bin_chunk(std::string& glb) {
   return true;
 }
 
-// The whole model: property table, materials, one node + mesh per feature.
+// The whole model: property table, materials, one node with one mesh.
 tinygltf::Model build_model(const MeshSoup& soup, const GlbOptions& options,
                             const GlbFeatures& features, const GlbTransform& transform,
                             const fs::path& path, Diagnostics& diags) {
@@ -211,27 +211,24 @@ tinygltf::Model build_model(const MeshSoup& soup, const GlbOptions& options,
                       " m from the ENU anchor, where float32 keeps less than a millimetre; "
                       "anchor the frame nearer the building");
 
+  // One mesh, one primitive per material: a draw call each in a client. What each feature
+  // is stays in the property table, and for plain glTF readers in the mesh's extras
+  // (`features`, indexed by _FEATURE_ID_0).
+  tinygltf::Mesh mesh;
+  mesh.name = options.building_id;
+  for (const GlbPrimitive& p : primitives) {
+    mesh.primitives.push_back(
+        detail::append_primitive(model, p, p.material == kNone ? -1 : materials.index[p.material]));
+  }
+  tinygltf::Value::Array feature_extras;
+  for (const detail::GlbFeature& f : features.features)
+    feature_extras.push_back(detail::feature_extras(f, options.building_id));
+  mesh.extras = tinygltf::Value(Object{{"features", tinygltf::Value(std::move(feature_extras))}});
+  model.meshes.push_back(std::move(mesh));
   tinygltf::Node root;
   root.name = options.building_id;
+  root.mesh = 0;
   root.extras = tinygltf::Value(Object{{"building_id", tinygltf::Value(options.building_id)}});
-  size_t next = 0;
-  for (size_t f = 0; f < features.features.size(); ++f) {
-    tinygltf::Mesh mesh;
-    mesh.name = features.features[f].component_id;
-    for (; next < primitives.size() && primitives[next].feature == static_cast<int32_t>(f);
-         ++next) {
-      const int32_t m = primitives[next].material;
-      mesh.primitives.push_back(
-          detail::append_primitive(model, primitives[next], m == kNone ? -1 : materials.index[m]));
-    }
-    model.meshes.push_back(std::move(mesh));
-    tinygltf::Node node;
-    node.name = features.features[f].component_id;
-    node.mesh = static_cast<int>(model.meshes.size()) - 1;
-    node.extras = detail::feature_extras(features.features[f], options.building_id);
-    model.nodes.push_back(std::move(node));
-    root.children.push_back(static_cast<int>(model.nodes.size()) - 1);
-  }
   model.nodes.push_back(std::move(root));
 
   tinygltf::Scene scene;

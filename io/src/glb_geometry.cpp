@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 #include <unordered_map>
 #include <utility>
 
@@ -34,13 +35,13 @@ uint64_t pair_key(int32_t a, int32_t b) {
 }
 
 struct Corner {
-  int32_t position, texcoord, normal;
+  int32_t position, texcoord, normal, feature;
   bool operator==(const Corner&) const = default;
 };
 struct CornerHash {
   size_t operator()(const Corner& c) const {
     return std::hash<uint64_t>()(pair_key(c.position, c.texcoord)) ^
-           (static_cast<size_t>(static_cast<uint32_t>(c.normal)) * 0x9E3779B97F4A7C15ull);
+           (std::hash<uint64_t>()(pair_key(c.normal, c.feature)) * 0x9E3779B97F4A7C15ull);
   }
 };
 
@@ -100,34 +101,36 @@ std::vector<GlbPrimitive> build_primitives(const MeshSoup& soup,
                                            const std::vector<int32_t>& face_feature,
                                            const GlbTransform& transform,
                                            const std::vector<bool>& textured_material) {
-  // Which primitives exist, and which need texture coordinates.
-  std::map<std::pair<int32_t, int32_t>, bool> needs_uv;
+  // Which primitives exist (one per material), and which need texture coordinates.
+  std::map<int32_t, bool> needs_uv;
   for (size_t f = 0; f < soup.triangles.size(); ++f) {
     const int32_t m = soup.face_material[f];
-    bool& uv = needs_uv[{face_feature[f], m}];
+    bool& uv = needs_uv[m];
     const Tri& t = soup.triangle_texcoords[f];
     uv = uv || (m != kNone && textured_material[m]) || t[0] != kNone || t[1] != kNone ||
          t[2] != kNone;
   }
   std::vector<GlbPrimitive> out;
-  std::map<std::pair<int32_t, int32_t>, size_t> index;
-  for (const auto& [key, uv] : needs_uv) {
-    index[key] = out.size();
+  std::map<int32_t, size_t> index;
+  for (const auto& [material, uv] : needs_uv) {
+    index[material] = out.size();
     GlbPrimitive p;
-    p.feature = key.first;
-    p.material = key.second;
+    p.material = material;
     out.push_back(std::move(p));
   }
 
   const std::unordered_map<uint64_t, Vec3> smooth = vertex_normals(soup, face_feature);
   std::vector<std::unordered_map<Corner, uint32_t, CornerHash>> vertex_of(out.size());
+  std::vector<std::set<int32_t>> features_of(out.size());
   for (size_t f = 0; f < soup.triangles.size(); ++f) {
-    const size_t pi = index[{face_feature[f], soup.face_material[f]}];
+    const size_t pi = index[soup.face_material[f]];
     GlbPrimitive& prim = out[pi];
-    const bool with_uv = needs_uv[{prim.feature, prim.material}];
+    const bool with_uv = needs_uv[prim.material];
+    const int32_t feature = face_feature[f];
+    features_of[pi].insert(feature);
     for (int k = 0; k < 3; ++k) {
       const Corner c{soup.triangles[f][k], soup.triangle_texcoords[f][k],
-                     soup.triangle_normals[f][k]};
+                     soup.triangle_normals[f][k], feature};
       auto [it, added] =
           vertex_of[pi].try_emplace(c, static_cast<uint32_t>(prim.positions.size() / 3));
       prim.indices.push_back(it->second);
@@ -136,12 +139,13 @@ std::vector<GlbPrimitive> build_primitives(const MeshSoup& soup,
       const Vec3 p = transform.position(soup.positions[c.position]);
       for (double x : p)
         prim.positions.push_back(static_cast<float>(x));
+      prim.feature_ids.push_back(static_cast<float>(feature));
 
       std::optional<Vec3> n;
       if (c.normal != kNone) n = unit_or_none(transform.normal(soup.normals[c.normal]));
       // No usable normal of its own: the smooth one of its group; up when even that is
       // zero (a vertex of degenerate faces only), since glTF requires unit normals.
-      if (!n) n = unit_or_none(transform.normal(smooth.at(pair_key(prim.feature, c.position))));
+      if (!n) n = unit_or_none(transform.normal(smooth.at(pair_key(feature, c.position))));
       for (double x : n.value_or(Vec3{0, 1, 0}))
         prim.normals.push_back(static_cast<float>(x));
 
@@ -156,6 +160,8 @@ std::vector<GlbPrimitive> build_primitives(const MeshSoup& soup,
       }
     }
   }
+  for (size_t pi = 0; pi < out.size(); ++pi)
+    out[pi].feature_count = features_of[pi].size();
   return out;
 }
 
@@ -172,13 +178,12 @@ tinygltf::Primitive append_primitive(tinygltf::Model& model, const GlbPrimitive&
     out.attributes["TEXCOORD_0"] = append_float_accessor(model, primitive.texcoords, 2);
   // FLOAT holds feature ids exactly up to 2^24 (write_glb checks the count) and keeps
   // every element 4-byte aligned, as glTF requires of vertex attributes.
-  out.attributes["_FEATURE_ID_0"] = append_float_accessor(
-      model, std::vector<float>(vertices, static_cast<float>(primitive.feature)), 1);
+  out.attributes["_FEATURE_ID_0"] = append_float_accessor(model, primitive.feature_ids, 1);
   out.indices = append_index_accessor(model, primitive.indices, static_cast<uint32_t>(vertices));
 
-  // featureCount is the number of distinct ids in the attribute (EXT_mesh_features):
-  // one, since a primitive holds one group; the ids index the property table's rows.
-  Object feature_id{{"featureCount", tinygltf::Value(1)},
+  // featureCount is the number of distinct ids in the attribute (EXT_mesh_features); the
+  // ids index the property table's rows.
+  Object feature_id{{"featureCount", tinygltf::Value(static_cast<int>(primitive.feature_count))},
                     {"attribute", tinygltf::Value(0)},
                     {"propertyTable", tinygltf::Value(0)}};
   out.extensions["EXT_mesh_features"] = tinygltf::Value(

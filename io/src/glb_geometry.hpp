@@ -1,7 +1,7 @@
 #pragma once
 // The geometry of a GLB (internal to io): soup coordinates to glTF's ENU-anchored y-up
-// axes, and one primitive's vertex arrays per (feature, material), corners split where
-// their attributes differ.
+// axes, and one primitive's vertex arrays per material, corners split where their
+// attributes or features differ.
 
 #include <tiny_gltf.h>
 
@@ -31,18 +31,20 @@ class GlbTransform {
 };
 
 struct GlbPrimitive {
-  int32_t feature = 0;
-  int32_t material = kNone;      // soup material index
-  std::vector<float> positions;  // x, y, z per vertex
-  std::vector<float> normals;    // unit length
-  std::vector<float> texcoords;  // u, 1 - v per vertex; empty when none is needed
+  int32_t material = kNone;        // soup material index
+  std::vector<float> positions;    // x, y, z per vertex
+  std::vector<float> normals;      // unit length
+  std::vector<float> texcoords;    // u, 1 - v per vertex; empty when none is needed
+  std::vector<float> feature_ids;  // the vertex's feature (group), exact in float to 2^24
+  size_t feature_count = 0;        // distinct features among them
   std::vector<uint32_t> indices;
   size_t corners_without_uv = 0;  // given (0, 0) in a primitive with texcoords
 };
 
-// Primitives ordered by feature, then material (kNone first). A primitive has
-// texcoords when a corner of it has one or its material is textured
-// (textured_material[m]), since a textured material needs TEXCOORD_0.
+// One primitive per material (kNone first), its faces in soup order: one draw call each,
+// the features (groups) told apart by their vertices' _FEATURE_ID_0, a corner shared by
+// two features split in two. A primitive has texcoords when a corner of it has one or its
+// material is textured (textured_material[m]), since a textured material needs TEXCOORD_0.
 std::vector<GlbPrimitive> build_primitives(const MeshSoup& soup,
                                            const std::vector<int32_t>& face_feature,
                                            const GlbTransform& transform,

@@ -246,22 +246,26 @@ TEST_F(GlbTest, WritesFeaturesPropertyTableAndExtras) {
     EXPECT_EQ(m.bufferViews[v].target, 0) << "bufferView " << v;
   }
 
-  // Nodes: the building, one child per group with its extras.
+  // Nodes: the building's one, with the one mesh; each group's extras in the mesh's
+  // extras, at its feature id.
   ASSERT_EQ(m.scenes.size(), 1u);
   ASSERT_EQ(m.scenes[0].nodes.size(), 1u);
   const tinygltf::Node& root = m.nodes.at(m.scenes[0].nodes[0]);
   EXPECT_EQ(root.name, "B042");
-  ASSERT_EQ(root.children.size(), 2u);
+  EXPECT_TRUE(root.children.empty());
+  ASSERT_EQ(m.meshes.size(), 1u);
+  EXPECT_EQ(root.mesh, 0);
+  const tinygltf::Value& features = m.meshes[0].extras.Get("features");
+  ASSERT_EQ(features.ArrayLen(), 2u);
   const char* names[] = {"wall", "window_0001"};
   const char* classes[] = {"Wall", "Window"};
   const char* components[] = {"", "window"};
   for (int i = 0; i < 2; ++i) {
-    const tinygltf::Node& node = m.nodes.at(root.children[i]);
-    EXPECT_EQ(node.name, names[i]);
-    EXPECT_EQ(node.extras.Get("class").Get<std::string>(), classes[i]);
-    EXPECT_EQ(node.extras.Get("component_id").Get<std::string>(), names[i]);
-    EXPECT_EQ(node.extras.Get("building_id").Get<std::string>(), "B042");
-    EXPECT_EQ(node.extras.Get("component").Get<std::string>(), components[i]);
+    const tinygltf::Value& f = features.Get(i);
+    EXPECT_EQ(f.Get("class").Get<std::string>(), classes[i]);
+    EXPECT_EQ(f.Get("component_id").Get<std::string>(), names[i]);
+    EXPECT_EQ(f.Get("building_id").Get<std::string>(), "B042");
+    EXPECT_EQ(f.Get("component").Get<std::string>(), components[i]);
   }
   const tinygltf::Value& scene = m.scenes[0].extras;
   EXPECT_EQ(scene.Get("building_id").Get<std::string>(), "B042");
@@ -274,27 +278,29 @@ TEST_F(GlbTest, WritesFeaturesPropertyTableAndExtras) {
     EXPECT_EQ(scene.Get("enu_rotation").Get(k).GetNumberAsDouble(), options.enu_rotation[k]);
 }
 
-TEST_F(GlbTest, GeometryMatchesTheSoupPerGroupAndMaterial) {
+// One primitive per material - a draw call each - whatever the groups: the wall and the
+// window's frame share the facade material, the window's glass has its own.
+TEST_F(GlbTest, GeometryMatchesTheSoupInOnePrimitivePerMaterial) {
   ASSERT_TRUE(write_glb(soup, out, options).empty());
   EXPECT_TRUE(passes_gltf_validator(out));
   const tinygltf::Model m = load(out);
-  const tinygltf::Node& root = m.nodes.at(m.scenes[0].nodes[0]);
-  ASSERT_EQ(root.children.size(), 2u);
+  ASSERT_EQ(m.meshes.size(), 1u);
+  const tinygltf::Mesh& mesh = m.meshes[0];
 
-  // Per group node, its primitives: material (facade 0, glass 1) and vertex counts.
+  // Its material (facade 0, glass 1), vertices (a corner of two groups is two vertices)
+  // and features.
   struct Expected {
-    int group;
     int32_t material;
     size_t vertices;
+    int features;
   };
-  const std::vector<std::vector<Expected>> expected{{{0, 0, 5}}, {{1, 0, 3}, {1, 1, 4}}};
-  for (int g = 0; g < 2; ++g) {
-    const tinygltf::Mesh& mesh = m.meshes.at(m.nodes.at(root.children[g]).mesh);
-    ASSERT_EQ(mesh.primitives.size(), expected[g].size()) << "group " << g;
+  const std::vector<Expected> expected{{0, 8, 2}, {1, 4, 1}};
+  ASSERT_EQ(mesh.primitives.size(), expected.size());
+  {
     for (size_t p = 0; p < mesh.primitives.size(); ++p) {
-      SCOPED_TRACE("group " + std::to_string(g) + " primitive " + std::to_string(p));
+      SCOPED_TRACE("primitive " + std::to_string(p));
       const tinygltf::Primitive& prim = mesh.primitives[p];
-      const Expected& want = expected[g][p];
+      const Expected& want = expected[p];
       EXPECT_EQ(prim.mode, TINYGLTF_MODE_TRIANGLES);
       const std::string material_name = soup.materials[want.material].name;
       EXPECT_EQ(m.materials.at(prim.material).name, material_name);
@@ -305,14 +311,14 @@ TEST_F(GlbTest, GeometryMatchesTheSoupPerGroupAndMaterial) {
       const bool textured = want.material == 0;
       EXPECT_EQ(prim.attributes.count("TEXCOORD_0"), textured ? 1u : 0u);
 
-      // EXT_mesh_features: one feature in this primitive, row `group` of table 0.
+      // EXT_mesh_features: the primitive's features, rows of property table 0.
       const tinygltf::Value& ids = prim.extensions.at("EXT_mesh_features").Get("featureIds");
       ASSERT_EQ(ids.ArrayLen(), 1u);
-      EXPECT_EQ(ids.Get(0).Get("featureCount").GetNumberAsInt(), 1);
+      EXPECT_EQ(ids.Get(0).Get("featureCount").GetNumberAsInt(), want.features);
       EXPECT_EQ(ids.Get(0).Get("attribute").GetNumberAsInt(), 0);
       EXPECT_EQ(ids.Get(0).Get("propertyTable").GetNumberAsInt(), 0);
-      for (float id : accessor_values<float>(m, prim.attributes.at("_FEATURE_ID_0"), 1))
-        EXPECT_EQ(id, static_cast<float>(want.group));
+      const std::vector<float> feature =
+          accessor_values<float>(m, prim.attributes.at("_FEATURE_ID_0"), 1);
 
       // Triangles in soup order: positions back within a millimetre (after undoing the
       // ENU anchor, rotation and scale), v flipped, unit normals across the face.
@@ -324,8 +330,7 @@ TEST_F(GlbTest, GeometryMatchesTheSoupPerGroupAndMaterial) {
       const std::vector<uint32_t> idx = indices(m, prim.indices);
       std::vector<size_t> faces;
       for (size_t f = 0; f < soup.face_count(); ++f) {
-        if (soup.face_group[f] == want.group && soup.face_material[f] == want.material)
-          faces.push_back(f);
+        if (soup.face_material[f] == want.material) faces.push_back(f);
       }
       ASSERT_EQ(idx.size(), 3 * faces.size());
       for (size_t t = 0; t < faces.size(); ++t) {
@@ -341,6 +346,7 @@ TEST_F(GlbTest, GeometryMatchesTheSoupPerGroupAndMaterial) {
           x /= len;
         for (int k = 0; k < 3; ++k) {
           const uint32_t v = idx[3 * t + k];
+          EXPECT_EQ(feature[v], static_cast<float>(soup.face_group[faces[t]]));
           const Vec3 back = undo(&pos[3 * v], options.enu_origin_local);
           const Vec3& want_p = soup.positions[soup.triangles[faces[t]][k]];
           for (int i = 0; i < 3; ++i)
@@ -420,8 +426,7 @@ TEST_F(GlbTest, UsesTheSoupNormalsWhereGiven) {
   const tinygltf::Model m = load(out);
   // The window's glass primitive: its first face's corners carry the soup normal, so they
   // are vertices of their own (3 + 3: the second face has none and shares none of them).
-  const tinygltf::Node& window = m.nodes.at(m.nodes.at(m.scenes[0].nodes[0]).children[1]);
-  const tinygltf::Primitive& glass = m.meshes.at(window.mesh).primitives.at(1);
+  const tinygltf::Primitive& glass = m.meshes.at(0).primitives.at(1);
   EXPECT_EQ(m.accessors.at(glass.attributes.at("POSITION")).count, 6u);
   const std::vector<float> n = accessor_values<float>(m, glass.attributes.at("NORMAL"), 3);
   // (0, -1, 0) in soup axes: south, turned 30 degrees, as glTF (x east, y up, z south).
@@ -444,12 +449,11 @@ TEST_F(GlbTest, FacesWithoutGroupFormAnUnclassifiedFeature) {
             (std::vector<std::string>{"wall", "window_0001", "unclassified"}));
   EXPECT_EQ(view_bytes(m, table.Get("properties").Get("semantic").Get("values").GetNumberAsInt()),
             std::string("\x00\x03\x06", 3));
-  const tinygltf::Node& root = m.nodes.at(m.scenes[0].nodes[0]);
-  ASSERT_EQ(root.children.size(), 3u);
-  const tinygltf::Node& last = m.nodes.at(root.children[2]);
-  EXPECT_EQ(last.name, "unclassified");
-  const tinygltf::Primitive& p = m.meshes.at(last.mesh).primitives.at(0);
-  EXPECT_EQ(p.material, -1);  // glTF's default material
+  EXPECT_EQ(m.meshes.at(0).extras.Get("features").Get(2).Get("component_id").Get<std::string>(),
+            "unclassified");
+  // Faces without a material come first, in a primitive of glTF's default material.
+  const tinygltf::Primitive& p = m.meshes.at(0).primitives.at(0);
+  EXPECT_EQ(p.material, -1);
   for (float id : accessor_values<float>(m, p.attributes.at("_FEATURE_ID_0"), 1))
     EXPECT_EQ(id, 2.0f);
 }
@@ -483,15 +487,17 @@ TEST_F(GlbTest, LargeMeshUsesThirtyTwoBitIndices) {
     }
   }
   EXPECT_EQ(faces, grid.face_count());
-  EXPECT_EQ(wide, 0u);  // each half has 128 x 256 quads: 33153 vertices, 16 bits suffice
+  // Its two halves (groups) share a material, so one primitive: 2 x 33153 vertices (the
+  // seam's 257 corners are one vertex per group), too many for 16 bits.
+  ASSERT_EQ(m.meshes.size(), 1u);
+  ASSERT_EQ(m.meshes[0].primitives.size(), 1u);
+  EXPECT_EQ(m.accessors.at(m.meshes[0].primitives[0].attributes.at("POSITION")).count, 66306u);
+  EXPECT_EQ(wide, 1u);
 
-  grid.face_group.assign(grid.face_count(), 0);  // one group: 66049 vertices
-  ASSERT_TRUE(write_glb(grid, out, options).empty());
-  EXPECT_TRUE(passes_gltf_validator(out));
-  const tinygltf::Model one = load(out);
-  ASSERT_EQ(one.meshes.size(), 1u);
-  EXPECT_EQ(one.accessors.at(one.meshes[0].primitives.at(0).indices).componentType,
-            TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
+  ASSERT_TRUE(write_glb(soup, out, options_for(soup)).empty());  // a small building
+  const tinygltf::Model small = load(out);
+  for (const tinygltf::Primitive& p : small.meshes.at(0).primitives)
+    EXPECT_EQ(small.accessors.at(p.indices).componentType, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
 }
 
 TEST_F(GlbTest, EmbedsPngTexturesAsPng) {

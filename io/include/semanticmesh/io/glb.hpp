@@ -36,13 +36,16 @@ struct GlbOptions {
 
 // Writes `path` through "<path>.part", renamed when complete: all or nothing.
 //
-// Layout: the scene's root node (named building_id) has one child node per semantic group
-// present (named like the OBJ group, e.g. window_0007, in group order; faces without a
-// group form a last one, "unclassified"), whose mesh has one primitive per material.
+// Layout: the scene's one node (named building_id) holds one mesh with one primitive per
+// material (faces without a material first), each a single draw call in a client. The
+// semantic groups present are its features (named like the OBJ group, e.g. window_0007,
+// in group order; faces without a group form a last one, "unclassified"): rows of the
+// property table, and for plain glTF readers the mesh's extras `features` (the same
+// {class, component_id, building_id, component} at each feature id).
 // Positions are float32 enu_rotation * (p - enu_origin_local) in glTF's y-up axes
 // (x east, y up, z south), as 3D Tiles expects of glTF content: a tile whose transform
 // is the ENU -> ECEF frame at the anchor places them. Vertices are split per unique
-// (position, texture coordinate, normal) corner within a primitive; normals come from
+// (position, texture coordinate, normal, group) corner within a primitive; normals come from
 // the soup where its corners have them, else are area-weighted face normals averaged per
 // (group, position) - sharp between groups, smooth within one. v is flipped (glTF's
 // texture origin is the top left). Feature id = the group's index among the groups
