@@ -43,8 +43,8 @@ struct OsgbReadOptions {
   std::optional<int> lod;
   // Each file is first read by OSG in a worker process: OSG's osgb plugin crashes, loops
   // or exhausts memory on some corrupt files, which makes those an error naming the file
-  // instead of the end of the process. Costs a second parse (bench_tile_read: about half
-  // the reading rate); false for trusted files.
+  // instead of the end of the process. Costs a second parse (bench_tile_read: 0.196 M
+  // faces/s against 0.335 M without); false for trusted files.
   bool trial_process = true;
 };
 
