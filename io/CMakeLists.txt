@@ -40,6 +40,7 @@ semanticmesh_module(io
   src/osgb.cpp
   src/gltf_decompress.cpp
   src/gltf_images.cpp
+  src/gltf_features.cpp
   src/gltf_reader.cpp
   src/tiles3d_tree.cpp
   src/tiles3d_content.cpp

@@ -103,6 +103,15 @@ Diagnostics check_input(const MeshSoup& soup, const fs::path& path, const GlbOpt
     check_utf8(diags, path, "group name", g.name);
   for (const auto& [group, component] : options.component_of_group)
     check_utf8(diags, path, "the component of group '" + printable(group) + "'", component);
+  if (!options.group_features.empty() && options.group_features.size() != soup.groups.size()) {
+    diags.error(path.string(), 0,
+                std::to_string(options.group_features.size()) + " group features for " +
+                    std::to_string(soup.groups.size()) + " groups: one each, or none");
+  }
+  for (const GlbGroupFeature& f : options.group_features) {
+    check_utf8(diags, path, "a feature's building id", f.building_id);
+    check_utf8(diags, path, "a feature's component", f.component);
+  }
   for (const Material& m : soup.materials) {
     check_utf8(diags, path, "material name", m.name);
     check_utf8(diags, path, "the texture of material '" + printable(m.name) + "'", m.texture);
@@ -186,8 +195,7 @@ tinygltf::Model build_model(const MeshSoup& soup, const GlbOptions& options,
   model.asset.version = "2.0";
   model.asset.generator = "SemanticMesh";
   model.extensionsUsed = {"EXT_mesh_features", "EXT_structural_metadata"};
-  model.extensions["EXT_structural_metadata"] =
-      detail::structural_metadata(model, features, options.building_id);
+  model.extensions["EXT_structural_metadata"] = detail::structural_metadata(model, features);
 
   const detail::GlbMaterials materials = detail::append_materials(model, soup, diags);
   const std::vector<GlbPrimitive> primitives =
@@ -222,7 +230,7 @@ tinygltf::Model build_model(const MeshSoup& soup, const GlbOptions& options,
   }
   tinygltf::Value::Array feature_extras;
   for (const detail::GlbFeature& f : features.features)
-    feature_extras.push_back(detail::feature_extras(f, options.building_id));
+    feature_extras.push_back(detail::feature_extras(f));
   mesh.extras = tinygltf::Value(Object{{"features", tinygltf::Value(std::move(feature_extras))}});
   model.meshes.push_back(std::move(mesh));
   tinygltf::Node root;

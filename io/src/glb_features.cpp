@@ -108,6 +108,13 @@ std::string_view semantic_enum_name(SemanticClass c) {
   return enum_value(c).name;
 }
 
+std::optional<SemanticClass> semantic_of_enum_value(int value) {
+  for (const EnumValue& e : kSemanticEnum) {
+    if (e.value == value) return e.semantic;
+  }
+  return std::nullopt;
+}
+
 GlbFeatures collect_features(const MeshSoup& soup, const GlbOptions& options) {
   GlbFeatures out;
   std::vector<bool> used(soup.groups.size(), false);
@@ -126,9 +133,15 @@ GlbFeatures collect_features(const MeshSoup& soup, const GlbOptions& options) {
     f.semantic = group.semantic;
     // A nameless group would give an empty id and node name: call it by its class.
     f.component_id = group.name.empty() ? std::string(short_name(group.semantic)) : group.name;
-    if (auto it = options.component_of_group.find(group.name);
-        it != options.component_of_group.end())
-      f.component = it->second;
+    if (!options.group_features.empty()) {
+      f.building_id = options.group_features[g].building_id;
+      f.component = options.group_features[g].component;
+    } else {
+      f.building_id = options.building_id;
+      if (auto it = options.component_of_group.find(group.name);
+          it != options.component_of_group.end())
+        f.component = it->second;
+    }
     feature_of_group[g] = static_cast<int32_t>(out.features.size());
     out.features.push_back(std::move(f));
   }
@@ -136,6 +149,7 @@ GlbFeatures collect_features(const MeshSoup& soup, const GlbOptions& options) {
   if (ungrouped) {
     GlbFeature f;
     f.component_id = std::string(short_name(SemanticClass::Unclassified));
+    f.building_id = options.building_id;
     out.features.push_back(std::move(f));
   }
   out.of_face.reserve(soup.face_group.size());
@@ -144,15 +158,14 @@ GlbFeatures collect_features(const MeshSoup& soup, const GlbOptions& options) {
   return out;
 }
 
-tinygltf::Value structural_metadata(tinygltf::Model& model, const GlbFeatures& features,
-                                    const std::string& building_id) {
+tinygltf::Value structural_metadata(tinygltf::Model& model, const GlbFeatures& features) {
   std::vector<uint8_t> semantic;
   std::vector<std::string> component_id, building, component;
   bool any_component = false;
   for (const GlbFeature& f : features.features) {
     semantic.push_back(static_cast<uint8_t>(enum_value(f.semantic).value));
     component_id.push_back(f.component_id);
-    building.push_back(building_id);
+    building.push_back(f.building_id);
     component.push_back(f.component);
     any_component = any_component || !f.component.empty();
   }
@@ -173,10 +186,10 @@ tinygltf::Value structural_metadata(tinygltf::Model& model, const GlbFeatures& f
              {"propertyTables", tinygltf::Value(Array{tinygltf::Value(std::move(table))})}});
 }
 
-tinygltf::Value feature_extras(const GlbFeature& feature, const std::string& building_id) {
+tinygltf::Value feature_extras(const GlbFeature& feature) {
   return tinygltf::Value(Object{{"class", str(semantic_enum_name(feature.semantic))},
                                 {"component_id", str(feature.component_id)},
-                                {"building_id", str(building_id)},
+                                {"building_id", str(feature.building_id)},
                                 {"component", str(feature.component)}});
 }
 

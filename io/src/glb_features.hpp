@@ -6,6 +6,7 @@
 #include <tiny_gltf.h>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -19,6 +20,7 @@ struct GlbFeature {
   SemanticClass semantic = SemanticClass::Unclassified;
   std::string component_id;  // the group name (node name too)
   std::string component;     // library component name, empty for surfaces
+  std::string building_id;
 };
 
 struct GlbFeatures {
@@ -32,12 +34,15 @@ GlbFeatures collect_features(const MeshSoup& soup, const GlbOptions& options);
 // The name of a class in the schema's "Semantic" enum: "Wall", "Window", "Balcony", ...
 std::string_view semantic_enum_name(SemanticClass c);
 
+// The class whose enum value that is (semantic_enum_name's inverse by value); nothing
+// for a value the schema does not have.
+std::optional<SemanticClass> semantic_of_enum_value(int value);
+
 // The root EXT_structural_metadata object (schema + one property table, its columns
 // appended to the buffer as 8-byte aligned views) for the features.
-tinygltf::Value structural_metadata(tinygltf::Model& model, const GlbFeatures& features,
-                                    const std::string& building_id);
+tinygltf::Value structural_metadata(tinygltf::Model& model, const GlbFeatures& features);
 
 // {class, component_id, building_id, component}: the same facts as node extras.
-tinygltf::Value feature_extras(const GlbFeature& feature, const std::string& building_id);
+tinygltf::Value feature_extras(const GlbFeature& feature);
 
 }  // namespace semanticmesh::io::detail

@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include "gltf_features.hpp"
 #include "gltf_images.hpp"
 #include "semanticmesh/io/tiles3d.hpp"
 
@@ -177,6 +178,25 @@ class SoupBuilder {
     path.erase(index);
   }
 
+  // The building_part rows as the soup's groups; false (said) when the table is corrupt.
+  bool read_features(std::vector<GlbGroupFeature>& features) {
+    std::string problem;
+    const auto rows = read_building_parts(model_, problem);
+    if (!problem.empty()) {
+      error("EXT_structural_metadata: " + problem);
+      return false;
+    }
+    if (!rows) return true;
+    for (const BuildingPartRow& row : *rows) {
+      SemanticGroup g = parse_group_name(row.component_id);
+      g.semantic = row.semantic;
+      soup_.groups.push_back(std::move(g));
+      features.push_back(row.feature);
+    }
+    with_features_ = true;
+    return true;
+  }
+
   MeshSoup take() { return std::move(soup_); }
   bool failed() const { return failed_; }
 
@@ -270,6 +290,14 @@ class SoupBuilder {
     const size_t count = xyz.size() / 3;
     if (has_uv && uv.size() / 2 != count)
       return error(who + ": TEXCOORD count differs from POSITION");
+    std::vector<double> feature_ids;
+    const auto feature = prim.attributes.find("_FEATURE_ID_0");
+    if (with_features_ && feature != prim.attributes.end()) {
+      if (!read_accessor(model_, feature->second, 1, feature_ids, problem))
+        return error(who + ": " + problem);
+      if (feature_ids.size() != count)
+        return error(who + ": _FEATURE_ID_0 count differs from POSITION");
+    }
     std::vector<uint32_t> corners;
     if (prim.indices >= 0) {
       if (!read_accessor(model_, prim.indices, 1, index_values, problem))
@@ -317,7 +345,11 @@ class SoupBuilder {
       const Tri t{base + int32_t(a), base + int32_t(b), base + int32_t(c)};
       const Tri tuv = has_uv ? Tri{uv_base + int32_t(a), uv_base + int32_t(b), uv_base + int32_t(c)}
                              : Tri{kNone, kNone, kNone};
-      soup_.add_triangle(t, mat, kNone, tuv);
+      int32_t group = kNone;
+      if (!feature_ids.empty() && feature_ids[a] >= 0 &&
+          feature_ids[a] < static_cast<double>(soup_.groups.size()))
+        group = static_cast<int32_t>(feature_ids[a]);
+      soup_.add_triangle(t, mat, group, tuv);
     };
     if (prim.mode == TINYGLTF_MODE_TRIANGLES) {
       for (size_t i = 0; i + 2 < corners.size(); i += 3)
@@ -343,14 +375,16 @@ class SoupBuilder {
   std::map<int, int32_t> materials_;  // glTF material -> soup material
   std::map<int, GltfImage> images_;   // glTF image -> its bytes, shared by materials
   std::set<std::string> names_;
+  bool with_features_ = false;
   bool failed_ = false;
 };
 
 }  // namespace
 
 MeshSoup gltf_to_soup(const tinygltf::Model& model, const Vec3& center, const fs::path& file,
-                      Diagnostics& d) {
+                      Diagnostics& d, std::vector<GlbGroupFeature>* features) {
   SoupBuilder builder(model, center, file, d);
+  if (features && !builder.read_features(*features)) return builder.take();
   std::vector<int> roots;
   const int scene = model.defaultScene >= 0 ? model.defaultScene : model.scenes.empty() ? -1 : 0;
   if (scene >= 0 && static_cast<size_t>(scene) < model.scenes.size()) {

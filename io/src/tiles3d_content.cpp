@@ -96,9 +96,9 @@ bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, in
   return true;
 }
 
-}  // namespace
-
-Result<MeshSoup> parse_tiles3d_content(std::string_view bytes, const fs::path& file) {
+// parse_tiles3d_content, and with `features` the building parts (gltf_to_soup).
+Result<MeshSoup> parse_content(std::string_view bytes, const fs::path& file,
+                               std::vector<GlbGroupFeature>* features) {
   const std::string name = file.string();
   if (bytes.size() >= 4) {
     const std::string_view magic = bytes.substr(0, 4);
@@ -146,13 +146,30 @@ Result<MeshSoup> parse_tiles3d_content(std::string_view bytes, const fs::path& f
         if (c.Get(k).IsNumber()) center[k] += c.Get(k).GetNumberAsDouble();
       }
     }
-    MeshSoup soup = detail::gltf_to_soup(model, center, file, d);
+    MeshSoup soup = detail::gltf_to_soup(model, center, file, d, features);
     merge_identical_positions(soup);  // glTF's vertex per position and texcoord
     return make_result(std::move(soup), std::move(d));
   } catch (const std::exception& e) {
     // No exception leaves io: allocation failures and the JSON libraries' own throws.
     return make_error<MeshSoup>(name, 0, std::string("cannot read the content: ") + e.what());
   }
+}
+
+}  // namespace
+
+Result<MeshSoup> parse_tiles3d_content(std::string_view bytes, const fs::path& file) {
+  return parse_content(bytes, file, nullptr);
+}
+
+Result<GlbContent> read_glb(const fs::path& path) {
+  Result<detail::MappedFile> file = detail::MappedFile::open(path);
+  if (!file) return {std::nullopt, std::move(file.diagnostics)};
+  GlbContent out;
+  Result<MeshSoup> soup = parse_content(file->bytes(), path, &out.group_features);
+  if (!soup) return {std::nullopt, std::move(soup.diagnostics)};
+  if (soup.diagnostics.has_errors()) return {std::nullopt, std::move(soup.diagnostics)};
+  out.soup = std::move(*soup);
+  return make_result(std::move(out), std::move(soup.diagnostics));
 }
 
 Result<MeshSoup> read_tiles3d_content(const Tiles3dContent& content) {

@@ -10,6 +10,7 @@
 
 #include "gltf_validator.hpp"
 #include "io_test_helpers.hpp"
+#include "semanticmesh/core/soup_edit.hpp"
 #include "semanticmesh/io/glb.hpp"
 #include "semanticmesh/io/jpeg.hpp"
 #include "test_support.hpp"
@@ -614,6 +615,47 @@ TEST_F(GlbTest, FarFromTheAnchorIsAWarning) {
   EXPECT_FALSE(d.has_errors());
   EXPECT_TRUE(has_warning(d, out.string(), 0,
                           "m from the ENU anchor, where float32 keeps less than a millimetre"));
+}
+
+// What a level of detail is made from: a written GLB read back, its features the groups.
+TEST_F(GlbTest, ReadsBackItsFeaturesAsGroups) {
+  // Two buildings' groups in one content, one name in both (each building has its wall).
+  const int32_t other_wall = static_cast<int32_t>(soup.groups.size());
+  soup.groups.push_back(soup.groups[soup.group_index("wall")]);
+  soup.face_group[1] = other_wall;
+  options.group_features = {{"B042", ""}, {"B042", "window"}, {"B043", ""}};
+  ASSERT_FALSE(write_glb(soup, out, options).has_errors());
+  EXPECT_TRUE(passes_gltf_validator(out));
+
+  const Result<GlbContent> back = read_glb(out);
+  ASSERT_TRUE(back.ok()) << format(back.diagnostics.items().front());
+  const MeshSoup& s = back->soup;
+  ASSERT_EQ(s.groups.size(), 3u);
+  EXPECT_EQ(s.groups[0].name, "wall");
+  EXPECT_EQ(s.groups[0].semantic, SemanticClass::WallSurface);
+  EXPECT_EQ(s.groups[1].name, "window_0001");
+  EXPECT_EQ(s.groups[1].semantic, SemanticClass::Window);
+  EXPECT_EQ(s.groups[1].instance, 1);
+  EXPECT_EQ(s.groups[2].name, "wall");
+  EXPECT_EQ(back->group_features,
+            (std::vector<GlbGroupFeature>{{"B042", ""}, {"B042", "window"}, {"B043", ""}}));
+  // Every face back in its own group, with as much area (primitives reorder faces).
+  ASSERT_EQ(s.face_count(), soup.face_count());
+  std::vector<double> area(3, 0.0), expected(3, 0.0);
+  for (size_t f = 0; f < soup.face_count(); ++f) {
+    ASSERT_NE(s.face_group[f], kNone);
+    area[s.face_group[f]] += triangle_area(s, f);
+    expected[soup.face_group[f]] += triangle_area(soup, f);
+  }
+  for (int g = 0; g < 3; ++g)
+    EXPECT_NEAR(area[g], expected[g], 1e-3 * expected[g]) << g;  // enu_rotation scales a little
+}
+
+TEST_F(GlbTest, GroupFeaturesMustBeOnePerGroup) {
+  options.group_features = {{"B042", ""}};
+  const Diagnostics d = write_glb(soup, out, options);
+  EXPECT_TRUE(has_error(d, out.string(), 0, "1 group features for 2 groups: one each, or none"));
+  EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace

@@ -11,11 +11,21 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "semanticmesh/core/diagnostics.hpp"
 #include "semanticmesh/core/mesh_soup.hpp"
 
 namespace semanticmesh::io {
+
+// What a feature of a GLB is beyond its group: the building it belongs to and the
+// library component it is an instance of ("" for a surface).
+struct GlbGroupFeature {
+  std::string building_id;
+  std::string component;
+
+  bool operator==(const GlbGroupFeature&) const = default;
+};
 
 struct GlbOptions {
   std::string building_id;  // required: every feature names its building
@@ -32,6 +42,11 @@ struct GlbOptions {
   // Group name -> library component name ("window_0007" -> "window"); groups not listed
   // (surfaces) get an empty `component`.
   std::map<std::string, std::string> component_of_group;
+  // Per soup group, when not empty (one entry per group): the building and library
+  // component of its feature, for content that merges several buildings (a level of
+  // detail, whose groups may share names). Overrides building_id and component_of_group
+  // for the features; building_id still names the mesh, node and scene.
+  std::vector<GlbGroupFeature> group_features;
 };
 
 // Writes `path` through "<path>.part", renamed when complete: all or nothing.
@@ -60,5 +75,18 @@ struct GlbOptions {
 // the millimetre).
 Diagnostics write_glb(const MeshSoup& soup, const std::filesystem::path& path,
                       const GlbOptions& options);
+
+// A GLB read back with its features - one this writer wrote, to make a coarser level
+// of detail from: soup group g is feature g (named by its component_id, of its
+// semantic class) and group_features[g] its building and component. Positions are in
+// the GLB's own frame, y-up turned back to z-up (as parse_tiles3d_content gives them),
+// texture images embedded (texture_bytes), bit-identical positions welded. A GLB
+// without SemanticMesh's property table reads without groups. Errors: those of
+// parse_tiles3d_content, and a corrupt property table.
+struct GlbContent {
+  MeshSoup soup;
+  std::vector<GlbGroupFeature> group_features;
+};
+Result<GlbContent> read_glb(const std::filesystem::path& path);
 
 }  // namespace semanticmesh::io
