@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
+#include <set>
 
 #include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/tiling/enu_anchor.hpp"
@@ -357,6 +359,174 @@ TEST(TileTree, BadContentsAreErrors) {
   EXPECT_TRUE(testing::has_error(r.diagnostics, "", 0,
                                  "content 2 'remainder/Tile_+000_+000.glb': a number in its box, "
                                  "transform or error is not finite"));
+}
+
+// Planned positions: 7 x 5 lots on a 32 m grid and two remainder tiles.
+std::vector<PlannedContent> planned_district() {
+  std::vector<PlannedContent> out;
+  for (const TileContent& c : district(7, 5)) {
+    PlannedContent p;
+    p.uri = c.uri;
+    p.x = c.transform[12];  // any plane will do for the plan: ECEF x, y here
+    p.y = c.transform[13];
+    out.push_back(p);
+  }
+  return out;
+}
+
+TEST(TilePlan, EveryContentHangsFromOneTileOfAtMostTheLimit) {
+  TileTreeOptions options;
+  options.max_leaves_per_tile = 4;
+  Result<TilePlan> plan = plan_tile_tree(planned_district(), options);
+  ASSERT_TRUE(plan.ok());
+  ASSERT_EQ(plan->contents.size(), 37u);
+  std::vector<int> seen(37, 0);
+  std::set<std::string> names;
+  for (size_t n = 0; n < plan->nodes.size(); ++n) {
+    const TilePlanNode& t = plan->nodes[n];
+    EXPECT_TRUE(names.insert(t.name).second) << t.name;
+    EXPECT_LE(t.contents.size(), 4u) << t.name;
+    EXPECT_GE(t.contents.size() + t.children.size(), 2u) << t.name;  // no chains
+    for (size_t k : t.contents) {
+      ++seen[k];
+      EXPECT_EQ(plan->node_of_content[k], static_cast<int>(n));
+    }
+    for (size_t c : t.children) {
+      EXPECT_GT(c, n);  // parents first
+      EXPECT_EQ(plan->nodes[c].parent, static_cast<int>(n));
+      EXPECT_EQ(plan->nodes[c].name.rfind(t.name, 0), 0u) << plan->nodes[c].name;
+    }
+  }
+  EXPECT_EQ(plan->nodes[0].name, "r");
+  EXPECT_EQ(plan->nodes[0].parent, -1);
+  for (int k = 0; k < 37; ++k)
+    EXPECT_EQ(seen[k], 1) << k;
+  EXPECT_GT(plan->nodes.size(), 9u);  // 37 contents, 4 a tile: a real hierarchy
+}
+
+TEST(TilePlan, TheOrderOfTheContentsDoesNotMatter) {
+  std::vector<PlannedContent> contents = planned_district();
+  Result<TilePlan> a = plan_tile_tree(contents);
+  std::reverse(contents.begin(), contents.end());
+  Result<TilePlan> b = plan_tile_tree(contents);
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_EQ(a->nodes.size(), b->nodes.size());
+  for (size_t n = 0; n < a->nodes.size(); ++n) {
+    EXPECT_EQ(a->nodes[n].name, b->nodes[n].name);
+    EXPECT_EQ(a->nodes[n].contents, b->nodes[n].contents);
+    EXPECT_EQ(a->nodes[n].children, b->nodes[n].children);
+  }
+}
+
+TEST(TilePlan, BadContentsAreErrors) {
+  EXPECT_TRUE(testing::has_error(plan_tile_tree({}).diagnostics, "", 0, "at least one content"));
+  EXPECT_TRUE(testing::has_error(plan_tile_tree({{"a.glb", 0, 0}, {"a.glb", 1, 1}}).diagnostics, "",
+                                 0, "content 'a.glb': uri repeated"));
+  EXPECT_TRUE(testing::has_error(plan_tile_tree({{"a.glb", std::nan(""), 0}}).diagnostics, "", 0,
+                                 "content 'a.glb': its planned position is not finite"));
+}
+
+// Every inner tile given a content (a level of detail at its first content's place), and
+// one building not written.
+TEST(TileTree, LevelsOfDetailReplaceTheirChildrenInTheirOwnFrames) {
+  const std::vector<TileContent> contents = district(7, 5);
+  TileTreeOptions options;
+  options.max_leaves_per_tile = 4;
+  Result<TilePlan> plan = plan_tile_tree(planned_district(), options);
+  ASSERT_TRUE(plan.ok());
+  std::map<std::string, TileContent> leaves;
+  for (const TileContent& c : contents)
+    leaves.emplace(c.uri, c);
+  leaves.erase("buildings/b100.glb");
+  std::vector<std::optional<TileContent>> levels(plan->nodes.size());
+  std::map<std::string, double> error_of;
+  for (size_t n = 0; n < plan->nodes.size(); ++n) {
+    // Coarser towards the root: the error grows with the tile's depth from the leaves.
+    TileContent c = contents[n % contents.size()];
+    c.uri = "lod/" + plan->nodes[n].name + ".glb";
+    c.geometric_error = 10.0 / static_cast<double>(plan->nodes[n].name.size());
+    error_of[c.uri] = c.geometric_error;
+    levels[n] = c;
+  }
+  Result<TilesetNode> root = build_tile_tree(*plan, leaves, levels);
+  ASSERT_TRUE(root.ok());
+  size_t leaves_seen = 0, levels_seen = 0;
+  std::map<std::string, const TileContent*> by_uri;
+  for (const auto& [uri, c] : leaves)
+    by_uri[uri] = &c;
+  for (const auto& c : levels)
+    by_uri[c->uri] = &*c;
+  // Transforms compound down the tree: each content lands where its own frame says.
+  std::function<void(const TilesetNode&, const std::array<double, 16>&)> walk =
+      [&](const TilesetNode& t, const std::array<double, 16>& above) {
+        std::array<double, 16> frame = above;
+        if (t.transform) {
+          for (int col = 0; col < 4; ++col) {
+            for (int row = 0; row < 4; ++row) {
+              double v = 0;
+              for (int k = 0; k < 4; ++k)
+                v += above[k * 4 + row] * (*t.transform)[col * 4 + k];
+              frame[col * 4 + row] = v;
+            }
+          }
+        }
+        ASSERT_FALSE(t.content_uri.empty());
+        const TileContent& c = *by_uri.at(t.content_uri);
+        for (int k = 0; k < 16; ++k)
+          EXPECT_NEAR(frame[k], c.transform[k], 1e-6 * std::max(1.0, std::abs(c.transform[k])));
+        if (t.children.empty()) {
+          ++leaves_seen;
+          EXPECT_EQ(t.geometric_error, c.geometric_error);
+        } else {
+          ++levels_seen;
+          EXPECT_EQ(t.refine, TileRefine::Replace);
+          EXPECT_GE(t.geometric_error, error_of.at(t.content_uri));
+          for (const TilesetNode& child : t.children)
+            EXPECT_LE(child.geometric_error, t.geometric_error);
+        }
+        for (const TilesetNode& child : t.children)
+          walk(child, frame);
+      };
+  walk(*root, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1});
+  EXPECT_EQ(leaves_seen, 36u);  // b100 left out
+  EXPECT_EQ(levels_seen, plan->nodes.size());
+  EXPECT_GE(tileset_geometric_error(*root), root->geometric_error);
+}
+
+TEST(TileTree, TilesWithNothingUnderThemAreLeftOut) {
+  TileTreeOptions options;
+  options.max_leaves_per_tile = 4;
+  Result<TilePlan> plan = plan_tile_tree(planned_district(), options);
+  ASSERT_TRUE(plan.ok());
+  // Only the contents of the first inner tile that has some, and no levels.
+  std::map<std::string, TileContent> leaves;
+  const std::vector<TileContent> contents = district(7, 5);
+  size_t kept_node = 0;
+  for (size_t n = 1; n < plan->nodes.size() && kept_node == 0; ++n) {
+    if (!plan->nodes[n].contents.empty() && plan->nodes[n].children.empty()) kept_node = n;
+  }
+  ASSERT_NE(kept_node, 0u);
+  for (size_t k : plan->nodes[kept_node].contents) {
+    for (const TileContent& c : contents) {
+      if (c.uri == plan->contents[k].uri) leaves.emplace(c.uri, c);
+    }
+  }
+  Result<TilesetNode> root =
+      build_tile_tree(*plan, leaves, std::vector<std::optional<TileContent>>(plan->nodes.size()));
+  ASSERT_TRUE(root.ok());
+  size_t count = 0;
+  std::function<void(const TilesetNode&)> walk = [&](const TilesetNode& t) {
+    if (t.children.empty()) ++count;
+    EXPECT_TRUE(!t.children.empty() || !t.content_uri.empty());
+    for (const TilesetNode& c : t.children)
+      walk(c);
+  };
+  walk(*root);
+  EXPECT_EQ(count, leaves.size());
+  EXPECT_TRUE(testing::has_error(
+      build_tile_tree(*plan, {}, std::vector<std::optional<TileContent>>(plan->nodes.size()))
+          .diagnostics,
+      "", 0, "none of the planned contents was written"));
 }
 
 }  // namespace
