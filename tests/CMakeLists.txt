@@ -81,6 +81,7 @@ semanticmesh_test(test_tiling
   SOURCES tiling/test_geodesy.cpp tiling/test_vertical_datum.cpp tiling/test_footprint_index.cpp
           tiling/test_split.cpp
           tiling/test_tile_tree.cpp tiling/test_tile_grid.cpp tiling/test_split_district.cpp
+          tiling/test_lod_simplify.cpp
   LIBS semanticmesh::tiling semanticmesh::io semanticmesh::synth semanticmesh::fusion)
 target_include_directories(test_tiling PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(test_tiling PRIVATE ${GeographicLib_LIBRARIES} GDAL::GDAL)  # PROJ as the reference

@@ -6,6 +6,7 @@ semanticmesh_module(tiling
   src/vertical_datum.cpp
   src/enu_anchor.cpp
   src/tile_tree.cpp
+  src/lod_simplify.cpp
   src/footprint_index.cpp
   src/seam_weld.cpp
   src/split.cpp
@@ -14,5 +15,5 @@ semanticmesh_module(tiling
 )
 target_link_libraries(semanticmesh_tiling
   PUBLIC semanticmesh::core
-  PRIVATE GDAL::GDAL ${GeographicLib_LIBRARIES})
+  PRIVATE GDAL::GDAL ${GeographicLib_LIBRARIES} meshoptimizer::meshoptimizer)
 target_include_directories(semanticmesh_tiling PRIVATE ${GeographicLib_INCLUDE_DIRS})
