@@ -1,6 +1,7 @@
 #include "semanticmesh/io/jpeg.hpp"
 
 #include <stb/stb_image.h>
+#include <stb/stb_image_resize.h>
 #include <stb/stb_image_write.h>
 
 #include <limits>
@@ -77,14 +78,17 @@ const char* image_kind(std::string_view bytes, std::string& problem) {
 }  // namespace
 
 Result<ImageRgb> read_image(const fs::path& path) {
-  const std::string file = path.string();
   Result<std::string> bytes = detail::read_file_bytes(path);
   if (!bytes) return {std::nullopt, std::move(bytes.diagnostics)};
+  return decode_image(*bytes, path.string());
+}
+
+Result<ImageRgb> decode_image(std::string_view bytes, const std::string& file) {
   std::string problem;
-  const char* kind = image_kind(*bytes, problem);
+  const char* kind = image_kind(bytes, problem);
   if (!kind) return make_error<ImageRgb>(file, 0, std::move(problem));
-  const auto* data = reinterpret_cast<const stbi_uc*>(bytes->data());
-  const int size = static_cast<int>(bytes->size());
+  const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
+  const int size = static_cast<int>(bytes.size());
   Diagnostics diags;
   int w = 0, h = 0, channels = 0;
   const bool header_ok = stbi_info_from_memory(data, size, &w, &h, &channels);
@@ -104,6 +108,16 @@ Result<ImageRgb> read_image(const fs::path& path) {
   ImageRgb image(w, h);
   std::copy(pixels.get(), pixels.get() + image.pixels.size(), image.pixels.begin());
   return make_result(std::move(image), std::move(diags));
+}
+
+ImageRgb resize_image(const ImageRgb& image, int width, int height) {
+  ImageRgb out(std::max(width, 1), std::max(height, 1));
+  if (image.width <= 0 || image.height <= 0) return out;
+  // sRGB-aware filtering (stb's default Mitchell/cubic filters for down- and upsampling):
+  // averaging gamma-encoded values would darken fine detail.
+  stbir_resize_uint8_srgb(image.pixels.data(), image.width, image.height, 0, out.pixels.data(),
+                          out.width, out.height, 0, 3, STBIR_ALPHA_CHANNEL_NONE, 0);
+  return out;
 }
 
 std::string image_problem(const fs::path& path) {

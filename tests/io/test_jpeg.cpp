@@ -166,5 +166,37 @@ TEST(Image, ProblemOfBytesInMemory) {
             "not a JPEG or PNG file (textures must be one of the two)");
 }
 
+TEST(ResizeImage, DownscalesInLinearLightKeepingWhatIsWhere) {
+  ImageRgb image(64, 32);
+  for (int y = 0; y < 32; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      uint8_t* p = image.at(x, y);
+      // Left: a fine black-and-white checkerboard; right: pure blue.
+      const bool white = x < 32 && (x + y) % 2 == 0;
+      p[0] = x < 32 ? (white ? 255 : 0) : 0;
+      p[1] = p[0];
+      p[2] = x < 32 ? p[0] : 255;
+    }
+  }
+  Result<std::string> jpeg = encode_jpeg(image, "mem", 95);
+  ASSERT_TRUE(jpeg.ok());
+  Result<ImageRgb> decoded = decode_image(*jpeg, "mem");
+  ASSERT_TRUE(decoded.ok());
+  const ImageRgb small = resize_image(image, 16, 8);
+  ASSERT_EQ(small.width, 16);
+  ASSERT_EQ(small.height, 8);
+  ASSERT_EQ(small.pixels.size(), 16u * 8 * 3);
+  // Half the checkerboard's light is white: 50% linear is 188 in sRGB, not 128.
+  const uint8_t* grey = small.at(3, 4);
+  EXPECT_NEAR(grey[0], 188, 6);
+  EXPECT_NEAR(grey[2], 188, 6);
+  const uint8_t* blue = small.at(12, 4);
+  EXPECT_LE(blue[0], 2);
+  EXPECT_GE(blue[2], 253);
+  EXPECT_EQ(resize_image(image, 0, -3).width, 1);  // at least a pixel
+  EXPECT_TRUE(testing::has_error(decode_image("not an image", "mem").diagnostics, "mem", 0,
+                                 "not a JPEG or PNG"));
+}
+
 }  // namespace
 }  // namespace semanticmesh::io

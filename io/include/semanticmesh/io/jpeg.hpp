@@ -25,6 +25,12 @@ Result<std::string> encode_jpeg(const ImageRgb& image, const std::string& displa
 // JPEG or PNG (any bit depth; grey is expanded to RGB). An alpha channel is dropped with
 // a warning. Errors: missing file, another format, a corrupt or truncated file.
 Result<ImageRgb> read_image(const std::filesystem::path& path);
+// The same for an image in memory; `display_name` names it in the diagnostics.
+Result<ImageRgb> decode_image(std::string_view bytes, const std::string& display_name);
+
+// The image resampled to width x height (each at least 1), filtered in linear light
+// (stb_image_resize), as a coarser level of detail's texture.
+ImageRgb resize_image(const ImageRgb& image, int width, int height);
 
 // Whether `path` looks like a whole JPEG or PNG without decoding it (a tile's texture
 // may be 8k x 8k): its header parses and its end marker is there (JPEG EOI, PNG IEND),
