@@ -96,9 +96,36 @@ bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, in
   return true;
 }
 
-// parse_tiles3d_content, and with `features` the building parts (gltf_to_soup).
+// GlbOptions' placement from the default scene's extras, when all of it is there.
+std::optional<GlbAnchor> scene_anchor(const tinygltf::Model& model) {
+  if (model.scenes.empty()) return std::nullopt;
+  const tinygltf::Value& e =
+      model.scenes[model.defaultScene >= 0 && static_cast<size_t>(model.defaultScene) <
+                                                  model.scenes.size()
+                       ? model.defaultScene
+                       : 0]
+          .extras;
+  auto numbers = [&](const char* key, double* out, int n) {
+    const tinygltf::Value& v = e.Get(key);
+    if (!v.IsArray() || v.ArrayLen() != static_cast<size_t>(n)) return false;
+    for (int k = 0; k < n; ++k) {
+      if (!v.Get(k).IsNumber()) return false;
+      out[k] = v.Get(k).GetNumberAsDouble();
+    }
+    return true;
+  };
+  GlbAnchor a;
+  if (!e.IsObject() || !numbers("origin", a.origin.data(), 3) ||
+      !numbers("enu_anchor", a.enu_origin_local.data(), 3) ||
+      !numbers("enu_rotation", a.enu_rotation.data(), 9))
+    return std::nullopt;
+  return a;
+}
+
+// parse_tiles3d_content, and with `content` the building parts (gltf_to_soup) and the
+// writer's anchor.
 Result<MeshSoup> parse_content(std::string_view bytes, const fs::path& file,
-                               std::vector<GlbGroupFeature>* features) {
+                               GlbContent* content) {
   const std::string name = file.string();
   if (bytes.size() >= 4) {
     const std::string_view magic = bytes.substr(0, 4);
@@ -146,7 +173,9 @@ Result<MeshSoup> parse_content(std::string_view bytes, const fs::path& file,
         if (c.Get(k).IsNumber()) center[k] += c.Get(k).GetNumberAsDouble();
       }
     }
-    MeshSoup soup = detail::gltf_to_soup(model, center, file, d, features);
+    MeshSoup soup =
+        detail::gltf_to_soup(model, center, file, d, content ? &content->group_features : nullptr);
+    if (content) content->anchor = scene_anchor(model);
     merge_identical_positions(soup);  // glTF's vertex per position and texcoord
     return make_result(std::move(soup), std::move(d));
   } catch (const std::exception& e) {
@@ -165,7 +194,7 @@ Result<GlbContent> read_glb(const fs::path& path) {
   Result<detail::MappedFile> file = detail::MappedFile::open(path);
   if (!file) return {std::nullopt, std::move(file.diagnostics)};
   GlbContent out;
-  Result<MeshSoup> soup = parse_content(file->bytes(), path, &out.group_features);
+  Result<MeshSoup> soup = parse_content(file->bytes(), path, &out);
   if (!soup) return {std::nullopt, std::move(soup.diagnostics)};
   if (soup.diagnostics.has_errors()) return {std::nullopt, std::move(soup.diagnostics)};
   out.soup = std::move(*soup);

@@ -639,6 +639,11 @@ TEST_F(GlbTest, ReadsBackItsFeaturesAsGroups) {
   EXPECT_EQ(s.groups[2].name, "wall");
   EXPECT_EQ(back->group_features,
             (std::vector<GlbGroupFeature>{{"B042", ""}, {"B042", "window"}, {"B043", ""}}));
+  // The writer's anchor, which takes the positions back to the soup's coordinates.
+  ASSERT_TRUE(back->anchor.has_value());
+  EXPECT_EQ(back->anchor->origin, options.origin);
+  EXPECT_EQ(back->anchor->enu_origin_local, options.enu_origin_local);
+  EXPECT_EQ(back->anchor->enu_rotation, options.enu_rotation);
   // Every face back in its own group, with as much area (primitives reorder faces).
   ASSERT_EQ(s.face_count(), soup.face_count());
   std::vector<double> area(3, 0.0), expected(3, 0.0);

@@ -10,6 +10,7 @@
 #include <array>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -83,9 +84,18 @@ Diagnostics write_glb(const MeshSoup& soup, const std::filesystem::path& path,
 // texture images embedded (texture_bytes), bit-identical positions welded. A GLB
 // without SemanticMesh's property table reads without groups. Errors: those of
 // parse_tiles3d_content, and a corrupt property table.
+struct GlbAnchor {  // GlbOptions' placement, from the scene's extras
+  Vec3 origin{0, 0, 0};
+  Vec3 enu_origin_local{0, 0, 0};
+  std::array<double, 9> enu_rotation{};
+};
 struct GlbContent {
   MeshSoup soup;
   std::vector<GlbGroupFeature> group_features;
+  // Where the writer anchored it: a point p of the soup it was written from is
+  // enu_origin_local + enu_rotation^-1 * (its position here). Nothing when the scene has
+  // no such extras (other software's GLB).
+  std::optional<GlbAnchor> anchor;
 };
 Result<GlbContent> read_glb(const std::filesystem::path& path);
 
