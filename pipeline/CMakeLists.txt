@@ -15,6 +15,8 @@ semanticmesh_module(pipeline
   src/part_state.cpp
   src/part_run.cpp
   src/part_end.cpp
+  src/part_levels.cpp
+  src/levels.cpp
   src/run_job.cpp
   src/inputs_meet.cpp
   src/out_lock.cpp

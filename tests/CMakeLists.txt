@@ -123,7 +123,7 @@ add_executable(test_pipeline
   pipeline/test_run.cpp pipeline/test_bad_run_inputs.cpp pipeline/test_bad_tiles.cpp
   pipeline/test_write_failures.cpp pipeline/test_journal.cpp pipeline/test_shards.cpp
   pipeline/test_district_job.cpp pipeline/test_tile_formats.cpp
-  pipeline/test_bad_tile_formats.cpp pipeline/test_true_heights.cpp)
+  pipeline/test_bad_tile_formats.cpp pipeline/test_true_heights.cpp pipeline/test_levels.cpp)
 target_link_libraries(test_pipeline PRIVATE semanticmesh::pipeline semanticmesh::tiling
   semanticmesh::io nlohmann_json::nlohmann_json test_support GTest::gtest_main)
 target_include_directories(test_pipeline PRIVATE ${CMAKE_SOURCE_DIR}/pipeline/src

@@ -82,7 +82,8 @@ int64_t divisions(double length, double spacing) {
 // three); and the edge midpoints where n is odd (where n is even they are grid points).
 // Edges shared by two faces are sampled by both, each at its face's step.
 template <class Visit>
-void for_each_sample(const MeshSoup& soup, double spacing, Visit&& visit) {
+void for_each_sample(const MeshSoup& soup, double spacing, double vertices_only_below,
+                     Visit&& visit) {
   std::vector<char> seen(soup.positions.size(), 0);
   for (const Tri& t : soup.triangles) {
     if (!finite_face(soup, t)) continue;
@@ -96,6 +97,7 @@ void for_each_sample(const MeshSoup& soup, double spacing, Visit&& visit) {
     const Vec3& p2 = soup.positions[t[2]];
     const double longest = std::sqrt(
         std::max({squared_length(p0, p1), squared_length(p1, p2), squared_length(p2, p0)}));
+    if (longest < vertices_only_below) continue;
     const int64_t n = divisions(longest, spacing);
     const double step = 1.0 / static_cast<double>(n);
     // Edge points as a + s·(b - a), interior ones as p0 + u·(p1 - p0) + v·(p2 - p0): where
@@ -190,10 +192,10 @@ class Surface {
 };
 
 // The largest distance from a sample of `from` to `to` (both non-empty).
-double max_distance(const MeshSoup& from, const Surface& to, double spacing) {
+double max_distance(const MeshSoup& from, const Surface& to, const HausdorffOptions& o) {
   Surface::Hints hints = to.first_hints();
   double worst = 0.0;
-  for_each_sample(from, spacing,
+  for_each_sample(from, o.sample_spacing, o.vertices_only_below,
                   [&](const Point3& p) { worst = std::max(worst, to.squared_distance(p, hints)); });
   return std::sqrt(worst);
 }
@@ -222,15 +224,14 @@ double one_sided_hausdorff(const MeshSoup& a, const MeshSoup& b, const Hausdorff
   if (!has_finite_face(a)) return kInfinity;
   const Surface surface_b(b);
   if (surface_b.empty()) return kInfinity;
-  return max_distance(a, surface_b, options.sample_spacing);
+  return max_distance(a, surface_b, options);
 }
 
 double hausdorff_distance(const MeshSoup& a, const MeshSoup& b, const HausdorffOptions& options) {
   const Surface surface_a(a);
   const Surface surface_b(b);
   if (surface_a.empty() || surface_b.empty()) return kInfinity;
-  return std::max(max_distance(a, surface_b, options.sample_spacing),
-                  max_distance(b, surface_a, options.sample_spacing));
+  return std::max(max_distance(a, surface_b, options), max_distance(b, surface_a, options));
 }
 
 }  // namespace semanticmesh::fusion

@@ -126,6 +126,16 @@ std::string image_problem(const fs::path& path) {
   return image_bytes_problem(file->bytes());
 }
 
+std::optional<std::array<int, 2>> image_dimensions(std::string_view bytes) {
+  std::string problem;
+  if (!image_kind(bytes, problem)) return std::nullopt;
+  int w = 0, h = 0, channels = 0;
+  if (!stbi_info_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()),
+                             static_cast<int>(bytes.size()), &w, &h, &channels))
+    return std::nullopt;
+  return std::array<int, 2>{w, h};
+}
+
 std::string image_bytes_problem(std::string_view bytes) {
   std::string problem;
   const char* kind = image_kind(bytes, problem);

@@ -1,5 +1,6 @@
 #include "semanticmesh/pipeline/glb_output.hpp"
 
+#include "glb_content.hpp"
 #include "semanticmesh/io/glb.hpp"
 #include "semanticmesh/tiling/enu_anchor.hpp"
 
@@ -9,6 +10,17 @@ Result<nlohmann::ordered_json> write_glb_content(
     const tiling::FrameToGlobe& globe, const LocalFrame& tileset_frame, const MeshSoup& soup,
     const Vec3& centre, const std::filesystem::path& out_dir, const std::string& uri,
     const std::string& id, const std::map<std::string, std::string>& component_of_group) {
+  io::GlbOptions g;
+  g.building_id = id;
+  g.component_of_group = component_of_group;
+  return write_glb_content_with(globe, tileset_frame, soup, centre, out_dir, uri, std::move(g));
+}
+
+Result<nlohmann::ordered_json> write_glb_content_with(const tiling::FrameToGlobe& globe,
+                                                      const LocalFrame& tileset_frame,
+                                                      const MeshSoup& soup, const Vec3& centre,
+                                                      const std::filesystem::path& out_dir,
+                                                      const std::string& uri, io::GlbOptions g) {
   const Vec3 origin = soup.frame ? soup.frame->origin : tileset_frame.origin;
   Vec3 in_tileset{};  // the anchor in the tile set's frame, which `globe` maps
   for (int k = 0; k < 3; ++k)
@@ -16,8 +28,6 @@ Result<nlohmann::ordered_json> write_glb_content(
   Result<tiling::EnuAnchor> anchor = tiling::enu_anchor(globe, in_tileset);
   if (!anchor) return {std::nullopt, std::move(anchor.diagnostics)};
   // Mesh metres are grid metres: rotation times the projection's scale (horizontal).
-  io::GlbOptions g;
-  g.building_id = id;
   g.crs_text = to_string(tileset_frame.crs);
   g.origin = origin;
   g.enu_origin_local = centre;
@@ -25,7 +35,6 @@ Result<nlohmann::ordered_json> write_glb_content(
     for (int j = 0; j < 3; ++j)
       g.enu_rotation[3 * i + j] = anchor->rotation[i][j] * (j < 2 ? anchor->scale : 1.0);
   }
-  g.component_of_group = component_of_group;
   const Diagnostics w = io::write_glb(soup, out_dir / uri, g);
   if (w.has_errors()) return {std::nullopt, w};
   Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};

@@ -53,6 +53,7 @@ void note_loss(LoadedTile& t) {
 bool PartRun::set_up() {
   Diagnostics folders = io::create_folders(state_.out("buildings"));
   if (!folders.has_errors()) folders = io::create_folders(state_.out("remainder"));
+  if (!folders.has_errors() && o_.tiles3d) folders = io::create_folders(state_.out("lod"));
   if (folders.has_errors()) {
     state_.say(folders);
     return false;
@@ -63,6 +64,7 @@ bool PartRun::set_up() {
                                 {"block_tiles", part_->partition->block_tiles}}
                  : ordered_json();
   if (!open_journal()) return false;
+  if (o_.tiles3d && !plan_levels_of_detail()) return false;
   // A part's manifest says it finished: gone until this run has.
   std::error_code ec;
   if (part_) fs::remove(state_.out(kShardManifest), ec);
@@ -178,8 +180,14 @@ void PartRun::run_graph() {
                                                                   record(std::move(d));
                                                                   return flow::continue_msg();
                                                                 });
+  flow::function_node<size_t, flow::continue_msg> level(g, flow::unlimited, [this](size_t n) {
+    make_level(n);
+    return flow::continue_msg();
+  });
   limiter_ = &limiter;
   fuse_ = &fuse;
+  level_node_ = &level;
+  send_levels(ready_levels_);  // a resume's, whose children an earlier run wrote
   flow::make_edge(source, limiter);
   flow::make_edge(limiter, load);
   flow::make_edge(load, in_order);
@@ -248,6 +256,13 @@ void PartRun::split(LoadedTile t) {
   load_seconds_ += t.seconds;
   split_seconds_ += seconds_since(t0);
   release(std::move(released), t.tile);
+  if (levels_) {
+    // A remainder split_tile did not settle (the tile unread, or its split threw) has none.
+    const std::string& name = layout_.tiles[t.tile].name;
+    if (!t.skip && selection_.own_tile[t.tile] && !state_.done_tiles.count(name))
+      send_levels(levels_->settle_content("remainder/" + file_stem(name) + ".glb", nullptr));
+    settle_footprints_of(t.tile);
+  }
 }
 
 // A tile's loss costs the buildings on it only: noted before any of them is released.
@@ -289,12 +304,15 @@ std::vector<tiling::SplitBuilding> PartRun::split_tile(LoadedTile& t, Clock::tim
     const Diagnostics w = write_remainder(name, out, rec);
     rec["seconds"] = {{"load", t.seconds}, {"split", seconds_since(t0)}};
     // Not recorded (not written, or the journal line failed): a resume writes it again.
-    if (w.has_errors() || !state_.record({{"type", "tile"}, {"record", rec}})) {
+    const bool recorded = !w.has_errors() && state_.record({{"type", "tile"}, {"record", rec}});
+    if (!recorded) {
       if (w.has_errors()) remove_outputs(state_.out("remainder/" + file_stem(name)));
       std::lock_guard<std::mutex> lock(state_.mutex);
       state_.write_failed = true;
       state_.unwritten_tiles.push_back(name);
     }
+    if (levels_ && recorded && rec.contains("glb"))
+      send_levels(levels_->settle_content(rec["glb"]["uri"].get<std::string>(), &rec["glb"]));
   }
   return std::move(out.released);
 }
@@ -346,6 +364,7 @@ void PartRun::release(std::vector<tiling::SplitBuilding> released, size_t tile) 
     const int32_t f = in_.footprint_of_id.at(b.id);
     // Another part's building (its pieces here are not all of it), or one done.
     if (!selection_.own_footprint[f] || state_.done_buildings.count(b.id)) continue;
+    if (!released_.empty()) released_[f] = 1;
     jobs.push_back({std::move(b), f, token});
   }
   token->pending = jobs.size() + 1;  // +1: this node's own hold until all are sent
@@ -456,6 +475,12 @@ void PartRun::record(BuildingDone d) {
     progress_->building_done(d.record.components.size());
   } catch (...) {  // the journal line is not there: a resume does it again
     state_.say_internal_error("recording building " + d.record.id);
+    d.record.write_error = "not recorded";
+  }
+  if (levels_) {
+    const bool written = d.record.write_error.empty() && d.record.glb;
+    send_levels(levels_->settle_content("buildings/" + file_stem(d.record.id) + ".glb",
+                                        written ? &*d.record.glb : nullptr));
   }
   if (--d.token->pending == 0) limiter_->decrementer().try_put(flow::continue_msg());
 }

@@ -7,10 +7,12 @@
 #include <oneapi/tbb/flow_graph.h>
 #include <oneapi/tbb/info.h>
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "levels.hpp"
 #include "part_state.hpp"
 #include "parts.hpp"
 #include "progress.hpp"
@@ -85,6 +87,14 @@ class PartRun {
   Diagnostics write_building_glb(BuildingDone& d);
   void record(BuildingDone d);
 
+  // Levels of detail (3D Tiles output; part_levels.cpp): planned up front, each made as
+  // soon as its children are settled - written, or known never to be.
+  bool plan_levels_of_detail();
+  void settle_from_journal(const nlohmann::json& entry);
+  void settle_footprints_of(size_t tile);
+  void send_levels(const std::vector<size_t>& ready);
+  void make_level(size_t node);
+
   // At the end: placements no building took, the report, a part's manifest.
   std::vector<ComponentRecord> placements_without_building(std::vector<std::string>& lost_buildings,
                                                            ordered_json& lost_footprints) const;
@@ -111,6 +121,14 @@ class PartRun {
   oneapi::tbb::enumerable_thread_specific<std::optional<tiling::FrameToGlobe>> globes_;
   flow::limiter_node<TileMsg>* limiter_ = nullptr;
   flow::function_node<BuildingJob, BuildingDone>* fuse_ = nullptr;
+  std::optional<LevelPlan> level_plan_;
+  std::optional<LevelTracker> levels_;
+  std::vector<int> tiles_left_;       // per footprint: its tiles the split node has not passed
+  std::vector<char> released_;        // per footprint: its building went to fusion in this run
+  std::vector<size_t> ready_levels_;  // ready before the graph runs (a resume's)
+  std::map<std::string, nlohmann::json> prior_levels_;  // an earlier run's records, by tile
+  std::vector<char> level_remade_;  // per plan tile: made by this run (not an earlier one's)
+  flow::function_node<size_t, flow::continue_msg>* level_node_ = nullptr;
 };
 
 }  // namespace semanticmesh::pipeline

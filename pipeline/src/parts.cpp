@@ -5,6 +5,7 @@
 #include <tuple>
 
 #include "journal.hpp"
+#include "levels.hpp"
 #include "out_lock.hpp"
 #include "run_job.hpp"
 #include "semanticmesh/core/stopwatch.hpp"
@@ -100,6 +101,7 @@ bool merge_journals(const std::vector<Shard>& shards, const fs::path& out,
                             {"inputs", inputs},
                             {"merged", {{"shards", count}, {"block_tiles", block_tiles}}}};
   o.write(run.dump(-1, ' ', false, json::error_handler_t::replace) + "\n");
+  bool planned = false;
   for (const Shard& s : shards) {
     std::ifstream in(s.dir / "journal.jsonl", std::ios::binary);
     std::string line;
@@ -108,6 +110,8 @@ bool merge_journals(const std::vector<Shard>& shards, const fs::path& out,
       const json e = json::parse(line, nullptr, false);
       if (e.is_discarded() || !e.is_object()) break;
       if (e.value("type", "") == "run") continue;
+      if (e.value("type", "") == "levels" && planned) continue;  // every part's is the same
+      planned = planned || e.value("type", "") == "levels";
       line += '\n';
       o.write(line);
     }
@@ -151,7 +155,7 @@ JobSummary merge_checked(const std::vector<Shard>& shards, const fs::path& out,
   // use are the same file in each), and the tile set's metadata.xml.
   bool write_failed = false;
   for (const Shard& s : shards) {
-    for (const char* sub : {"buildings", "remainder", "textures"}) {
+    for (const char* sub : {"buildings", "remainder", "textures", "lod"}) {
       if (!fs::is_directory(s.dir / sub, ec)) continue;
       for (fs::recursive_directory_iterator it(s.dir / sub, ec), end; !ec && it != end;
            it.increment(ec)) {
@@ -214,8 +218,11 @@ JobSummary merge_checked(const std::vector<Shard>& shards, const fs::path& out,
                      {"shards_wall", shards_wall}};
 
   const std::string formats = first["inputs"].value("formats", "");
+  // The levels of detail over the contents of several shards, which none could make.
+  const bool tiles3d = formats.find("3dtiles") != std::string::npos;
+  const bool levels_failed = tiles3d && !complete_levels(out, events);
   const bool tileset_failed =
-      formats.find("3dtiles") != std::string::npos && !write_tileset_from_journal(out, events);
+      tiles3d && (!write_tileset_from_journal(out, events) || levels_failed);
   const run_report::Totals totals = run_report::write(out, summary, events);
   // A shard's caught exceptions are in no record merge reads: its manifest says them.
   const bool internal_errors = std::any_of(shards.begin(), shards.end(), [](const Shard& s) {

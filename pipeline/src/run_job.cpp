@@ -4,11 +4,13 @@
 
 #include "run_job.hpp"
 
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 
 #include "journal.hpp"
+#include "levels.hpp"
 #include "out_lock.hpp"
 #include "parts.hpp"
 #include "semanticmesh/io/durable_file.hpp"
@@ -21,15 +23,45 @@ namespace fs = std::filesystem;
 
 bool write_tileset_from_journal(const fs::path& out, const JobEvents& events) {
   std::vector<tiling::TileContent> contents;
+  std::optional<nlohmann::json> plan_line;
+  std::map<std::string, tiling::TileContent> levels;  // by tile name; a resume's last
   Journal::for_each(out / "journal.jsonl", [&](const nlohmann::json& e, uint64_t) {
-    if (e.contains("record") && e["record"].contains("glb"))
-      contents.push_back(tile_content(e["record"]["glb"]));
+    const std::string type = e.value("type", "");
+    if (type == "levels" && !plan_line) plan_line = e["plan"];
+    if (!e.contains("record") || !e["record"].contains("glb") || e["record"]["glb"].is_null())
+      return;
+    tiling::TileContent c = tile_content(e["record"]["glb"]);
+    if (type == "level") {
+      c.geometric_error = e["record"]["glb"].value("geometric_error", 0.0);
+      levels[e["record"]["tile"].get<std::string>()] = std::move(c);
+    } else {
+      contents.push_back(std::move(c));
+    }
   });
-  Result<TilesetNode> tree = tiling::build_tile_tree(contents);
+  Result<TilesetNode> tree;
+  if (plan_line) {  // levels of detail: the tree as planned, the levels as made
+    Result<LevelPlan> plan = plan_from_record(*plan_line);
+    events.say(plan.diagnostics);
+    if (!plan) return false;
+    std::map<std::string, tiling::TileContent> leaves;
+    for (tiling::TileContent& c : contents)
+      leaves.emplace(c.uri, std::move(c));
+    std::vector<std::optional<tiling::TileContent>> made(plan->plan.nodes.size());
+    for (size_t n = 0; n < made.size(); ++n) {
+      const auto it = levels.find(plan->plan.nodes[n].name);
+      if (it != levels.end()) made[n] = it->second;
+    }
+    tree = tiling::build_tile_tree(plan->plan, leaves, made);
+  } else {
+    tree = tiling::build_tile_tree(contents);
+  }
   events.say(tree.diagnostics);
-  const Diagnostics w = tree ? io::write_tileset_json(out / "tileset.json", *tree) : Diagnostics{};
+  if (!tree) return false;
+  io::TilesetJsonOptions jo;
+  jo.geometric_error = tiling::tileset_geometric_error(*tree);
+  const Diagnostics w = io::write_tileset_json(out / "tileset.json", *tree, jo);
   events.say(w);
-  return tree && !w.has_errors();
+  return !w.has_errors();
 }
 
 JobSummary ran(const std::string& what, bool complete, const run_report::Totals& totals,

@@ -135,6 +135,25 @@ TEST(Hausdorff, DegenerateFacesAreTheirSegmentsAndPoints) {
   EXPECT_EQ(hausdorff_distance(only_infinite, mixed), kInf);
 }
 
+// A flat 10 m triangle against a tent over it whose ridge rises 1 m: the flat one's
+// corners lie on the tent, its middle does not. Sampled at its vertices only, as a dense
+// mesh is against its simplification, it is at 0; a face longer than the threshold is
+// still sampled whole.
+TEST(Hausdorff, SmallFacesCanBeSampledAtTheirVerticesOnly) {
+  const MeshSoup flat = soup_of({{0, 0, 0}, {10, 0, 0}, {0, 10, 0}}, {{0, 1, 2}});
+  const MeshSoup tent = soup_of({{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {10.0 / 3, 10.0 / 3, 1}},
+                                {{0, 1, 3}, {1, 2, 3}, {2, 0, 3}});
+  HausdorffOptions vertices;
+  vertices.vertices_only_below = 20;  // longer than any edge
+  EXPECT_EQ(one_sided_hausdorff(flat, tent, vertices), 0.0);
+  HausdorffOptions sampled;
+  sampled.sample_spacing = 0.25;
+  const double whole = one_sided_hausdorff(flat, tent, sampled);
+  EXPECT_GT(whole, 0.5);
+  sampled.vertices_only_below = 5;  // the face is longer: sampled as before
+  EXPECT_EQ(one_sided_hausdorff(flat, tent, sampled), whole);
+}
+
 TEST(Hausdorff, EmptyIsInfinitelyFar) {
   const MeshSoup square = testing::grid_soup(1, 1);
   MeshSoup no_faces;

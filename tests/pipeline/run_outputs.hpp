@@ -3,13 +3,24 @@
 // line of a run on a synthetic district, and comparing run outputs - reports and CSVs
 // without their timings, texts that differ shown where they part.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <array>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "test_support.hpp"
@@ -86,6 +97,68 @@ inline nlohmann::json without_timings(nlohmann::json j) {
       v = without_timings(v);
   }
   return j;
+}
+
+// Every content of a tileset.json, by uri: its tile, the tile's transform to ECEF (its
+// own and its ancestors' composed: tile transforms compound down the tree), and whether
+// it is a leaf (a building or a remainder) or a level of detail.
+struct TilesetContent {
+  nlohmann::json tile;
+  std::array<double, 16> to_ecef{};
+  bool leaf = false;
+};
+inline std::map<std::string, TilesetContent> tileset_contents(const nlohmann::json& tileset) {
+  std::map<std::string, TilesetContent> out;
+  std::function<void(const nlohmann::json&, const std::array<double, 16>&)> walk =
+      [&](const nlohmann::json& t, const std::array<double, 16>& above) {
+        std::array<double, 16> m = above;
+        if (t.contains("transform")) {
+          for (int col = 0; col < 4; ++col) {
+            for (int row = 0; row < 4; ++row) {
+              double v = 0;
+              for (int k = 0; k < 4; ++k)
+                v += above[k * 4 + row] * t["transform"][col * 4 + k].get<double>();
+              m[col * 4 + row] = v;
+            }
+          }
+        }
+        if (t.contains("content"))
+          out[t["content"]["uri"].get<std::string>()] = {t, m, !t.contains("children")};
+        if (t.contains("children")) {
+          for (const nlohmann::json& c : t["children"])
+            walk(c, m);
+        }
+      };
+  walk(tileset["root"], {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1});
+  return out;
+}
+
+// Starts `semanticmesh args...`, waits until `journal` holds `lines` lines, kills it with
+// SIGKILL (or lets it be, when it finished before).
+inline void run_and_kill(std::vector<std::string> args, const std::filesystem::path& journal,
+                         size_t lines) {
+  args.insert(args.begin(), SEMANTICMESH_BINARY);
+  std::vector<char*> argv;
+  for (std::string& a : args)
+    argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  int status = 0;
+  while (std::chrono::steady_clock::now() < deadline) {
+    const std::string text = std::filesystem::exists(journal) ? read_text(journal) : "";
+    if (static_cast<size_t>(std::count(text.begin(), text.end(), '\n')) >= lines) break;
+    if (waitpid(pid, &status, WNOHANG) == pid) return;  // finished before the kill point
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
 }
 
 // components.csv without its last column (fuse_seconds).

@@ -133,21 +133,19 @@ TEST(Run, GlbAndTilesetAreValidAndGeoreferenced) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json tileset = json::parse(read_text(dir / "out/tileset.json"));
   EXPECT_EQ(tileset["asset"]["version"], "1.1");
-  // Leaves: one content per building and per remainder tile, each GLB valid.
-  std::map<std::string, json> leaves;
-  std::vector<const json*> stack{&tileset["root"]};
-  while (!stack.empty()) {
-    const json* t = stack.back();
-    stack.pop_back();
-    if (t->contains("content")) leaves[(*t)["content"]["uri"].get<std::string>()] = *t;
-    if (t->contains("children")) {
-      for (const json& c : (*t)["children"])
-        stack.push_back(&c);
-    }
-  }
+  // Leaves: one content per building and per remainder tile; above them the levels of
+  // detail. Each GLB valid.
+  std::map<std::string, testing::TilesetContent> leaves, levels;
+  for (auto& [uri, c] : testing::tileset_contents(tileset))
+    (c.leaf ? leaves : levels)[uri] = c;
   const json report = json::parse(read_text(dir / "out/report.json"));
   EXPECT_EQ(leaves.size(), report["buildings"].size() + report["tiles"].size());
+  EXPECT_GE(levels.size(), 1u);
+  for (const auto& [uri, c] : levels)
+    EXPECT_EQ(uri.rfind("lod/", 0), 0u) << uri;
   for (const auto& [uri, leaf] : leaves)
+    EXPECT_TRUE(io::passes_gltf_validator(dir / "out" / uri)) << uri;
+  for (const auto& [uri, level] : levels)
     EXPECT_TRUE(io::passes_gltf_validator(dir / "out" / uri)) << uri;
   EXPECT_FALSE(fs::exists(dir / "out/buildings/b0001.obj"));  // only what --formats asks
   // Georeferencing: each building tile's ECEF origin, back in the tile set's CRS, lies
@@ -160,8 +158,8 @@ TEST(Run, GlbAndTilesetAreValidAndGeoreferenced) {
   for (const Footprint& f : fps->footprints) {
     const auto it = leaves.find("buildings/" + f.id + ".glb");
     ASSERT_NE(it, leaves.end()) << f.id;
-    const json& m = it->second["transform"];
-    Result<Vec3> p = to_crs->apply({m[12].get<double>(), m[13].get<double>(), m[14].get<double>()});
+    const std::array<double, 16>& m = it->second.to_ecef;
+    Result<Vec3> p = to_crs->apply({m[12], m[13], m[14]});
     ASSERT_TRUE(p.ok());
     // The centroid, relative to the first vertex (UTM coordinates squared lose metres).
     double a = 0, cx = 0, cy = 0;
@@ -222,30 +220,8 @@ TEST(Run, OneThreadAndTwoGiveTheSameBytes) {
 // Starts the run, waits until its journal holds `lines` lines, kills it with SIGKILL.
 void run_and_kill(const fs::path& out, size_t lines) {
   std::vector<std::string> args = run_args(district(), out);
-  args.insert(args.begin(), SEMANTICMESH_BINARY);
   args.insert(args.end(), {"--threads", "2"});
-  std::vector<char*> argv;
-  for (std::string& a : args)
-    argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  int status = 0;
-  while (std::chrono::steady_clock::now() < deadline) {
-    const std::string journal =
-        fs::exists(out / "journal.jsonl") ? read_text(out / "journal.jsonl") : "";
-    if (static_cast<size_t>(std::count(journal.begin(), journal.end(), '\n')) >= lines) break;
-    if (waitpid(pid, &status, WNOHANG) == pid) return;  // finished before the kill point
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, &status, 0);
+  testing::run_and_kill(args, out / "journal.jsonl", lines);
 }
 
 TEST(Run, KilledAtAnyPointAndResumedGivesTheSameOutputs) {

@@ -193,7 +193,15 @@ void expect_same_outputs(const fs::path& a, const fs::path& b) {
     }
     return out;
   };
-  EXPECT_TRUE(lines(a / "journal.jsonl") == lines(b / "journal.jsonl")) << "journal lines differ";
+  const std::multiset<std::string> la = lines(a / "journal.jsonl"), lb = lines(b / "journal.jsonl");
+  std::vector<std::string> only_a, only_b;
+  std::set_difference(la.begin(), la.end(), lb.begin(), lb.end(), std::back_inserter(only_a));
+  std::set_difference(lb.begin(), lb.end(), la.begin(), la.end(), std::back_inserter(only_b));
+  EXPECT_TRUE(only_a.empty() && only_b.empty())
+      << "journal lines differ: " << only_a.size() << " only in " << a
+      << " (first: " << (only_a.empty() ? "" : only_a.front().substr(0, 400)) << "), "
+      << only_b.size() << " only in " << b
+      << " (first: " << (only_b.empty() ? "" : only_b.front().substr(0, 400)) << ")";
 }
 
 const fs::path& one_process_run() {

@@ -23,24 +23,11 @@ using testing::read_text;
 using testing::run_semanticmesh;
 using testing::TempDir;
 
-// Each content's tile transform (ECEF translation), by uri.
+// Each content's tile origin in ECEF (its composed transform's translation), by uri.
 std::map<std::string, Vec3> tile_origins(const fs::path& tileset) {
   std::map<std::string, Vec3> out;
-  const json t = json::parse(read_text(tileset));
-  std::vector<const json*> stack{&t["root"]};
-  while (!stack.empty()) {
-    const json* tile = stack.back();
-    stack.pop_back();
-    if (tile->contains("content") && tile->contains("transform")) {
-      const json& m = (*tile)["transform"];
-      out[(*tile)["content"]["uri"].get<std::string>()] = {m[12].get<double>(), m[13].get<double>(),
-                                                           m[14].get<double>()};
-    }
-    if (tile->contains("children")) {
-      for (const json& c : (*tile)["children"])
-        stack.push_back(&c);
-    }
-  }
+  for (const auto& [uri, c] : testing::tileset_contents(json::parse(read_text(tileset))))
+    out[uri] = {c.to_ecef[12], c.to_ecef[13], c.to_ecef[14]};
   return out;
 }
 

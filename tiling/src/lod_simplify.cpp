@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
-#include <map>
 #include <tuple>
 #include <unordered_map>
 #include <vector>
@@ -69,7 +69,27 @@ struct Corner {
   int32_t texcoord;  // the first texcoord index with this value, or kNone
   int32_t material;
   int32_t group;
-  auto operator<=>(const Corner&) const = default;
+  bool operator==(const Corner&) const = default;
+};
+
+struct CornerHash {
+  size_t operator()(const Corner& c) const {
+    uint64_t h = static_cast<uint32_t>(c.position);
+    h = h * 0x9E3779B97F4A7C15ull + static_cast<uint32_t>(c.texcoord);
+    h = h * 0x9E3779B97F4A7C15ull + static_cast<uint32_t>(c.material);
+    h = h * 0x9E3779B97F4A7C15ull + static_cast<uint32_t>(c.group);
+    return static_cast<size_t>(h ^ (h >> 29));
+  }
+};
+
+struct Vec2Hash {
+  size_t operator()(const Vec2& v) const {
+    uint64_t a = 0, b = 0;
+    std::memcpy(&a, &v[0], 8);
+    std::memcpy(&b, &v[1], 8);
+    const uint64_t h = a * 0x9E3779B97F4A7C15ull ^ (b + 0x632BE59BD9B4E019ull + (a << 6));
+    return static_cast<size_t>(h ^ (h >> 31));
+  }
 };
 
 }  // namespace
@@ -79,12 +99,14 @@ SimplifiedSoup simplify_soup(const MeshSoup& soup, const SimplifyOptions& option
   const std::vector<int32_t> rep =
       weld(soup.positions, options.weld_distance, out.welded_positions);
   // Texture coordinates with equal values are one (readers duplicate them per vertex).
-  std::map<Vec2, int32_t> uv_index;
+  std::unordered_map<Vec2, int32_t, Vec2Hash> uv_index;
+  uv_index.reserve(soup.texcoords.size());
   std::vector<int32_t> uv_rep(soup.texcoords.size());
   for (size_t i = 0; i < soup.texcoords.size(); ++i)
     uv_rep[i] = uv_index.emplace(soup.texcoords[i], static_cast<int32_t>(i)).first->second;
 
-  std::map<Corner, uint32_t> vertex_of;
+  std::unordered_map<Corner, uint32_t, CornerHash> vertex_of;
+  vertex_of.reserve(soup.positions.size() * 2);
   std::vector<Corner> vertices;
   std::vector<uint32_t> indices;
   indices.reserve(3 * soup.face_count());

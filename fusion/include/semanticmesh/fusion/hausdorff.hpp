@@ -30,6 +30,11 @@ struct HausdorffOptions {
   // Metres between surface samples (the longest grid step on a face). Not positive or
   // not finite: vertices and edge midpoints only.
   double sample_spacing = 0.02;
+  // Faces whose longest edge is shorter than this are sampled at their vertices only: a
+  // dense mesh measured against a simplification of it, whose distance from it is
+  // largest at the vertices taken away, costs a query per vertex, its large faces
+  // (flat walls) still sampled. 0: every face as above.
+  double vertices_only_below = 0;
 };
 
 // Symmetric Hausdorff distance between two triangle soups: the larger of the two

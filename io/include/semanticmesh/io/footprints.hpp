@@ -7,9 +7,9 @@
 // null), `facade_kind` (a string field, optional). Polygon and MultiPolygon geometries
 // (2.5D ones flattened); features with other geometries, no geometry, an empty or
 // duplicate id, non-finite coordinates or a ring with fewer than 3 distinct points are
-// skipped with a warning and listed in FootprintSet::skipped. A geometry OGR (GEOS) finds invalid - a self-intersecting ring
-// such as a bow-tie, a hole outside or across its shell, overlapping parts, a ring of
-// zero area - is repaired with MakeValid (STRUCTURE method: parts unioned, holes
+// skipped with a warning and listed in FootprintSet::skipped. A geometry OGR (GEOS) finds invalid -
+// a self-intersecting ring such as a bow-tie, a hole outside or across its shell, overlapping
+// parts, a ring of zero area - is repaired with MakeValid (STRUCTURE method: parts unioned, holes
 // subtracted; Buffer(0) where MakeValid is unavailable) and only its polygonal parts
 // are kept, with a warning naming the feature, GEOS's reason and the repair; when
 // nothing polygonal is left (a ring collapsed to a line) the feature is skipped with a

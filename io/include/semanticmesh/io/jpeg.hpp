@@ -4,7 +4,9 @@
 // JPEG, 4:2:0 chroma subsampling at quality <= 90, no timestamps or metadata).
 // Thread safety: free functions over their arguments; safe to call concurrently.
 
+#include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -27,6 +29,10 @@ Result<std::string> encode_jpeg(const ImageRgb& image, const std::string& displa
 Result<ImageRgb> read_image(const std::filesystem::path& path);
 // The same for an image in memory; `display_name` names it in the diagnostics.
 Result<ImageRgb> decode_image(std::string_view bytes, const std::string& display_name);
+
+// Width and height from a JPEG's or PNG's header (nothing decoded); nothing when the
+// bytes are neither or the header is corrupt.
+std::optional<std::array<int, 2>> image_dimensions(std::string_view bytes);
 
 // The image resampled to width x height (each at least 1), filtered in linear light
 // (stb_image_resize), as a coarser level of detail's texture.

@@ -34,7 +34,7 @@ struct TileFiles {
   std::string name;  // the folder name, "Tile_+001_-002"; a 3D Tiles content's uri
   // OBJ: the files that make up the tile, sorted; OSGB: the root of its tree.
   std::vector<std::filesystem::path> files;
-  std::string problem;  // why the folder has nothing to read (files empty), else empty
+  std::string problem;      // why the folder has nothing to read (files empty), else empty
   std::vector<int> levels;  // the n of the folder's `_L<n>_` files in its format, ascending
 };
 
