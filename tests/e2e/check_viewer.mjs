@@ -7,7 +7,8 @@
 // Starts `PATH view OUT --port 0`, reads the URL from its first line on stdout, opens it
 // and waits for window.viewerReady (tileset and report loaded, the first view's tiles
 // loaded). Then checks, in order:
-//   1. the legend (#legend) lists the seven semantic classes, with feature counts;
+//   1. the legend (#legend) lists the seven semantic classes, with part counts (the
+//      full-detail tiles' parts loaded so far: Window ones once near a window, step 3);
 //   2. the report panel (#report) shows the report's placement count and lists every
 //      placement that did not fuse (li[data-placement]);
 //   3. a known window: the first fused placement of OUT/report.json whose component is
@@ -201,8 +202,6 @@ try {
   summary.checks.legend = legend;
   const names = legend.map((entry) => entry.name);
   expect(CLASSES.every((name) => names.includes(name)), `the legend lists ${names.join(", ")}, not all of ${CLASSES.join(", ")}`);
-  const windows = Number(legend.find((entry) => entry.name === "Window").count.replace(/,/g, ""));
-  expect(windows > 0, "the legend counts no Window feature");
 
   // 2. The report panel.
   const shownPlacements = await page.textContent('#report dd[data-field="placements"]');
@@ -249,6 +248,14 @@ try {
   }
   expect(lastPick.placement === fusedWindow.id, `lastPick.placement is ${lastPick.placement}, expected ${fusedWindow.id}`);
   mark("pick");
+  // The legend counts the parts of the full-detail tiles loaded so far: near the window,
+  // its building's are.
+  const counted = await page.$$eval("#legend li", (items) => items.map((li) => ({
+    name: li.querySelector(".name").textContent, count: li.querySelector(".count").textContent,
+  })));
+  summary.checks.legend_near = counted;
+  const windows = Number(counted.find((entry) => entry.name === "Window").count.replace(/,/g, ""));
+  expect(windows > 0, "the legend counts no Window part near a fused window");
   await page.screenshot({ path: screenshots.classes });
 
   // 4. The texture toggle: photo (no style), then classes again.

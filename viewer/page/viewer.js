@@ -1,6 +1,7 @@
 // The SemanticMesh output viewer (served by `semanticmesh view OUT`, see index.html).
 //
-// Loads OUT/tileset.json (3D Tiles 1.1: one GLB per building and per remainder tile, each
+// Loads OUT/tileset.json (3D Tiles 1.1: one GLB per building and per remainder tile, under
+// levels of detail that merge them (lod/*.glb, refine REPLACE); each
 // with EXT_mesh_features feature ids and an EXT_structural_metadata property table of
 // class building_part: semantic, component_id, building_id, component) and
 // OUT/report.json (the run's report), then
@@ -43,7 +44,7 @@
     lastPick: null,           // the properties shown in #feature
     marker: null,             // the entity marking the last placement flown to
     flight: Promise.resolve(),  // the latest flyToPlacement
-    classCounts: new Map(),   // content url -> { class: features }: per tile, so a reload does not count twice
+    partsSeen: new Map(),     // class -> Set of "building/component_id": each part once, however often loaded
   };
 
   const $ = (id) => document.getElementById(id);
@@ -190,17 +191,20 @@
     return content ? [content] : [];
   }
 
-  // Counts a loaded tile's features per class, for the legend (the features of the
-  // tiles loaded so far: with the whole district in view, all of them).
+  // Counts a loaded tile's building parts per class, for the legend: the parts of the
+  // full-detail tiles (buildings, remainders) loaded so far, each once. The levels of
+  // detail above them (tiles with children) hold the same parts again, or at the
+  // coarsest one feature per building, so they are not counted.
   function countTile(tile) {
+    if (tile.children && tile.children.length > 0) return;
     for (const content of leafContents(tile.content)) {
-      const counts = {};
       for (let i = 0; i < (content.featuresLength || 0); i += 1) {
-        const value = content.getFeature(i).getProperty("semantic");
+        const feature = content.getFeature(i);
+        const value = feature.getProperty("semantic");
         const name = value === undefined ? UNCLASSIFIED : String(value);
-        counts[name] = (counts[name] || 0) + 1;
+        if (!state.partsSeen.has(name)) state.partsSeen.set(name, new Set());
+        state.partsSeen.get(name).add(`${feature.getProperty("building_id")}/${feature.getProperty("component_id")}`);
       }
-      state.classCounts.set(content.url || `${state.classCounts.size}`, counts);
     }
     renderLegendCounts();
   }
@@ -212,15 +216,13 @@
       legend.append(element("li", { "data-class": name },
         element("span", { class: "swatch", style: `background: ${css}` }),
         element("span", { class: "name", text: name }),
-        element("span", { class: "count", title: "features in the loaded tiles", text: "" })));
+        element("span", { class: "count", title: "building parts in the full-detail tiles loaded so far", text: "" })));
     }
   }
 
   function renderLegendCounts() {
     const totals = {};
-    for (const counts of state.classCounts.values()) {
-      for (const [name, n] of Object.entries(counts)) totals[name] = (totals[name] || 0) + n;
-    }
+    for (const [name, parts] of state.partsSeen) totals[name] = parts.size;
     for (const item of $("legend").children) {
       const n = totals[item.dataset.class] || 0;
       item.querySelector(".count").textContent = n.toLocaleString("en-US");
