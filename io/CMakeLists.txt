@@ -28,6 +28,7 @@ semanticmesh_module(io
   src/glb_buffer.cpp
   src/glb_features.cpp
   src/glb_geometry.cpp
+  src/glb_meshopt.cpp
   src/glb_materials.cpp
   src/glb.cpp
   src/osg_setup.cpp

@@ -17,6 +17,7 @@ namespace {
 struct RunArgs {
   pipeline::RunOptions options;
   std::string frames = "auto", formats = "obj", shard;
+  std::string compress = "auto", texture_format = "original";
   int block_tiles = 16;
 };
 
@@ -41,6 +42,11 @@ int run_run(RunArgs a) {
       return kExitUsageError;
     }
   }
+  // Meshopt by default where the GLBs are 3D Tiles content (every 3D Tiles client reads
+  // it); plain glTF otherwise, which any glTF tool opens.
+  a.options.glb_encoding.meshopt =
+      a.compress == "meshopt" || (a.compress == "auto" && a.options.tiles3d);
+  a.options.glb_encoding.webp = a.texture_format == "webp";
   if (a.options.threads < 0) {
     std::cerr << "error: --threads must be 0 (all cores) or more\n";
     return kExitUsageError;
@@ -108,6 +114,17 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--formats", a->formats,
                   "outputs, comma-separated: obj, glb (per building and remainder tile, with "
                   "feature metadata), 3dtiles (tileset.json over the GLBs; implies glb)")
+      ->capture_default_str();
+  cmd->add_option("--compress", a->compress,
+                  "GLB geometry: meshopt (EXT_meshopt_compression with KHR_mesh_quantization: "
+                  "16-bit positions on the content's box, about a tenth of the bytes), none, or "
+                  "auto: meshopt with 3dtiles, none otherwise")
+      ->check(CLI::IsMember({"auto", "none", "meshopt"}))
+      ->capture_default_str();
+  cmd->add_option("--texture-format", a->texture_format,
+                  "GLB textures: original (the tile set's JPEG or PNG bytes as they are) or webp "
+                  "(encoded again, lossy, quality 85: EXT_texture_webp)")
+      ->check(CLI::IsMember({"original", "webp"}))
       ->capture_default_str();
   cmd->add_option("--frames", a->frames, "deformation frames: auto, surface or component")
       ->check(CLI::IsMember(fusion::frames_names()))

@@ -15,6 +15,7 @@
 #include "glb_features.hpp"
 #include "glb_geometry.hpp"
 #include "glb_materials.hpp"
+#include "glb_meshopt.hpp"
 
 namespace semanticmesh::io {
 
@@ -190,14 +191,15 @@ bool align_bin_chunk(std::string& glb) {
 // The whole model: property table, materials, one node with one mesh.
 tinygltf::Model build_model(const MeshSoup& soup, const GlbOptions& options,
                             const GlbFeatures& features, const GlbTransform& transform,
-                            const fs::path& path, Diagnostics& diags) {
+                            const fs::path& path, Diagnostics& diags,
+                            std::vector<detail::MeshoptView>& meshopt_views) {
   tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = "SemanticMesh";
   model.extensionsUsed = {"EXT_mesh_features", "EXT_structural_metadata"};
   model.extensions["EXT_structural_metadata"] = detail::structural_metadata(model, features);
 
-  const detail::GlbMaterials materials = detail::append_materials(model, soup, diags);
+  const detail::GlbMaterials materials = detail::append_materials(model, soup, options, diags);
   const std::vector<GlbPrimitive> primitives =
       detail::build_primitives(soup, features.of_face, transform, materials.textured);
 
@@ -224,9 +226,18 @@ tinygltf::Model build_model(const MeshSoup& soup, const GlbOptions& options,
   // (`features`, indexed by _FEATURE_ID_0).
   tinygltf::Mesh mesh;
   mesh.name = options.building_id;
+  const bool meshopt = options.compression == GlbOptions::Compression::Meshopt;
+  const detail::Quantization grid = detail::quantization_of(primitives);
   for (const GlbPrimitive& p : primitives) {
     mesh.primitives.push_back(
-        detail::append_primitive(model, p, p.material == kNone ? -1 : materials.index[p.material]));
+        detail::append_primitive(model, p, p.material == kNone ? -1 : materials.index[p.material],
+                                 meshopt ? &grid : nullptr, &meshopt_views));
+  }
+  if (meshopt) {
+    for (const char* e : {"KHR_mesh_quantization"}) {
+      model.extensionsUsed.push_back(e);
+      model.extensionsRequired.push_back(e);
+    }
   }
   tinygltf::Value::Array feature_extras;
   for (const detail::GlbFeature& f : features.features)
@@ -237,6 +248,10 @@ tinygltf::Model build_model(const MeshSoup& soup, const GlbOptions& options,
   root.name = options.building_id;
   root.mesh = 0;
   root.extras = tinygltf::Value(Object{{"building_id", tinygltf::Value(options.building_id)}});
+  if (meshopt) {  // undoes the quantization: p = origin + step * q
+    root.translation = {grid.origin[0], grid.origin[1], grid.origin[2]};
+    root.scale = {grid.step, grid.step, grid.step};
+  }
   model.nodes.push_back(std::move(root));
 
   tinygltf::Scene scene;
@@ -270,8 +285,10 @@ Diagnostics write_glb(const MeshSoup& soup, const fs::path& path, const GlbOptio
   }
 
   std::string glb;
+  std::vector<detail::MeshoptView> meshopt_views;
   try {
-    tinygltf::Model model = build_model(soup, options, features, *transform, path, diags);
+    tinygltf::Model model =
+        build_model(soup, options, features, *transform, path, diags, meshopt_views);
     if (model.buffers[0].data.size() >= std::numeric_limits<uint32_t>::max()) {
       diags.error(path.string(), 0,
                   "the binary data is " + std::to_string(model.buffers[0].data.size()) +
@@ -296,6 +313,14 @@ Diagnostics write_glb(const MeshSoup& soup, const fs::path& path, const GlbOptio
     diags.error(path.string(), 0,
                 "the serialised GLB is malformed or over 4 GiB (internal error: please report it)");
     return diags;
+  }
+  if (options.compression == GlbOptions::Compression::Meshopt) {
+    Result<std::string> packed = detail::meshopt_pack(glb, meshopt_views, path.string());
+    if (!packed) {
+      diags.append(packed.diagnostics);
+      return diags;
+    }
+    glb = std::move(*packed);
   }
   diags.append(detail::write_file_atomically(path, glb));
   return diags;

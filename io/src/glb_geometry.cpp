@@ -1,5 +1,7 @@
 #include "glb_geometry.hpp"
 
+#include <meshoptimizer.h>
+
 #include <cmath>
 #include <map>
 #include <set>
@@ -165,21 +167,137 @@ std::vector<GlbPrimitive> build_primitives(const MeshSoup& soup,
   return out;
 }
 
+Quantization quantization_of(const std::vector<GlbPrimitive>& primitives) {
+  std::array<double, 3> lo{}, hi{};
+  lo.fill(std::numeric_limits<double>::infinity());
+  hi.fill(-std::numeric_limits<double>::infinity());
+  for (const GlbPrimitive& p : primitives) {
+    for (size_t i = 0; i < p.positions.size(); ++i) {
+      lo[i % 3] = std::min(lo[i % 3], static_cast<double>(p.positions[i]));
+      hi[i % 3] = std::max(hi[i % 3], static_cast<double>(p.positions[i]));
+    }
+  }
+  Quantization q;
+  if (!(lo[0] <= hi[0])) return q;  // no positions
+  q.origin = lo;
+  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  q.step = extent > 0 ? extent / 65535.0 : 1.0;
+  return q;
+}
+
+namespace {
+
+// Positions on the grid as UNSIGNED_SHORT x 4 (the fourth 0: meshopt wants elements of a
+// multiple of 4 bytes), min and max the stored integers.
+int append_quantized_positions(tinygltf::Model& model, const std::vector<float>& xyz,
+                               const Quantization& q) {
+  std::vector<uint16_t> data(xyz.size() / 3 * 4, 0);
+  tinygltf::Accessor a;
+  a.minValues.assign(3, 65535);
+  a.maxValues.assign(3, 0);
+  for (size_t v = 0; v < xyz.size() / 3; ++v) {
+    for (int k = 0; k < 3; ++k) {
+      const double t = std::round((xyz[3 * v + k] - q.origin[k]) / q.step);
+      const auto u = static_cast<uint16_t>(std::clamp(t, 0.0, 65535.0));
+      data[4 * v + k] = u;
+      a.minValues[k] = std::min(a.minValues[k], static_cast<double>(u));
+      a.maxValues[k] = std::max(a.maxValues[k], static_cast<double>(u));
+    }
+  }
+  a.bufferView = append_buffer_view(model, data, TINYGLTF_TARGET_ARRAY_BUFFER);
+  model.bufferViews[a.bufferView].byteStride = 8;
+  a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+  a.type = TINYGLTF_TYPE_VEC3;
+  a.count = xyz.size() / 3;
+  model.accessors.push_back(a);
+  return static_cast<int>(model.accessors.size()) - 1;
+}
+
+// Unit normals as normalized BYTE x 4 (the fourth 0).
+int append_quantized_normals(tinygltf::Model& model, const std::vector<float>& xyz) {
+  std::vector<int8_t> data(xyz.size() / 3 * 4, 0);
+  for (size_t v = 0; v < xyz.size() / 3; ++v) {
+    for (int k = 0; k < 3; ++k)
+      data[4 * v + k] =
+          static_cast<int8_t>(std::clamp(std::round(xyz[3 * v + k] * 127.0), -127.0, 127.0));
+  }
+  tinygltf::Accessor a;
+  a.bufferView = append_buffer_view(model, data, TINYGLTF_TARGET_ARRAY_BUFFER);
+  model.bufferViews[a.bufferView].byteStride = 4;
+  a.componentType = TINYGLTF_COMPONENT_TYPE_BYTE;
+  a.normalized = true;
+  a.type = TINYGLTF_TYPE_VEC3;
+  a.count = xyz.size() / 3;
+  model.accessors.push_back(a);
+  return static_cast<int>(model.accessors.size()) - 1;
+}
+
+// Texture coordinates in [0, 1] as normalized UNSIGNED_SHORT x 2 (a 65535th of the image:
+// a thirtieth of a texel of a 2048 texture); -1 when one is outside (kept as float).
+int append_quantized_texcoords(tinygltf::Model& model, const std::vector<float>& uv) {
+  for (float x : uv) {
+    if (!(x >= 0.0f && x <= 1.0f)) return -1;
+  }
+  std::vector<uint16_t> data(uv.size());
+  for (size_t i = 0; i < uv.size(); ++i)
+    data[i] = static_cast<uint16_t>(std::lround(static_cast<double>(uv[i]) * 65535.0));
+  tinygltf::Accessor a;
+  a.bufferView = append_buffer_view(model, data, TINYGLTF_TARGET_ARRAY_BUFFER);
+  model.bufferViews[a.bufferView].byteStride = 4;
+  a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+  a.normalized = true;
+  a.type = TINYGLTF_TYPE_VEC2;
+  a.count = uv.size() / 2;
+  model.accessors.push_back(a);
+  return static_cast<int>(model.accessors.size()) - 1;
+}
+
+}  // namespace
+
 tinygltf::Primitive append_primitive(tinygltf::Model& model, const GlbPrimitive& primitive,
-                                     int material) {
+                                     int material, const Quantization* quantized,
+                                     std::vector<MeshoptView>* views) {
   using Object = tinygltf::Value::Object;
   const size_t vertices = primitive.positions.size() / 3;
   tinygltf::Primitive out;
   out.mode = TINYGLTF_MODE_TRIANGLES;
   out.material = material;
-  out.attributes["POSITION"] = append_float_accessor(model, primitive.positions, 3);
-  out.attributes["NORMAL"] = append_float_accessor(model, primitive.normals, 3);
-  if (!primitive.texcoords.empty())
-    out.attributes["TEXCOORD_0"] = append_float_accessor(model, primitive.texcoords, 2);
+  auto compressible = [&](int accessor, size_t stride) {
+    if (views) views->push_back({model.accessors[accessor].bufferView, false, stride, vertices});
+    return accessor;
+  };
+  if (quantized) {
+    out.attributes["POSITION"] =
+        compressible(append_quantized_positions(model, primitive.positions, *quantized), 8);
+    out.attributes["NORMAL"] = compressible(append_quantized_normals(model, primitive.normals), 4);
+  } else {
+    out.attributes["POSITION"] = append_float_accessor(model, primitive.positions, 3);
+    out.attributes["NORMAL"] = append_float_accessor(model, primitive.normals, 3);
+  }
+  if (!primitive.texcoords.empty()) {
+    const int q = quantized ? append_quantized_texcoords(model, primitive.texcoords) : -1;
+    out.attributes["TEXCOORD_0"] =
+        q >= 0 ? compressible(q, 4) : append_float_accessor(model, primitive.texcoords, 2);
+    if (quantized && q < 0) compressible(out.attributes["TEXCOORD_0"], 8);
+  }
   // FLOAT holds feature ids exactly up to 2^24 (write_glb checks the count) and keeps
   // every element 4-byte aligned, as glTF requires of vertex attributes.
   out.attributes["_FEATURE_ID_0"] = append_float_accessor(model, primitive.feature_ids, 1);
-  out.indices = append_index_accessor(model, primitive.indices, static_cast<uint32_t>(vertices));
+  if (quantized) {
+    compressible(out.attributes["_FEATURE_ID_0"], 4);
+    // Vertex-cache order: what meshopt's index codec compresses best (and GPUs draw fastest).
+    std::vector<uint32_t> ordered(primitive.indices.size());
+    meshopt_optimizeVertexCache(ordered.data(), primitive.indices.data(), primitive.indices.size(),
+                                vertices);
+    out.indices = append_index_accessor(model, ordered, static_cast<uint32_t>(vertices));
+    const tinygltf::Accessor& a = model.accessors[out.indices];
+    if (views)
+      views->push_back({a.bufferView, true,
+                        a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2u : 4u,
+                        ordered.size()});
+  } else {
+    out.indices = append_index_accessor(model, primitive.indices, static_cast<uint32_t>(vertices));
+  }
 
   // featureCount is the number of distinct ids in the attribute (EXT_mesh_features); the
   // ids index the property table's rows.

@@ -50,10 +50,32 @@ std::vector<GlbPrimitive> build_primitives(const MeshSoup& soup,
                                            const GlbTransform& transform,
                                            const std::vector<bool>& textured_material);
 
+// KHR_mesh_quantization's grid for a mesh's positions (glTF axes): q = round((p - origin)
+// / step) in 0..65535; the mesh's node scales by step and translates by origin.
+struct Quantization {
+  std::array<double, 3> origin{0, 0, 0};
+  double step = 1;
+};
+// The grid over every primitive's positions: their box's low corner, its longest side
+// in 65535 steps.
+Quantization quantization_of(const std::vector<GlbPrimitive>& primitives);
+
+// A bufferView EXT_meshopt_compression may hold: vertex data (ATTRIBUTES) or triangle
+// indices (TRIANGLES), `count` elements of `stride` bytes.
+struct MeshoptView {
+  int view = -1;
+  bool indices = false;
+  size_t stride = 0, count = 0;
+};
+
 // Adds the primitive's accessors (POSITION, NORMAL, TEXCOORD_0, _FEATURE_ID_0, indices)
 // and its EXT_mesh_features, pointing at property table 0. `material` is the glTF index
-// or -1 (glTF's default material).
+// or -1 (glTF's default material). With `quantized`, positions are UNSIGNED_SHORT on that
+// grid, normals normalized BYTE (each padded to 4-byte elements), texture coordinates
+// normalized UNSIGNED_SHORT when all are in [0, 1] (else float), indices are put in
+// vertex-cache order, and the views meshopt can compress are added to `views`.
 tinygltf::Primitive append_primitive(tinygltf::Model& model, const GlbPrimitive& primitive,
-                                     int material);
+                                     int material, const Quantization* quantized = nullptr,
+                                     std::vector<MeshoptView>* views = nullptr);
 
 }  // namespace semanticmesh::io::detail

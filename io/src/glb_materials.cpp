@@ -1,13 +1,20 @@
 #include "glb_materials.hpp"
 
+#include <webp/encode.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "file_bytes.hpp"
 #include "glb_buffer.hpp"
+#include "semanticmesh/io/jpeg.hpp"
 
 namespace semanticmesh::io::detail {
 
@@ -24,9 +31,53 @@ const char* image_mime_type(const std::string& bytes) {
   return nullptr;
 }
 
+// The image as lossy WebP (libwebp; deterministic for the same pixels and quality), or
+// nothing when it cannot be decoded. Encoded once per image and quality in a process: a
+// tile's atlas is embedded in every building on the tile, and a WebP encode costs tens
+// of milliseconds a megapixel.
+std::shared_ptr<const std::string> webp_of(const std::string& bytes, int quality,
+                                           const std::string& name, Diagnostics& diags) {
+  static std::mutex mutex;
+  static std::map<std::pair<size_t, int>,
+                  std::pair<std::string, std::shared_ptr<const std::string>>>
+      cache;  // (hash, quality) -> (original bytes, WebP bytes)
+  static std::vector<std::pair<size_t, int>> order;  // oldest first, at most kCached
+  constexpr size_t kCached = 32;
+  const std::pair<size_t, int> key{std::hash<std::string>{}(bytes), quality};
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto it = cache.find(key);
+    if (it != cache.end() && it->second.first == bytes) return it->second.second;
+  }
+  Result<ImageRgb> image = decode_image(bytes, name);
+  if (!image) {
+    for (const Diagnostic& d : image.diagnostics)
+      diags.warning(d.file, d.line, d.message + "; embedded as it is, not as WebP");
+    return nullptr;
+  }
+  uint8_t* out = nullptr;
+  const size_t size = WebPEncodeRGB(image->pixels.data(), image->width, image->height,
+                                    image->width * 3, static_cast<float>(quality), &out);
+  if (size == 0 || !out) {
+    diags.warning(name, 0, "libwebp could not encode it; embedded as it is, not as WebP");
+    return nullptr;
+  }
+  auto webp = std::make_shared<const std::string>(reinterpret_cast<const char*>(out), size);
+  WebPFree(out);
+  std::lock_guard<std::mutex> lock(mutex);
+  if (cache.emplace(key, std::make_pair(bytes, webp)).second) {
+    order.push_back(key);
+    if (order.size() > kCached) {
+      cache.erase(order.front());
+      order.erase(order.begin());
+    }
+  }
+  return webp;
+}
+
 // The glTF texture for a file, or -1 (with a warning) when it cannot be embedded.
 int append_texture(tinygltf::Model& model, const fs::path& file, const Material& material,
-                   Diagnostics& diags) {
+                   const GlbOptions& options, Diagnostics& diags) {
   Result<std::string> bytes = material.texture_bytes
                                   ? make_result(std::string(*material.texture_bytes), {})
                                   : read_file_bytes(file);
@@ -51,21 +102,36 @@ int append_texture(tinygltf::Model& model, const fs::path& file, const Material&
     sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
     model.samplers.push_back(sampler);
   }
+  std::shared_ptr<const std::string> webp;
+  if (options.texture_format == GlbOptions::TextureFormat::Webp)
+    webp = webp_of(*bytes, options.texture_quality, file.string(), diags);
+  const std::string& embedded = webp ? *webp : *bytes;
   tinygltf::Image image;
   image.name = file.filename().string();
-  image.mimeType = mime;
-  image.bufferView = append_buffer_view(model, bytes->data(), bytes->size());
+  image.mimeType = webp ? "image/webp" : mime;
+  image.bufferView = append_buffer_view(model, embedded.data(), embedded.size());
   model.images.push_back(std::move(image));
   tinygltf::Texture texture;
   texture.sampler = 0;
-  texture.source = static_cast<int>(model.images.size()) - 1;
+  const int source = static_cast<int>(model.images.size()) - 1;
+  if (webp) {  // no fallback image: the extension is required
+    texture.extensions["EXT_texture_webp"] =
+        tinygltf::Value(tinygltf::Value::Object{{"source", tinygltf::Value(source)}});
+    for (std::vector<std::string>* list : {&model.extensionsUsed, &model.extensionsRequired}) {
+      if (std::find(list->begin(), list->end(), "EXT_texture_webp") == list->end())
+        list->push_back("EXT_texture_webp");
+    }
+  } else {
+    texture.source = source;
+  }
   model.textures.push_back(texture);
   return static_cast<int>(model.textures.size()) - 1;
 }
 
 }  // namespace
 
-GlbMaterials append_materials(tinygltf::Model& model, const MeshSoup& soup, Diagnostics& diags) {
+GlbMaterials append_materials(tinygltf::Model& model, const MeshSoup& soup,
+                              const GlbOptions& options, Diagnostics& diags) {
   GlbMaterials out;
   out.index.assign(soup.materials.size(), -1);
   out.textured.assign(soup.materials.size(), false);
@@ -87,7 +153,7 @@ GlbMaterials append_materials(tinygltf::Model& model, const MeshSoup& soup, Diag
       const fs::path file =
           source.texture_path.empty() ? fs::path(source.texture) : source.texture_path;
       auto [it, added] = texture_of_file.try_emplace(file.string(), -1);
-      if (added) it->second = append_texture(model, file, source, diags);
+      if (added) it->second = append_texture(model, file, source, options, diags);
       texture = it->second;
     }
     if (texture >= 0) {

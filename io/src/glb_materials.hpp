@@ -9,6 +9,7 @@
 
 #include "semanticmesh/core/diagnostics.hpp"
 #include "semanticmesh/core/mesh_soup.hpp"
+#include "semanticmesh/io/glb.hpp"
 
 namespace semanticmesh::io::detail {
 
@@ -20,6 +21,9 @@ struct GlbMaterials {
 // Adds a material for every soup material a face uses, each texture file once (image in a
 // bufferView of its own). A texture that cannot be read or is neither JPEG nor PNG (the
 // two formats glTF allows) is a warning: the material is written without it.
-GlbMaterials append_materials(tinygltf::Model& model, const MeshSoup& soup, Diagnostics& diags);
+// With options.texture_format WebP, each image is embedded as WebP instead
+// (EXT_texture_webp, required), or as it is with a warning when it cannot be decoded.
+GlbMaterials append_materials(tinygltf::Model& model, const MeshSoup& soup,
+                              const GlbOptions& options, Diagnostics& diags);
 
 }  // namespace semanticmesh::io::detail

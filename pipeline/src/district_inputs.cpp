@@ -183,6 +183,8 @@ ordered_json inputs_json(const RunOptions& o) {
   }
   return {{"tiles", o.tiles.tiles},
           {"formats", formats},
+          {"compress", o.glb_encoding.meshopt ? "meshopt" : "none"},
+          {"texture_format", o.glb_encoding.webp ? "webp" : "original"},
           {"srs", o.tiles.srs},
           {"origin", o.tiles.origin},
           {"lod", o.tiles.lod},

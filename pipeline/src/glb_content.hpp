@@ -7,9 +7,13 @@
 #include <string>
 
 #include "semanticmesh/io/glb.hpp"
+#include "semanticmesh/pipeline/glb_output.hpp"
 #include "semanticmesh/tiling/geodesy.hpp"
 
 namespace semanticmesh::pipeline {
+
+// The encoding's options set in `g`.
+void encode_as(const GlbEncoding& encoding, io::GlbOptions& g);
 
 // `g`'s building_id, component_of_group and group_features are used as given; its frame
 // and anchor fields are set here.

@@ -9,11 +9,21 @@ namespace semanticmesh::pipeline {
 Result<nlohmann::ordered_json> write_glb_content(
     const tiling::FrameToGlobe& globe, const LocalFrame& tileset_frame, const MeshSoup& soup,
     const Vec3& centre, const std::filesystem::path& out_dir, const std::string& uri,
-    const std::string& id, const std::map<std::string, std::string>& component_of_group) {
+    const std::string& id, const std::map<std::string, std::string>& component_of_group,
+    const GlbEncoding& encoding) {
   io::GlbOptions g;
   g.building_id = id;
   g.component_of_group = component_of_group;
+  encode_as(encoding, g);
   return write_glb_content_with(globe, tileset_frame, soup, centre, out_dir, uri, std::move(g));
+}
+
+void encode_as(const GlbEncoding& encoding, io::GlbOptions& g) {
+  g.compression =
+      encoding.meshopt ? io::GlbOptions::Compression::Meshopt : io::GlbOptions::Compression::None;
+  g.texture_format =
+      encoding.webp ? io::GlbOptions::TextureFormat::Webp : io::GlbOptions::TextureFormat::Original;
+  g.texture_quality = encoding.texture_quality;
 }
 
 Result<nlohmann::ordered_json> write_glb_content_with(const tiling::FrameToGlobe& globe,

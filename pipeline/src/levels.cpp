@@ -168,6 +168,13 @@ double diagonal(const Bounds& b) {
 
 }  // namespace
 
+GlbEncoding encoding_of(const json& inputs) {
+  GlbEncoding e;
+  e.meshopt = inputs.value("compress", "none") == "meshopt";
+  e.webp = inputs.value("texture_format", "original") == "webp";
+  return e;
+}
+
 std::string level_uri(const std::string& name) {
   return "lod/" + name + ".glb";
 }
@@ -305,6 +312,17 @@ LevelBuilt build_level(const fs::path& out, const std::string& name,
   tiling::SimplifyOptions so;
   so.max_error = target;
   so.weld_distance = kWeldDistance;
+  if (o.encoding.meshopt) {
+    // Quantized children put a shared point up to half their grid step apart (each on
+    // its own box's grid, 65535 steps of its longest side): weld across that too.
+    for (const ordered_json& child : children) {
+      double extent = 0;
+      for (int k = 0; k < 3; ++k)
+        extent =
+            std::max(extent, child["box_max"][k].get<double>() - child["box_min"][k].get<double>());
+      so.weld_distance = std::max(so.weld_distance, 2 * extent / 65535);
+    }
+  }
   tiling::SimplifiedSoup simple = tiling::simplify_soup(merged.soup, so);
   double distance = 0;
   if (simple.soup.face_count() == 0) {  // nothing left to draw: keep the merge itself
@@ -324,6 +342,7 @@ LevelBuilt build_level(const fs::path& out, const std::string& name,
   downscale_textures(simple.soup, error / o.screen_space_error, o, file, built.diagnostics);
 
   io::GlbOptions g;
+  encode_as(o.encoding, g);
   g.building_id = "lod/" + name;
   g.group_features = merged.features();
   const Bounds box = bounds(simple.soup);
@@ -345,9 +364,11 @@ bool complete_levels(const fs::path& out, const JobEvents& events) {
   std::optional<json> plan_line;
   std::vector<std::pair<std::string, ordered_json>> contents;  // uri, glb (null: none)
   std::map<std::string, ordered_json> levels;                  // tile name -> glb
+  LevelOptions options;
   Journal::for_each(path, [&](const json& e, uint64_t) {
     const std::string type = e.value("type", "");
     if (type == "levels" && !plan_line) plan_line = e["plan"];
+    if (type == "run" && e.contains("inputs")) options.encoding = encoding_of(e["inputs"]);
     if (!e.contains("record") || !e["record"].contains("glb") || e["record"]["glb"].is_null())
       return;
     if (type == "level") levels[e["record"]["tile"].get<std::string>()] = e["record"]["glb"];
@@ -401,7 +422,7 @@ bool complete_levels(const fs::path& out, const JobEvents& events) {
         globe.emplace(std::move(*made));
       }
       try {
-        built[i] = build_level(out, p.nodes[wave[i]].name, children, *globe, plan->frame);
+        built[i] = build_level(out, p.nodes[wave[i]].name, children, *globe, plan->frame, options);
       } catch (const std::exception& e) {
         built[i].diagnostics.error((out / level_uri(p.nodes[wave[i]].name)).string(), 0,
                                    std::string("internal error: ") + e.what());

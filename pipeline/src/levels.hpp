@@ -14,6 +14,7 @@
 
 #include "district_inputs.hpp"
 #include "semanticmesh/core/diagnostics.hpp"
+#include "semanticmesh/pipeline/glb_output.hpp"
 #include "semanticmesh/pipeline/job_events.hpp"
 #include "semanticmesh/tiling/geodesy.hpp"
 #include "semanticmesh/tiling/tile_tree.hpp"
@@ -32,7 +33,11 @@ struct LevelOptions {
   double screen_space_error = 16;
   int min_texture_size = 8;  // pixels, each side
   int texture_quality = 85;  // JPEG quality of downscaled textures
+  GlbEncoding encoding;      // the run's: the levels' GLBs are encoded as its contents
 };
+
+// A run's encoding from its inputs (inputs_json's "compress" and "texture_format").
+GlbEncoding encoding_of(const nlohmann::json& inputs);
 
 // The plan and the frame its contents are in: what the journal's "levels" line holds,
 // so that the tile set can be made again from the journal alone (resume, merge).

@@ -104,7 +104,10 @@ void PartRun::make_level(size_t node) {
         if (made) globe.emplace(std::move(*made));
       }
       LevelBuilt built;
-      if (globe) built = build_level(fs::path(o_.out), name, children, *globe, layout_.frame);
+      LevelOptions options;
+      options.encoding = o_.glb_encoding;
+      if (globe)
+        built = build_level(fs::path(o_.out), name, children, *globe, layout_.frame, options);
       state_.say(built.diagnostics);
       const ordered_json record = {{"tile", name},
                                    {"faces", built.faces},

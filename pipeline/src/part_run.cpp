@@ -345,9 +345,9 @@ Diagnostics PartRun::write_remainder(const std::string& name, tiling::TileOutput
   if (o_.glb && out.remainder.face_count() > 0 && !w.has_errors()) {
     const Bounds box = bounds(out.remainder);
     const Vec3 anchor{(box.min[0] + box.max[0]) / 2, (box.min[1] + box.max[1]) / 2, box.min[2]};
-    Result<ordered_json> glb =
-        write_glb_content(*globe_for_remainders_, layout_.frame, out.remainder, anchor,
-                          state_.out(""), "remainder/" + file_stem(name) + ".glb", name, {});
+    Result<ordered_json> glb = write_glb_content(
+        *globe_for_remainders_, layout_.frame, out.remainder, anchor, state_.out(""),
+        "remainder/" + file_stem(name) + ".glb", name, {}, o_.glb_encoding);
     w.append(glb.diagnostics);
     if (glb) rec["glb"] = std::move(*glb);
   }
@@ -435,9 +435,10 @@ Diagnostics PartRun::write_building_glb(BuildingDone& d) {
   if (!globe) return w;
   for (ComponentRecord& c : d.record.components)
     c.position = position_of(in_.placements[c.index], *globe, layout_.frame);
-  Result<ordered_json> glb = write_glb_content(
-      *globe, layout_.frame, d.mesh, {0, 0, bounds(d.mesh).min[2]}, state_.out(""),
-      "buildings/" + file_stem(d.record.id) + ".glb", d.record.id, component_of_group);
+  Result<ordered_json> glb =
+      write_glb_content(*globe, layout_.frame, d.mesh, {0, 0, bounds(d.mesh).min[2]},
+                        state_.out(""), "buildings/" + file_stem(d.record.id) + ".glb", d.record.id,
+                        component_of_group, o_.glb_encoding);
   w.append(glb.diagnostics);
   if (glb) d.record.glb = std::move(*glb);
   return w;

@@ -7,10 +7,12 @@
 
 #include <cmath>
 #include <cstring>
+#include <nlohmann/json.hpp>
 
 #include "gltf_validator.hpp"
 #include "io_test_helpers.hpp"
 #include "semanticmesh/core/soup_edit.hpp"
+#include "semanticmesh/core/vec_math.hpp"
 #include "semanticmesh/io/glb.hpp"
 #include "semanticmesh/io/jpeg.hpp"
 #include "test_support.hpp"
@@ -661,6 +663,80 @@ TEST_F(GlbTest, GroupFeaturesMustBeOnePerGroup) {
   const Diagnostics d = write_glb(soup, out, options);
   EXPECT_TRUE(has_error(d, out.string(), 0, "1 group features for 2 groups: one each, or none"));
   EXPECT_FALSE(fs::exists(out));
+}
+
+// Point 3 of issue 24: the compressed GLB reads back as the plain one, within the
+// quantization step, with its features; and it is much smaller.
+TEST_F(GlbTest, MeshoptCompressionReadsBackWithinItsQuantizationStep) {
+  MeshSoup grid = testing::grid_soup(120, 80, /*uv=*/true, /*groups=*/true);
+  for (Vec3& p : grid.positions)
+    p[2] = 0.3 * std::sin(p[0] * 0.7) * std::cos(p[1] * 0.4);  // not flat
+  GlbOptions o = options_for(grid);
+  o.component_of_group.clear();
+  const fs::path plain = dir / "plain.glb", packed = dir / "packed.glb";
+  ASSERT_FALSE(write_glb(grid, plain, o).has_errors());
+  o.compression = GlbOptions::Compression::Meshopt;
+  ASSERT_FALSE(write_glb(grid, packed, o).has_errors());
+  EXPECT_TRUE(passes_gltf_validator(packed));
+  {
+    // tinygltf cannot load the fallback buffer (it has no bytes); the JSON says enough.
+    const std::string bytes = read_text(packed);
+    const nlohmann::json j = nlohmann::json::parse(bytes.substr(20, u32_at(bytes, 12)));
+    EXPECT_EQ(j["extensionsRequired"],
+              nlohmann::json({"KHR_mesh_quantization", "EXT_meshopt_compression"}));
+    EXPECT_TRUE(j["buffers"][1]["extensions"]["EXT_meshopt_compression"]["fallback"].get<bool>());
+    EXPECT_FALSE(j["buffers"][1].contains("uri"));
+  }
+  EXPECT_LT(fs::file_size(packed), fs::file_size(plain) / 2)
+      << fs::file_size(packed) << " bytes against " << fs::file_size(plain);
+
+  const Result<GlbContent> a = read_glb(plain), b = read_glb(packed);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->soup.face_count(), b->soup.face_count());
+  EXPECT_EQ(a->soup.groups, b->soup.groups);
+  EXPECT_EQ(a->group_features, b->group_features);
+  // Every vertex within the grid's step (the box's longest side, 120 m, / 65535) of one
+  // of the plain GLB's; a sample of them, brute force.
+  const double step = 120.0 * 1.0004 / 65535;
+  for (size_t i = 0; i < b->soup.positions.size(); i += 97) {
+    double best = 1e9;
+    for (const Vec3& p : a->soup.positions)
+      best = std::min(best, norm(sub(p, b->soup.positions[i])));
+    EXPECT_LE(best, step) << i;
+  }
+  // Each group keeps its area.
+  std::vector<double> area_a(a->soup.groups.size()), area_b(b->soup.groups.size());
+  for (size_t f = 0; f < a->soup.face_count(); ++f) {
+    area_a[a->soup.face_group[f]] += triangle_area(a->soup, f);
+    area_b[b->soup.face_group[f]] += triangle_area(b->soup, f);
+  }
+  for (size_t g = 0; g < area_a.size(); ++g)
+    EXPECT_NEAR(area_b[g], area_a[g], 1e-3 * area_a[g]) << g;
+}
+
+TEST_F(GlbTest, WebpTexturesReadBackAsTheirImage) {
+  options.texture_format = GlbOptions::TextureFormat::Webp;
+  options.texture_quality = 90;
+  ASSERT_FALSE(write_glb(soup, out, options).has_errors());
+  EXPECT_TRUE(passes_gltf_validator(out));
+  const tinygltf::Model m = load(out);
+  EXPECT_NE(std::find(m.extensionsRequired.begin(), m.extensionsRequired.end(), "EXT_texture_webp"),
+            m.extensionsRequired.end());
+  ASSERT_EQ(m.images.size(), 1u);
+  EXPECT_EQ(m.images[0].mimeType, "image/webp");
+  // Read back (WebP decoded, kept as PNG): the 16 x 16 gradient, within lossy error.
+  const Result<GlbContent> back = read_glb(out);
+  ASSERT_TRUE(back.ok());
+  const Material* textured = nullptr;
+  for (const Material& mat : back->soup.materials)
+    if (mat.texture_bytes) textured = &mat;
+  ASSERT_NE(textured, nullptr);
+  Result<ImageRgb> image = decode_image(*textured->texture_bytes, "back");
+  ASSERT_TRUE(image.ok());
+  ASSERT_EQ(image->width, 16);
+  ASSERT_EQ(image->height, 16);
+  EXPECT_NEAR(image->at(12, 3)[0], 16 * 12, 24);
+  EXPECT_NEAR(image->at(12, 3)[1], 16 * 3, 24);
 }
 
 }  // namespace

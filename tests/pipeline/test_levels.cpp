@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -18,6 +19,7 @@
 #include "semanticmesh/fusion/hausdorff.hpp"
 #include "semanticmesh/io/glb.hpp"
 #include "semanticmesh/io/jpeg.hpp"
+#include "semanticmesh/io/tiles3d.hpp"
 #include "test_support.hpp"
 
 namespace semanticmesh {
@@ -268,6 +270,75 @@ TEST(Levels, AKilledAndResumedRunAndOneThreadMakeTheSameBytes) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     testing::expect_same_outputs(levels_run(), out);
   }
+}
+
+// Point 3: the default 3D Tiles output is meshopt-compressed and quantized; with
+// --texture-format webp its textures are WebP. io's own 3D Tiles reader (what `run` reads
+// other tilers' sets with) reads it back as the uncompressed run's, every tile at every
+// level: the same faces, positions within the quantization step.
+TEST(Levels, CompressedTilesReadBackAsThePlainOnes) {
+  TempDir dir;
+  auto plain = args(dir / "plain", "2");
+  plain.insert(plain.end(), {"--compress", "none"});
+  ASSERT_EQ(run_semanticmesh(plain).exit_code, 0);
+  auto webp = args(dir / "webp", "2");
+  webp.insert(webp.end(), {"--texture-format", "webp"});
+  ASSERT_EQ(run_semanticmesh(webp).exit_code, 0);
+  struct Read {
+    std::map<std::string, MeshSoup> soups;
+    std::map<std::string, double> errors;
+    uintmax_t bytes = 0;
+  };
+  auto read_all = [](const fs::path& out) {
+    Read r;
+    for (const char* sub : {"buildings", "remainder", "lod"}) {
+      for (const auto& f : fs::directory_iterator(out / sub))
+        r.bytes += f.file_size();
+    }
+    // Every content, not only the finest: the levels too.
+    const Result<io::Tiles3dTree> tree =
+        io::read_tiles3d_tree(out / "tileset.json", io::Tiles3dReadOptions{1e9});
+    EXPECT_TRUE(tree.ok());
+    if (!tree) return r;
+    for (const io::Tiles3dContent& c : tree->contents) {
+      Result<MeshSoup> soup = io::read_tiles3d_content(c);
+      EXPECT_TRUE(soup.ok()) << c.uri;
+      if (soup) r.soups[c.uri] = std::move(*soup);
+      r.errors[c.uri] = c.geometric_error;
+    }
+    return r;
+  };
+  const Read a = read_all(dir / "plain"), b = read_all(dir / "webp"),
+             c = read_all(levels_run());  // the default: meshopt, original textures
+  ASSERT_FALSE(a.soups.empty());
+  for (const Read* other : {&b, &c}) {
+    ASSERT_EQ(other->soups.size(), a.soups.size());
+    for (const auto& [uri, soup] : a.soups) {
+      SCOPED_TRACE(uri);
+      const MeshSoup& s = other->soups.at(uri);
+      // A level is made from its children's files, quantized with meshopt: simplified
+      // otherwise, each within its own error of the full detail, so within the sum of the
+      // two of each other. The buildings and remainders are the same faces.
+      if (uri.rfind("lod/", 0) == 0) {
+        fusion::HausdorffOptions sampled;
+        sampled.sample_spacing = 1.0;
+        EXPECT_LE(fusion::hausdorff_distance(s, soup, sampled),
+                  1.1 * (a.errors.at(uri) + other->errors.at(uri)) + 0.02);
+        continue;
+      }
+      EXPECT_EQ(s.face_count(), soup.face_count());
+      const Bounds x = bounds(soup), y = bounds(s);
+      // 16-bit steps over a content's box: at most a few millimetres here.
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(x.min[k], y.min[k], 0.005);
+        EXPECT_NEAR(x.max[k], y.max[k], 0.005);
+      }
+    }
+  }
+  EXPECT_LT(c.bytes, a.bytes * 3 / 5) << c.bytes << " against " << a.bytes;
+  EXPECT_LT(b.bytes, c.bytes) << b.bytes << " against " << c.bytes;
+  std::cout << "3D Tiles contents: " << a.bytes << " bytes plain, " << c.bytes << " meshopt, "
+            << b.bytes << " meshopt + WebP\n";
 }
 
 }  // namespace

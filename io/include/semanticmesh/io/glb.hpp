@@ -48,6 +48,17 @@ struct GlbOptions {
   // detail, whose groups may share names). Overrides building_id and component_of_group
   // for the features; building_id still names the mesh, node and scene.
   std::vector<GlbGroupFeature> group_features;
+  // Meshopt: positions quantized to 16 bits on a grid over the mesh's box (its node's
+  // scale and translation undo it; KHR_mesh_quantization), normals to 8 bits, indices in
+  // vertex-cache order, and the vertex and index data compressed with meshoptimizer's
+  // encoder (EXT_meshopt_compression, no fallback data: both extensions required).
+  enum class Compression { None, Meshopt };
+  Compression compression = Compression::None;
+  // WebP: each texture decoded and encoded again as lossy WebP at texture_quality
+  // (EXT_texture_webp, no fallback image: required). Original: embedded as they are.
+  enum class TextureFormat { Original, Webp };
+  TextureFormat texture_format = TextureFormat::Original;
+  int texture_quality = 85;
 };
 
 // Writes `path` through "<path>.part", renamed when complete: all or nothing.

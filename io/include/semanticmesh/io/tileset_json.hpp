@@ -5,7 +5,8 @@
 //   {"asset": {"version": "1.1", "generator": "SemanticMesh"},
 //    "geometricError": 1234.5,
 //    "root": {"boundingVolume": {"region": [w, s, e, n, min_h, max_h]},
-//             "geometricError": 1234.5, "refine": "ADD",
+//             "geometricError": 4.9, "refine": "REPLACE", "transform": [16 numbers],
+//             "content": {"uri": "lod/r.glb"},
 //             "children": [{"boundingVolume": {"box": [12 numbers]}, "geometricError": 0,
 //                           "refine": "ADD", "transform": [16 numbers],
 //                           "content": {"uri": "buildings/b001.glb"}}, ...]}}

@@ -11,6 +11,7 @@
 
 #include "semanticmesh/fusion/fuse_options.hpp"
 #include "semanticmesh/pipeline/blocks.hpp"
+#include "semanticmesh/pipeline/glb_output.hpp"
 #include "semanticmesh/pipeline/job_events.hpp"
 #include "semanticmesh/tiling/split.hpp"
 
@@ -38,6 +39,7 @@ struct RunOptions {
   // Outputs: buildings and remainders as OBJ and/or GLB; tileset.json (3D Tiles 1.1) over
   // the GLBs.
   bool obj = true, glb = false, tiles3d = false;
+  GlbEncoding glb_encoding;  // how the GLBs (and so the 3D Tiles contents) are encoded
   tiling::SplitOptions split;
   fusion::FuseOptions fuse;
   // Metres: a placement without a building id goes to the footprint its centre lies in or

@@ -13,6 +13,14 @@
 
 namespace semanticmesh::pipeline {
 
+// How the GLBs of a run are encoded (io::GlbOptions' compression and texture format):
+// `run --compress` and `--texture-format`.
+struct GlbEncoding {
+  bool meshopt = false;  // EXT_meshopt_compression + KHR_mesh_quantization
+  bool webp = false;     // EXT_texture_webp
+  int texture_quality = 85;
+};
+
 // `globe` is the tile set's frame's (not shared between threads); `soup` has its own frame
 // in the same CRS; `anchor` is where its ENU frame sits, in the soup's coordinates (a
 // building's: its frame origin, the footprint's centroid; a remainder's: its box centre).
@@ -20,7 +28,8 @@ namespace semanticmesh::pipeline {
 Result<nlohmann::ordered_json> write_glb_content(
     const tiling::FrameToGlobe& globe, const LocalFrame& tileset_frame, const MeshSoup& soup,
     const Vec3& anchor, const std::filesystem::path& out_dir, const std::string& uri,
-    const std::string& id, const std::map<std::string, std::string>& component_of_group);
+    const std::string& id, const std::map<std::string, std::string>& component_of_group,
+    const GlbEncoding& encoding = {});
 
 // One mesh file as GLB (`convert`, `fuse` with a .glb output): in an ENU frame at its box
 // centre (ground level) when the soup has a frame, else as it is, with a warning.
