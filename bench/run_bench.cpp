@@ -207,7 +207,20 @@ std::string describe_status(int status) {
   return std::string("wait status ") + std::to_string(status);
 }
 
-void BM_DistrictRun(benchmark::State& state) {
+// The outputs a run writes (BM_DistrictRun's third argument): what the 3D Tiles levels
+// of detail, compression and WebP textures cost against the GLBs alone (issue 24, point 6).
+std::vector<std::string> outputs(int64_t kind) {
+  switch (kind) {
+    case 1:
+      return {"--formats", "obj,glb,3dtiles"};  // levels + meshopt (the default with 3dtiles)
+    case 2:
+      return {"--formats", "obj,glb,3dtiles", "--texture-format", "webp"};
+    default:
+      return {"--formats", "obj,glb"};
+  }
+}
+
+void district_run(benchmark::State& state, int64_t kind) {
   const District& d = district(static_cast<int>(state.range(0)));
   if (!d.error.empty()) {
     state.SkipWithError(d.error.c_str());
@@ -226,10 +239,15 @@ void BM_DistrictRun(benchmark::State& state) {
                                          out.string(),
                                          "--threads",
                                          std::to_string(state.range(1))};
+  std::vector<std::string> args_with = args;
+  if (kind >= 0) {
+    for (const std::string& a : outputs(kind))
+      args_with.push_back(a);
+  }
   double peak_rss_mb = 0, cpu_seconds = 0;
   for (auto _ : state) {
     fs::remove_all(out);  // run refuses an --out that holds a run
-    const ChildRun r = run_child(args, log);
+    const ChildRun r = run_child(args_with, log);
     if (!r.error.empty() || !WIFEXITED(r.status) || WEXITSTATUS(r.status) != 0) {
       print_file(log);
       const std::string what = r.error.empty()
@@ -255,15 +273,44 @@ void BM_DistrictRun(benchmark::State& state) {
   state.counters["buildings"] = d.buildings;
 }
 
-BENCHMARK(BM_DistrictRun)
-    ->ArgNames({"buildings", "threads"})
-    ->Args({12, 1})
-    ->Args({12, 2})
-    ->Args({48, 1})
-    ->Args({48, 2})
-    ->Unit(benchmark::kMillisecond)
-    ->UseManualTime();
+void BM_DistrictRun(benchmark::State& state) {  // the default outputs: OBJ
+  district_run(state, -1);
+}
+void BM_DistrictOutputs(benchmark::State& state) {
+  district_run(state, state.range(2));
+}
+
+// outputs 0: obj,glb; 1: + 3dtiles (levels, meshopt); 2: + WebP textures. One run's
+// ratios are the issue's cost (at most +30% wall, +25% peak memory over 0).
+// SEMANTICMESH_BENCH_BUILDINGS=n adds them on n buildings (the issue's 1,000: about 4
+// minutes a run on 2 threads).
+void register_runs() {
+  benchmark::RegisterBenchmark("BM_DistrictRun", BM_DistrictRun)
+      ->ArgNames({"buildings", "threads"})
+      ->Args({12, 1})
+      ->Args({12, 2})
+      ->Args({48, 1})
+      ->Args({48, 2})
+      ->Unit(benchmark::kMillisecond)
+      ->UseManualTime();
+  auto* b = benchmark::RegisterBenchmark("BM_DistrictOutputs", BM_DistrictOutputs);
+  b->ArgNames({"buildings", "threads", "outputs"});
+  for (int64_t kind : {0, 1, 2})
+    b->Args({48, 2, kind});
+  if (const char* n = std::getenv("SEMANTICMESH_BENCH_BUILDINGS")) {
+    for (int64_t kind : {0, 1, 2})
+      b->Args({std::atoll(n), 2, kind});
+  }
+  b->Unit(benchmark::kMillisecond)->UseManualTime();
+}
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  register_runs();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

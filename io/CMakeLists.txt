@@ -29,6 +29,7 @@ semanticmesh_module(io
   src/glb_features.cpp
   src/glb_geometry.cpp
   src/glb_meshopt.cpp
+  src/webp_cache.cpp
   src/glb_materials.cpp
   src/glb.cpp
   src/osg_setup.cpp

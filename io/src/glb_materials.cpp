@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,6 +14,7 @@
 #include "file_bytes.hpp"
 #include "glb_buffer.hpp"
 #include "semanticmesh/io/jpeg.hpp"
+#include "webp_cache.hpp"
 
 namespace semanticmesh::io::detail {
 
@@ -32,23 +32,11 @@ const char* image_mime_type(const std::string& bytes) {
 }
 
 // The image as lossy WebP (libwebp; deterministic for the same pixels and quality), or
-// nothing when it cannot be decoded. Encoded once per image and quality in a process: a
-// tile's atlas is embedded in every building on the tile, and a WebP encode costs tens
-// of milliseconds a megapixel.
+// nothing when it cannot be decoded. Each image is encoded once a process (webp_cache.hpp),
+// and one decoded from WebP is written as that WebP.
 std::shared_ptr<const std::string> webp_of(const std::string& bytes, int quality,
                                            const std::string& name, Diagnostics& diags) {
-  static std::mutex mutex;
-  static std::map<std::pair<size_t, int>,
-                  std::pair<std::string, std::shared_ptr<const std::string>>>
-      cache;  // (hash, quality) -> (original bytes, WebP bytes)
-  static std::vector<std::pair<size_t, int>> order;  // oldest first, at most kCached
-  constexpr size_t kCached = 32;
-  const std::pair<size_t, int> key{std::hash<std::string>{}(bytes), quality};
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    const auto it = cache.find(key);
-    if (it != cache.end() && it->second.first == bytes) return it->second.second;
-  }
+  if (auto known = remembered_webp(bytes, quality)) return known;
   Result<ImageRgb> image = decode_image(bytes, name);
   if (!image) {
     for (const Diagnostic& d : image.diagnostics)
@@ -64,14 +52,7 @@ std::shared_ptr<const std::string> webp_of(const std::string& bytes, int quality
   }
   auto webp = std::make_shared<const std::string>(reinterpret_cast<const char*>(out), size);
   WebPFree(out);
-  std::lock_guard<std::mutex> lock(mutex);
-  if (cache.emplace(key, std::make_pair(bytes, webp)).second) {
-    order.push_back(key);
-    if (order.size() > kCached) {
-      cache.erase(order.front());
-      order.erase(order.begin());
-    }
-  }
+  remember_webp_encoding(bytes, quality, webp);
   return webp;
 }
 

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "file_bytes.hpp"
+#include "webp_cache.hpp"
 
 namespace semanticmesh::io::detail {
 namespace {
@@ -101,9 +102,14 @@ GltfImage gltf_image(const tinygltf::Model& model, int index, const fs::path& fi
   } else if (starts_with(bytes, "\x89PNG\r\n\x1A\n", 8)) {
     out.extension = "png";
   } else if (starts_with(bytes, "RIFF", 4) && starts_with(bytes, "WEBP", 4, 8)) {
-    bytes = webp_to_png(bytes);
-    if (bytes.empty()) return lost("the WebP image does not decode");
+    auto webp = std::make_shared<const std::string>(std::move(bytes));
+    std::shared_ptr<const std::string> png = remembered_png(*webp);
+    if (!png) png = std::make_shared<const std::string>(webp_to_png(*webp));
+    if (png->empty()) return lost("the WebP image does not decode");
+    remember_webp_source(png, webp);  // written as WebP again: these bytes, not a second loss
     out.extension = "png";
+    out.bytes = std::move(png);
+    return out;
   } else if (starts_with(bytes, "\xABKTX 20\xBB", 8)) {
     return lost("KTX2 (basisu) images are not supported (re-export with JPEG or PNG)");
   } else {

@@ -67,6 +67,30 @@ const options = {
 }
 const tilesetFile = path.join(options.dir, options.tileset);
 if (!fs.existsSync(tilesetFile)) usage(`${tilesetFile} does not exist`);
+// Everything the tileset could make a client fetch: tileset.json and each content file.
+function tilesetTotals(file) {
+  const totals = { contents: 0, bytes: fs.statSync(file).size };
+  const walk = (tile) => {
+    for (const content of [tile.content, ...(tile.contents || [])]) {
+      const uri = content && (content.uri || content.url);
+      if (!uri) continue;
+      const target = path.resolve(path.dirname(file), uri);
+      if (!fs.existsSync(target)) continue;
+      if (target.endsWith(".json")) {
+        const inner = tilesetTotals(target);
+        totals.contents += inner.contents;
+        totals.bytes += inner.bytes;
+      } else {
+        totals.contents += 1;
+        totals.bytes += fs.statSync(target).size;
+      }
+    }
+    for (const child of tile.children || []) walk(child);
+  };
+  walk(JSON.parse(fs.readFileSync(file, "utf8")).root);
+  return totals;
+}
+const tilesetSize = tilesetTotals(tilesetFile);
 
 const found = findBrowser(repo);
 if (found.problem) usage(found.problem);
@@ -87,12 +111,18 @@ const mime = {
 };
 const missing = [];  // 404s under /tiles/: the tileset names a file it does not have
 let requests = 0;
-function serveFile(res, root, rel) {
+const fetched = { files: 0, bytes: 0, contents: 0 };  // what the client took of the tileset
+function serveFile(res, root, rel, count = null) {
   const file = path.resolve(root, "." + path.sep + rel);
   if (file !== root && !file.startsWith(root + path.sep)) return false;
   let stat;
   try { stat = fs.statSync(file); } catch { return false; }
   if (!stat.isFile()) return false;
+  if (count) {
+    count.files += 1;
+    count.bytes += stat.size;
+    if (!file.endsWith(".json")) count.contents += 1;
+  }
   res.writeHead(200, {
     "Content-Type": mime[path.extname(file).toLowerCase()] || "application/octet-stream",
     "Content-Length": stat.size, "Cache-Control": "no-store",
@@ -108,7 +138,7 @@ const server = http.createServer((req, res) => {
   if (pathname === "/" || pathname === "/index.html") served = serveFile(res, here, "viewer.html");
   else if (pathname.startsWith("/cesium/")) served = serveFile(res, cesiumDir, pathname.slice(8));
   else if (pathname.startsWith("/tiles/")) {
-    served = serveFile(res, options.dir, pathname.slice(7));
+    served = serveFile(res, options.dir, pathname.slice(7), fetched);
     if (!served) missing.push(pathname.slice(7));
   } else if (pathname === "/favicon.ico") { res.writeHead(204); res.end(); return; }
   if (!served) { res.writeHead(404, { "Content-Type": "text/plain" }); res.end("not found\n"); }
@@ -182,6 +212,9 @@ const report = {
   classes: summary.classes,
   found: summary.found,
   http: { requests, missing },
+  // The tileset's files the client fetched for the view, against all it has.
+  fetched: { ...fetched, share: tilesetSize.bytes ? fetched.bytes / tilesetSize.bytes : 0 },
+  tileset: tilesetSize,
   blockedRequests: blocked,
   page: { errors: pageErrors, consoleErrors, consoleWarnings },
 };

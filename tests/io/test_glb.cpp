@@ -737,6 +737,15 @@ TEST_F(GlbTest, WebpTexturesReadBackAsTheirImage) {
   ASSERT_EQ(image->height, 16);
   EXPECT_NEAR(image->at(12, 3)[0], 16 * 12, 24);
   EXPECT_NEAR(image->at(12, 3)[1], 16 * 3, 24);
+  // Written as WebP again (a level of detail made from it): the same WebP bytes, not a
+  // second lossy encoding of the decoded image.
+  const fs::path again = dir / "again.glb";
+  GlbOptions o = options;
+  o.group_features = back->group_features;
+  ASSERT_FALSE(write_glb(back->soup, again, o).has_errors());
+  const tinygltf::Model n = load(again);
+  ASSERT_EQ(n.images.size(), 1u);
+  EXPECT_TRUE(view_bytes(n, n.images[0].bufferView) == view_bytes(m, m.images[0].bufferView));
 }
 
 }  // namespace
