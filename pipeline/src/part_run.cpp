@@ -180,7 +180,10 @@ void PartRun::run_graph() {
                                                                   record(std::move(d));
                                                                   return flow::continue_msg();
                                                                 });
-  flow::function_node<size_t, flow::continue_msg> level(g, flow::unlimited, [this](size_t n) {
+  // One level at a time: a level over full-detail buildings holds them merged, welded and
+  // in two search trees at once (some 80 MB for 160k faces), and the levels are a fifth
+  // of the work or less, so one thread keeps up with the rest; they queue meanwhile.
+  flow::function_node<size_t, flow::continue_msg> level(g, flow::serial, [this](size_t n) {
     make_level(n);
     return flow::continue_msg();
   });

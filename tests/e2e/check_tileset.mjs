@@ -8,7 +8,9 @@
 // SwiftShader), loads TILESET_DIR/tileset.json with Cesium3DTileset.fromUrl, zooms to it,
 // waits until every tile the view needs is loaded, then walks the loaded tiles' features
 // (EXT_mesh_features + EXT_structural_metadata property tables, or b3dm batch tables) for
-// one whose `semantic` is the expected class. Prints a JSON summary on stdout.
+// one whose `semantic` is the expected class. Prints a JSON summary on stdout, with what
+// the view fetched of the tileset (`fetched`: files, bytes, their share of `tileset`,
+// everything its tileset.json names).
 //
 // Options:
 //   --expect-class NAME   the class to find (default Window)
