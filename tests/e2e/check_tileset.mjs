@@ -19,6 +19,8 @@
 //   --timeout S           give up loading after S seconds (default 120)
 //   --max-sse PX          the tileset's maximumScreenSpaceError (default 16, Cesium's;
 //                         0 refines down to the leaves of everything in view)
+//   --look-at LON,LAT,R   instead of the whole tileset, look at that point (degrees) from R
+//                         metres away, 35 degrees down: one street
 //   --screenshot FILE     write a PNG of the view once loaded
 //   --allow-console-errors  report the page's console errors without failing on them
 // Environment: SEMANTICMESH_TOOLS_DIR (default <repo>/tools: npm's cesium and
@@ -38,13 +40,14 @@ const repo = path.resolve(here, "../..");
 function usage(message) {
   if (message) console.error(`check_tileset: ${message}`);
   console.error("usage: node check_tileset.mjs TILESET_DIR [--expect-class NAME] [--property NAME] " +
-                "[--tileset FILE] [--timeout S] [--max-sse PX] [--screenshot FILE] [--allow-console-errors]");
+                "[--tileset FILE] [--timeout S] [--max-sse PX] [--look-at LON,LAT,R] [--screenshot FILE] " +
+                "[--allow-console-errors]");
   process.exit(2);
 }
 
 const options = {
   dir: null, expectClass: "Window", property: "semantic", tileset: "tileset.json",
-  timeout: 120, maxSse: 16, screenshot: null, allowConsoleErrors: false,
+  timeout: 120, maxSse: 16, screenshot: null, allowConsoleErrors: false, lookAt: null,
 };
 {
   const args = process.argv.slice(2);
@@ -58,6 +61,11 @@ const options = {
     else if (a === "--timeout") options.timeout = Number(value(i++));
     else if (a === "--max-sse") options.maxSse = Number(value(i++));
     else if (a === "--screenshot") options.screenshot = path.resolve(value(i++));
+    else if (a === "--look-at") {
+      options.lookAt = value(i++).split(",").map(Number);
+      if (options.lookAt.length !== 3 || !options.lookAt.every(Number.isFinite) || !(options.lookAt[2] > 0))
+        usage("--look-at takes LON,LAT,RANGE: degrees, degrees, metres above 0");
+    }
     else if (a === "--allow-console-errors") options.allowConsoleErrors = true;
     else if (a.startsWith("-")) usage(`unknown option ${a}`);
     else if (options.dir === null) options.dir = path.resolve(a);
@@ -169,6 +177,7 @@ try {
     property: options.property,
     timeoutMs: options.timeout * 1000,
     maximumScreenSpaceError: options.maxSse,
+    lookAt: options.lookAt,
     settleFrames: 10,
     highlight: options.screenshot !== null,
   });
