@@ -30,6 +30,7 @@ semanticmesh_module(io
   src/glb_geometry.cpp
   src/glb_meshopt.cpp
   src/webp_cache.cpp
+  src/texture_crop.cpp
   src/glb_materials.cpp
   src/glb.cpp
   src/osg_setup.cpp

@@ -266,9 +266,15 @@ tinygltf::Model build_model(const MeshSoup& soup, const GlbOptions& options,
 
 }  // namespace
 
-Diagnostics write_glb(const MeshSoup& soup, const fs::path& path, const GlbOptions& options) {
-  Diagnostics diags = check_input(soup, path, options);
+Diagnostics write_glb(const MeshSoup& given, const fs::path& path, const GlbOptions& options) {
+  Diagnostics diags = check_input(given, path, options);
   if (diags.has_errors()) return diags;
+  std::optional<MeshSoup> cropped;
+  if (options.crop_textures) {
+    cropped = given;
+    diags.append(crop_textures(*cropped, options.crop));
+  }
+  const MeshSoup& soup = cropped ? *cropped : given;
   const std::optional<GlbTransform> transform =
       GlbTransform::create(options.enu_origin_local, options.enu_rotation);
   if (!transform) {

@@ -16,6 +16,7 @@
 
 #include "semanticmesh/core/diagnostics.hpp"
 #include "semanticmesh/core/mesh_soup.hpp"
+#include "semanticmesh/io/texture_crop.hpp"
 
 namespace semanticmesh::io {
 
@@ -59,6 +60,11 @@ struct GlbOptions {
   enum class TextureFormat { Original, Webp };
   TextureFormat texture_format = TextureFormat::Original;
   int texture_quality = 85;
+  // Each texture cut to the parts the mesh's faces use (crop_textures, texture_crop.hpp)
+  // before it is embedded: a building uses a small share of its tile's atlas. Off: the
+  // images embedded whole, as they are.
+  bool crop_textures = false;
+  TextureCropOptions crop;
 };
 
 // Writes `path` through "<path>.part", renamed when complete: all or nothing.
