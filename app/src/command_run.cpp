@@ -17,7 +17,7 @@ namespace {
 struct RunArgs {
   pipeline::RunOptions options;
   std::string frames = "auto", formats = "obj", shard;
-  std::string compress = "auto", texture_format = "original";
+  std::string compress = "auto", texture_format = "original", texture_crop = "on";
   int block_tiles = 16;
 };
 
@@ -47,6 +47,7 @@ int run_run(RunArgs a) {
   a.options.glb_encoding.meshopt =
       a.compress == "meshopt" || (a.compress == "auto" && a.options.tiles3d);
   a.options.glb_encoding.webp = a.texture_format == "webp";
+  a.options.glb_encoding.crop_textures = a.texture_crop == "on";
   if (a.options.threads < 0) {
     std::cerr << "error: --threads must be 0 (all cores) or more\n";
     return kExitUsageError;
@@ -123,9 +124,16 @@ void add_run_command(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"auto", "none", "meshopt"}))
       ->capture_default_str();
   cmd->add_option("--texture-format", a->texture_format,
-                  "GLB textures: original (the tile set's JPEG or PNG bytes as they are) or webp "
-                  "(encoded again, lossy, quality 85: EXT_texture_webp)")
+                  "GLB textures: original (JPEG or PNG, as the tile set has them where not "
+                  "cut by --texture-crop) or webp (encoded again, lossy, quality 85: "
+                  "EXT_texture_webp)")
       ->check(CLI::IsMember({"original", "webp"}))
+      ->capture_default_str();
+  cmd->add_option("--texture-crop", a->texture_crop,
+                  "GLB textures: on (cut to the parts each building's or tile's faces use, "
+                  "packed, JPEG quality 90) or off (the tile's whole atlas in every GLB that "
+                  "uses it)")
+      ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   cmd->add_option("--frames", a->frames, "deformation frames: auto, surface or component")
       ->check(CLI::IsMember(fusion::frames_names()))

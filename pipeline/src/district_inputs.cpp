@@ -185,6 +185,7 @@ ordered_json inputs_json(const RunOptions& o) {
           {"formats", formats},
           {"compress", o.glb_encoding.meshopt ? "meshopt" : "none"},
           {"texture_format", o.glb_encoding.webp ? "webp" : "original"},
+          {"texture_crop", o.glb_encoding.crop_textures ? "on" : "off"},
           {"srs", o.tiles.srs},
           {"origin", o.tiles.origin},
           {"lod", o.tiles.lod},

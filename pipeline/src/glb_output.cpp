@@ -24,6 +24,7 @@ void encode_as(const GlbEncoding& encoding, io::GlbOptions& g) {
   g.texture_format =
       encoding.webp ? io::GlbOptions::TextureFormat::Webp : io::GlbOptions::TextureFormat::Original;
   g.texture_quality = encoding.texture_quality;
+  g.crop_textures = encoding.crop_textures;
 }
 
 Result<nlohmann::ordered_json> write_glb_content_with(const tiling::FrameToGlobe& globe,

@@ -17,6 +17,7 @@
 #include "semanticmesh/io/durable_file.hpp"
 #include "semanticmesh/io/glb.hpp"
 #include "semanticmesh/io/jpeg.hpp"
+#include "semanticmesh/io/texture_crop.hpp"
 #include "semanticmesh/tiling/lod_simplify.hpp"
 #include "tileset_input.hpp"
 
@@ -172,6 +173,7 @@ GlbEncoding encoding_of(const json& inputs) {
   GlbEncoding e;
   e.meshopt = inputs.value("compress", "none") == "meshopt";
   e.webp = inputs.value("texture_format", "original") == "webp";
+  e.crop_textures = inputs.value("texture_crop", "on") == "on";
   return e;
 }
 
@@ -257,8 +259,8 @@ size_t downscale_textures(MeshSoup& soup, double texel, const LevelOptions& o,
     if (!size) continue;
     const double texels = uv_area[m] * (*size)[0] * (*size)[1];
     const double now = std::sqrt(area[m] / texels);  // metres per texel
-    if (!(now < texel)) continue;
-    const double factor = now / texel;
+    const double factor = std::min(now < texel ? now / texel : 1.0, o.texture_shrink);
+    if (!(factor < 1)) continue;
     const int w = std::max(o.min_texture_size, static_cast<int>(std::lround((*size)[0] * factor)));
     const int h = std::max(o.min_texture_size, static_cast<int>(std::lround((*size)[1] * factor)));
     if (w >= (*size)[0] && h >= (*size)[1]) continue;
@@ -340,6 +342,11 @@ LevelBuilt build_level(const fs::path& out, const std::string& name,
   }
   const double error = distance + child_error;
   downscale_textures(simple.soup, error / o.screen_space_error, o, file, built.diagnostics);
+  // Its children's textures in few atlases: one primitive (one draw call) per atlas, not
+  // one per child's image.
+  io::TexturePackOptions pack;
+  pack.quality = o.texture_quality;
+  io::pack_textures(simple.soup, pack, built.diagnostics);
 
   io::GlbOptions g;
   encode_as(o.encoding, g);

@@ -31,12 +31,16 @@ struct LevelOptions {
   // The screen-space error a client allows (CesiumJS: 16 px): a texel of a level is made
   // no finer than its error over this, as finer ones could not be seen where it is drawn.
   double screen_space_error = 16;
+  // ... and at most this share of its children's resolution (each side): a level holds
+  // about a quarter of its children's texels, so the bytes fetched shrink as the view
+  // widens even where the photographs are coarser than the screen can show.
+  double texture_shrink = 0.5;
   int min_texture_size = 8;  // pixels, each side
   int texture_quality = 85;  // JPEG quality of downscaled textures
   GlbEncoding encoding;      // the run's: the levels' GLBs are encoded as its contents
 };
 
-// A run's encoding from its inputs (inputs_json's "compress" and "texture_format").
+// A run's encoding from its inputs (inputs_json's "compress", "texture_format" and "texture_crop").
 GlbEncoding encoding_of(const nlohmann::json& inputs);
 
 // The plan and the frame its contents are in: what the journal's "levels" line holds,
@@ -73,9 +77,10 @@ LevelBuilt build_level(const std::filesystem::path& out, const std::string& name
                        const LevelOptions& options = {});
 
 // Each textured material's image made no finer than `texel` metres where its faces show
-// it finer (measured: their area over the area of texture they use), by resampling it
-// (io::resize_image) and encoding it as JPEG; an image no finer is kept as it is. `name`
-// names the content in diagnostics. Returns how many were resized.
+// it finer (measured: their area over the area of texture they use), and at most
+// options.texture_shrink of its size, by resampling it (io::resize_image) and encoding it
+// as JPEG; with texture_shrink 1 an image no finer is kept as it is. `name` names the
+// content in diagnostics. Returns how many were resized.
 size_t downscale_textures(MeshSoup& soup, double texel, const LevelOptions& options,
                           const std::string& name, Diagnostics& diagnostics);
 

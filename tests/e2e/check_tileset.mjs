@@ -10,10 +10,12 @@
 // (EXT_mesh_features + EXT_structural_metadata property tables, or b3dm batch tables) for
 // one whose `semantic` is the expected class. Prints a JSON summary on stdout, with what
 // the view fetched of the tileset (`fetched`: files, bytes, their share of `tileset`,
-// everything its tileset.json names).
+// everything its tileset.json names), the draw calls of its last frame (`drawCalls`, the
+// tileset's commands; `maxDrawCalls` over all frames), the time from the tileset added to
+// the first frame drawing any of it (`firstFrameSeconds`) and the buildings drawn.
 //
 // Options:
-//   --expect-class NAME   the class to find (default Window)
+//   --expect-class NAME   the class to find (default Window; "" for none)
 //   --property NAME       the property that holds the class (default semantic)
 //   --tileset FILE        the tileset file within TILESET_DIR (default tileset.json)
 //   --timeout S           give up loading after S seconds (default 120)
@@ -21,6 +23,10 @@
 //                         0 refines down to the leaves of everything in view)
 //   --look-at LON,LAT,R   instead of the whole tileset, look at that point (degrees) from R
 //                         metres away, 35 degrees down: one street
+//   --expect-buildings N  fail unless the last frame draws features of at least N distinct
+//                         buildings (their building_id; remainder tiles, Tile_*, not
+//                         counted), at whatever level of detail
+//   --max-share F         fail if the view fetched more than this share of the tileset's bytes
 //   --screenshot FILE     write a PNG of the view once loaded
 //   --allow-console-errors  report the page's console errors without failing on them
 // Environment: SEMANTICMESH_TOOLS_DIR (default <repo>/tools: npm's cesium and
@@ -40,7 +46,8 @@ const repo = path.resolve(here, "../..");
 function usage(message) {
   if (message) console.error(`check_tileset: ${message}`);
   console.error("usage: node check_tileset.mjs TILESET_DIR [--expect-class NAME] [--property NAME] " +
-                "[--tileset FILE] [--timeout S] [--max-sse PX] [--look-at LON,LAT,R] [--screenshot FILE] " +
+                "[--tileset FILE] [--timeout S] [--max-sse PX] [--look-at LON,LAT,R] [--expect-buildings N] " +
+                "[--max-share F] [--screenshot FILE] " +
                 "[--allow-console-errors]");
   process.exit(2);
 }
@@ -48,6 +55,7 @@ function usage(message) {
 const options = {
   dir: null, expectClass: "Window", property: "semantic", tileset: "tileset.json",
   timeout: 120, maxSse: 16, screenshot: null, allowConsoleErrors: false, lookAt: null,
+  expectBuildings: 0, maxShare: null,
 };
 {
   const args = process.argv.slice(2);
@@ -60,6 +68,8 @@ const options = {
     else if (a === "--tileset") options.tileset = value(i++);
     else if (a === "--timeout") options.timeout = Number(value(i++));
     else if (a === "--max-sse") options.maxSse = Number(value(i++));
+    else if (a === "--expect-buildings") options.expectBuildings = Number(value(i++));
+    else if (a === "--max-share") options.maxShare = Number(value(i++));
     else if (a === "--screenshot") options.screenshot = path.resolve(value(i++));
     else if (a === "--look-at") {
       options.lookAt = value(i++).split(",").map(Number);
@@ -74,6 +84,10 @@ const options = {
   if (options.dir === null) usage("no tileset folder given");
   if (!(options.timeout > 0)) usage("--timeout must be a positive number of seconds");
   if (!(options.maxSse >= 0)) usage("--max-sse must be a number >= 0");
+  if (!(Number.isInteger(options.expectBuildings) && options.expectBuildings >= 0))
+    usage("--expect-buildings must be a whole number >= 0");
+  if (options.maxShare !== null && !(options.maxShare > 0 && options.maxShare <= 1))
+    usage("--max-share must be in (0, 1]");
 }
 const tilesetFile = path.join(options.dir, options.tileset);
 if (!fs.existsSync(tilesetFile)) usage(`${tilesetFile} does not exist`);
@@ -175,6 +189,7 @@ try {
     tilesetUrl: "/tiles/" + options.tileset.split(path.sep).map(encodeURIComponent).join("/"),
     expectClass: options.expectClass,
     property: options.property,
+    buildingProperty: "building_id",
     timeoutMs: options.timeout * 1000,
     maximumScreenSpaceError: options.maxSse,
     lookAt: options.lookAt,
@@ -190,6 +205,11 @@ try {
   const problems = [];
   if (!summary.ok) problems.push(summary.error);
   if (missing.length) problems.push(`the tileset names ${missing.length} file(s) it does not have: ${missing.slice(0, 5).join(", ")}`);
+  if (summary.ok && summary.buildingsDrawn < options.expectBuildings)
+    problems.push(`the last frame draws ${summary.buildingsDrawn} building(s), not the ${options.expectBuildings} expected`);
+  const share = tilesetSize.bytes ? fetched.bytes / tilesetSize.bytes : 0;
+  if (summary.ok && options.maxShare !== null && share > options.maxShare)
+    problems.push(`the view fetched ${(100 * share).toFixed(1)}% of the tileset's bytes, over --max-share ${options.maxShare}`);
   if (pageErrors.length) problems.push(`${pageErrors.length} uncaught error(s) in the page: ${pageErrors[0]}`);
   if (consoleErrors.length && !options.allowConsoleErrors)
     problems.push(`${consoleErrors.length} console error(s) in the page: ${consoleErrors[0]}`);
@@ -222,6 +242,10 @@ const report = {
   featuresSeen: summary.featuresSeen,
   classes: summary.classes,
   found: summary.found,
+  drawCalls: summary.drawCalls,
+  maxDrawCalls: summary.maxDrawCalls,
+  firstFrameSeconds: summary.firstFrameSeconds,
+  buildingsDrawn: summary.buildingsDrawn,
   http: { requests, missing },
   // The tileset's files the client fetched for the view, against all it has.
   fetched: { ...fetched, share: tilesetSize.bytes ? fetched.bytes / tilesetSize.bytes : 0 },
@@ -231,6 +255,7 @@ const report = {
 };
 console.log(JSON.stringify(report, null, 2));
 if (exitCode !== 0) console.error(`check_tileset: FAILED: ${summary.error}`);
-else console.error(`check_tileset: ok: found a ${options.property}=${options.expectClass} feature ` +
-                   `(${summary.featuresSeen} feature(s) in ${summary.tiles.contentReady} loaded tile(s))`);
+else console.error(`check_tileset: ok: ${options.expectClass ? `found a ${options.property}=${options.expectClass} feature ` : ""}` +
+                   `(${summary.featuresSeen} feature(s) in ${summary.tiles.contentReady} loaded tile(s), ` +
+                   `${summary.buildingsDrawn} building(s) drawn, ${summary.drawCalls} draw call(s))`);
 process.exit(exitCode);

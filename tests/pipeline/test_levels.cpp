@@ -190,7 +190,7 @@ double texel_size(const MeshSoup& s, int32_t m) {
 TEST(Levels, TexturesAreNoFinerThanALevelCanShow) {
   // A level is drawn while its error stays under 16 pixels: a texel finer than its error
   // over 16 cannot be seen. (The synthetic district's textures, 24 cm a texel, are
-  // coarser than that at every level: kept as they are.)
+  // coarser than that at every level: only halved, level by level.)
   const fs::path& out = levels_run();
   const json tileset = json::parse(read_text(out / "tileset.json"));
   size_t textures = 0;
@@ -206,6 +206,48 @@ TEST(Levels, TexturesAreNoFinerThanALevelCanShow) {
     }
   }
   EXPECT_GE(textures, 4u);
+}
+
+TEST(Levels, TexturesAreCutToEachBuildingAndPackedIntoOneAtlasALevel) {
+  // A building uses a small share of its tile's atlas: its GLB holds that share only.
+  // A level merges its children's images into one atlas: one textured primitive.
+  const fs::path& out = levels_run();
+  const json tileset = json::parse(read_text(out / "tileset.json"));
+  int tile_pixels = 0;
+  for (const auto& e : fs::recursive_directory_iterator(district() / "tiles")) {
+    if (e.path().extension() != ".jpg") continue;
+    const auto size = io::image_dimensions(read_text(e.path()));
+    ASSERT_TRUE(size.has_value()) << e.path();
+    tile_pixels = std::max(tile_pixels, (*size)[0] * (*size)[1]);
+  }
+  ASSERT_GT(tile_pixels, 0);
+  size_t buildings = 0, levels = 0;
+  for (const auto& [uri, c] : testing::tileset_contents(tileset)) {
+    Result<io::GlbContent> g = io::read_glb(out / uri);
+    ASSERT_TRUE(g.ok()) << uri;
+    std::vector<bool> used(g->soup.materials.size(), false);
+    for (int32_t m : g->soup.face_material)
+      if (m != kNone) used[m] = true;
+    size_t textured = 0;
+    for (size_t m = 0; m < used.size(); ++m) {
+      const Material& mat = g->soup.materials[m];
+      if (!used[m] || !mat.texture_bytes) continue;
+      ++textured;
+      const auto size = io::image_dimensions(*mat.texture_bytes);
+      ASSERT_TRUE(size.has_value()) << uri;
+      if (c.leaf && uri.rfind("buildings/", 0) == 0) {
+        EXPECT_LT((*size)[0] * (*size)[1], tile_pixels / 2) << uri << " " << mat.name;
+      }
+    }
+    if (c.leaf) {
+      buildings += uri.rfind("buildings/", 0) == 0;
+    } else {
+      ++levels;
+      EXPECT_EQ(textured, 1u) << uri;
+    }
+  }
+  EXPECT_EQ(buildings, 16u);
+  EXPECT_GE(levels, 3u);
 }
 
 // A 10 m wall with a 1024 x 512 texture (about a centimetre a texel) at levels whose
@@ -229,10 +271,19 @@ TEST(Levels, DownscaleTexturesResamplesWhatIsTooFine) {
   const double before = texel_size(wall, 0);
   EXPECT_NEAR(before, 10.0 / 1024, 1e-6);
 
+  // Finer than the texel asked for: halved all the same (a level's share of its
+  // children's resolution), unless that share is 1.
   MeshSoup fine = wall;
   Diagnostics d;
-  EXPECT_EQ(pipeline::downscale_textures(fine, 0.005, {}, "fine", d), 0u);
+  pipeline::LevelOptions keep;
+  keep.texture_shrink = 1;
+  EXPECT_EQ(pipeline::downscale_textures(fine, 0.005, keep, "fine", d), 0u);
   EXPECT_EQ(fine.materials[0].texture_bytes, wall.materials[0].texture_bytes);
+  EXPECT_EQ(pipeline::downscale_textures(fine, 0.005, {}, "fine", d), 1u);
+  const auto halved = io::image_dimensions(*fine.materials[0].texture_bytes);
+  ASSERT_TRUE(halved.has_value());
+  EXPECT_EQ((*halved)[0], 512);
+  EXPECT_EQ((*halved)[1], 256);
 
   MeshSoup coarse = wall;
   EXPECT_EQ(pipeline::downscale_textures(coarse, 0.1, {}, "coarse", d), 1u);

@@ -14,11 +14,13 @@
 namespace semanticmesh::pipeline {
 
 // How the GLBs of a run are encoded (io::GlbOptions' compression and texture format):
-// `run --compress` and `--texture-format`.
+// `run --compress`, `--texture-format` and `--texture-crop`.
 struct GlbEncoding {
   bool meshopt = false;  // EXT_meshopt_compression + KHR_mesh_quantization
   bool webp = false;     // EXT_texture_webp
   int texture_quality = 85;
+  // Textures cut to what each GLB's faces use (io::crop_textures): `--texture-crop`.
+  bool crop_textures = true;
 };
 
 // `globe` is the tile set's frame's (not shared between threads); `soup` has its own frame
