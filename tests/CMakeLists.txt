@@ -186,6 +186,29 @@ if(SEMANTICMESH_NODE)
             --expect-class Window --max-sse 0 --timeout 180)
   set_tests_properties(e2e.cesium_district PROPERTIES
     LABELS e2e FIXTURES_REQUIRED e2e_district TIMEOUT 300 RUN_SERIAL TRUE)
+  # A city, as issue 24 (point 5) asks: 250 buildings through `run --formats 3dtiles`
+  # (levels of detail, meshopt), loaded at Cesium's default screen-space error. The whole
+  # district in view: it finishes loading, fetches at most 10% of the tileset's bytes and
+  # draws every building at some level. One street (80 m from b0125): its leaves load with
+  # their window features. Each prints what it fetched, its draw calls and the time to
+  # its first frame (check_tileset.mjs's JSON).
+  set(e2e_city ${CMAKE_CURRENT_BINARY_DIR}/e2e/city)
+  add_test(NAME e2e.city_run
+    COMMAND ${CMAKE_COMMAND} -E env bash -c
+            "rm -rf '${e2e_city}' && '$<TARGET_FILE:semanticmesh>' synth --out '${e2e_city}/d' --buildings 250 && '$<TARGET_FILE:semanticmesh>' run --tiles '${e2e_city}/d/tiles' --footprints '${e2e_city}/d/footprints.gpkg' --placements '${e2e_city}/d/placements.geojson' --out '${e2e_city}/out' --formats 3dtiles")
+  set_tests_properties(e2e.city_run PROPERTIES
+    LABELS e2e FIXTURES_SETUP e2e_city TIMEOUT 900)
+  add_test(NAME e2e.cesium_city_whole
+    COMMAND ${SEMANTICMESH_NODE} ${e2e_dir}/check_tileset.mjs ${e2e_city}/out
+            --expect-class "" --expect-buildings 250 --max-share 0.10 --timeout 600)
+  set_tests_properties(e2e.cesium_city_whole PROPERTIES
+    LABELS e2e FIXTURES_REQUIRED e2e_city TIMEOUT 900 RUN_SERIAL TRUE)
+  add_test(NAME e2e.cesium_city_street
+    COMMAND ${SEMANTICMESH_NODE} ${e2e_dir}/check_tileset.mjs ${e2e_city}/out
+            --look-at-content buildings/b0125.glb,80 --expect-class Window --max-share 0.10
+            --timeout 600)
+  set_tests_properties(e2e.cesium_city_street PROPERTIES
+    LABELS e2e FIXTURES_REQUIRED e2e_city TIMEOUT 900 RUN_SERIAL TRUE)
   # `semanticmesh view` (tests/e2e/check_viewer.mjs): the demo district (20 buildings, 5%
   # bad placements) run into out/, then moved to elsewhere/run (the page must need nothing
   # but the folder); the page served by the binary must load it, show a clicked window's

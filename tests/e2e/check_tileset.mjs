@@ -23,6 +23,8 @@
 //                         0 refines down to the leaves of everything in view)
 //   --look-at LON,LAT,R   instead of the whole tileset, look at that point (degrees) from R
 //                         metres away, 35 degrees down: one street
+//   --look-at-content URI,R  the same, at the anchor of the content URI names (its tile's
+//                         transform, compounded down the tree), e.g. buildings/b0001.glb,80
 //   --expect-buildings N  fail unless the last frame draws features of at least N distinct
 //                         buildings (their building_id; remainder tiles, Tile_*, not
 //                         counted), at whatever level of detail
@@ -47,7 +49,7 @@ function usage(message) {
   if (message) console.error(`check_tileset: ${message}`);
   console.error("usage: node check_tileset.mjs TILESET_DIR [--expect-class NAME] [--property NAME] " +
                 "[--tileset FILE] [--timeout S] [--max-sse PX] [--look-at LON,LAT,R] [--expect-buildings N] " +
-                "[--max-share F] [--screenshot FILE] " +
+                "[--look-at-content URI,R] [--max-share F] [--screenshot FILE] " +
                 "[--allow-console-errors]");
   process.exit(2);
 }
@@ -55,7 +57,7 @@ function usage(message) {
 const options = {
   dir: null, expectClass: "Window", property: "semantic", tileset: "tileset.json",
   timeout: 120, maxSse: 16, screenshot: null, allowConsoleErrors: false, lookAt: null,
-  expectBuildings: 0, maxShare: null,
+  expectBuildings: 0, maxShare: null, lookAtContent: null,
 };
 {
   const args = process.argv.slice(2);
@@ -75,6 +77,13 @@ const options = {
       options.lookAt = value(i++).split(",").map(Number);
       if (options.lookAt.length !== 3 || !options.lookAt.every(Number.isFinite) || !(options.lookAt[2] > 0))
         usage("--look-at takes LON,LAT,RANGE: degrees, degrees, metres above 0");
+    }
+    else if (a === "--look-at-content") {
+      const v = value(i++);
+      const comma = v.lastIndexOf(",");
+      options.lookAtContent = { uri: v.slice(0, comma), range: Number(v.slice(comma + 1)) };
+      if (comma <= 0 || !(options.lookAtContent.range > 0))
+        usage("--look-at-content takes URI,RANGE: a content's uri and metres above 0");
     }
     else if (a === "--allow-console-errors") options.allowConsoleErrors = true;
     else if (a.startsWith("-")) usage(`unknown option ${a}`);
@@ -115,6 +124,44 @@ function tilesetTotals(file) {
   return totals;
 }
 const tilesetSize = tilesetTotals(tilesetFile);
+
+// Where a content's tile puts its origin: the transforms from the root down, multiplied
+// (column-major 4 x 4, as 3D Tiles writes them), as longitude, latitude (WGS84).
+function contentAnchor(file, uri) {
+  const multiply = (a, b) => {
+    const m = new Array(16).fill(0);
+    for (let c = 0; c < 4; c += 1)
+      for (let r = 0; r < 4; r += 1)
+        for (let k = 0; k < 4; k += 1) m[4 * c + r] += a[4 * k + r] * b[4 * c + k];
+    return m;
+  };
+  const identity = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1];
+  const find = (tile, parent) => {
+    const here = tile.transform ? multiply(parent, tile.transform) : parent;
+    if (tile.content && tile.content.uri === uri) return here;
+    for (const child of tile.children || []) {
+      const m = find(child, here);
+      if (m) return m;
+    }
+    return null;
+  };
+  const m = find(JSON.parse(fs.readFileSync(file, "utf8")).root, identity);
+  if (!m) return null;
+  const [x, y, z] = [m[12], m[13], m[14]];
+  const a = 6378137, e2 = 6.69437999014e-3, p = Math.hypot(x, y);
+  let lat = Math.atan2(z, p * (1 - e2));
+  for (let k = 0; k < 6; k += 1) {  // Bowring's iteration: sub-millimetre after a few
+    const n = a / Math.sqrt(1 - e2 * Math.sin(lat) ** 2);
+    const h = p / Math.cos(lat) - n;
+    lat = Math.atan2(z, p * (1 - e2 * n / (n + h)));
+  }
+  return [Math.atan2(y, x) * 180 / Math.PI, lat * 180 / Math.PI];
+}
+if (options.lookAtContent) {
+  const at = contentAnchor(tilesetFile, options.lookAtContent.uri);
+  if (!at) usage(`${tilesetFile} has no content ${options.lookAtContent.uri}`);
+  options.lookAt = [at[0], at[1], options.lookAtContent.range];
+}
 
 const found = findBrowser(repo);
 if (found.problem) usage(found.problem);
@@ -230,6 +277,7 @@ const report = {
   tileset: tilesetFile,
   expectClass: options.expectClass,
   property: options.property,
+  lookAt: options.lookAt,
   cesium: summary.cesium,
   chromium: browser ? browser.version() : undefined,
   webgl: summary.webgl,
