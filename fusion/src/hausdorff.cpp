@@ -19,7 +19,6 @@
 #include <CGAL/AABB_segment_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
 
 #include <algorithm>
 #include <cmath>
@@ -33,11 +32,43 @@
 namespace semanticmesh::fusion {
 namespace {
 
-// Copied by value: the trees see the soup's faces, not the soup.
-using TriangleList = std::vector<Kernel::Triangle_3>;
+Point3 point(const Vec3& p) {
+  return {p[0], p[1], p[2]};
+}
+
+// A proper triangle of a soup, by its face index: 16 bytes a face in the tree, where a
+// Triangle_3 copy took 72 more (a level of detail searches 500k faces of its children).
+// The triangle is made from the soup's positions when the tree asks for it.
+struct SoupFace {
+  const MeshSoup* soup = nullptr;
+  int32_t face = 0;
+};
+using FaceList = std::vector<SoupFace>;
+class SoupTrianglePrimitive {
+ public:
+  using Id = int32_t;
+  using Point = Point3;
+  using Datum = Kernel::Triangle_3;
+
+  SoupTrianglePrimitive() = default;
+  explicit SoupTrianglePrimitive(FaceList::const_iterator it) : face_(*it) {}
+  Id id() const { return face_.face; }
+  Datum datum() const {
+    const Tri& t = face_.soup->triangles[face_.face];
+    return {point(face_.soup->positions[t[0]]), point(face_.soup->positions[t[1]]),
+            point(face_.soup->positions[t[2]])};
+  }
+  Point reference_point() const {
+    return point(face_.soup->positions[face_.soup->triangles[face_.face][0]]);
+  }
+
+ private:
+  SoupFace face_;
+};
+
+// Segments are few (collinear faces): copied by value.
 using SegmentList = std::vector<Kernel::Segment_3>;
-using TriangleTree = CGAL::AABB_tree<
-    CGAL::AABB_traits<Kernel, CGAL::AABB_triangle_primitive<Kernel, TriangleList::const_iterator>>>;
+using TriangleTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, SoupTrianglePrimitive>>;
 using SegmentTree = CGAL::AABB_tree<
     CGAL::AABB_traits<Kernel, CGAL::AABB_segment_primitive<Kernel, SegmentList::const_iterator>>>;
 
@@ -45,10 +76,6 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Grid steps per face at most: only faces longer than 2^20 spacings (21 km at 2 cm) are
 // sampled more coarsely than asked, and the step count stays an exact integer.
 constexpr double kMaxDivisions = 1 << 20;
-
-Point3 point(const Vec3& p) {
-  return {p[0], p[1], p[2]};
-}
 
 double squared_length(const Vec3& a, const Vec3& b) {
   const double x = b[0] - a[0], y = b[1] - a[1], z = b[2] - a[2];
@@ -127,13 +154,15 @@ void for_each_sample(const MeshSoup& soup, double spacing, double vertices_only_
 // corners in another (a point-like face is a zero-length segment).
 class Surface {
  public:
-  explicit Surface(const MeshSoup& soup) {
-    for (const Tri& t : soup.triangles) {
+  explicit Surface(const MeshSoup& soup) : soup_(soup) {
+    FaceList faces;
+    for (size_t f = 0; f < soup.triangles.size(); ++f) {
+      const Tri& t = soup.triangles[f];
       if (!finite_face(soup, t)) continue;
       const Point3 p[3] = {point(soup.positions[t[0]]), point(soup.positions[t[1]]),
                            point(soup.positions[t[2]])};
       if (!CGAL::collinear(p[0], p[1], p[2])) {
-        triangles_.emplace_back(p[0], p[1], p[2]);
+        faces.push_back({&soup, static_cast<int32_t>(f)});
         continue;
       }
       int far = 0;  // the segment p[far], p[(far + 1) % 3] is the longest
@@ -149,43 +178,65 @@ class Surface {
     // same or a neighbouring face), so the trees need no k-d tree for a first guess.
     triangle_tree_.do_not_accelerate_distance_queries();
     segment_tree_.do_not_accelerate_distance_queries();
-    triangle_tree_.insert(triangles_.begin(), triangles_.end());
+    triangle_tree_.insert(faces.begin(), faces.end());
     segment_tree_.insert(segments_.begin(), segments_.end());
     triangle_tree_.build();
     segment_tree_.build();
+    if (!faces.empty()) first_face_ = faces.front().face;
   }
-  Surface(const Surface&) = delete;  // the trees point into the lists
+  Surface(const Surface&) = delete;  // the trees point into the list and the soup
   Surface& operator=(const Surface&) = delete;
 
-  bool empty() const { return triangles_.empty() && segments_.empty(); }
+  bool empty() const { return first_face_ < 0 && segments_.empty(); }
 
-  // The closest points found last: a point on each part, where the next search starts.
+  // The closest points found last, and the parts they lie on: where the next search
+  // starts, and what near_hints asks first (once a search has found them).
   struct Hints {
-    Point3 triangle = CGAL::ORIGIN;
-    Point3 segment = CGAL::ORIGIN;
+    TriangleTree::Point_and_primitive_id triangle{CGAL::ORIGIN, {}};
+    SegmentTree::Point_and_primitive_id segment{CGAL::ORIGIN, {}};
+    bool have_triangle = false, have_segment = false;
   };
   Hints first_hints() const {
     Hints h;
-    if (!triangles_.empty()) h.triangle = triangles_.front().vertex(0);
-    if (!segments_.empty()) h.segment = segments_.front().source();
+    if (first_face_ >= 0)
+      h.triangle = {point(soup_.positions[soup_.triangles[first_face_][0]]), first_face_};
+    if (!segments_.empty()) h.segment = {segments_.front().source(), segments_.begin()};
     return h;
+  }
+
+  // Whether the parts the last search found lie within sqrt(squared_radius) of p: then
+  // so does the surface, without a search (neighbouring samples share their nearest part).
+  bool near_hints(const Point3& p, const Hints& hints, double squared_radius) const {
+    return (hints.have_triangle &&
+            CGAL::squared_distance(p, triangle(hints.triangle.second)) <= squared_radius) ||
+           (hints.have_segment &&
+            CGAL::squared_distance(p, *hints.segment.second) <= squared_radius);
   }
 
   double squared_distance(const Point3& p, Hints& hints) const {
     double best = kInfinity;
-    if (!triangles_.empty()) {
-      hints.triangle = triangle_tree_.closest_point(p, hints.triangle);
-      best = CGAL::squared_distance(p, hints.triangle);
+    if (first_face_ >= 0) {
+      hints.triangle = triangle_tree_.closest_point_and_primitive(p, hints.triangle);
+      hints.have_triangle = true;
+      best = CGAL::squared_distance(p, hints.triangle.first);
     }
     if (!segments_.empty()) {
-      hints.segment = segment_tree_.closest_point(p, hints.segment);
-      best = std::min(best, CGAL::squared_distance(p, hints.segment));
+      hints.segment = segment_tree_.closest_point_and_primitive(p, hints.segment);
+      hints.have_segment = true;
+      best = std::min(best, CGAL::squared_distance(p, hints.segment.first));
     }
     return best;
   }
 
  private:
-  TriangleList triangles_;
+  Kernel::Triangle_3 triangle(int32_t face) const {
+    const Tri& t = soup_.triangles[face];
+    return {point(soup_.positions[t[0]]), point(soup_.positions[t[1]]),
+            point(soup_.positions[t[2]])};
+  }
+
+  const MeshSoup& soup_;
+  int32_t first_face_ = -1;  // a face in the triangle tree, or -1 when it has none
   SegmentList segments_;
   TriangleTree triangle_tree_;
   SegmentTree segment_tree_;
@@ -195,8 +246,12 @@ class Surface {
 double max_distance(const MeshSoup& from, const Surface& to, const HausdorffOptions& o) {
   Surface::Hints hints = to.first_hints();
   double worst = 0.0;
-  for_each_sample(from, o.sample_spacing, o.vertices_only_below,
-                  [&](const Point3& p) { worst = std::max(worst, to.squared_distance(p, hints)); });
+  // A sample within the worst distance so far of the part the last search found cannot
+  // raise it: searched only when it is not (most samples, once the worst is known).
+  for_each_sample(from, o.sample_spacing, o.vertices_only_below, [&](const Point3& p) {
+    if (worst > 0 && to.near_hints(p, hints, worst)) return;
+    worst = std::max(worst, to.squared_distance(p, hints));
+  });
   return std::sqrt(worst);
 }
 

@@ -306,6 +306,15 @@ LevelBuilt build_level(const fs::path& out, const std::string& name,
       return built;
     }
   }
+  // Grown child by child, the arrays hold up to twice what they need: trimmed before
+  // simplification adds its own.
+  for (auto* v :
+       {&merged.soup.triangles, &merged.soup.triangle_texcoords, &merged.soup.triangle_normals})
+    v->shrink_to_fit();
+  merged.soup.positions.shrink_to_fit();
+  merged.soup.texcoords.shrink_to_fit();
+  merged.soup.face_material.shrink_to_fit();
+  merged.soup.face_group.shrink_to_fit();
   built.source_faces = merged.soup.face_count();
   if (built.source_faces == 0) return built;
   const double target = std::max(o.error_share * diagonal(bounds(merged.soup)), child_error);
@@ -330,6 +339,14 @@ LevelBuilt build_level(const fs::path& out, const std::string& name,
   if (simple.soup.face_count() == 0) {  // nothing left to draw: keep the merge itself
     simple.soup = merged.soup;
   } else {
+    // The distances need the merge's positions and faces only: its normals and texture
+    // coordinates (a third of it) go before its search tree is built.
+    for (Tri& t : merged.soup.triangle_normals)
+      t = {kNone, kNone, kNone};
+    for (Tri& t : merged.soup.triangle_texcoords)
+      t = {kNone, kNone, kNone};
+    std::vector<Vec3>().swap(merged.soup.normals);  // freed, not just emptied
+    std::vector<Vec2>().swap(merged.soup.texcoords);
     // Both ways, sampled: the children's vertices (where collapses took vertices away)
     // to the level, and the level's faces every few error bounds (they are large and
     // flat) to the children. Denser sampling finds a few per cent more (tests/pipeline/

@@ -15,7 +15,9 @@ namespace semanticmesh::tiling {
 namespace {
 
 // Each position to the first earlier one within `distance` (itself when none): a grid of
-// `distance` cells, the 27 around a point searched, in input order - deterministic.
+// `distance` cells, the 27 around a point searched, in input order - deterministic. A
+// cell holds the head of a list threaded through `next` (not a vector of its own: at a
+// millimetre nearly every position has its own cell, and a level welds 100k and more).
 std::vector<int32_t> weld(const std::vector<Vec3>& positions, double distance, size_t& welded) {
   std::vector<int32_t> rep(positions.size());
   welded = 0;
@@ -30,7 +32,9 @@ std::vector<int32_t> weld(const std::vector<Vec3>& positions, double distance, s
              static_cast<size_t>(c[2] * 83492791);
     }
   };
-  std::unordered_map<std::array<int64_t, 3>, std::vector<int32_t>, CellHash> cells;
+  std::unordered_map<std::array<int64_t, 3>, int32_t, CellHash> cells;
+  cells.reserve(positions.size());
+  std::vector<int32_t> next(positions.size(), -1);
   const double d2 = distance * distance;
   for (size_t i = 0; i < positions.size(); ++i) {
     const Vec3& p = positions[i];
@@ -43,7 +47,7 @@ std::vector<int32_t> weld(const std::vector<Vec3>& positions, double distance, s
         for (int dz = -1; dz <= 1 && found < 0; ++dz) {
           const auto it = cells.find({cell[0] + dx, cell[1] + dy, cell[2] + dz});
           if (it == cells.end()) continue;
-          for (int32_t j : it->second) {
+          for (int32_t j = it->second; j >= 0; j = next[j]) {
             const Vec3& q = positions[j];
             const double e = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
                              (p[2] - q[2]) * (p[2] - q[2]);
@@ -57,7 +61,11 @@ std::vector<int32_t> weld(const std::vector<Vec3>& positions, double distance, s
       ++welded;
     } else {
       rep[i] = static_cast<int32_t>(i);
-      cells[cell].push_back(static_cast<int32_t>(i));
+      const auto [it, added] = cells.try_emplace(cell, static_cast<int32_t>(i));
+      if (!added) {
+        next[i] = it->second;
+        it->second = static_cast<int32_t>(i);
+      }
     }
   }
   return rep;
@@ -96,20 +104,23 @@ struct Vec2Hash {
 
 SimplifiedSoup simplify_soup(const MeshSoup& soup, const SimplifyOptions& options) {
   SimplifiedSoup out;
-  const std::vector<int32_t> rep =
-      weld(soup.positions, options.weld_distance, out.welded_positions);
+  // The maps below live only as long as they are needed: a level of detail simplifies
+  // 500k faces, and meshoptimizer's own structures come on top of what is left.
+  std::vector<int32_t> rep = weld(soup.positions, options.weld_distance, out.welded_positions);
   // Texture coordinates with equal values are one (readers duplicate them per vertex).
-  std::unordered_map<Vec2, int32_t, Vec2Hash> uv_index;
-  uv_index.reserve(soup.texcoords.size());
   std::vector<int32_t> uv_rep(soup.texcoords.size());
-  for (size_t i = 0; i < soup.texcoords.size(); ++i)
-    uv_rep[i] = uv_index.emplace(soup.texcoords[i], static_cast<int32_t>(i)).first->second;
+  {
+    std::unordered_map<Vec2, int32_t, Vec2Hash> uv_index;
+    uv_index.reserve(soup.texcoords.size());
+    for (size_t i = 0; i < soup.texcoords.size(); ++i)
+      uv_rep[i] = uv_index.emplace(soup.texcoords[i], static_cast<int32_t>(i)).first->second;
+  }
 
-  std::unordered_map<Corner, uint32_t, CornerHash> vertex_of;
-  vertex_of.reserve(soup.positions.size() * 2);
   std::vector<Corner> vertices;
   std::vector<uint32_t> indices;
   indices.reserve(3 * soup.face_count());
+  std::unordered_map<Corner, uint32_t, CornerHash> vertex_of;
+  vertex_of.reserve(soup.positions.size() * 2);
   for (size_t f = 0; f < soup.face_count(); ++f) {
     const Tri& t = soup.triangles[f];
     const int32_t a = rep[t[0]], b = rep[t[1]], c = rep[t[2]];
@@ -125,6 +136,9 @@ SimplifiedSoup simplify_soup(const MeshSoup& soup, const SimplifyOptions& option
       indices.push_back(it->second);
     }
   }
+  decltype(vertex_of)().swap(vertex_of);  // swapped with empty ones: their memory freed
+  std::vector<int32_t>().swap(rep);
+  std::vector<int32_t>().swap(uv_rep);
   // Floats about the middle, so they keep the soup's precision (a district is kilometres
   // at most: float32 there is under a millimetre).
   const Bounds box = bounds(soup);
