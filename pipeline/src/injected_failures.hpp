@@ -1,9 +1,9 @@
 #pragma once
 // A debugging aid (internal to pipeline): SEMANTICMESH_FAIL=stage:name[,stage:name...]
 // makes that part of a district run throw where it runs - load:<tile>, split:<tile>,
-// fuse:<building>, write:<building>; with ":oom" after it, std::bad_alloc - so that what
-// each flow-graph node does with an exception (a CGAL precondition, running out of memory)
-// can be tested and seen. Unset: nothing.
+// fuse:<building>, write:<building>, level:<level of detail, e.g. r0>; with ":oom" after it,
+// std::bad_alloc - so that what each flow-graph node does with an exception (a CGAL precondition,
+// running out of memory) can be tested and seen. Unset: nothing.
 
 #include <cstdlib>
 #include <new>

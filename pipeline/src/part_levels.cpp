@@ -97,6 +97,7 @@ void PartRun::make_level(size_t node) {
       glb = ordered_json(prior->second["glb"]);
     } else if (!children.empty()) {
       level_remade_[node] = 1;
+      state_.failures.maybe_throw("level", name);
       std::optional<tiling::FrameToGlobe>& globe = globes_.local();
       if (!globe) {
         Result<tiling::FrameToGlobe> made = tiling::FrameToGlobe::create(layout_.frame);

@@ -323,6 +323,33 @@ TEST(Levels, AKilledAndResumedRunAndOneThreadMakeTheSameBytes) {
   }
 }
 
+// A level that throws (SEMANTICMESH_FAIL=level:r0) costs itself: the run says so and is
+// incomplete, r0's tile is drawn by its children, its parent is made from what there is;
+// --resume makes it and then its parent again, as the one run without the failure does.
+TEST(Levels, ALevelThatThrowsCostsOnlyItselfAndResumeMakesIt) {
+  TempDir dir;
+  const fs::path out = dir / "out";
+  const auto failed = testing::run_shell("SEMANTICMESH_FAIL=level:r0 " +
+                                         testing::semanticmesh_command(args(out, "2")));
+  EXPECT_EQ(failed.exit_code, 1) << failed.err;
+  EXPECT_NE(failed.err.find("level of detail r0"), std::string::npos) << failed.err;
+  EXPECT_FALSE(fs::exists(out / "lod/r0.glb"));
+  const json tileset = json::parse(read_text(out / "tileset.json"));
+  const auto contents = testing::tileset_contents(tileset);
+  EXPECT_EQ(contents.count("lod/r0.glb"), 0u);
+  EXPECT_EQ(contents.count("lod/r.glb"), 1u);  // the root, made from the other levels
+  // Every building still in the tileset, once.
+  size_t buildings = 0;
+  for (const auto& [uri, c] : contents)
+    buildings += uri.rfind("buildings/", 0) == 0;
+  EXPECT_EQ(buildings, 16u);
+  auto resume = args(out, "2");
+  resume.push_back("--resume");
+  const auto r = run_semanticmesh(resume);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  testing::expect_same_outputs(levels_run(), out);
+}
+
 // Point 3: the default 3D Tiles output is meshopt-compressed and quantized; with
 // --texture-format webp its textures are WebP. io's own 3D Tiles reader (what `run` reads
 // other tilers' sets with) reads it back as the uncompressed run's, every tile at every
