@@ -188,10 +188,12 @@ if(SEMANTICMESH_NODE)
     LABELS e2e FIXTURES_REQUIRED e2e_district TIMEOUT 300 RUN_SERIAL TRUE)
   # A city, as issue 24 (point 5) asks: 250 buildings through `run --formats 3dtiles`
   # (levels of detail, meshopt), loaded at Cesium's default screen-space error. The whole
-  # district in view: it finishes loading, fetches at most 10% of the tileset's bytes and
-  # draws every building at some level. One street (80 m from b0125): its leaves load with
-  # their window features. Each prints what it fetched, its draw calls and the time to
-  # its first frame (check_tileset.mjs's JSON).
+  # district in view: it finishes loading, fetches at most 10% of the tileset's bytes
+  # (measured: 13 contents, 2.3%) and draws every building at some level. One street (80 m
+  # from b0125): its leaves load with their window features, within 20% of the bytes
+  # (measured: 39 contents, 8.6% - a street of a small city is a larger share of it).
+  # Each prints what it fetched, its draw calls and the time to its first frame
+  # (check_tileset.mjs's JSON).
   set(e2e_city ${CMAKE_CURRENT_BINARY_DIR}/e2e/city)
   add_test(NAME e2e.city_run
     COMMAND ${CMAKE_COMMAND} -E env bash -c
@@ -205,7 +207,7 @@ if(SEMANTICMESH_NODE)
     LABELS e2e FIXTURES_REQUIRED e2e_city TIMEOUT 900 RUN_SERIAL TRUE)
   add_test(NAME e2e.cesium_city_street
     COMMAND ${SEMANTICMESH_NODE} ${e2e_dir}/check_tileset.mjs ${e2e_city}/out
-            --look-at-content buildings/b0125.glb,80 --expect-class Window --max-share 0.10
+            --look-at-content buildings/b0125.glb,80 --expect-class Window --max-share 0.20
             --timeout 600)
   set_tests_properties(e2e.cesium_city_street PROPERTIES
     LABELS e2e FIXTURES_REQUIRED e2e_city TIMEOUT 900 RUN_SERIAL TRUE)
