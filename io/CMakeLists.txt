@@ -31,6 +31,7 @@ semanticmesh_module(io
   src/glb_meshopt.cpp
   src/webp_cache.cpp
   src/texture_crop.cpp
+  src/cityjson.cpp
   src/glb_materials.cpp
   src/glb.cpp
   src/osg_setup.cpp

@@ -58,7 +58,7 @@ semanticmesh_test(test_io
           io/test_placements.cpp io/test_footprints.cpp io/test_jpeg.cpp
           io/test_component_library.cpp io/test_tileset.cpp
           io/test_tileset_json.cpp io/test_glb.cpp io/test_durable_file.cpp io/test_osgb.cpp
-          io/test_tiles3d.cpp io/test_texture_crop.cpp
+          io/test_tiles3d.cpp io/test_texture_crop.cpp io/test_cityjson.cpp
   LIBS semanticmesh::io semanticmesh::tiling nlohmann_json::nlohmann_json)
 # test_glb runs scripts/validate_gltf.mjs with the validator scripts/setup puts in tools/;
 # test_osgb runs tests/support/make_osgb_tileset.sh (osgconv) and the synth command.
