@@ -35,7 +35,32 @@ bool is_opening(SemanticClass c) {
   return c == SemanticClass::Window || c == SemanticClass::Door;
 }
 
+// The digits of `s` as a positive EPSG code, or nothing.
+std::optional<std::string> epsg_code(std::string_view s) {
+  if (s.empty() || s.size() > 9 || s.front() == '0') return std::nullopt;
+  for (char c : s)
+    if (c < '0' || c > '9') return std::nullopt;
+  return std::string(s);
+}
+
 }  // namespace
+
+std::optional<std::string> cityjson_reference_system(std::string_view crs) {
+  constexpr std::string_view kPrefix = "EPSG:";
+  if (crs.size() <= kPrefix.size() || crs.substr(0, kPrefix.size()) != kPrefix) return std::nullopt;
+  const std::string_view codes = crs.substr(kPrefix.size());
+  const std::string url = "https://www.opengis.net/def/crs/EPSG/0/";
+  const size_t plus = codes.find('+');
+  if (plus == std::string_view::npos) {
+    const auto code = epsg_code(codes);
+    return code ? std::optional<std::string>(url + *code) : std::nullopt;
+  }
+  const auto horizontal = epsg_code(codes.substr(0, plus));
+  const auto vertical = epsg_code(codes.substr(plus + 1));
+  if (!horizontal || !vertical) return std::nullopt;
+  return "https://www.opengis.net/def/crs-compound?1=" + url + *horizontal + "&2=" + url +
+         *vertical;
+}
 
 Result<std::string> cityjson_text(const MeshSoup& soup, const CityJsonOptions& o) {
   if (o.building_id.empty())

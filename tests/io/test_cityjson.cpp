@@ -149,6 +149,17 @@ TEST(CityJson, OneBuildingWithItsOpeningsInItsWallAndItsBalconyAsAnInstallation)
   EXPECT_TRUE(apex);
 }
 
+TEST(CityJson, ReferenceSystemsAsUrls) {
+  EXPECT_EQ(cityjson_reference_system("EPSG:32650"),
+            "https://www.opengis.net/def/crs/EPSG/0/32650");
+  EXPECT_EQ(cityjson_reference_system("EPSG:28992+5709"),
+            "https://www.opengis.net/def/crs-compound?1=https://www.opengis.net/def/crs/EPSG/0/"
+            "28992&2=https://www.opengis.net/def/crs/EPSG/0/5709");
+  for (const char* none : {"", "EPSG:", "EPSG:x", "EPSG:012", "EPSG:1+", "EPSG:+5",
+                           "ENU:31.2,117.1", "PROJCS[\"x\"]", "EPSG:32650+5773+1"})
+    EXPECT_FALSE(cityjson_reference_system(none)) << none;
+}
+
 TEST(CityJson, RefusesWhatItCannotWrite) {
   CityJsonOptions o = options();
   o.building_id = "";

@@ -9,7 +9,9 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "semanticmesh/core/diagnostics.hpp"
 #include "semanticmesh/core/mesh_soup.hpp"
@@ -24,6 +26,11 @@ struct CityJsonOptions {
   // Group name -> library component ("window_0007" -> "window"), kept as an attribute.
   std::map<std::string, std::string> component_of_group;
 };
+
+// metadata.referenceSystem for a CRS written as EPSG:n ("https://www.opengis.net/def/crs/
+// EPSG/0/n") or as a compound EPSG:h+v, heights with a datum (OGC's crs-compound URL of
+// the two). Nothing for anything else (WKT, ENU:lat,lon): CityJSON names CRSs by URL only.
+std::optional<std::string> cityjson_reference_system(std::string_view crs);
 
 // The document as JSON text. Errors: an empty building id, a scale that is not above 0,
 // non-finite positions, no face left with three distinct vertices after the transform.
