@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "gltf_validator.hpp"
 #include "semanticmesh/io/cityjson.hpp"
 #include "test_support.hpp"
 
@@ -179,6 +180,23 @@ TEST(CityJson, RefusesWhatItCannotWrite) {
   EXPECT_FALSE(std::filesystem::exists(dir / "b.city.json"));
   EXPECT_FALSE(write_cityjson(building(), dir / "b.city.json", options()).has_errors());
   EXPECT_TRUE(std::filesystem::exists(dir / "b.city.json"));
+}
+
+// The official CityJSON 2.0.2 schemas accept it (skipped where they are not beside the
+// repository, as in a clean clone: ../shared/cityjson-2.0.2).
+TEST(CityJson, TheOfficialSchemasAcceptIt) {
+  testing::TempDir dir;
+  ASSERT_FALSE(write_cityjson(building(), dir / "b.city.json", options()).has_errors());
+  const CityJsonSchemaCheck c = check_cityjson_schema(dir / "b.city.json");
+  if (c.absent) GTEST_SKIP() << "no CityJSON 2.0.2 schemas beside the repository";
+  EXPECT_TRUE(c.result);
+  // ... and would say so of a broken one.
+  std::string text = testing::read_text(dir / "b.city.json");
+  const size_t at = text.find("\"MultiSurface\"");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 14, "\"MultiSurfaze\"");
+  testing::write_text(dir / "broken.city.json", text);
+  EXPECT_FALSE(check_cityjson_schema(dir / "broken.city.json").result);
 }
 
 }  // namespace
