@@ -118,8 +118,9 @@ void add_run_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--compress", a->compress,
                   "GLB geometry: meshopt (EXT_meshopt_compression with KHR_mesh_quantization: "
-                  "16-bit positions on the content's box; 44% of the bytes on 1,000 synthetic "
-                  "buildings, textures included), none, or auto: meshopt with 3dtiles, none "
+                  "16-bit positions on the content's box; 27% of the bytes of the buildings' and "
+                  "remainders' GLBs on 1,000 synthetic buildings, cut textures included), none, "
+                  "or auto: meshopt with 3dtiles, none "
                   "otherwise")
       ->check(CLI::IsMember({"auto", "none", "meshopt"}))
       ->capture_default_str();
