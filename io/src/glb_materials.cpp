@@ -11,8 +11,8 @@
 #include <utility>
 #include <vector>
 
-#include "file_bytes.hpp"
 #include "glb_buffer.hpp"
+#include "material_texture.hpp"
 #include "semanticmesh/io/jpeg.hpp"
 #include "webp_cache.hpp"
 
@@ -59,9 +59,8 @@ std::shared_ptr<const std::string> webp_of(const std::string& bytes, int quality
 // The glTF texture for a file, or -1 (with a warning) when it cannot be embedded.
 int append_texture(tinygltf::Model& model, const fs::path& file, const Material& material,
                    const GlbOptions& options, Diagnostics& diags) {
-  Result<std::string> bytes = material.texture_bytes
-                                  ? make_result(std::string(*material.texture_bytes), {})
-                                  : read_file_bytes(file);
+  // The material's own image (embedded, shared: not copied), else the file's.
+  Result<std::shared_ptr<const std::string>> bytes = texture_image(material);
   if (!bytes) {
     for (const Diagnostic& d : bytes.diagnostics)
       diags.warning(
@@ -69,7 +68,7 @@ int append_texture(tinygltf::Model& model, const fs::path& file, const Material&
           d.message + "; material '" + material.name + "' is written without its texture");
     return -1;
   }
-  const char* mime = image_mime_type(*bytes);
+  const char* mime = image_mime_type(**bytes);
   if (!mime) {
     diags.warning(file.string(), 0,
                   "not a JPEG or PNG file (the only texture formats glTF allows); material '" +
@@ -85,8 +84,8 @@ int append_texture(tinygltf::Model& model, const fs::path& file, const Material&
   }
   std::shared_ptr<const std::string> webp;
   if (options.texture_format == GlbOptions::TextureFormat::Webp)
-    webp = webp_of(*bytes, options.texture_quality, file.string(), diags);
-  const std::string& embedded = webp ? *webp : *bytes;
+    webp = webp_of(**bytes, options.texture_quality, file.string(), diags);
+  const std::string& embedded = webp ? *webp : **bytes;
   tinygltf::Image image;
   image.name = file.filename().string();
   image.mimeType = webp ? "image/webp" : mime;
@@ -131,8 +130,7 @@ GlbMaterials append_materials(tinygltf::Model& model, const MeshSoup& soup,
     material.pbrMetallicRoughness.roughnessFactor = 1;
     int texture = -1;
     if (!source.texture.empty() || !source.texture_path.empty()) {
-      const fs::path file =
-          source.texture_path.empty() ? fs::path(source.texture) : source.texture_path;
+      const fs::path file = texture_file(source);
       auto [it, added] = texture_of_file.try_emplace(file.string(), -1);
       if (added) it->second = append_texture(model, file, source, options, diags);
       texture = it->second;

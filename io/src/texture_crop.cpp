@@ -12,7 +12,7 @@
 #include <unordered_map>
 #include <utility>
 
-#include "file_bytes.hpp"
+#include "material_texture.hpp"
 #include "semanticmesh/io/jpeg.hpp"
 
 namespace semanticmesh::io {
@@ -191,7 +191,7 @@ std::string texture_key(const Material& m) {
     key += std::to_string(reinterpret_cast<uintptr_t>(m.texture_bytes.get()));
   } else if (!m.texture_path.empty() || !m.texture.empty()) {
     key = 'f';
-    key += m.texture_path.empty() ? m.texture : m.texture_path.string();
+    key += detail::texture_file(m).string();
   }
   return key;
 }
@@ -241,13 +241,10 @@ Diagnostics crop_textures(MeshSoup& soup, const TextureCropOptions& options) {
   for (const TextureUse& use : uses) {
     if (use.faces.empty()) continue;
     const Material& first = soup.materials[use.materials.front()];
-    const fs::path file = first.texture_path.empty() ? fs::path(first.texture) : first.texture_path;
-    std::shared_ptr<const std::string> bytes = first.texture_bytes;
-    if (!bytes) {
-      Result<std::string> read = detail::read_file_bytes(file);
-      if (!read) continue;  // the GLB writer says what it does without it
-      bytes = std::make_shared<const std::string>(std::move(*read));
-    }
+    const fs::path file = detail::texture_file(first);
+    Result<std::shared_ptr<const std::string>> read = detail::texture_image(first);
+    if (!read) continue;  // the GLB writer says what it does without it
+    const std::shared_ptr<const std::string> bytes = *read;
     const std::optional<std::array<int, 2>> size = image_dimensions(*bytes);
     if (!size) continue;
     std::vector<std::array<Vec2, 3>> face_uvs(use.faces.size());
@@ -270,13 +267,8 @@ Diagnostics crop_textures(MeshSoup& soup, const TextureCropOptions& options) {
     }
     auto cropped = std::make_shared<const std::string>(std::move(*jpeg));
     const std::string name = fs::path(first.texture).stem().string() + "_crop.jpg";
-    for (int32_t m : use.materials) {
-      Material& mat = soup.materials[m];
-      mat.texture_bytes = cropped;
-      mat.texture = name;
-      mat.texture_path =
-          mat.texture_path.empty() ? fs::path(name) : mat.texture_path.parent_path() / name;
-    }
+    for (int32_t m : use.materials)
+      detail::replace_texture(soup.materials[m], cropped, name);
     // Each (coordinate, region) pair once: corners shared within a region stay shared.
     std::unordered_map<int64_t, int32_t> moved;
     const double w = (*size)[0], h = (*size)[1];
@@ -359,13 +351,10 @@ size_t pack_textures(MeshSoup& soup, const TexturePackOptions& options, Diagnost
     if (added) {
       const Material& mat = soup.materials[m];
       PackedImage image;
-      image.name = mat.texture_path.empty() ? mat.texture : mat.texture_path.string();
-      image.bytes = mat.texture_bytes;
-      if (!image.bytes) {
-        Result<std::string> read = detail::read_file_bytes(image.name);
-        if (!read) return 0;  // the GLB writer says what it does without it
-        image.bytes = std::make_shared<const std::string>(std::move(*read));
-      }
+      image.name = detail::texture_file(mat).string();
+      Result<std::shared_ptr<const std::string>> read = detail::texture_image(mat);
+      if (!read) return 0;  // the GLB writer says what it does without it
+      image.bytes = *read;
       const std::optional<std::array<int, 2>> size = image_dimensions(*image.bytes);
       if (!size) return 0;
       image.width = (*size)[0];
@@ -428,10 +417,7 @@ size_t pack_textures(MeshSoup& soup, const TexturePackOptions& options, Diagnost
     Material combined = soup.materials[first_image.materials.front()];
     const std::string name = fs::path(combined.texture).stem().string() + "_atlas.jpg";
     combined.name += "_atlas";
-    combined.texture_bytes = std::make_shared<const std::string>(std::move(*jpeg));
-    combined.texture = name;
-    combined.texture_path =
-        combined.texture_path.empty() ? fs::path(name) : combined.texture_path.parent_path() / name;
+    detail::replace_texture(combined, std::make_shared<const std::string>(std::move(*jpeg)), name);
     const auto target = static_cast<int32_t>(soup.materials.size());
     soup.materials.push_back(std::move(combined));
     std::vector<int> region_of_material(soup.materials.size(), -1);

@@ -100,10 +100,11 @@ bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, in
 std::optional<GlbAnchor> scene_anchor(const tinygltf::Model& model) {
   if (model.scenes.empty()) return std::nullopt;
   const tinygltf::Value& e =
-      model.scenes[model.defaultScene >= 0 && static_cast<size_t>(model.defaultScene) <
-                                                  model.scenes.size()
-                       ? model.defaultScene
-                       : 0]
+      model
+          .scenes[model.defaultScene >= 0 &&
+                          static_cast<size_t>(model.defaultScene) < model.scenes.size()
+                      ? model.defaultScene
+                      : 0]
           .extras;
   auto numbers = [&](const char* key, double* out, int n) {
     const tinygltf::Value& v = e.Get(key);
@@ -124,8 +125,7 @@ std::optional<GlbAnchor> scene_anchor(const tinygltf::Model& model) {
 
 // parse_tiles3d_content, and with `content` the building parts (gltf_to_soup) and the
 // writer's anchor.
-Result<MeshSoup> parse_content(std::string_view bytes, const fs::path& file,
-                               GlbContent* content) {
+Result<MeshSoup> parse_content(std::string_view bytes, const fs::path& file, GlbContent* content) {
   const std::string name = file.string();
   if (bytes.size() >= 4) {
     const std::string_view magic = bytes.substr(0, 4);
