@@ -102,10 +102,6 @@ Result<std::string> cityjson_text(const MeshSoup& soup, const CityJsonOptions& o
   SurfaceSet building;
   std::map<int32_t, SurfaceSet> installations;  // soup group -> its BuildingInstallation
   size_t collapsed = 0;
-  auto group_of = [&](size_t f) -> const SemanticGroup* {
-    const int32_t g = f < soup.face_group.size() ? soup.face_group[f] : kNone;
-    return g == kNone ? nullptr : &soup.groups[g];
-  };
   for (size_t f = 0; f < soup.face_count(); ++f) {
     const Tri& t = soup.triangles[f];
     const int a = vertex(t[0]), b = vertex(t[1]), c = vertex(t[2]);
@@ -113,8 +109,8 @@ Result<std::string> cityjson_text(const MeshSoup& soup, const CityJsonOptions& o
       ++collapsed;
       continue;
     }
-    const SemanticGroup* group = group_of(f);
-    const int32_t g = soup.face_group[f];
+    const int32_t g = f < soup.face_group.size() ? soup.face_group[f] : kNone;
+    const SemanticGroup* group = g == kNone ? nullptr : &soup.groups[g];
     SurfaceSet& set = group && group->semantic == SemanticClass::BuildingInstallation
                           ? installations[g]
                           : building;
@@ -157,8 +153,8 @@ Result<std::string> cityjson_text(const MeshSoup& soup, const CityJsonOptions& o
     if (!children.empty()) building.surfaces[*wall]["children"] = std::move(children);
   }
 
-  ordered_json objects = ordered_json::object();
-  ordered_json b = {{"type", "Building"}};
+  // The building first, then its installations (map order: by group).
+  ordered_json city_objects = {{o.building_id, {{"type", "Building"}}}};
   ordered_json children = ordered_json::array();
   for (const auto& [g, set] : installations) {
     const std::string id = o.building_id + "-" + soup.groups[g].name;
@@ -166,23 +162,22 @@ Result<std::string> cityjson_text(const MeshSoup& soup, const CityJsonOptions& o
     ordered_json attributes = {{"component_id", soup.groups[g].name}};
     const auto component = o.component_of_group.find(soup.groups[g].name);
     if (component != o.component_of_group.end()) attributes["component"] = component->second;
-    objects[id] = {{"type", "BuildingInstallation"},
-                   {"attributes", attributes},
-                   {"parents", ordered_json::array({o.building_id})},
-                   {"geometry", ordered_json::array({set.geometry(false)})}};
+    city_objects[id] = {{"type", "BuildingInstallation"},
+                        {"attributes", attributes},
+                        {"parents", ordered_json::array({o.building_id})},
+                        {"geometry", ordered_json::array({set.geometry(false)})}};
   }
-  if (!children.empty()) b["children"] = children;
-  b["geometry"] = building.boundaries.empty() ? ordered_json::array()
-                                              : ordered_json::array({building.geometry(true)});
+  ordered_json& building_object = city_objects[o.building_id];
+  if (!children.empty()) building_object["children"] = children;
+  building_object["geometry"] = building.boundaries.empty()
+                                    ? ordered_json::array()
+                                    : ordered_json::array({building.geometry(true)});
   ordered_json doc = {
       {"type", "CityJSON"},
       {"version", "2.0"},
       {"transform",
        {{"scale", {o.scale, o.scale, o.scale}}, {"translate", {low[0], low[1], low[2]}}}}};
   if (!o.reference_system.empty()) doc["metadata"] = {{"referenceSystem", o.reference_system}};
-  ordered_json city_objects = {{o.building_id, b}};
-  for (auto& [id, object] : objects.items())
-    city_objects[id] = object;
   doc["CityObjects"] = std::move(city_objects);
   doc["vertices"] = std::move(vertices);
 
@@ -198,12 +193,8 @@ Result<std::string> cityjson_text(const MeshSoup& soup, const CityJsonOptions& o
 Diagnostics write_cityjson(const MeshSoup& soup, const std::filesystem::path& path,
                            const CityJsonOptions& options) {
   Result<std::string> text = cityjson_text(soup, options);
-  if (!text) {
-    Diagnostics d = text.diagnostics;
-    return d;
-  }
   Diagnostics d = text.diagnostics;
-  d.append(detail::write_file_atomically(path, *text));
+  if (text) d.append(detail::write_file_atomically(path, *text));
   return d;
 }
 
