@@ -306,6 +306,15 @@ TEST(Levels, AreMadeWhileTheJobRunsNotAtItsEnd) {
   EXPECT_LT(first_level, last_building);
 }
 
+// `run --resume` in `out` finishes and gives the uninterrupted run's files.
+void resume_as_the_one_run(const fs::path& out) {
+  auto resume = args(out, "2");
+  resume.push_back("--resume");
+  const auto r = run_semanticmesh(resume);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  testing::expect_same_outputs(levels_run(), out);
+}
+
 TEST(Levels, AKilledAndResumedRunAndOneThreadMakeTheSameBytes) {
   TempDir dir;
   ASSERT_EQ(run_semanticmesh(args(dir / "one", "1")).exit_code, 0);
@@ -315,11 +324,7 @@ TEST(Levels, AKilledAndResumedRunAndOneThreadMakeTheSameBytes) {
     SCOPED_TRACE(lines);
     const fs::path out = dir / ("killed" + std::to_string(lines));
     testing::run_and_kill(args(out, "2"), out / "journal.jsonl", lines);
-    auto resume = args(out, "2");
-    resume.push_back("--resume");
-    const auto r = run_semanticmesh(resume);
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    testing::expect_same_outputs(levels_run(), out);
+    resume_as_the_one_run(out);
   }
 }
 
@@ -343,11 +348,7 @@ TEST(Levels, ALevelThatThrowsCostsOnlyItselfAndResumeMakesIt) {
   for (const auto& [uri, c] : contents)
     buildings += uri.rfind("buildings/", 0) == 0;
   EXPECT_EQ(buildings, 16u);
-  auto resume = args(out, "2");
-  resume.push_back("--resume");
-  const auto r = run_semanticmesh(resume);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  testing::expect_same_outputs(levels_run(), out);
+  resume_as_the_one_run(out);
 }
 
 // Point 3: the default 3D Tiles output is meshopt-compressed and quantized; with
