@@ -187,6 +187,22 @@ Quantization quantization_of(const std::vector<GlbPrimitive>& primitives) {
 
 namespace {
 
+// `a` (its min and max, when it has them) completed with quantized `data` as a vertex
+// attribute of `count` elements `stride` bytes apart, appended; returns its index.
+template <class T>
+int append_quantized_accessor(tinygltf::Model& model, tinygltf::Accessor a,
+                              const std::vector<T>& data, int stride, int component_type,
+                              bool normalized, int type, size_t count) {
+  a.bufferView = append_buffer_view(model, data, TINYGLTF_TARGET_ARRAY_BUFFER);
+  model.bufferViews[a.bufferView].byteStride = stride;
+  a.componentType = component_type;
+  a.normalized = normalized;
+  a.type = type;
+  a.count = count;
+  model.accessors.push_back(std::move(a));
+  return static_cast<int>(model.accessors.size()) - 1;
+}
+
 // Positions on the grid as UNSIGNED_SHORT x 4 (the fourth 0: meshopt wants elements of a
 // multiple of 4 bytes), min and max the stored integers.
 int append_quantized_positions(tinygltf::Model& model, const std::vector<float>& xyz,
@@ -204,13 +220,9 @@ int append_quantized_positions(tinygltf::Model& model, const std::vector<float>&
       a.maxValues[k] = std::max(a.maxValues[k], static_cast<double>(u));
     }
   }
-  a.bufferView = append_buffer_view(model, data, TINYGLTF_TARGET_ARRAY_BUFFER);
-  model.bufferViews[a.bufferView].byteStride = 8;
-  a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
-  a.type = TINYGLTF_TYPE_VEC3;
-  a.count = xyz.size() / 3;
-  model.accessors.push_back(a);
-  return static_cast<int>(model.accessors.size()) - 1;
+  return append_quantized_accessor(model, std::move(a), data, 8,
+                                   TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, false,
+                                   TINYGLTF_TYPE_VEC3, xyz.size() / 3);
 }
 
 // Unit normals as normalized BYTE x 4 (the fourth 0).
@@ -221,15 +233,8 @@ int append_quantized_normals(tinygltf::Model& model, const std::vector<float>& x
       data[4 * v + k] =
           static_cast<int8_t>(std::clamp(std::round(xyz[3 * v + k] * 127.0), -127.0, 127.0));
   }
-  tinygltf::Accessor a;
-  a.bufferView = append_buffer_view(model, data, TINYGLTF_TARGET_ARRAY_BUFFER);
-  model.bufferViews[a.bufferView].byteStride = 4;
-  a.componentType = TINYGLTF_COMPONENT_TYPE_BYTE;
-  a.normalized = true;
-  a.type = TINYGLTF_TYPE_VEC3;
-  a.count = xyz.size() / 3;
-  model.accessors.push_back(a);
-  return static_cast<int>(model.accessors.size()) - 1;
+  return append_quantized_accessor(model, {}, data, 4, TINYGLTF_COMPONENT_TYPE_BYTE, true,
+                                   TINYGLTF_TYPE_VEC3, xyz.size() / 3);
 }
 
 // Texture coordinates in [0, 1] as normalized UNSIGNED_SHORT x 2 (a 65535th of the image:
@@ -241,15 +246,8 @@ int append_quantized_texcoords(tinygltf::Model& model, const std::vector<float>&
   std::vector<uint16_t> data(uv.size());
   for (size_t i = 0; i < uv.size(); ++i)
     data[i] = static_cast<uint16_t>(std::lround(static_cast<double>(uv[i]) * 65535.0));
-  tinygltf::Accessor a;
-  a.bufferView = append_buffer_view(model, data, TINYGLTF_TARGET_ARRAY_BUFFER);
-  model.bufferViews[a.bufferView].byteStride = 4;
-  a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
-  a.normalized = true;
-  a.type = TINYGLTF_TYPE_VEC2;
-  a.count = uv.size() / 2;
-  model.accessors.push_back(a);
-  return static_cast<int>(model.accessors.size()) - 1;
+  return append_quantized_accessor(model, {}, data, 4, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, true,
+                                   TINYGLTF_TYPE_VEC2, uv.size() / 2);
 }
 
 }  // namespace
